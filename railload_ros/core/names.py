@@ -1,0 +1,34 @@
+"""Names shared by the core, the nodes, the bags and the CSV (see shared/INTERFACES.md)."""
+
+from __future__ import annotations
+
+#: Names in the ``strokes`` JointState, in the column order used by the core.
+STROKE_NAMES: tuple[str, ...] = ("swing", "boom_cylinder", "stick_cylinder", "bucket_cylinder")
+
+#: Hydraulic lines, one ``pressure/<line>`` FluidPressure topic each (paper eq. 17:
+#: p21, p22, p31, p32, p41, p42, p51, p52), in the column order used by the core.
+PRESSURE_LINES: tuple[str, ...] = (
+    "swing_a", "swing_b",
+    "boom_head", "boom_rod",
+    "stick_head", "stick_rod",
+    "bucket_head", "bucket_rod",
+)
+
+#: Names in the published ``joint_states``: theta2 ... theta5.
+JOINT_NAMES: tuple[str, ...] = ("swing_joint", "boom_joint", "stick_joint", "bucket_joint")
+
+#: Wheels in the order A, B, C, D.
+WHEELS: tuple[str, ...] = ("a", "b", "c", "d")
+
+#: Frame of every load output.
+TRACK_FRAME = "track_center"
+
+
+def wheel_frame(wheel: str) -> str:
+    """Frame id of one wheel's contact point, e.g. ``wheel_a``."""
+    return f"wheel_{wheel}"
+
+
+def pressure_topic(line: str) -> str:
+    """Relative topic of one pressure transducer, e.g. ``pressure/boom_head``."""
+    return f"pressure/{line}"
