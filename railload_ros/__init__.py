@@ -1,0 +1,1 @@
+"""Wheel-rail loads of a rail-mounted excavator from its stroke and pressure sensors."""

@@ -1,0 +1,1 @@
+"""The railload command line tool."""

@@ -1,0 +1,1 @@
+"""Pure numpy/Python load model (no rclpy): kinematics, dynamics, wheel loads, alarm."""

@@ -1,0 +1,1 @@
+"""Thin rclpy nodes around the core chain, one node per module."""

@@ -1,0 +1,1 @@
+"""Forward model of a manipulation task that synthesizes sensor bags."""
