@@ -1,0 +1,127 @@
+# railload_ros: the 17 t rail-road excavator of the paper (Table 1) and every value the
+# paper does not give.  One file serves every node:
+#   ros2 run railload_ros wheel_load_node --ros-args --params-file config/excavator_17t.yaml
+# SI units throughout (m, rad, kg, kg*m^2, Pa, N, s).
+#
+# Frames (shared/INTERFACES.md): track_center has its origin O on the top-of-rail plane
+# at the centre of the four wheel contacts, x along the track to the front axle, y left,
+# z up.  The manipulator works in a vertical plane through the swing axis that points
+# along d = (cos psi, sin psi, 0), psi = swing.zero_yaw + theta2.  Planar points are
+# given as [rho, h]: rho outward along d, h up, from the swing-axis point P_s.
+# A member's own points are [u, w] from its proximal joint: u along the member's pin
+# line (boom: O3 -> O4, stick: O4 -> O5, bucket: O5 -> cutting edge), w at +90 deg
+# from u in the manipulator plane.
+# Joint zeros: theta3 = 0 with the boom pin line horizontal; theta4 = 0 with the stick
+# pin line continuing the boom's; theta5 = 0 with the bucket's pin-to-edge line
+# continuing the stick's.  A positive rate turns a member counter-clockwise seen with
+# d to the right and z up (about n = d x z).
+/**:
+  ros__parameters:
+    support:
+      wheelbase: 4.610          # L [m], paper Table 1: distance between the two rail axles
+      gauge: 1.435              # H [m], paper Table 1: standard gauge, contact-point spacing
+      cant: 0.0                 # [rad] assumed: straight level track; + = left rail higher
+    wheel:
+      flange_angle: 1.2217      # [rad] assumed: 70 deg, usual rail-wheel flange angle (Nadal)
+      friction: 0.3             # [-] assumed: dry wheel-flange friction for Nadal's limit
+    undercarriage:              # L1: chassis with rail gear (paper: 7040 kg)
+      mass: 7040.0              # [kg] paper Table 1
+      com: [0.0, 0.0, 0.75]     # [m] track_center, assumed: centred, axle-height chassis
+    swing:
+      axis: [0.0, 0.0, 1.30]    # [m] P_s in track_center, assumed: slewing ring at 1.3 m
+                                #     above the rail, swing axis midway between axles
+      zero_yaw: 1.5707963267948966  # [rad] assumed (contract default): theta2 = 0 digs to
+                                #     the left, over rail A-C, the paper's digging side
+      motor_displacement: 7.5e-05   # [m^3/rev] paper Table 1: 75 cm^3 swing motor
+      gear_ratio: 180.0         # [-] assumed: planetary swing drive + slewing ring, typical
+                                #     for 15-20 t machines (~48 kN*m at 25 MPa)
+      efficiency: 0.90          # [-] assumed: hydro-mechanical efficiency of motor + gear
+      motor_mass: 25.0          # [kg] paper Table 1
+      motor_position: [0.40, -0.70, 0.20]  # [m] [rho, lateral, h] on the platform from P_s,
+                                #     assumed: beside the slewing ring, right of the boom
+    platform:                   # L2: rotating upper structure with counterweight
+      mass: 6765.0              # [kg] paper Table 1
+      com: [-0.60, 0.0, 0.55]   # [m] [rho, lateral, h] from P_s, assumed: counterweight puts
+                                #     the centre of mass behind the swing axis
+      inertia: [4200.0, 6600.0, 9000.0]  # [kg*m^2] principal about the com, axes (d, e, z),
+                                #     assumed: 3.0 m x 2.5 m x 1.6 m block
+    boom:                       # L3
+      length: 5.0               # s3 [m] paper Table 1: pivot O3 to stick pin O4
+      mass: 1270.0              # [kg] paper Table 1
+      pivot: [0.25, 0.65]       # O3 [m] [rho, h] from P_s, assumed: boom foot ahead of the
+                                #     swing axis, 1.95 m above the rail
+      com: [2.35, 0.30]         # [m] [u, w] from O3, assumed: near mid-length, above the pin
+                                #     line (bent "banana" boom)
+      inertia: [120.0, 2750.0, 2850.0]  # [kg*m^2] principal about the com, axes (u, w, n),
+                                #     assumed: slender box 5.4 m x 0.8 m x 0.5 m
+      angle_range: [-0.6109, 0.8727]  # [rad] theta3 limits, assumed: -35 deg to +50 deg
+    stick:                      # L4
+      length: 1.8               # s4 [m] paper Table 1: O4 to bucket pin O5
+      mass: 430.0               # [kg] paper Table 1
+      com: [0.65, 0.08]         # [m] [u, w] from O4, assumed
+      inertia: [15.0, 170.0, 180.0]  # [kg*m^2] assumed: box 2.3 m x 0.5 m x 0.4 m
+      angle_range: [-2.6180, -0.6981]  # [rad] theta4 limits, assumed: -150 deg to -40 deg
+    bucket:                     # L5 (the rocker and link of the bucket linkage are lumped in)
+      length: 1.3               # s5 [m] paper Table 1: bucket pin O5 to cutting edge
+      mass: 540.0               # [kg] paper Table 1
+      com: [0.55, 0.28]         # [m] [u, w] from O5, assumed: shell on the linkage side
+      inertia: [60.0, 90.0, 110.0]  # [kg*m^2] assumed
+      angle_range: [-2.8798, 0.6109]  # [rad] theta5 limits, assumed: -165 deg to +35 deg
+      capacity: 0.6             # [m^3] paper Table 1
+      material_density: 1500.0  # [kg/m^3] paper Table 1 (gamma_z): 900 kg per full bucket
+    boom_cylinder:              # C3, two cylinders side by side acting as one
+      count: 2                  # [-] paper Table 1 "2xC3"
+      mass: 205.0               # [kg] each, paper Table 1
+      piston_diameter: 0.115    # d31 [m] paper Table 1
+      rod_diameter: 0.080       # d32 [m] paper Table 1
+      base_pin: [0.70, -0.20]   # [m] [rho, h] on the platform from P_s, assumed
+      rod_pin: [2.50, -0.40]    # [m] [u, w] on the boom from O3, assumed: boom underside
+      min_length: 1.66          # [m] pin-to-pin fully retracted, assumed (theta3 ~ -34 deg)
+      max_length: 2.88          # [m] fully extended, assumed (theta3 ~ +49 deg)
+      com_fraction: 0.45        # [-] assumed: centre of mass 45 % of the way base -> rod pin
+    stick_cylinder:             # C4
+      count: 1
+      mass: 280.0               # [kg] paper Table 1
+      piston_diameter: 0.140    # d41 [m] paper Table 1
+      rod_diameter: 0.090       # d42 [m] paper Table 1
+      base_pin: [3.20, 0.55]    # [m] [u, w] on the boom from O3, assumed: boom top
+      rod_pin: [-0.55, 0.30]    # [m] [u, w] on the stick from O4, assumed: stick heel
+      min_length: 1.58          # [m] assumed (theta4 ~ -41 deg)
+      max_length: 2.47          # [m] assumed (theta4 ~ -149 deg)
+      com_fraction: 0.45        # [-] assumed
+    bucket_cylinder:            # C5, drives the bucket through a four-bar linkage
+      count: 1
+      mass: 190.0               # [kg] paper Table 1
+      piston_diameter: 0.115    # d51 [m] paper Table 1
+      rod_diameter: 0.080       # d52 [m] paper Table 1
+      base_pin: [-0.29, 0.49]   # [m] [u, w] on the stick from O4, assumed
+      min_length: 1.38          # [m] assumed (theta5 ~ +34 deg)
+      max_length: 2.28          # [m] assumed (theta5 ~ -164 deg)
+      com_fraction: 0.45        # [-] assumed
+    bucket_linkage:             # backhoe four-bar: rocker on the stick, link to the bucket
+      rocker_pivot: [1.52, 0.06]  # E [m] [u, w] on the stick from O4, assumed
+      rocker_length: 0.50       # |E K| [m] assumed; K = cylinder rod pin
+      link_length: 0.60         # |K F| [m] assumed
+      bucket_pin: [0.06, 0.32]  # F [m] [u, w] on the bucket from O5, assumed
+      assembly: 1               # [-] +1/-1: which of the two closures of the four-bar,
+                                #     assumed (+1: K on the left of E -> F)
+    hydraulics:
+      max_pressure: 4.0e+07     # [Pa] assumed: above 40 MPa a transducer reading is a fault
+                                #     (relief valves of such machines open at 32-35 MPa)
+    rates:
+      causal_window: 9          # [samples] live (causal) quadratic fit; lag of the
+                                #     acceleration ~ (window-1)/2 samples
+      offline_window: 0.21      # [s] Savitzky-Golay window of the offline analysis
+      max_gap: 0.05             # [s] a larger gap between stamps restarts the rate filter
+    alarm:
+      min_wheel_load: 2000.0    # [N] assumed: ~5 % of a quarter of the machine's weight;
+                                #     at or below it a wheel counts as lifting off
+      hysteresis: 2000.0        # [N] assumed: the load must rise this much above the limit
+      clear_delay: 0.5          # [s] assumed: ... and stay there this long to clear
+      warn_fraction: 0.25       # [-] assumed: WARN below this fraction of the nominal
+                                #     wheel load (a quarter of the machine's weight)
+      split: "rigid"            # "rigid" (three-point after lift-off) or "paper" (eq. 13-14
+                                #     clipped): which wheel-load model feeds the alarm
+    ingest:
+      max_pressure_age: 0.05    # [s] a strokes sample joins pressures no older than this
+      input_timeout: 0.2        # [s] watchdog: no valid strokes for this long = unknown

@@ -1,0 +1,337 @@
+"""Newton-Euler loads of the excavator on the track, and the digging resistance W.
+
+Paper eq. 4-6 with correction 1 of shared/INTERFACES.md (d'Alembert force -m*u):
+
+    F_I = W + sum_i m_i (g - u_i) + sum_c m_c g
+    M_I = r_w x W + sum_i r_i x m_i (g - u_i) - sum_i (J_i eps_i + w_i x J_i w_i)
+          + sum_c r_c x m_c g
+
+over the members i (undercarriage L1, platform L2 with the swing motor, boom L3,
+stick L4, bucket L5) and the cylinders c (gravity only, as in the paper).  The static
+load F_Is, M_Is drops the inertial terms (u_i = 0, eps_i = w_i = 0) and keeps W.
+
+Everything on the platform is computed in the rotating basis (d, e, z) about the
+swing-axis point P_s, where the manipulator is planar, then turned into track_center
+and moved to O.  Accelerations of a planar point (rho, h) seen from track_center with
+psi = zero_yaw + theta2:
+
+    u_d = rho'' - rho*psi'^2,   u_e = 2*rho'*psi' + rho*psi'',   u_z = h''
+
+Angular velocity of a member at absolute plane angle phi: w = psi' z + phi' n with
+n = d x z = -e; in the member's principal axes (u, w, n):
+w = (psi' sin phi, psi' cos phi, phi'), and since dn/dt = psi' d,
+eps = (psi'' sin phi + phi' psi' cos phi, psi'' cos phi - phi' psi' sin phi, phi'').
+
+The digging resistance W follows from the principle of virtual work (generalized
+forces Q_j of gravity and d'Alembert loads on the members outboard of joint j):
+
+    tau_j + Q_j + (dr_w/dtheta_j) . W = 0,   j = 2..5
+
+four equations for three unknowns, solved by least squares; the RMS of what is left
+is the consistency figure ``w_residual`` [N*m].  The swing row alone fixes the
+component across the digging plane (W_e = -(tau_2 + Q_2)/rho_w).  The bucket linkage
+(rocker, link) is lumped into the bucket; the cylinders' own inertia is neglected.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from railload_ros.core.kinematics import Geometry
+from railload_ros.core.params import MachineParams
+from railload_ros.core.xp import expi
+
+
+@dataclass
+class Loads:
+    """Result of one evaluation (arrays of N samples or floats of one sample).
+
+    Forces [N] and moments about O [N*m] in track_center; the cutting edge r_w [m] in
+    track_center; generalized forces Q_j [N*m] of gravity + inertia (j = 2..5).
+    """
+
+    edge: tuple
+    force: tuple
+    moment: tuple
+    static_force: tuple
+    static_moment: tuple
+    digging_force: tuple
+    w_residual: object
+    generalized: tuple
+    psi: object
+
+
+class Dynamics:
+    """Inverse dynamics of the rail-road excavator (paper section 2)."""
+
+    def __init__(self, params: MachineParams, geometry: Geometry | None = None):
+        self.params = params
+        self.geometry = geometry or Geometry(params)
+        g = self.geometry
+        p = params
+        _, self.gy, self.gz = p.gravity
+        # Planar coefficients (a3, a4, a5) of P = O3 + a3 E3 + a4 E4 + a5 E5.
+        self.boom_com = p.boom.com
+        self.stick_a3, self.stick_com = g.s3, p.stick.com
+        self.bucket_com = p.bucket.com
+        # Cylinder masses and the fraction of each carried with its rod-end member.
+        self.c3 = p.boom_cylinder
+        self.c4 = p.stick_cylinder
+        self.c5 = p.bucket_cylinder
+
+    # ---------------------------------------------------------------- forward model
+    def evaluate(self, theta, rate, accel, xp, *, torques=None, digging_force=None,
+                 linkage=None):
+        """Loads on the track for joint states and either actuator torques or a known W.
+
+        Args:
+            theta, rate, accel: 4-tuples (theta2..theta5) of angles [rad], rates
+                [rad/s], accelerations [rad/s^2] (arrays or floats).
+            xp: the namespace of the arguments.
+            torques: 4-tuple of actuator torques tau2..tau5 [N*m]; W is estimated.
+            digging_force: known W (x, y, z) in track_center [N] (instead of torques).
+            linkage: (K, dK/dtheta5) of the bucket four-bar in stick coordinates, if the
+                caller has them from :meth:`Geometry.levers` already.
+
+        Returns:
+            :class:`Loads`.
+        """
+        p, geo = self.params, self.geometry
+        theta2, theta3, theta4, theta5 = theta
+        w2, w3r, w4r, w5r = rate
+        a2, a3r, a4r, a5r = accel
+        psi = p.zero_yaw + theta2
+        cos_psi, sin_psi = xp.cos(psi), xp.sin(psi)
+        w2sq = w2 * w2
+        g_d, g_e, g_z = self.gy * sin_psi, self.gy * cos_psi, self.gz
+        g_plane = g_d + 1j * g_z
+
+        # Absolute member angles, their rates and accelerations.
+        w3, w4 = w3r, w3r + w4r
+        w5 = w4 + w5r
+        acc3, acc4 = a3r, a3r + a4r
+        acc5 = acc4 + a5r
+        e3 = expi(theta3, xp)
+        e4 = e3 * expi(theta4, xp)
+        e5 = e4 * expi(theta5, xp)
+        d1_3, d1_4, d1_5 = 1j * w3 * e3, 1j * w4 * e4, 1j * w5 * e5
+        d2_3 = (1j * acc3 - w3 * w3) * e3
+        d2_4 = (1j * acc4 - w4 * w4) * e4
+        d2_5 = (1j * acc5 - w5 * w5) * e5
+        o3 = geo.O3
+        o4 = o3 + geo.s3 * e3
+        o5 = o4 + geo.s4 * e4
+        edge = o5 + geo.s5 * e5
+
+        # Accumulators in the platform basis about P_s: force (fd, fe, fz), moment
+        # (md, me, mz); the static ones; generalized forces q2..q5.
+        acc = _Accumulator()
+
+        # --- members in the manipulator plane (boom, stick, bucket)
+        members = (
+            (p.boom, o3 + self.boom_com * e3, self.boom_com * d1_3, self.boom_com * d2_3,
+             e3, w3, acc3, 3),
+            (p.stick, o4 + self.stick_com * e4,
+             geo.s3 * d1_3 + self.stick_com * d1_4, geo.s3 * d2_3 + self.stick_com * d2_4,
+             e4, w4, acc4, 4),
+            (p.bucket, o5 + self.bucket_com * e5,
+             geo.s3 * d1_3 + geo.s4 * d1_4 + self.bucket_com * d1_5,
+             geo.s3 * d2_3 + geo.s4 * d2_4 + self.bucket_com * d2_5,
+             e5, w5, acc5, 5),
+        )
+        joints = (o3, o4, o5)
+        for member, position, velocity, acceleration, direction, w_phi, a_phi, index in members:
+            rho, height = xp.real(position), xp.imag(position)
+            mass = member.mass
+            u_d = xp.real(acceleration) - rho * w2sq
+            u_e = 2.0 * xp.real(velocity) * w2 + rho * a2
+            u_z = xp.imag(acceleration)
+            f_d, f_e, f_z = mass * (g_d - u_d), mass * (g_e - u_e), mass * (g_z - u_z)
+            # Euler: M = -(J eps + w x J w) in principal axes (u, w, n) of the member.
+            cos_phi, sin_phi = xp.real(direction), xp.imag(direction)
+            j_u, j_w, j_n = member.inertia
+            om_u, om_w = w2 * sin_phi, w2 * cos_phi
+            eps_u = a2 * sin_phi + w_phi * w2 * cos_phi
+            eps_w = a2 * cos_phi - w_phi * w2 * sin_phi
+            m_u = -(j_u * eps_u + (j_n - j_w) * om_w * w_phi)
+            m_w = -(j_w * eps_w + (j_u - j_n) * w_phi * om_u)
+            m_n = -(j_n * a_phi + (j_w - j_u) * om_u * om_w)
+            m_d = m_u * cos_phi - m_w * sin_phi
+            m_z = m_u * sin_phi + m_w * cos_phi
+            m_e = -m_n
+            acc.add_planar(rho, height, f_d, f_e, f_z, mass * g_d, mass * g_e, mass * g_z)
+            acc.add_moment(m_d, m_e, m_z)
+            # Generalized forces: swing about z through P_s, joints j <= index about n.
+            acc.q2 = acc.q2 + rho * f_e + m_z
+            f_plane = f_d + 1j * f_z
+            for joint_index in range(3, index + 1):
+                arm = xp.conj(position - joints[joint_index - 3])
+                acc.q[joint_index] = acc.q[joint_index] + xp.imag(arm * f_plane) - m_e
+
+        # --- platform and swing motor: rigid with the platform, off the plane
+        for mass, (rho, lateral, height), inertia_z in (
+                (p.platform_mass, p.platform_com, p.platform_inertia[2]),
+                (p.motor_mass, p.motor_position, 0.0)):
+            u_d = -rho * w2sq - lateral * a2
+            u_e = rho * a2 - lateral * w2sq
+            f_d, f_e, f_z = mass * (g_d - u_d), mass * (g_e - u_e), mass * g_z
+            acc.add_point(rho, lateral, height, f_d, f_e, f_z,
+                          mass * g_d, mass * g_e, mass * g_z)
+            m_z = -inertia_z * a2
+            acc.add_moment(0.0, 0.0, m_z)
+            acc.q2 = acc.q2 + rho * f_e - lateral * f_d + m_z
+
+        # --- cylinders: gravity only (paper eq. 4-5), at com_fraction along base -> rod
+        c3, c4, c5 = self.c3, self.c4, self.c5
+        if linkage is None:
+            linkage = geo.linkage_velocity(theta5, xp)
+        k_local, dk_local = linkage
+        rod3 = o3 + c3.rod_pin * e3
+        base4, rod4 = o3 + c4.base_pin * e3, o4 + c4.rod_pin * e4
+        base5, rod5 = o4 + c5.base_pin * e4, o4 + k_local * e4
+        for cylinder, base, rod in ((c3, c3.base_pin, rod3), (c4, base4, rod4),
+                                    (c5, base5, rod5)):
+            mass = cylinder.total_mass
+            position = base + cylinder.com_fraction * (rod - base)
+            rho, height = xp.real(position), xp.imag(position)
+            f_d, f_e, f_z = mass * g_d, mass * g_e, mass * g_z
+            acc.add_planar(rho, height, f_d, f_e, f_z, f_d, f_e, f_z)
+            acc.q2 = acc.q2 + rho * f_e
+        weight3 = c3.total_mass * g_plane
+        weight4 = c4.total_mass * g_plane
+        weight5 = c5.total_mass * g_plane
+        centre4 = base4 + c4.com_fraction * (rod4 - base4)
+        centre5 = base5 + c5.com_fraction * (rod5 - base5)
+        # Virtual work of a point weight at (1-f)*base + f*rod: each end moves with its
+        # own member, so only the ends outboard of joint j count.
+        acc.q[3] = (acc.q[3] + c3.com_fraction * xp.imag(xp.conj(rod3 - o3) * weight3)
+                    + xp.imag(xp.conj(centre4 - o3) * weight4)
+                    + xp.imag(xp.conj(centre5 - o3) * weight5))
+        acc.q[4] = (acc.q[4] + c4.com_fraction * xp.imag(xp.conj(rod4 - o4) * weight4)
+                    + xp.imag(xp.conj(centre5 - o4) * weight5))
+        acc.q[5] = acc.q[5] + c5.com_fraction * xp.real(xp.conj(dk_local * e4) * weight5)
+
+        # --- digging resistance at the cutting edge
+        rho_w, h_w = xp.real(edge), xp.imag(edge)
+        if digging_force is not None:
+            wx, wy, w_z = digging_force
+            w_d = wx * cos_psi + wy * sin_psi
+            w_e = -wx * sin_psi + wy * cos_psi
+            residual = 0.0 * rho_w
+        else:
+            w_d, w_e, w_z, residual = self._estimate_w(torques, acc, joints, edge, rho_w, xp)
+        acc.add_planar(rho_w, h_w, w_d, w_e, w_z, w_d, w_e, w_z)
+        acc.q2 = acc.q2 + rho_w * w_e
+        for joint_index in (3, 4, 5):
+            arm = xp.conj(edge - joints[joint_index - 3])
+            acc.q[joint_index] = acc.q[joint_index] + xp.imag(arm * (w_d + 1j * w_z))
+
+        # --- into track_center, about O; add the undercarriage
+        def to_track(v_d, v_e, v_z):
+            return (v_d * cos_psi - v_e * sin_psi, v_d * sin_psi + v_e * cos_psi, v_z)
+
+        sx, sy, sz = p.swing_axis
+        mu = p.undercarriage_mass
+        ux, uy, uz = p.undercarriage_com
+        under = (0.0, mu * self.gy, mu * self.gz)
+        under_moment = _cross(ux, uy, uz, *under)
+
+        def about_o(force_p, moment_p):
+            fx, fy, fz = to_track(*force_p)
+            mx, my, mz = to_track(*moment_p)
+            tx, ty, tz = _cross(sx, sy, sz, fx, fy, fz)
+            return ((fx + under[0], fy + under[1], fz + under[2]),
+                    (mx + tx + under_moment[0], my + ty + under_moment[1],
+                     mz + tz + under_moment[2]))
+
+        force, moment = about_o(acc.force, acc.moment)
+        static_force, static_moment = about_o(acc.static_force, acc.static_moment)
+        ex, ey, ez = to_track(rho_w, 0.0 * rho_w, h_w)
+        return Loads(
+            edge=(sx + ex, sy + ey, sz + ez), force=force, moment=moment,
+            static_force=static_force, static_moment=static_moment,
+            digging_force=to_track(w_d, w_e, w_z), w_residual=residual,
+            generalized=(acc.q2, acc.q[3], acc.q[4], acc.q[5]), psi=psi)
+
+    @staticmethod
+    def _estimate_w(torques, acc, joints, edge, rho_w, xp):
+        """Least-squares W from tau_j + Q_j + (dr_w/dtheta_j).W = 0 (module docstring)."""
+        tau2, tau3, tau4, tau5 = torques
+        w_e = -(tau2 + acc.q2) / rho_w
+        # In-plane rows: (rho_w - rho_j) W_z - (h_w - h_j) W_d = -(tau_j + Q_j).
+        rows = []
+        for tau, joint_index in ((tau3, 3), (tau4, 4), (tau5, 5)):
+            arm = edge - joints[joint_index - 3]
+            rows.append((-xp.imag(arm), xp.real(arm), -(tau + acc.q[joint_index])))
+        n11 = n12 = n22 = r1 = r2 = 0.0
+        for a, b, rhs in rows:
+            n11 = n11 + a * a
+            n12 = n12 + a * b
+            n22 = n22 + b * b
+            r1 = r1 + a * rhs
+            r2 = r2 + b * rhs
+        det = n11 * n22 - n12 * n12
+        w_d = (n22 * r1 - n12 * r2) / det
+        w_z = (n11 * r2 - n12 * r1) / det
+        square = 0.0
+        for a, b, rhs in rows:
+            left = a * w_d + b * w_z - rhs
+            square = square + left * left
+        return w_d, w_e, w_z, xp.sqrt(square / 3.0)
+
+    def actuator_torques(self, theta, rate, accel, digging_force, xp):
+        """Torques tau2..tau5 [N*m] the actuators must give for a motion and a known W
+        (the synthesizer's inverse dynamics: tau_j = -(Q_j + dr_w/dtheta_j . W))."""
+        loads = self.evaluate(theta, rate, accel, xp, digging_force=digging_force)
+        return tuple(-q for q in loads.generalized), loads
+
+
+class _Accumulator:
+    """Sums of forces and moments about P_s in the platform basis (d, e, z)."""
+
+    def __init__(self):
+        self.force = [0.0, 0.0, 0.0]
+        self.moment = [0.0, 0.0, 0.0]
+        self.static_force = [0.0, 0.0, 0.0]
+        self.static_moment = [0.0, 0.0, 0.0]
+        self.q2 = 0.0
+        self.q = {3: 0.0, 4: 0.0, 5: 0.0}
+
+    def add_planar(self, rho, height, f_d, f_e, f_z, s_d, s_e, s_z):
+        """Forces f (total) and s (static) at the in-plane point (rho, 0, h)."""
+        self._add(self.force, self.moment, rho, height, f_d, f_e, f_z)
+        self._add(self.static_force, self.static_moment, rho, height, s_d, s_e, s_z)
+
+    def add_point(self, rho, lateral, height, f_d, f_e, f_z, s_d, s_e, s_z):
+        """Forces at a point off the plane (rho, lateral, h)."""
+        for force, moment, v_d, v_e, v_z in ((self.force, self.moment, f_d, f_e, f_z),
+                                             (self.static_force, self.static_moment,
+                                              s_d, s_e, s_z)):
+            force[0] = force[0] + v_d
+            force[1] = force[1] + v_e
+            force[2] = force[2] + v_z
+            mx, my, mz = _cross(rho, lateral, height, v_d, v_e, v_z)
+            moment[0] = moment[0] + mx
+            moment[1] = moment[1] + my
+            moment[2] = moment[2] + mz
+
+    @staticmethod
+    def _add(force, moment, rho, height, v_d, v_e, v_z):
+        force[0] = force[0] + v_d
+        force[1] = force[1] + v_e
+        force[2] = force[2] + v_z
+        # (rho, 0, h) x (v_d, v_e, v_z)
+        moment[0] = moment[0] - height * v_e
+        moment[1] = moment[1] + height * v_d - rho * v_z
+        moment[2] = moment[2] + rho * v_e
+
+    def add_moment(self, m_d, m_e, m_z):
+        """A free moment (inertial, no static counterpart)."""
+        self.moment[0] = self.moment[0] + m_d
+        self.moment[1] = self.moment[1] + m_e
+        self.moment[2] = self.moment[2] + m_z
+
+
+def _cross(ax, ay, az, bx, by, bz):
+    return (ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx)
+

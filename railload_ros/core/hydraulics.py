@@ -1,0 +1,58 @@
+"""Hydraulics: line pressures -> actuator forces -> joint torques, and back.
+
+Cylinders (paper eq. 3, d_i1 / d_i2 piston / rod diameters):
+
+    F_j = n_j * (p_head * A_head - p_rod * A_rod)      (n_3 = 2 boom cylinders)
+    tau_j = F_j * dc_j/dtheta_j                         (virtual work: F*dc = tau*dtheta)
+
+Swing motor (75 cm^3/rev, gear ratio i, hydro-mechanical efficiency eta), with
+p_a > p_b turning the platform to +theta2 (counter-clockwise seen from above):
+
+    tau_2 = (p_a - p_b) * V / (2*pi) * i * eta
+
+Assumption: eta applies the same way whichever way the power flows, so the torque is
+an odd function of the pressure difference (documented in config/excavator_17t.yaml).
+"""
+
+from __future__ import annotations
+
+import math
+
+from railload_ros.core.params import Cylinder, MachineParams
+
+
+def swing_torque_per_pascal(params: MachineParams) -> float:
+    """Platform torque per pascal of swing-line pressure difference [N*m/Pa]."""
+    return (params.motor_displacement / (2.0 * math.pi) * params.gear_ratio
+            * params.swing_efficiency)
+
+
+def cylinder_force(cylinder: Cylinder, head_pressure, rod_pressure):
+    """Force of all cylinders of one drive, + pushing the pins apart [N]."""
+    return cylinder.count * (head_pressure * cylinder.head_area
+                             - rod_pressure * cylinder.rod_area)
+
+
+def pressures_for_force(cylinder: Cylinder, force, back_pressure, xp):
+    """The head and rod pressures that make ``force`` with ``back_pressure`` on the
+    unloaded side (the synthesizer's hydraulics: the loaded side is solved).
+
+    Returns:
+        (head_pressure, rod_pressure) [Pa].
+    """
+    per_cylinder = force / cylinder.count
+    pushing = per_cylinder >= 0.0
+    head_if_push = (per_cylinder + back_pressure * cylinder.rod_area) / cylinder.head_area
+    rod_if_pull = (back_pressure * cylinder.head_area - per_cylinder) / cylinder.rod_area
+    head = xp.where(pushing, head_if_push, back_pressure)
+    rod = xp.where(pushing, back_pressure, rod_if_pull)
+    return head, rod
+
+
+def swing_pressures_for_torque(params: MachineParams, torque, back_pressure, xp):
+    """Swing-motor line pressures (p_a, p_b) that give ``torque`` [Pa]."""
+    difference = torque / swing_torque_per_pascal(params)
+    positive = difference >= 0.0
+    line_a = xp.where(positive, back_pressure + difference, back_pressure)
+    line_b = xp.where(positive, back_pressure, back_pressure - difference)
+    return line_a, line_b
