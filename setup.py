@@ -1,0 +1,58 @@
+"""Build and install railload_ros (ament_python)."""
+
+from __future__ import annotations
+
+import os
+from glob import glob
+
+from setuptools import find_packages, setup
+
+package_name = 'railload_ros'
+share = os.path.join('share', package_name)
+
+
+def bag_data_files(root: str = 'bags') -> list[tuple[str, list[str]]]:
+    """Install every bag folder under ``root`` recursively into share/<pkg>/bags/.
+
+    Walks the tree at setup time, so a new recording is picked up by the next build.
+    Empty folders are kept out of the list (setuptools installs files only).
+    """
+    entries = []
+    for directory, subdirs, files in os.walk(root):
+        subdirs.sort()
+        paths = sorted(os.path.join(directory, name) for name in files)
+        if paths:
+            entries.append((os.path.join(share, directory), paths))
+    return entries
+
+
+setup(
+    name=package_name,
+    version='0.1.0',
+    packages=find_packages(exclude=['test', 'test.*']),
+    data_files=[
+        ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
+        (share, ['package.xml']),
+        (os.path.join(share, 'config'), sorted(glob('config/*.yaml'))),
+        (os.path.join(share, 'launch'), sorted(glob('launch/*.launch.py'))),
+        *bag_data_files(),
+    ],
+    install_requires=['setuptools'],
+    zip_safe=True,
+    maintainer='railload_ros developers',
+    maintainer_email='railload@example.com',
+    description='Wheel-rail loads of a rail-mounted excavator from strokes and pressures.',
+    license='Apache-2.0',
+    extras_require={
+        'test': ['pytest'],
+    },
+    entry_points={
+        'console_scripts': [
+            'ingest_node = railload_ros.nodes.ingest:main',
+            'dynamics_node = railload_ros.nodes.dynamics:main',
+            'wheel_load_node = railload_ros.nodes.wheel_load:main',
+            'bag_replay = railload_ros.nodes.replay:main',
+            'railload = railload_ros.cli.main:main',
+        ],
+    },
+)

@@ -1,0 +1,211 @@
+"""Fixtures shared by all railload_ros tests.
+
+Fixtures:
+    repo_root: the source tree (the folder holding setup.py).
+    install_space: the colcon install prefix of this package, ``<install>/railload_ros``,
+        laid out the way ``ros2 run`` finds things (lib/railload_ros/<exe>,
+        share/railload_ros/...).  Under ``make test`` that is ``install/railload_ros`` of the
+        repository; if it is missing or older than the sources (plain ``pytest``), the package
+        is built once per session into a temporary folder with ``colcon build``.
+    package_share: ``<install_space>/share/railload_ros`` (package.xml, config/, launch/, bags/).
+    install_env: a fresh copy of ``os.environ`` for starting installed executables as
+        subprocesses: the install prefix on AMENT_PREFIX_PATH, its site-packages on
+        PYTHONPATH and the venv's bin/ on PATH (LD_LIBRARY_PATH for the ROS wheels is
+        inherited from this process).
+    console_scripts: the executable names declared in setup.py.
+    stale_install_files: files of install_space that are missing or differ from the sources.
+
+Markers: ``ros`` (needs rclpy) and ``slow`` (deselect with ``-m "not slow"``).
+
+Every test session gets ROS_DOMAIN_ID (if unset: from the PID, 1..101),
+ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST and the venv prefix on AMENT_PREFIX_PATH before the
+first test is collected, so node tests of parallel runs never meet.
+"""
+
+from __future__ import annotations
+
+import ast
+import os
+import shutil
+import subprocess
+import sys
+from glob import glob
+from pathlib import Path
+
+import pytest
+
+REPO_ROOT = Path(__file__).resolve().parent.parent
+PACKAGE = 'railload_ros'
+SITE_PACKAGES = Path('lib') / f'python{sys.version_info.major}.{sys.version_info.minor}' / \
+    'site-packages'
+
+
+def _prepend_path(name: str, entry: str, env: dict[str, str] | os._Environ = os.environ) -> None:
+    """Put ``entry`` first in the path list ``env[name]``, without duplicating it."""
+    parts = [part for part in env.get(name, '').split(os.pathsep) if part and part != entry]
+    env[name] = os.pathsep.join([entry, *parts])
+
+
+def _private_ros_environment() -> None:
+    """Set the ROS variables that keep this test run to itself (unless already set)."""
+    os.environ.setdefault('ROS_DOMAIN_ID', str(os.getpid() % 101 + 1))
+    os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
+    os.environ.setdefault('RMW_IMPLEMENTATION', 'rmw_fastrtps_cpp')
+    os.environ.setdefault('ROS_LOG_DIR', str(REPO_ROOT / 'log' / 'ros'))
+    os.environ.setdefault('PYTHONUNBUFFERED', '1')
+    os.environ.setdefault('MPLBACKEND', 'Agg')
+    if sys.prefix not in os.environ.get('AMENT_PREFIX_PATH', '').split(os.pathsep):
+        ament = [p for p in os.environ.get('AMENT_PREFIX_PATH', '').split(os.pathsep) if p]
+        os.environ['AMENT_PREFIX_PATH'] = os.pathsep.join([*ament, sys.prefix])
+
+
+def pytest_configure(config: pytest.Config) -> None:
+    """Register the markers and set the private ROS environment before collection."""
+    config.addinivalue_line('markers', 'ros: needs rclpy (the ROS 2 Jazzy wheels)')
+    config.addinivalue_line(
+        'markers', 'slow: takes more than a few seconds (deselect with -m "not slow")')
+    _private_ros_environment()
+
+
+def console_script_names(setup_py: Path = REPO_ROOT / 'setup.py') -> list[str]:
+    """Names of the console_scripts entry points written in setup.py (read with ast)."""
+    tree = ast.parse(setup_py.read_text(encoding='utf-8'))
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Dict):
+            for key, value in zip(node.keys, node.values):
+                if isinstance(key, ast.Constant) and key.value == 'console_scripts':
+                    specs = ast.literal_eval(value)
+                    return [spec.split('=', 1)[0].strip() for spec in specs]
+    return []
+
+
+def expected_install_files(repo_root: Path = REPO_ROOT) -> dict[Path, Path]:
+    """Map each file the install space must hold (relative path) to its source file.
+
+    Covers the Python modules of every package (a folder with __init__.py under
+    railload_ros/), the ament index marker, package.xml, config/*.yaml,
+    launch/*.launch.py and every file under bags/.  Executables are not listed (their
+    content is generated); see :func:`console_script_names`.
+    """
+    share = Path('share') / PACKAGE
+    files: dict[Path, Path] = {
+        Path('share/ament_index/resource_index/packages') / PACKAGE:
+            repo_root / 'resource' / PACKAGE,
+        share / 'package.xml': repo_root / 'package.xml',
+    }
+    for pattern, folder in (('config/*.yaml', 'config'), ('launch/*.launch.py', 'launch')):
+        for source in glob(str(repo_root / pattern)):
+            files[share / folder / Path(source).name] = Path(source)
+    for directory, _subdirs, names in os.walk(repo_root / 'bags'):
+        for name in names:
+            source = Path(directory) / name
+            files[share / source.relative_to(repo_root)] = source
+    for init in (repo_root / PACKAGE).rglob('__init__.py'):
+        package_dir = init.parent
+        parents = package_dir.relative_to(repo_root).parents
+        if all((repo_root / parent / '__init__.py').is_file()
+               for parent in parents if parent != Path('.')):
+            for module in package_dir.glob('*.py'):
+                files[SITE_PACKAGES / module.relative_to(repo_root)] = module
+    return files
+
+
+def installed_files_out_of_date(install_prefix: Path, repo_root: Path = REPO_ROOT) -> list[str]:
+    """Installed files that are missing or differ from their sources (empty: up to date)."""
+    stale = []
+    for relative, source in sorted(expected_install_files(repo_root).items()):
+        installed = install_prefix / relative
+        if not installed.is_file() or installed.read_bytes() != source.read_bytes():
+            stale.append(str(relative))
+    for name in console_script_names(repo_root / 'setup.py'):
+        if not (install_prefix / 'lib' / PACKAGE / name).is_file():
+            stale.append(f'lib/{PACKAGE}/{name}')
+    return stale
+
+
+def _colcon_command() -> list[str]:
+    colcon = Path(sys.executable).parent / 'colcon'
+    if colcon.is_file():
+        return [str(colcon)]
+    found = shutil.which('colcon')
+    if found:
+        return [found]
+    return [sys.executable, '-c', 'import sys; from colcon_core.command import main; '
+            'sys.argv[0] = "colcon"; sys.exit(main())']
+
+
+def build_install_space(base: Path, repo_root: Path = REPO_ROOT) -> Path:
+    """``colcon build`` this package into ``base``/{build,install,log}; return its prefix."""
+    command = [
+        *_colcon_command(), '--log-base', str(base / 'log'), 'build',
+        '--paths', str(repo_root),
+        '--build-base', str(base / 'build'), '--install-base', str(base / 'install'),
+        '--event-handlers', 'console_cohesion-', 'status-', 'terminal_title-',
+    ]
+    env = dict(os.environ)
+    _prepend_path('PATH', str(Path(sys.executable).parent), env)
+    result = subprocess.run(
+        command, cwd=base, env=env, stdin=subprocess.DEVNULL,
+        stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=900)
+    if result.returncode != 0:
+        pytest.fail(f'colcon build into {base} failed ({result.returncode}):\n'
+                    f'{" ".join(command)}\n{result.stdout}', pytrace=False)
+    return base / 'install' / PACKAGE
+
+
+@pytest.fixture(scope='session', autouse=True)
+def private_ros_domain() -> str:
+    """Make sure this session has its own ROS domain and stays on localhost."""
+    _private_ros_environment()
+    assert os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE']
+    return os.environ['ROS_DOMAIN_ID']
+
+
+@pytest.fixture(scope='session')
+def repo_root() -> Path:
+    """The source tree: the folder holding setup.py and package.xml."""
+    return REPO_ROOT
+
+
+@pytest.fixture(scope='session')
+def install_space(repo_root: Path, tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """The colcon install prefix ``.../install/railload_ros`` (built if missing or stale)."""
+    candidate = repo_root / 'install' / PACKAGE
+    if candidate.is_dir():
+        stale = installed_files_out_of_date(candidate, repo_root)
+        if not stale:
+            return candidate
+        reason = f'{candidate} is older than the sources ({", ".join(stale[:5])}, ...)'
+    else:
+        reason = f'{candidate} does not exist'
+    base = tmp_path_factory.mktemp('colcon')
+    sys.stderr.write(f'\nconftest: {reason}; building into {base}\n')
+    return build_install_space(base, repo_root)
+
+
+@pytest.fixture(scope='session')
+def package_share(install_space: Path) -> Path:
+    """``<install_space>/share/railload_ros``."""
+    return install_space / 'share' / PACKAGE
+
+
+@pytest.fixture
+def install_env(install_space: Path) -> dict[str, str]:
+    """Environment for subprocesses started from the install space (a fresh copy per test)."""
+    env = dict(os.environ)
+    _prepend_path('AMENT_PREFIX_PATH', str(install_space), env)
+    _prepend_path('PYTHONPATH', str(install_space / SITE_PACKAGES), env)
+    _prepend_path('PATH', str(Path(sys.executable).parent), env)
+    return env
+
+
+@pytest.fixture(scope='session')
+def console_scripts(repo_root: Path) -> list[str]:
+    """Executable names declared as console_scripts in setup.py."""
+    return console_script_names(repo_root / 'setup.py')
+
+
+@pytest.fixture
+def stale_install_files(repo_root: Path, install_space: Path) -> list[str]:
+    """Files of install_space that are missing or differ from their sources (empty: fresh)."""
+    return installed_files_out_of_date(install_space, repo_root)
