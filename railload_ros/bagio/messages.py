@@ -1,0 +1,168 @@
+"""The Jazzy typestore, time conversion and builders of the messages railload_ros uses.
+
+The builders take plain numbers and return rosbags message objects of the ROS 2 Jazzy
+typestore, ready for ``BagWriter.write`` or ``typestore().serialize_cdr``.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+from typing import TYPE_CHECKING
+
+import numpy as np
+from rosbags.typesys import get_typestore, Stores
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+
+    from numpy.typing import ArrayLike, NDArray
+    from rosbags.typesys.store import Typestore
+
+JOINT_STATE = 'sensor_msgs/msg/JointState'
+FLUID_PRESSURE = 'sensor_msgs/msg/FluidPressure'
+WRENCH_STAMPED = 'geometry_msgs/msg/WrenchStamped'
+BOOL = 'std_msgs/msg/Bool'
+
+
+@lru_cache(maxsize=1)
+def typestore() -> Typestore:
+    """The ROS 2 Jazzy typestore of rosbags (created once)."""
+    return get_typestore(Stores.ROS2_JAZZY)
+
+
+# --------------------------------------------------------------------------- stamps
+
+
+def split_stamps(stamps_s: ArrayLike) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+    """Split float seconds into ``builtin_interfaces/Time`` (sec, nanosec), rounded to 1 ns.
+
+    The fraction ``s - floor(s)`` is exact in floating point, so the nanoseconds are the
+    nearest integer to the float's own value (ties to even).
+
+    Args:
+        stamps_s: Times in seconds, any shape.
+
+    Returns:
+        Arrays ``sec`` and ``nanosec`` (int64, same shape), ``0 <= nanosec < 1e9``.
+
+    Raises:
+        ValueError: A time is not finite or ``sec`` does not fit into int32.
+
+    """
+    stamps = np.asarray(stamps_s, dtype=np.float64)
+    if not np.all(np.isfinite(stamps)):
+        msg = 'stamps must be finite'
+        raise ValueError(msg)
+    sec = np.floor(stamps)
+    nsec = np.rint((stamps - sec) * 1e9)
+    carry = nsec >= 1e9
+    sec = np.where(carry, sec + 1.0, sec)
+    nsec = np.where(carry, nsec - 1e9, nsec)
+    if np.any(sec < -(2**31)) or np.any(sec > 2**31 - 1):
+        msg = 'stamps outside the int32 seconds of builtin_interfaces/Time'
+        raise ValueError(msg)
+    return sec.astype(np.int64), nsec.astype(np.int64)
+
+
+def stamp_ns(stamps_s: ArrayLike) -> NDArray[np.int64]:
+    """Integer nanoseconds of float-second times, consistent with ``split_stamps``."""
+    sec, nsec = split_stamps(stamps_s)
+    return sec * 1_000_000_000 + nsec
+
+
+def stamp_seconds(sec: ArrayLike, nanosec: ArrayLike) -> NDArray[np.float64]:
+    """Float seconds ``sec + nanosec * 1e-9`` of stamps (the one formula used everywhere)."""
+    return (np.asarray(sec, dtype=np.float64)
+            + np.asarray(nanosec, dtype=np.float64) * 1e-9)
+
+
+def ns_seconds(timestamps_ns: ArrayLike) -> NDArray[np.float64]:
+    """Float seconds of integer nanosecond times (bag receive times), as ``stamp_seconds``."""
+    ns = np.asarray(timestamps_ns, dtype=np.int64)
+    return stamp_seconds(ns // 1_000_000_000, ns % 1_000_000_000)
+
+
+# --------------------------------------------------------------------------- builders
+
+
+def time_msg(stamp_s: float) -> object:
+    """``builtin_interfaces/msg/Time`` of float seconds, rounded to the nanosecond."""
+    sec, nsec = split_stamps(stamp_s)
+    time_cls = typestore().types['builtin_interfaces/msg/Time']
+    return time_cls(sec=int(sec), nanosec=int(nsec))
+
+
+def header_msg(stamp_s: float, frame_id: str = '') -> object:
+    """``std_msgs/msg/Header`` with a stamp from float seconds."""
+    header_cls = typestore().types['std_msgs/msg/Header']
+    return header_cls(stamp=time_msg(stamp_s), frame_id=frame_id)
+
+
+def _float_array(values: ArrayLike) -> NDArray[np.float64]:
+    return np.array(values, dtype=np.float64).reshape(-1)
+
+
+def joint_state_msg(
+    stamp_s: float,
+    names: Sequence[str],
+    position: ArrayLike,
+    velocity: ArrayLike = (),
+    effort: ArrayLike = (),
+    frame_id: str = '',
+) -> object:
+    """``sensor_msgs/msg/JointState`` from plain numbers.
+
+    Args:
+        stamp_s: Header stamp (s).
+        names: Joint names.
+        position: Positions (rad or m), one per name (not checked, so that invalid
+            messages can be built for tests).
+        velocity: Velocities, one per name or none.
+        effort: Efforts, one per name or none.
+        frame_id: Header frame.
+
+    Returns:
+        The message object.
+
+    """
+    cls = typestore().types[JOINT_STATE]
+    return cls(
+        header=header_msg(stamp_s, frame_id),
+        name=list(names),
+        position=_float_array(position),
+        velocity=_float_array(velocity),
+        effort=_float_array(effort),
+    )
+
+
+def fluid_pressure_msg(
+    stamp_s: float,
+    pa: float,
+    variance: float = 0.0,
+    frame_id: str = '',
+) -> object:
+    """``sensor_msgs/msg/FluidPressure`` of a pressure in Pa."""
+    cls = typestore().types[FLUID_PRESSURE]
+    return cls(header=header_msg(stamp_s, frame_id), fluid_pressure=float(pa),
+               variance=float(variance))
+
+
+def wrench_stamped_msg(
+    stamp_s: float,
+    frame_id: str,
+    force: ArrayLike,
+    torque: ArrayLike = (0.0, 0.0, 0.0),
+) -> object:
+    """``geometry_msgs/msg/WrenchStamped`` of a force (N) and torque (N m), (x, y, z)."""
+    types = typestore().types
+    vector = types['geometry_msgs/msg/Vector3']
+    fx, fy, fz = (float(v) for v in np.asarray(force, dtype=np.float64).reshape(3))
+    tx, ty, tz = (float(v) for v in np.asarray(torque, dtype=np.float64).reshape(3))
+    wrench = types['geometry_msgs/msg/Wrench'](
+        force=vector(x=fx, y=fy, z=fz), torque=vector(x=tx, y=ty, z=tz))
+    return types[WRENCH_STAMPED](header=header_msg(stamp_s, frame_id), wrench=wrench)
+
+
+def bool_msg(value: bool) -> object:
+    """``std_msgs/msg/Bool``."""
+    return typestore().types[BOOL](data=bool(value))
