@@ -121,6 +121,31 @@ class Geometry:
         self.d_ae = abs(self.A5 - self.E)
         self.arg_ae = math.atan2((self.A5 - self.E).imag, (self.A5 - self.E).real)
         self._derive_bucket_branches()
+        self._check_cylinder_ranges()
+
+    def _check_cylinder_ranges(self) -> None:
+        """Every length between a cylinder's limits must map into its joint's range."""
+        p = self.params
+        for name, cylinder, member, index in (
+                ("boom_cylinder", p.boom_cylinder, p.boom, 0),
+                ("stick_cylinder", p.stick_cylinder, p.stick, 1),
+                ("bucket_cylinder", p.bucket_cylinder, p.bucket, 2)):
+            lengths = np.linspace(cylinder.min_length, cylinder.max_length, 33)
+            strokes = [np.full_like(lengths, c.min_length) for c in
+                       (p.boom_cylinder, p.stick_cylinder, p.bucket_cylinder)]
+            strokes[index] = lengths
+            try:
+                angles = self.angles_from_strokes(*strokes, NUMPY)[index]
+            except KinematicsError as error:
+                raise ParameterError(f"parameter '{name}.min_length'/'max_length' = "
+                                     f"{cylinder.min_length}..{cylinder.max_length}: {error}"
+                                     ) from None
+            if angles.min() < member.angle_min - 1e-9 or angles.max() > member.angle_max + 1e-9:
+                raise ParameterError(
+                    f"parameter '{name}.min_length'/'max_length' = {cylinder.min_length}.."
+                    f"{cylinder.max_length} m: reaches joint angles "
+                    f"{np.degrees(angles.min()):.1f}..{np.degrees(angles.max()):.1f} deg, "
+                    "outside the joint's angle_range")
 
     # ------------------------------------------------------------------ bucket linkage
     def linkage_from_angle(self, theta5, xp):

@@ -1,0 +1,87 @@
+"""The ``railload`` command: offline analysis, figures, synthesis, monitor and tools.
+
+Each subcommand lives in its own module ``railload_ros.cli.<name>`` with
+``add_arguments(parser)`` and ``run(args) -> int``; this file only dispatches and turns
+every expected failure into one line on stderr and a non-zero exit code.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+#: name -> (module, one-line help).  The module is imported only when its command runs.
+COMMANDS: dict[str, tuple[str, str]] = {
+    "analyze": ("railload_ros.cli.analyze", "summarize a recorded cycle (and write a CSV)"),
+    "plot": ("railload_ros.cli.plot", "write the paper's figures 6-9 of a recorded cycle"),
+    "synth": ("railload_ros.cli.synth", "synthesize a bag of the paper's manipulation task"),
+    "monitor": ("railload_ros.cli.monitor", "run the whole suite in one process with a "
+                "terminal view"),
+    "record": ("railload_ros.cli.record", "record the suite's topics to a bag"),
+    "urdf": ("railload_ros.cli.urdf", "print a URDF of the machine from the parameter file"),
+    "demo": ("railload_ros.cli.demo", "the demo: replay the paper cycle, then the figures"),
+    "bench": ("railload_ros.cli.bench", "measure the suite against its speed limits"),
+}
+
+
+class CommandError(Exception):
+    """A failure to report in one line (bad input, missing file, ...)."""
+
+
+def _expected_errors() -> tuple[type[BaseException], ...]:
+    from railload_ros.core.kinematics import KinematicsError
+    from railload_ros.core.params import ParameterError
+    errors: list[type[BaseException]] = [CommandError, ParameterError, KinematicsError,
+                                         FileNotFoundError, NotADirectoryError,
+                                         PermissionError]
+    try:
+        from railload_ros.bagio.errors import BagError
+        errors.append(BagError)
+    except ImportError:  # pragma: no cover - bagio always ships with the package
+        pass
+    return tuple(errors)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser with every subcommand (their options load lazily)."""
+    parser = argparse.ArgumentParser(
+        prog="railload", description=__doc__.splitlines()[0],
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        epilog="Run 'railload <command> --help' for a command's options and examples.")
+    sub = parser.add_subparsers(dest="command", metavar="<command>")
+    sub.required = True
+    for name, (module_name, help_text) in COMMANDS.items():
+        module = importlib.import_module(module_name) if _wants(name) else None
+        epilog = getattr(module, "EXAMPLES", None) if module else None
+        command = sub.add_parser(name, help=help_text, description=help_text, epilog=epilog,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+        if module is not None:
+            module.add_arguments(command)
+    return parser
+
+
+def _wants(name: str) -> bool:
+    """Import a subcommand's module only when that subcommand is on the command line."""
+    return name in sys.argv[1:2] or (len(sys.argv) > 1 and sys.argv[1] == name)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of the ``railload`` console script."""
+    if argv is not None:
+        sys.argv = [sys.argv[0]] + list(argv)
+    parser = build_parser()
+    args = parser.parse_args(sys.argv[1:])
+    module = importlib.import_module(COMMANDS[args.command][0])
+    try:
+        return int(module.run(args) or 0)
+    except KeyboardInterrupt:
+        return 130
+    except _expected_errors() as error:
+        message = str(error).splitlines()[0] if str(error) else type(error).__name__
+        print(f"railload {args.command}: error: {message}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

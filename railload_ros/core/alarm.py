@@ -1,0 +1,106 @@
+"""The fail-safe lift-off alarm of shared/INTERFACES.md.
+
+``lift_off`` is false only while fresh, valid input shows every wheel's Q above
+``alarm.min_wheel_load``.  It is raised at once by a wheel at or below the limit, by the
+centre of pressure leaving the support rectangle (tipping), and by unknown load state
+(invalid or stale input, a filter not yet primed).  It clears only after every wheel has
+been above limit + ``alarm.hysteresis`` without a break for ``alarm.clear_delay``
+seconds.  The state starts raised: a monitor that has not seen the machine does not
+know it is safe.
+
+:class:`AlarmState` is the live state machine; :func:`alarm_series` computes the same
+states for a whole recording at once.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from railload_ros.core.params import MachineParams
+
+REASON_OK = "all wheels loaded"
+REASON_UNKNOWN = "load unknown"
+REASON_TIPPING = "centre of pressure outside the support rectangle"
+REASON_RECOVERING = "recovering: waiting for the clear delay"
+
+
+@dataclass(frozen=True)
+class AlarmLimits:
+    """Thresholds of the alarm rule."""
+
+    min_wheel_load: float
+    hysteresis: float
+    clear_delay: float
+
+    @classmethod
+    def from_params(cls, params: MachineParams) -> AlarmLimits:
+        """The limits of ``alarm.*``."""
+        return cls(params.min_wheel_load, params.hysteresis, params.clear_delay)
+
+
+def conditions(limits: AlarmLimits, min_q, tipping, known):
+    """Per sample: ``bad`` raises the alarm at once, ``good`` counts towards clearing.
+
+    Args:
+        min_q: the smallest wheel load of the sample [N] (NaN when unknown).
+        tipping: centre of pressure outside the rectangle.
+        known: the input was valid, fresh and the filters primed.
+    """
+    if isinstance(min_q, np.ndarray):
+        with np.errstate(invalid="ignore"):
+            low = ~(min_q > limits.min_wheel_load)
+            high = min_q > limits.min_wheel_load + limits.hysteresis
+        bad = low | tipping | ~known
+        return bad, high & ~bad
+    bad = (not min_q > limits.min_wheel_load) or bool(tipping) or not known
+    good = (not bad) and min_q > limits.min_wheel_load + limits.hysteresis
+    return bad, good
+
+
+class AlarmState:
+    """Live alarm: feed each sample's conditions; ``raised`` starts True."""
+
+    def __init__(self, limits: AlarmLimits):
+        self.limits = limits
+        self.raised = True
+        self._good_since: float | None = None
+
+    def reset(self) -> None:
+        """Back to unknown (raised), e.g. after a restart of the input."""
+        self.raised = True
+        self._good_since = None
+
+    def update(self, stamp: float, bad: bool, good: bool) -> bool:
+        """Advance to ``stamp``; return whether the alarm is raised."""
+        if bad:
+            self.raised = True
+            self._good_since = None
+        elif good:
+            if self._good_since is None:
+                self._good_since = stamp
+            if self.raised and stamp - self._good_since >= self.limits.clear_delay:
+                self.raised = False
+        else:
+            self._good_since = None
+        return self.raised
+
+
+def alarm_series(limits: AlarmLimits, stamps: np.ndarray, bad: np.ndarray,
+                 good: np.ndarray) -> np.ndarray:
+    """Alarm state of every sample, identical to running :class:`AlarmState`.
+
+    A sample clears the alarm when it ends an unbroken run of ``good`` samples that
+    began at least ``clear_delay`` earlier; the alarm is raised at a sample when the
+    latest ``bad`` sample is no earlier than the latest clearing sample.
+    """
+    count = len(stamps)
+    index = np.arange(count)
+    # Start of the run of good samples each sample belongs to.
+    run_start = np.maximum.accumulate(np.where(good, 0, index + 1))
+    run_start = np.minimum(run_start, count - 1) if count else run_start
+    cleared = good & (stamps - stamps[run_start] >= limits.clear_delay)
+    last_clear = np.maximum.accumulate(np.where(cleared, index, -1))
+    last_bad = np.maximum.accumulate(np.where(bad, index, -1))
+    return last_clear <= last_bad
