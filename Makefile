@@ -43,8 +43,10 @@ $(VENV_STAMP): requirements.txt
 	rm -rf $(VENV); \
 	$(PYTHON) -m venv $(VENV); \
 	touch $(VENV)/COLCON_IGNORE; \
-	echo '# The venv is an ament prefix (AMENT_PREFIX_PATH); nothing to set up.' \
-	  > $(VENV)/local_setup.sh; \
+	for shell in sh bash zsh; do \
+	  echo '# .venv is an ament prefix (on AMENT_PREFIX_PATH, see .ci/env.sh); no setup here.' \
+	    > $(VENV)/local_setup.$$shell; \
+	done; \
 	$(VENV_PY) -m pip install --no-input --quiet --require-virtualenv -r requirements.txt \
 	  2> >(grep -v "is ignored: it is neither a file nor a directory" >&2); \
 	$(VENV_PY) -m pip check; \

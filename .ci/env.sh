@@ -10,8 +10,9 @@
 #   LD_LIBRARY_PATH        <venv>/lib and site-packages/ros_*.libs, the C libraries of the
 #   _ROS_WHEELS_BOOTSTRAP_COMPLETE=1   ROS wheels.  ros-wheels-bootstrapper would otherwise
 #                          re-execute every Python process once to set the same path.
-#   AMENT_PREFIX_PATH      the venv prefix (the ament index of the ROS wheels), and the colcon
-#                          install space install/railload_ros if it exists (install/setup.bash)
+#   AMENT_PREFIX_PATH      the colcon install space install/railload_ros if it exists (by
+#                          sourcing install/setup.bash), then the venv prefix (the ament
+#                          index of the ROS wheels)
 #   ROS_DOMAIN_ID          a private domain 1..101 per shell: PID-derived, and held with a
 #                          lock file under /tmp so that parallel runs do not share one
 #                          (kept if already set, unless RAILLOAD_FRESH_DOMAIN=1)
@@ -47,7 +48,11 @@ else
     done
     _railload_prepend LD_LIBRARY_PATH "$railload_venv/lib"
     export _ROS_WHEELS_BOOTSTRAP_COMPLETE=1
-    _railload_prepend AMENT_PREFIX_PATH "$railload_venv"
+    # The venv is the underlay: last on AMENT_PREFIX_PATH, after any install space.
+    case ":${AMENT_PREFIX_PATH:-}:" in
+        *":$railload_venv:"*) ;;
+        *) export AMENT_PREFIX_PATH="${AMENT_PREFIX_PATH:+$AMENT_PREFIX_PATH:}$railload_venv" ;;
+    esac
 fi
 
 if [ "${RAILLOAD_NO_INSTALL:-0}" != 1 ] && [ -f "$railload_root/install/setup.bash" ]; then
