@@ -319,7 +319,7 @@ def _deserialize(raw: bytes, msgtype: str, index: int) -> object:
     try:
         return typestore().deserialize_cdr(raw, msgtype)
     except (SerdeError, ValueError, IndexError, struct.error, UnicodeDecodeError) as exc:
-        raise MessageDecodeError(index, f'cannot deserialize {msgtype}: {exc}') from None
+        raise MessageDecodeError(index, str(exc) or f'cannot deserialize {msgtype}') from None
 
 
 def _msg_stamp(msg: object) -> tuple[int, int]:

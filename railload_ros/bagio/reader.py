@@ -17,7 +17,12 @@ import struct
 from typing import NamedTuple, TYPE_CHECKING, TypeVar
 
 import numpy as np
-from rosbags.interfaces import ConnectionExtRosbag2, QosDurability, QosReliability
+from rosbags.interfaces import (
+    Connection,
+    ConnectionExtRosbag2,
+    QosDurability,
+    QosReliability,
+)
 from rosbags.rosbag2 import Reader, ReaderError
 from rosbags.serde import SerdeError
 
@@ -36,7 +41,7 @@ if TYPE_CHECKING:
     from os import PathLike
 
     from numpy.typing import NDArray
-    from rosbags.interfaces import Connection, Qos
+    from rosbags.interfaces import Qos
 
     BagPath = str | PathLike[str]
 
@@ -58,8 +63,8 @@ TRUTH_LOAD_TOTAL_TOPIC = 'truth/load/total'
 #: Errors of rosbags' storage back ends (and of damaged files) while a bag is read.
 READ_ERRORS: tuple[type[BaseException], ...] = (
     ReaderError, SerdeError, MessageDecodeError, sqlite3.Error, *_APSW_ERRORS, OSError,
-    EOFError, struct.error, KeyError, IndexError, ValueError, TypeError, AssertionError,
-    UnicodeDecodeError, MemoryError,
+    EOFError, struct.error, LookupError, ValueError, TypeError, AssertionError,
+    ArithmeticError, MemoryError,
 )
 
 
@@ -284,7 +289,7 @@ def _decode(path: BagPath, topic: str, func: Callable[..., T], *args: object) ->
     try:
         return func(*args)
     except MessageDecodeError as exc:
-        raise BagError.corrupt(path, f'{exc} on {topic}') from None
+        raise BagError.corrupt(path, f'{topic}, {exc}') from None
 
 
 def read_sensor_recording(path: BagPath, *, namespace: str | None = None) -> SensorRecording:
@@ -326,7 +331,10 @@ def read_sensor_recording(path: BagPath, *, namespace: str | None = None) -> Sen
         for name, msgtype in expected.items():
             _check_type(path, topics[prefix + name], msgtype)
             wanted[name] = topics[prefix + name]
-        raw = _collect(reader, wanted)
+        try:
+            raw = _collect(reader, wanted)
+        except Exception as exc:  # whatever rosbags raises on damaged data
+            raise BagError.corrupt(path, exc) from None
         start_ns = int(reader.start_time) if reader.message_count else 0
 
     payloads, times = raw[STROKES_TOPIC]
@@ -485,7 +493,14 @@ def iter_raw(
             conns = [c for c in conns if _key(c.topic) in keys]
         if not conns:
             return
-        for conn, timestamp, raw in reader.messages(conns, start_ns, stop_ns):
+        messages = reader.messages(conns, start_ns, stop_ns)
+        while True:
+            try:
+                conn, timestamp, raw = next(messages)
+            except StopIteration:
+                return
+            except Exception as exc:  # whatever rosbags raises on damaged data
+                raise BagError.corrupt(path, exc) from None
             yield RawMessage(conn.topic, conn.msgtype, timestamp,
                              raw if isinstance(raw, bytes) else bytes(raw), conn)
 
@@ -535,7 +550,7 @@ def replay_qos(connections: Connection | Sequence[Connection]) -> QosChoice:
         The choice.
 
     """
-    conns = [connections] if not isinstance(connections, (list, tuple)) else connections
+    conns = [connections] if isinstance(connections, Connection) else list(connections)
     profiles = [q for conn in conns for q in topic_qos(conn)]
     reliable = {q.reliability for q in profiles}
     durable = {q.durability for q in profiles}
