@@ -82,8 +82,8 @@ class Layout(NamedTuple):
 
     size: int
     """Payload bytes up to the end of the last field (trailing padding excluded)."""
-    key: NDArray[np.intp]
-    """Byte columns that determine the layout; equal key bytes mean equal layout."""
+    key: tuple[tuple[int, int], ...]
+    """Byte spans [start, end) that determine the layout; equal bytes mean equal layout."""
     fields: dict[str, Field]
     """float64 fields by name (``fluid_pressure``, ``force``, ``position``, ...)."""
     names: tuple[str, ...]
@@ -94,8 +94,14 @@ def _align(rel: int, size: int) -> int:
     return rel + (-rel % size)
 
 
-def _ranges(*spans: tuple[int, int]) -> NDArray[np.intp]:
-    return np.concatenate([np.arange(a, b, dtype=np.intp) for a, b in spans])
+def _merged(spans: list[tuple[int, int]]) -> tuple[tuple[int, int], ...]:
+    merged: list[tuple[int, int]] = []
+    for start, end in spans:
+        if merged and merged[-1][1] == start:
+            merged[-1] = (merged[-1][0], end)
+        else:
+            merged.append((start, end))
+    return tuple(merged)
 
 
 def _header_end(raw: bytes) -> int | None:
@@ -148,7 +154,7 @@ def layout_of(msgtype: str, raw: bytes) -> Layout | None:
     size = _HDR + rel
     if not size <= len(raw) <= size + 3:
         return None
-    return Layout(size, _ranges(*key_spans), fields, names)
+    return Layout(size, _merged(key_spans), fields, names)
 
 
 def _walk_joint_state(
@@ -237,6 +243,20 @@ def _subset(payloads: Sequence[bytes], index: NDArray[np.intp]) -> list[bytes]:
     return list(itemgetter(*index.tolist())(payloads))
 
 
+def _same_key(
+    rows: NDArray[np.uint8],
+    pending: NDArray[np.intp],
+    first: int,
+    spans: tuple[tuple[int, int], ...],
+) -> NDArray[np.bool_]:
+    """Which pending rows have the template row's bytes in every key span."""
+    candidates = rows if pending.size == rows.shape[0] else rows[pending]
+    match = np.ones(pending.size, dtype=bool)
+    for start, end in spans:
+        match &= (candidates[:, start:end] == rows[first, start:end]).all(axis=1)
+    return match
+
+
 def plan(
     payloads: Sequence[bytes],
     msgtype: str,
@@ -289,8 +309,7 @@ def plan(
                 single.extend(index[pending].tolist())
                 break
             layouts += 1
-            key = layout.key
-            match = (rows[np.ix_(pending, key)] == rows[first, key]).all(axis=1)
+            match = _same_key(rows, pending, first, layout.key)
             members = pending[match]
             pending = pending[~match]
             if not _agrees(msgtype, template, layout):

@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from rosbags.rosbag2 import StoragePlugin, Writer
-from rosbags.typesys import get_typestore, get_types_from_msg, Stores
+from rosbags.typesys import get_types_from_msg, get_typestore, Stores
 
 from railload_ros.bagio.errors import BagError
 from railload_ros.bagio.messages import FLUID_PRESSURE, JOINT_STATE
