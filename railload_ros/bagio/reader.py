@@ -204,11 +204,13 @@ class WrenchSeries(NamedTuple):
 class SensorRecording:
     """The sensor inputs of one bag (and the synthesizer's ground truth, if recorded).
 
-    Rows are in bag order (receive time).  ``strokes`` columns follow ``STROKE_NAMES``;
-    a ``strokes`` message whose names are not exactly ``STROKE_NAMES`` (missing,
-    duplicated or unknown names) or whose ``position`` length differs from its names
-    gives a row of NaN and ``stroke_valid[i] = False``.  Values of valid rows are as
-    recorded (they may be non-finite if the sensor sent that).
+    Rows are in bag order (receive time).  ``strokes`` columns follow ``STROKE_NAMES``,
+    mapped by name whatever the order in the message.  A ``strokes`` message whose names
+    are not exactly ``STROKE_NAMES`` (missing, duplicated or unknown names), whose
+    ``position`` has not one value per name, or whose ``velocity`` / ``effort`` is neither
+    empty nor one value per name, gives a row of NaN and ``stroke_valid[i] = False``; its
+    stamps are still filled in.  Values of valid rows are as recorded (they may be
+    non-finite if the sensor sent that).
     """
 
     path: str

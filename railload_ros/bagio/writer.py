@@ -379,6 +379,10 @@ class BagWriter:
 
         """
         conn = self._connection(topic)
+        msgtype = getattr(msg, '__msgtype__', conn.msgtype)
+        if msgtype != conn.msgtype:
+            raise BagError.about(
+                self.path, f'a {msgtype} written to {conn.topic}, which has {conn.msgtype}')
         try:
             raw = typestore().serialize_cdr(msg, conn.msgtype, little_endian=True)
         except Exception as exc:

@@ -14,7 +14,7 @@ from rosbags.rosbag2 import StoragePlugin, Writer
 from rosbags.typesys import get_types_from_msg, get_typestore, Stores
 
 from railload_ros.bagio.errors import BagError
-from railload_ros.bagio.messages import FLUID_PRESSURE, JOINT_STATE
+from railload_ros.bagio.messages import bool_msg, FLUID_PRESSURE, JOINT_STATE
 from railload_ros.bagio.reader import bag_duration, bag_info, iter_raw, open_bag
 from railload_ros.bagio.reader import read_sensor_recording
 from railload_ros.bagio.writer import BagWriter
@@ -199,6 +199,8 @@ def test_writer_errors(tmp_path):
             bag.write_raw('y', 1, b'\x00\x01\x00\x00')
         with pytest.raises(BagError, match='cannot serialize'):
             bag.write('strokes', 1, object())
+        with pytest.raises(BagError, match='a std_msgs/msg/Bool written to /strokes'):
+            bag.write('strokes', 1, bool_msg(True))
         with pytest.raises(ValueError, match='unknown QoS kind'):
             bag.add_topic('z', JOINT_STATE, 'fast')  # type: ignore[arg-type]
     with pytest.raises(BagError, match='exists already'):
