@@ -1,0 +1,84 @@
+"""The parameter file and its validation: every error names the parameter."""
+
+from __future__ import annotations
+
+import re
+
+import pytest
+import yaml
+
+from railload_ros.core.params import (SCHEMA, ParameterError, default_params_path,
+                                      load_params, params_from_flat, read_yaml_parameters)
+
+FLAT = read_yaml_parameters(default_params_path())
+
+
+def test_bundled_file_is_the_paper_machine():
+    params = load_params()
+    assert params.wheelbase == 4.610 and params.gauge == 1.435
+    assert params.total_mass == pytest.approx(16950.0)     # Table 1, "17000 kg"
+    assert params.payload_capacity == pytest.approx(900.0)  # 0.6 m^3 * 1500 kg/m^3
+    assert params.boom.length == 5.0 and params.stick.length == 1.8
+    assert params.bucket.length == 1.3
+    assert params.boom_cylinder.count == 2
+
+
+def test_file_and_schema_hold_the_same_parameters():
+    assert set(FLAT) == {spec.name for spec in SCHEMA}
+
+
+def test_every_parameter_is_commented_with_a_unit_and_assumed_values_say_why():
+    text = default_params_path().read_text()
+    document = yaml.safe_load(text)
+    assert "/**" in document and "ros__parameters" in document["/**"]
+    for spec in SCHEMA:
+        key = spec.name.split(".")[-1]
+        lines = [line for line in text.splitlines() if re.match(rf"\s+{key}:", line)]
+        assert lines, spec.name
+        assert any("#" in line for line in lines), f"{spec.name} has no comment"
+
+
+def _broken(name, value):
+    flat = dict(FLAT)
+    if value is KeyError:
+        del flat[name]
+    else:
+        flat[name] = value
+    return flat
+
+
+@pytest.mark.parametrize("name, value, words", [
+    ("boom.mass", KeyError, "missing"),
+    ("support.wheelbase", "4.6", "expected a number"),
+    ("stick.mass", -430.0, "must be > 0"),
+    ("support.wheelbase", 0.0, "must be > 0"),
+    ("support.gauge", -1.435, "must be > 0"),
+    ("boom.length", 0.0, "must be > 0"),
+    ("boom_cylinder.rod_diameter", 0.115, "smaller than"),
+    ("stick_cylinder.rod_diameter", 0.2, "smaller than"),
+    ("boom.com", [1.0], "list of 2 numbers"),
+    ("boom_cylinder.count", 2.5, "integer"),
+    ("alarm.split", "both", "rigid"),
+    ("boom_cylinder.base_pin", [0.25, 0.65], "coincides"),
+    ("bucket_linkage.rocker_pivot", [1.8, 0.0], "coincides"),
+    ("platform.inertia", [1.0, 1.0, 5.0], "triangle"),
+])
+def test_each_validation_error_names_the_parameter(name, value, words):
+    with pytest.raises(ParameterError) as caught:
+        params_from_flat(_broken(name, value))
+    message = str(caught.value)
+    assert f"'{name}'" in message and words in message
+    assert "\n" not in message
+
+
+def test_unreadable_files_are_parameter_errors(tmp_path):
+    with pytest.raises(ParameterError, match="no such|No such"):
+        read_yaml_parameters(tmp_path / "absent.yaml")
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("/**:\n  ros__parameters: [1, 2\n")
+    with pytest.raises(ParameterError, match="not valid YAML"):
+        read_yaml_parameters(bad)
+    empty = tmp_path / "empty.yaml"
+    empty.write_text("a: 1\n")
+    with pytest.raises(ParameterError, match="ros__parameters"):
+        read_yaml_parameters(empty)

@@ -1,0 +1,66 @@
+"""Rates and accelerations: the causal fit (live) and Savitzky-Golay (offline)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from railload_ros.core.rates import CausalDerivatives, causal_derivatives, offline_derivatives
+
+WINDOW = 9
+
+
+def _live(stamps, values):
+    live = CausalDerivatives(values.shape[1], window=WINDOW, max_gap=0.05)
+    out = [live.update(float(t), v.tolist()) for t, v in zip(stamps, values)]
+    return (np.array([o[0] for o in out]), np.array([o[1] for o in out]),
+            np.array([o[2] for o in out]))
+
+
+def test_causal_fit_is_exact_for_a_quadratic_even_with_jittered_stamps():
+    rng = np.random.default_rng(0)
+    stamps = np.cumsum(rng.uniform(0.008, 0.012, 200))
+    values = np.stack([1.0 + 0.5 * stamps - 0.8 * stamps ** 2, -2.0 + 3.0 * stamps ** 2], 1)
+    rates, accels, primed = causal_derivatives(stamps, values, window=WINDOW, max_gap=0.05)
+    assert not primed[:WINDOW - 1].any() and primed[WINDOW - 1:].all()
+    ok = primed
+    assert np.allclose(rates[ok, 0], 0.5 - 1.6 * stamps[ok], atol=1e-8)
+    assert np.allclose(rates[ok, 1], 6.0 * stamps[ok], atol=1e-8)
+    assert np.allclose(accels[ok], [-1.6, 6.0], atol=1e-6)
+
+
+def test_live_and_batch_causal_filters_agree():
+    rng = np.random.default_rng(1)
+    stamps = np.cumsum(rng.uniform(0.008, 0.012, 500))
+    stamps[200:] += 0.3                 # a jump: restart
+    stamps[350] = stamps[349]           # a duplicate stamp: restart
+    values = np.sin(np.outer(stamps, [1.0, 2.0, 3.0, 0.5])) + rng.normal(0, 1e-4, (500, 4))
+    batch = causal_derivatives(stamps, values, window=WINDOW, max_gap=0.05)
+    live = _live(stamps, values)
+    assert np.array_equal(batch[2], live[2])
+    assert not batch[2][200:200 + WINDOW - 1].any()
+    assert not batch[2][350:350 + WINDOW - 1].any()
+    assert np.allclose(batch[0], live[0], rtol=1e-9, atol=1e-9)
+    assert np.allclose(batch[1], live[1], rtol=1e-9, atol=1e-7)
+
+
+def test_causal_acceleration_lags_by_half_the_window():
+    """Measured lag of the acceleration on a ramp of acceleration a(t) = t: the quadratic
+    fit returns the window's mean acceleration, (n - 1)/2 samples behind."""
+    period = 0.01
+    stamps = np.arange(300) * period
+    values = (stamps ** 3 / 6.0)[:, None]
+    rates, accels, primed = causal_derivatives(stamps, values, window=WINDOW, max_gap=0.05)
+    lag = stamps[primed] - accels[primed, 0]
+    assert np.allclose(lag, (WINDOW - 1) / 2 * period, atol=1e-9)
+    # The rate of a cubic is not exact, but its error stays small (< 1 % here).
+    assert np.abs(rates[primed, 0] - stamps[primed] ** 2 / 2)[50:].max() < 1e-2 * 0.5
+
+
+def test_offline_filter_is_accurate_and_centred():
+    period = 0.01
+    stamps = np.arange(2000) * period
+    values = np.stack([np.sin(1.3 * stamps), np.cos(0.7 * stamps)], 1)
+    rates, accels = offline_derivatives(stamps, values, window=0.21, max_gap=0.05)
+    inner = slice(20, -20)
+    assert np.abs(rates[inner, 0] - 1.3 * np.cos(1.3 * stamps[inner])).max() < 5e-3
+    assert np.abs(accels[inner, 0] + 1.69 * np.sin(1.3 * stamps[inner])).max() < 1e-2
