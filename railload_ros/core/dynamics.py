@@ -39,7 +39,7 @@ from dataclasses import dataclass
 
 from railload_ros.core.kinematics import Geometry
 from railload_ros.core.params import MachineParams
-from railload_ros.core.xp import expi
+from railload_ros.core.xp import SCALAR, expi
 
 
 @dataclass
@@ -123,9 +123,13 @@ class Dynamics:
         o5 = o4 + geo.s4 * e4
         edge = o5 + geo.s5 * e5
 
-        # Accumulators in the platform basis about P_s: force (fd, fe, fz), moment
-        # (md, me, mz); the static ones; generalized forces q2..q5.
-        acc = _Accumulator()
+        # Sums in the platform basis about P_s (written out as locals: this is the live
+        # path's inner loop): force f*, moment m*, static force s*, static moment t*,
+        # generalized forces q2..q5.  A force (v_d, v_e, v_z) at the in-plane point
+        # (rho, 0, h) has the moment (-h v_e, h v_d - rho v_z, rho v_e) about P_s.
+        fd = fe = fz = md = me = mz = 0.0
+        sd = se = sz = td = te = tz = 0.0
+        q2 = q3 = q4 = q5 = 0.0
 
         # --- members in the manipulator plane (boom, stick, bucket)
         members = (
@@ -139,7 +143,6 @@ class Dynamics:
              geo.s3 * d2_3 + geo.s4 * d2_4 + self.bucket_com * d2_5,
              e5, w5, acc5, 5),
         )
-        joints = (o3, o4, o5)
         for member, position, velocity, acceleration, direction, w_phi, a_phi, index in members:
             rho, height = xp.real(position), xp.imag(position)
             mass = member.mass
@@ -147,6 +150,7 @@ class Dynamics:
             u_e = 2.0 * xp.real(velocity) * w2 + rho * a2
             u_z = xp.imag(acceleration)
             f_d, f_e, f_z = mass * (g_d - u_d), mass * (g_e - u_e), mass * (g_z - u_z)
+            s_d, s_e, s_z = mass * g_d, mass * g_e, mass * g_z
             # Euler: M = -(J eps + w x J w) in principal axes (u, w, n) of the member.
             cos_phi, sin_phi = xp.real(direction), xp.imag(direction)
             j_u, j_w, j_n = member.inertia
@@ -156,17 +160,22 @@ class Dynamics:
             m_u = -(j_u * eps_u + (j_n - j_w) * om_w * w_phi)
             m_w = -(j_w * eps_w + (j_u - j_n) * w_phi * om_u)
             m_n = -(j_n * a_phi + (j_w - j_u) * om_u * om_w)
-            m_d = m_u * cos_phi - m_w * sin_phi
             m_z = m_u * sin_phi + m_w * cos_phi
             m_e = -m_n
-            acc.add_planar(rho, height, f_d, f_e, f_z, mass * g_d, mass * g_e, mass * g_z)
-            acc.add_moment(m_d, m_e, m_z)
+            fd, fe, fz = fd + f_d, fe + f_e, fz + f_z
+            md = md - height * f_e + (m_u * cos_phi - m_w * sin_phi)
+            me = me + height * f_d - rho * f_z + m_e
+            mz = mz + rho * f_e + m_z
+            sd, se, sz = sd + s_d, se + s_e, sz + s_z
+            td, te, tz = td - height * s_e, te + height * s_d - rho * s_z, tz + rho * s_e
             # Generalized forces: swing about z through P_s, joints j <= index about n.
-            acc.q2 = acc.q2 + rho * f_e + m_z
+            q2 = q2 + rho * f_e + m_z
             f_plane = f_d + 1j * f_z
-            for joint_index in range(3, index + 1):
-                arm = xp.conj(position - joints[joint_index - 3])
-                acc.q[joint_index] = acc.q[joint_index] + xp.imag(arm * f_plane) - m_e
+            q3 = q3 + xp.imag(xp.conj(position - o3) * f_plane) - m_e
+            if index >= 4:
+                q4 = q4 + xp.imag(xp.conj(position - o4) * f_plane) - m_e
+            if index == 5:
+                q5 = q5 + xp.imag(xp.conj(position - o5) * f_plane) - m_e
 
         # --- platform and swing motor: rigid with the platform, off the plane
         for mass, (rho, lateral, height), inertia_z in (
@@ -175,11 +184,17 @@ class Dynamics:
             u_d = -rho * w2sq - lateral * a2
             u_e = rho * a2 - lateral * w2sq
             f_d, f_e, f_z = mass * (g_d - u_d), mass * (g_e - u_e), mass * g_z
-            acc.add_point(rho, lateral, height, f_d, f_e, f_z,
-                          mass * g_d, mass * g_e, mass * g_z)
+            s_d, s_e, s_z = mass * g_d, mass * g_e, mass * g_z
             m_z = -inertia_z * a2
-            acc.add_moment(0.0, 0.0, m_z)
-            acc.q2 = acc.q2 + rho * f_e - lateral * f_d + m_z
+            fd, fe, fz = fd + f_d, fe + f_e, fz + f_z
+            md = md + lateral * f_z - height * f_e
+            me = me + height * f_d - rho * f_z
+            mz = mz + rho * f_e - lateral * f_d + m_z
+            sd, se, sz = sd + s_d, se + s_e, sz + s_z
+            td = td + lateral * s_z - height * s_e
+            te = te + height * s_d - rho * s_z
+            tz = tz + rho * s_e - lateral * s_d
+            q2 = q2 + rho * f_e - lateral * f_d + m_z
 
         # --- cylinders: gravity only (paper eq. 4-5), at com_fraction along base -> rod
         c3, c4, c5 = self.c3, self.c4, self.c5
@@ -189,27 +204,32 @@ class Dynamics:
         rod3 = o3 + c3.rod_pin * e3
         base4, rod4 = o3 + c4.base_pin * e3, o4 + c4.rod_pin * e4
         base5, rod5 = o4 + c5.base_pin * e4, o4 + k_local * e4
+        centres = []
         for cylinder, base, rod in ((c3, c3.base_pin, rod3), (c4, base4, rod4),
                                     (c5, base5, rod5)):
             mass = cylinder.total_mass
             position = base + cylinder.com_fraction * (rod - base)
+            centres.append(position)
             rho, height = xp.real(position), xp.imag(position)
-            f_d, f_e, f_z = mass * g_d, mass * g_e, mass * g_z
-            acc.add_planar(rho, height, f_d, f_e, f_z, f_d, f_e, f_z)
-            acc.q2 = acc.q2 + rho * f_e
+            s_d, s_e, s_z = mass * g_d, mass * g_e, mass * g_z
+            fd, fe, fz = fd + s_d, fe + s_e, fz + s_z
+            sd, se, sz = sd + s_d, se + s_e, sz + s_z
+            moment_d, moment_e, moment_z = -height * s_e, height * s_d - rho * s_z, rho * s_e
+            md, me, mz = md + moment_d, me + moment_e, mz + moment_z
+            td, te, tz = td + moment_d, te + moment_e, tz + moment_z
+            q2 = q2 + rho * s_e
         weight3 = c3.total_mass * g_plane
         weight4 = c4.total_mass * g_plane
         weight5 = c5.total_mass * g_plane
-        centre4 = base4 + c4.com_fraction * (rod4 - base4)
-        centre5 = base5 + c5.com_fraction * (rod5 - base5)
+        centre4, centre5 = centres[1], centres[2]
         # Virtual work of a point weight at (1-f)*base + f*rod: each end moves with its
         # own member, so only the ends outboard of joint j count.
-        acc.q[3] = (acc.q[3] + c3.com_fraction * xp.imag(xp.conj(rod3 - o3) * weight3)
-                    + xp.imag(xp.conj(centre4 - o3) * weight4)
-                    + xp.imag(xp.conj(centre5 - o3) * weight5))
-        acc.q[4] = (acc.q[4] + c4.com_fraction * xp.imag(xp.conj(rod4 - o4) * weight4)
-                    + xp.imag(xp.conj(centre5 - o4) * weight5))
-        acc.q[5] = acc.q[5] + c5.com_fraction * xp.real(xp.conj(dk_local * e4) * weight5)
+        q3 = (q3 + c3.com_fraction * xp.imag(xp.conj(rod3 - o3) * weight3)
+              + xp.imag(xp.conj(centre4 - o3) * weight4)
+              + xp.imag(xp.conj(centre5 - o3) * weight5))
+        q4 = (q4 + c4.com_fraction * xp.imag(xp.conj(rod4 - o4) * weight4)
+              + xp.imag(xp.conj(centre5 - o4) * weight5))
+        q5 = q5 + c5.com_fraction * xp.real(xp.conj(dk_local * e4) * weight5)
 
         # --- digging resistance at the cutting edge
         rho_w, h_w = xp.real(edge), xp.imag(edge)
@@ -219,18 +239,24 @@ class Dynamics:
             w_e = -wx * sin_psi + wy * cos_psi
             residual = 0.0 * rho_w
         else:
-            w_d, w_e, w_z, residual = self._estimate_w(torques, acc, joints, edge, rho_w, xp)
-        acc.add_planar(rho_w, h_w, w_d, w_e, w_z, w_d, w_e, w_z)
-        acc.q2 = acc.q2 + rho_w * w_e
-        for joint_index in (3, 4, 5):
-            arm = xp.conj(edge - joints[joint_index - 3])
-            acc.q[joint_index] = acc.q[joint_index] + xp.imag(arm * (w_d + 1j * w_z))
+            w_d, w_e, w_z, residual = self._estimate_w(
+                torques, (q2, q3, q4, q5), (o3, o4, o5), edge, rho_w, xp)
+        moment_d, moment_e, moment_z = -h_w * w_e, h_w * w_d - rho_w * w_z, rho_w * w_e
+        fd, fe, fz = fd + w_d, fe + w_e, fz + w_z
+        md, me, mz = md + moment_d, me + moment_e, mz + moment_z
+        sd, se, sz = sd + w_d, se + w_e, sz + w_z
+        td, te, tz = td + moment_d, te + moment_e, tz + moment_z
+        q2 = q2 + rho_w * w_e
+        w_plane = w_d + 1j * w_z
+        q3 = q3 + xp.imag(xp.conj(edge - o3) * w_plane)
+        q4 = q4 + xp.imag(xp.conj(edge - o4) * w_plane)
+        q5 = q5 + xp.imag(xp.conj(edge - o5) * w_plane)
 
         # --- into track_center, about O; add the undercarriage
         def to_track(v_d, v_e, v_z):
             return (v_d * cos_psi - v_e * sin_psi, v_d * sin_psi + v_e * cos_psi, v_z)
 
-        sx, sy, sz = p.swing_axis
+        axis_x, axis_y, axis_z = p.swing_axis
         mu = p.undercarriage_mass
         ux, uy, uz = p.undercarriage_com
         under = (0.0, mu * self.gy, mu * self.gz)
@@ -239,30 +265,41 @@ class Dynamics:
         def about_o(force_p, moment_p):
             fx, fy, fz = to_track(*force_p)
             mx, my, mz = to_track(*moment_p)
-            tx, ty, tz = _cross(sx, sy, sz, fx, fy, fz)
+            tx, ty, tz = _cross(axis_x, axis_y, axis_z, fx, fy, fz)
             return ((fx + under[0], fy + under[1], fz + under[2]),
                     (mx + tx + under_moment[0], my + ty + under_moment[1],
                      mz + tz + under_moment[2]))
 
-        force, moment = about_o(acc.force, acc.moment)
-        static_force, static_moment = about_o(acc.static_force, acc.static_moment)
+        force, moment = about_o((fd, fe, fz), (md, me, mz))
+        static_force, static_moment = about_o((sd, se, sz), (td, te, tz))
         ex, ey, ez = to_track(rho_w, 0.0 * rho_w, h_w)
+        if xp is not SCALAR:
+            # A component that is the same for every sample (e.g. a weight) is a scalar
+            # so far: give every output the shape of the samples.
+            def shaped(vector):
+                return tuple(component + 0.0 * psi for component in vector)
+        else:
+            def shaped(vector):
+                return vector
         return Loads(
-            edge=(sx + ex, sy + ey, sz + ez), force=force, moment=moment,
-            static_force=static_force, static_moment=static_moment,
-            digging_force=to_track(w_d, w_e, w_z), w_residual=residual,
-            generalized=(acc.q2, acc.q[3], acc.q[4], acc.q[5]), psi=psi)
+            edge=shaped((axis_x + ex, axis_y + ey, axis_z + ez)), force=shaped(force),
+            moment=shaped(moment), static_force=shaped(static_force),
+            static_moment=shaped(static_moment),
+            digging_force=shaped(to_track(w_d, w_e, w_z)), w_residual=residual,
+            generalized=shaped((q2, q3, q4, q5)), psi=psi)
 
     @staticmethod
-    def _estimate_w(torques, acc, joints, edge, rho_w, xp):
+    def _estimate_w(torques, generalized, joints, edge, rho_w, xp):
         """Least-squares W from tau_j + Q_j + (dr_w/dtheta_j).W = 0 (module docstring)."""
         tau2, tau3, tau4, tau5 = torques
-        w_e = -(tau2 + acc.q2) / rho_w
+        q2, q3, q4, q5 = generalized
+        w_e = -(tau2 + q2) / rho_w
         # In-plane rows: (rho_w - rho_j) W_z - (h_w - h_j) W_d = -(tau_j + Q_j).
         rows = []
-        for tau, joint_index in ((tau3, 3), (tau4, 4), (tau5, 5)):
-            arm = edge - joints[joint_index - 3]
-            rows.append((-xp.imag(arm), xp.real(arm), -(tau + acc.q[joint_index])))
+        for tau, q, joint in ((tau3, q3, joints[0]), (tau4, q4, joints[1]),
+                              (tau5, q5, joints[2])):
+            arm = edge - joint
+            rows.append((-xp.imag(arm), xp.real(arm), -(tau + q)))
         n11 = n12 = n22 = r1 = r2 = 0.0
         for a, b, rhs in rows:
             n11 = n11 + a * a
@@ -284,52 +321,6 @@ class Dynamics:
         (the synthesizer's inverse dynamics: tau_j = -(Q_j + dr_w/dtheta_j . W))."""
         loads = self.evaluate(theta, rate, accel, xp, digging_force=digging_force)
         return tuple(-q for q in loads.generalized), loads
-
-
-class _Accumulator:
-    """Sums of forces and moments about P_s in the platform basis (d, e, z)."""
-
-    def __init__(self):
-        self.force = [0.0, 0.0, 0.0]
-        self.moment = [0.0, 0.0, 0.0]
-        self.static_force = [0.0, 0.0, 0.0]
-        self.static_moment = [0.0, 0.0, 0.0]
-        self.q2 = 0.0
-        self.q = {3: 0.0, 4: 0.0, 5: 0.0}
-
-    def add_planar(self, rho, height, f_d, f_e, f_z, s_d, s_e, s_z):
-        """Forces f (total) and s (static) at the in-plane point (rho, 0, h)."""
-        self._add(self.force, self.moment, rho, height, f_d, f_e, f_z)
-        self._add(self.static_force, self.static_moment, rho, height, s_d, s_e, s_z)
-
-    def add_point(self, rho, lateral, height, f_d, f_e, f_z, s_d, s_e, s_z):
-        """Forces at a point off the plane (rho, lateral, h)."""
-        for force, moment, v_d, v_e, v_z in ((self.force, self.moment, f_d, f_e, f_z),
-                                             (self.static_force, self.static_moment,
-                                              s_d, s_e, s_z)):
-            force[0] = force[0] + v_d
-            force[1] = force[1] + v_e
-            force[2] = force[2] + v_z
-            mx, my, mz = _cross(rho, lateral, height, v_d, v_e, v_z)
-            moment[0] = moment[0] + mx
-            moment[1] = moment[1] + my
-            moment[2] = moment[2] + mz
-
-    @staticmethod
-    def _add(force, moment, rho, height, v_d, v_e, v_z):
-        force[0] = force[0] + v_d
-        force[1] = force[1] + v_e
-        force[2] = force[2] + v_z
-        # (rho, 0, h) x (v_d, v_e, v_z)
-        moment[0] = moment[0] - height * v_e
-        moment[1] = moment[1] + height * v_d - rho * v_z
-        moment[2] = moment[2] + rho * v_e
-
-    def add_moment(self, m_d, m_e, m_z):
-        """A free moment (inertial, no static counterpart)."""
-        self.moment[0] = self.moment[0] + m_d
-        self.moment[1] = self.moment[1] + m_e
-        self.moment[2] = self.moment[2] + m_z
 
 
 def _cross(ax, ay, az, bx, by, bz):

@@ -64,12 +64,9 @@ def offline_derivatives(stamps: np.ndarray, values: np.ndarray, *, window: float
     return rates, accels
 
 
-def _weights_from_moments(offsets, s0, s1, s2, s3, s4):
-    """Weights (w1, w2) with rate = sum w1*dv, accel = sum w2*dv of a quadratic least-
-    squares fit through points at times ``offsets`` (<= 0, newest last), given the
-    moments s_m = sum offsets^m."""
-    # Inverse of the symmetric normal matrix [[s0 s1 s2] [s1 s2 s3] [s2 s3 s4]]:
-    # rows 2 and 3 of the adjugate give the coefficients c1 and c2 of c0 + c1 t + c2 t^2.
+def _adjugate(s0, s1, s2, s3, s4):
+    """Rows 2 and 3 of the adjugate of the normal matrix [[s0 s1 s2] [s1 s2 s3] [s2 s3 s4]]
+    of a quadratic least-squares fit (moments s_m = sum offsets^m), and its determinant."""
     a10 = -(s1 * s4 - s2 * s3)
     a11 = s0 * s4 - s2 * s2
     a12 = -(s0 * s3 - s1 * s2)
@@ -77,8 +74,7 @@ def _weights_from_moments(offsets, s0, s1, s2, s3, s4):
     a21 = -(s0 * s3 - s2 * s1)
     a22 = s0 * s2 - s1 * s1
     det = s0 * (s2 * s4 - s3 * s3) + s1 * a10 + s2 * a20
-    return ((a10 + a11 * offsets + a12 * offsets * offsets) / det,
-            2.0 * (a20 + a21 * offsets + a22 * offsets * offsets) / det)
+    return a10, a11, a12, a20, a21, a22, det
 
 
 def causal_derivatives(stamps: np.ndarray, values: np.ndarray, *, window: int,
@@ -105,7 +101,10 @@ def causal_derivatives(stamps: np.ndarray, values: np.ndarray, *, window: int,
         # Same summation order as the live loop (left to right).
         sums = [np.cumsum(power, axis=1)[:, -1] for power in powers]
         sums[0] = np.full(len(offsets), float(window))
-        w1, w2 = _weights_from_moments(offsets, *(s[:, None] for s in sums))
+        a10, a11, a12, a20, a21, a22, det = _adjugate(*(s[:, None] for s in sums))
+        inv = 1.0 / det
+        w1 = (a10 + a11 * offsets + a12 * offsets * offsets) * inv
+        w2 = 2.0 * (a20 + a21 * offsets + a22 * offsets * offsets) * inv
         windows = sliding_window_view(values[begin:end], window, axis=0)  # (M, k, n)
         deltas = windows - windows[:, :, -1:]
         rows = slice(begin + window - 1, end)
@@ -160,11 +159,13 @@ class CausalDerivatives:
             s2 += tau2
             s3 += tau2 * tau
             s4 += tau2 * tau2
+        a10, a11, a12, a20, a21, a22, det = _adjugate(float(self.window), s1, s2, s3, s4)
+        inv = 1.0 / det
+        weights = [((a10 + a11 * tau + a12 * tau * tau) * inv,
+                    2.0 * (a20 + a21 * tau + a22 * tau * tau) * inv) for tau in offsets]
         newest = self._values[-1]
         rates = []
         accels = []
-        weights = [_weights_from_moments(tau, float(self.window), s1, s2, s3, s4)
-                   for tau in offsets]
         for j in range(self.size):
             latest = newest[j]
             rate = accel = 0.0

@@ -32,6 +32,7 @@ import math
 from dataclasses import dataclass
 
 from railload_ros.core.params import MachineParams
+from railload_ros.core.xp import SCALAR
 
 #: Wheel contact signs (xi_k, eta_k): x_k = xi_k L/2, y_k = eta_k H/2.
 WHEEL_SIGNS = ((-1.0, 1.0), (-1.0, -1.0), (1.0, 1.0), (1.0, -1.0))
@@ -81,33 +82,30 @@ def wheel_loads(params: MachineParams, force, moment, xp, *, split: str | None =
     xi = x_p / half_l
     eta = y_p / half_h
     abs_xi, abs_eta = xp.abs(xi), xp.abs(eta)
-    tipping = (abs_xi > 1.0) | (abs_eta > 1.0) | ~pressing
-    if xp.name == "scalar":
+    if xp is SCALAR:
         tipping = bool(abs_xi > 1.0 or abs_eta > 1.0 or not pressing)
+    else:
+        tipping = (abs_xi > 1.0) | (abs_eta > 1.0) | ~pressing
+    # Indicators (bool * float) instead of where(): the same arithmetic for arrays and
+    # for the floats of the live path, without a function call per branch.
     three_point = abs_xi + abs_eta > 1.0
     quarter = 0.25 * total
+    corner = 0.5 * total * (abs_xi + abs_eta)     # wheel in the centre of pressure's quadrant
+    same_axle = 0.5 * total * (1.0 - abs_eta)      # its neighbour on the same axle
+    same_rail = 0.5 * total * (1.0 - abs_xi)       # its neighbour on the same rail
     q_paper = []
     q_rigid = []
     lifted = []
     for sign_x, sign_y in WHEEL_SIGNS:
         along, across = sign_x * xi, sign_y * eta
         four = quarter * (1.0 + along + across)
-        q_paper.append(xp.maximum(four, 0.0))
+        q_paper.append(xp.maximum(four, 0.0) * pressing)
         same_x, same_y = along >= 0.0, across >= 0.0
-        # Three-point loads by the wheel's place relative to the centre of pressure.
-        rigid = xp.where(same_x,
-                         xp.where(same_y, 0.5 * total * (abs_xi + abs_eta),
-                                  0.5 * total * (1.0 - abs_eta)),
-                         xp.where(same_y, 0.5 * total * (1.0 - abs_xi), 0.0))
-        q_rigid.append(xp.where(three_point, xp.maximum(rigid, 0.0), four))
-        lifted.append(three_point & ~(same_x | same_y) if xp.name == "numpy"
-                      else bool(three_point and not (same_x or same_y)))
-    if xp.name == "numpy":
-        q_paper = [xp.where(pressing, q, 0.0) for q in q_paper]
-        q_rigid = [xp.where(pressing, q, 0.0) for q in q_rigid]
-    elif not pressing:
-        q_paper = [0.0] * 4
-        q_rigid = [0.0] * 4
+        rigid = (same_x * same_y * corner + same_x * (1.0 - same_y) * same_axle
+                 + (1.0 - same_x) * same_y * same_rail)
+        rigid = four + three_point * (xp.maximum(rigid, 0.0) - four)
+        q_rigid.append(rigid * pressing)
+        lifted.append(three_point * (1.0 - same_x) * (1.0 - same_y) > 0.5)
     q = q_rigid if (split or params.split) == "rigid" else q_paper
 
     # Longitudinal: shared in proportion to the vertical loads.
