@@ -201,6 +201,24 @@ class BatchResult:
     lift_off: np.ndarray
     extra: dict = field(default_factory=dict)
 
+    @classmethod
+    def empty(cls, stamps: np.ndarray, valid: np.ndarray) -> BatchResult:
+        """A result of len(stamps) rows, all unknown (NaN, not primed, alarm raised)."""
+        count = len(stamps)
+
+        def nan(*shape):
+            # Column-major: the chunks write one component (column) at a time.
+            return np.full((count, *shape), np.nan, order="F")
+
+        return cls(stamps=stamps, valid=valid, primed=np.zeros(count, dtype=bool),
+                   theta=nan(4), rate=nan(4), accel=nan(4), torque=nan(4), edge=nan(3),
+                   digging_force=nan(3), w_residual=nan(), force=nan(3), moment=nan(3),
+                   static_force=nan(3), static_moment=nan(3), wheel_force=nan(4, 3),
+                   wheel_static_force=nan(4, 3), q=nan(4), q_paper=nan(4), q_rigid=nan(4),
+                   y=nan(4), static_q=nan(4), cop=nan(2), margin=nan(),
+                   tipping=np.ones(count, dtype=bool), y_over_q=nan(4), unloading=nan(4),
+                   lift_off=np.ones(count, dtype=bool))
+
 
 @dataclass
 class SampleResult:
@@ -251,61 +269,80 @@ class Chain:
         pressures = np.asarray(pressures, dtype=float)
         count = len(stamps)
         valid = self.ingest.check_batch(strokes, pressures)
+        out = BatchResult.empty(stamps, valid)
         rows = np.flatnonzero(valid)
-        good_strokes = strokes[rows]
-        theta_v, torque_v, linkage = self.ingest.convert(
-            tuple(good_strokes.T), tuple(pressures[rows].T), NUMPY)
-        theta_v = np.stack(theta_v, axis=1)
+        every = len(rows) == count
+
+        def target(lo, hi):
+            # Rows of the output for valid samples lo..hi (a slice when all are valid).
+            return slice(lo, hi) if every else rows[lo:hi]
+
+        # Stage 1 in chunks: the temporaries of a chunk stay in the cache, which is
+        # worth 2-3x over whole-array numpy on a long recording.
+        theta = np.empty((len(rows), 4), order="F")
+        torque = np.empty((len(rows), 4), order="F")
+        k_point = np.empty(len(rows), dtype=complex)
+        d_k = np.empty(len(rows), dtype=complex)
+        for lo in range(0, len(rows), CHUNK):
+            hi = min(lo + CHUNK, len(rows))
+            at = target(lo, hi)
+            angles, torques, (k_chunk, dk_chunk) = self.ingest.convert(
+                tuple(strokes[at].T), tuple(pressures[at].T), NUMPY)
+            _put(theta, lo, hi, angles)
+            _put(torque, lo, hi, torques)
+            k_point[lo:hi], d_k[lo:hi] = k_chunk, dk_chunk
         if causal:
-            rate_v, accel_v, primed_v = causal_derivatives(
-                stamps[rows], theta_v, window=p.causal_window, max_gap=p.max_gap)
-            rate_v[~primed_v] = np.nan
-            accel_v[~primed_v] = np.nan
+            rate, accel, primed = causal_derivatives(
+                stamps[rows], theta, window=p.causal_window, max_gap=p.max_gap)
+            rate[~primed] = np.nan
+            accel[~primed] = np.nan
         else:
-            rate_v, accel_v = offline_derivatives(stamps[rows], theta_v,
-                                                  window=p.offline_window, max_gap=p.max_gap)
-            primed_v = np.ones(len(rows), dtype=bool)
-        loads = self.load_model.evaluate(tuple(theta_v.T), tuple(rate_v.T), tuple(accel_v.T),
-                                         torque_v, NUMPY, linkage=linkage)
+            rate, accel = offline_derivatives(stamps[rows], theta,
+                                              window=p.offline_window, max_gap=p.max_gap)
+            primed = np.ones(len(rows), dtype=bool)
+        out.primed[rows] = primed
+        for name, values in (("theta", theta), ("rate", rate), ("accel", accel),
+                             ("torque", torque)):
+            getattr(out, name)[rows] = values
 
-        def full(values, shape=()):
-            out = np.full((count,) + shape, np.nan)
-            out[rows] = values
-            return out
+        # Stages 2 and 3 in chunks, written straight into the output.
+        for lo in range(0, len(rows), CHUNK):
+            hi = min(lo + CHUNK, len(rows))
+            at = target(lo, hi)
+            loads = self.load_model.evaluate(
+                tuple(theta[lo:hi].T), tuple(rate[lo:hi].T), tuple(accel[lo:hi].T),
+                tuple(torque[lo:hi].T), NUMPY, linkage=(k_point[lo:hi], d_k[lo:hi]))
+            wheels = self.wheel_model.evaluate(loads.force, loads.moment, loads.static_force,
+                                               loads.static_moment, NUMPY)
+            for name in ("edge", "digging_force", "force", "moment", "static_force",
+                         "static_moment"):
+                _put(getattr(out, name), at, None, getattr(loads, name))
+            out.w_residual[at] = loads.w_residual
+            for k in range(4):
+                _put(out.wheel_force[:, k], at, None, wheels.force[k])
+                _put(out.wheel_static_force[:, k], at, None, wheels.static_force[k])
+            for name in ("q", "q_paper", "q_rigid", "y", "static_q", "y_over_q", "unloading",
+                         "cop"):
+                _put(getattr(out, name), at, None, getattr(wheels, name))
+            out.margin[at] = wheels.margin
+            out.tipping[at] = wheels.tipping
 
-        def full3(components):
-            return full(np.stack(components, axis=1), (len(components),))
+        min_q = out.q.min(axis=1)
+        known = valid & out.primed & np.isfinite(min_q)
+        bad, good = alarm_rule.conditions(self.wheel_model.limits, min_q, out.tipping, known)
+        out.lift_off[:] = alarm_rule.alarm_series(self.wheel_model.limits, stamps, bad, good)
+        return out
 
-        force, moment = full3(loads.force), full3(loads.moment)
-        static_force, static_moment = full3(loads.static_force), full3(loads.static_moment)
-        wheels = self.wheel_model.evaluate(tuple(force.T), tuple(moment.T),
-                                           tuple(static_force.T), tuple(static_moment.T),
-                                           NUMPY)
-        primed = np.zeros(count, dtype=bool)
-        primed[rows] = primed_v
-        known = valid & primed & np.isfinite(wheels.min_q)
-        bad, good = alarm_rule.conditions(self.wheel_model.limits, wheels.min_q,
-                                          np.asarray(wheels.tipping), known)
-        lift_off = alarm_rule.alarm_series(self.wheel_model.limits, stamps, bad, good)
 
-        def stack4(values):
-            return np.stack(values, axis=1)
+#: Samples per chunk of the batch path (temporaries of ~100 kB stay in the L2 cache).
+CHUNK = 4096
 
-        return BatchResult(
-            stamps=stamps, valid=valid, primed=primed,
-            theta=full(theta_v, (4,)), rate=full(rate_v, (4,)), accel=full(accel_v, (4,)),
-            torque=full3(torque_v), edge=full3(loads.edge),
-            digging_force=full3(loads.digging_force), w_residual=full(loads.w_residual),
-            force=force, moment=moment, static_force=static_force,
-            static_moment=static_moment,
-            wheel_force=np.stack([np.stack(f, axis=1) for f in wheels.force], axis=1),
-            wheel_static_force=np.stack([np.stack(f, axis=1) for f in wheels.static_force],
-                                        axis=1),
-            q=stack4(wheels.q), q_paper=stack4(wheels.q_paper), q_rigid=stack4(wheels.q_rigid),
-            y=stack4(wheels.y), static_q=stack4(wheels.static_q),
-            cop=np.stack(wheels.cop, axis=1), margin=np.asarray(wheels.margin),
-            tipping=np.asarray(wheels.tipping), y_over_q=stack4(wheels.y_over_q),
-            unloading=stack4(wheels.unloading), lift_off=lift_off)
+
+def _put(array: np.ndarray, lo, hi, components) -> None:
+    """Write the column ``components`` into rows ``lo:hi`` (or index ``lo``) of ``array``."""
+    rows = slice(lo, hi) if hi is not None else lo
+    for column, values in enumerate(components):
+        array[rows, column] = values
 
 
 class LiveChain:
