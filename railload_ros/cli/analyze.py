@@ -1,0 +1,153 @@
+"""``railload analyze``: the summary of a recorded cycle, and its CSV.
+
+Runs the bag through the same core chain as the nodes (railload_ros.analysis) and
+prints the peak wheel loads, the lift-off intervals, the stability margin, Y/Q against
+Nadal's limit, the largest digging resistance, the inertial loads and the payload
+estimate (forces in kN in the report; SI in the CSV and the JSON).  A bag made by the
+synthesizer also gets the accuracy against its ground truth.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import sys
+import textwrap
+
+from railload_ros.analysis import (
+    analyze,
+    AnalysisError,
+    compare,
+    CONTRACT_COLUMNS,
+    format_report,
+    has_truth,
+    interval_offsets,
+    write_csv,
+)
+from railload_ros.cli.main import CommandError
+from railload_ros.core.params import load_params
+
+EXAMPLES = """\
+examples:
+  railload analyze bags/paper_cycle
+  railload analyze bags/paper_cycle --csv /tmp/paper_cycle.csv
+  railload analyze bags/paper_cycle --causal --json > summary.json
+  railload analyze my_bag --params config/excavator_17t.yaml --namespace excavator_7
+
+The CSV has one row per strokes sample; its leading columns are (SI units)
+""" + textwrap.fill(" ".join(CONTRACT_COLUMNS), width=88, initial_indent="  ",
+                    subsequent_indent="  ") + """
+followed by further columns (see railload_ros/analysis/table.py).
+"""
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """The options of ``railload analyze``."""
+    parser.add_argument("bag", metavar="BAG", help="rosbag2 folder (MCAP or sqlite3) with "
+                        "strokes and pressure/<line> topics")
+    parser.add_argument("--csv", metavar="FILE", help="write one row per strokes sample")
+    parser.add_argument("--causal", action="store_true",
+                        help="rates by the live causal filter, so the result equals what "
+                        "the nodes publish (default: the centred offline filter)")
+    parser.add_argument("--params", metavar="FILE",
+                        help="parameter file (default: config/excavator_17t.yaml)")
+    parser.add_argument("--namespace", metavar="NS", default=None,
+                        help="namespace of the machine's topics (default: where strokes is)")
+    parser.add_argument("--json", action="store_true",
+                        help="print the summary as JSON (SI units) instead of the report")
+
+
+def _truth_dict(analysis) -> dict | None:
+    if not has_truth(analysis):
+        return None
+    truth = compare(analysis)
+    offsets = interval_offsets(analysis.summary.lift_off, truth.truth_lift_off)
+
+    def error(item):
+        return {"rms": item.rms, "peak": item.peak, "relative": item.relative,
+                "samples": item.samples}
+
+    return {
+        "digging_force": error(truth.digging_force), "force": error(truth.force),
+        "moment": error(truth.moment), "theta_rms": [float(v) for v in truth.theta_rms],
+        "lift_off": [{"start": item.start, "end": item.end, "start_offset": start,
+                      "end_offset": end}
+                     for item, (start, end) in zip(truth.truth_lift_off, offsets)],
+    }
+
+
+def _truth_lines(truth: dict) -> list[str]:
+    lines = []
+    for key, label, unit, scale in (("digging_force", "W  ", "kN", 1e3),
+                                    ("force", "F_I", "kN", 1e3),
+                                    ("moment", "M_I", "kN*m", 1e3)):
+        item = truth[key]
+        lines.append(f"  {label}  RMS error {item['rms'] / scale:7.2f} {unit:4s} = "
+                     f"{100 * item['relative']:5.2f} % of the peak "
+                     f"{item['peak'] / scale:.1f} {unit}")
+    if truth["lift_off"]:
+        for item in truth["lift_off"]:
+            start, end = item["start_offset"], item["end_offset"]
+            found = (f"analysis {1e3 * start:+.0f} ms / {1e3 * end:+.0f} ms"
+                     if math.isfinite(start) else "not found by the analysis")
+            lines.append(f"  lift-off {item['start']:7.2f} s - {item['end']:7.2f} s in the "
+                         f"truth; {found}")
+    else:
+        lines.append("  lift-off none in the truth")
+    return lines
+
+
+def run(args: argparse.Namespace) -> int:
+    """Analyse the bag; print the report or JSON; write the CSV if asked."""
+    params = load_params(args.params)
+    try:
+        analysis = analyze(args.bag, params, causal=args.causal, namespace=args.namespace)
+    except AnalysisError as error:
+        raise CommandError(str(error)) from None
+    rows = None
+    if args.csv:
+        try:
+            rows = write_csv(args.csv, analysis)
+        except OSError as error:
+            raise CommandError(f"cannot write '{args.csv}': {error.strerror or error}"
+                               ) from None
+    truth = _truth_dict(analysis)
+    if args.json:
+        data = {"bag": str(args.bag), **analysis.summary.to_dict()}
+        if truth is not None:
+            data["truth"] = truth
+        if rows is not None:
+            data["csv"] = {"path": args.csv, "rows": rows}
+        _emit(json.dumps(_finite(data), indent=2))
+        return 0
+    lines = [format_report(analysis.summary, title=f"railload analyze {args.bag}")]
+    if truth is not None:
+        lines.append("ground truth (truth/* topics of the bag):")
+        lines.extend(_truth_lines(truth))
+    if rows is not None:
+        lines.append(f"csv          {rows} rows -> {args.csv}")
+    _emit("\n".join(lines))
+    return 0
+
+
+def _emit(text: str) -> None:
+    """Print to stdout; a reader that went away (``| head``) is not an error."""
+    try:
+        sys.stdout.write(text + "\n")
+        sys.stdout.flush()
+    except BrokenPipeError:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+
+
+def _finite(value):
+    """NaN / inf -> None, recursively (JSON has no NaN)."""
+    if isinstance(value, dict):
+        return {key: _finite(item) for key, item in value.items()}
+    if isinstance(value, list):
+        return [_finite(item) for item in value]
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
