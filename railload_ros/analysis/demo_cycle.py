@@ -168,7 +168,7 @@ def simulate(params: MachineParams, *, rate_hz: float = 100.0, cycles: int = 1,
     strength = 1.0 if hard else 0.35
     digging = _smooth((local - 0.3) / 0.8) * (1.0 - _smooth((local - 4.6) / 0.6))
     w_out = strength * 30e3 * digging
-    w_up = strength * (60e3 * np.exp(-((local - 2.5) / 0.9) ** 2)
+    w_up = strength * (30e3 * np.exp(-((local - 2.5) / 0.9) ** 2)
                        - 25e3 * np.exp(-((local - 4.3) / 0.5) ** 2)) * digging
     w_side = 1.5e3 * strength * np.sin(local) * digging
     cos_psi, sin_psi = np.cos(psi), np.sin(psi)
