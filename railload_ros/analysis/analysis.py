@@ -18,7 +18,7 @@ from railload_ros.core.chain import BatchResult, Chain
 from railload_ros.core.params import MachineParams
 
 from .phases import detect_phases, Phases
-from .recording import arrays_from_recording, SensorArrays
+from .recording import AnalysisError, arrays_from_recording, SensorArrays
 from .summary import summarize, Summary
 
 
@@ -44,6 +44,12 @@ def analyze_arrays(inputs: SensorArrays, params: MachineParams, *, causal: bool 
                    chain: Chain | None = None, ground_height: float = 0.0) -> Analysis:
     """Analyse joined input arrays (see :func:`analyze`)."""
     chain = chain or Chain(params)
+    valid = chain.ingest.check_batch(inputs.strokes, inputs.pressures)
+    if not valid.any():
+        first = chain.ingest.check(tuple(inputs.strokes[0]), tuple(inputs.pressures[0]))
+        where = f"bag '{path}': " if path else ""
+        raise AnalysisError(f"{where}none of the {len(valid)} strokes samples is valid "
+                            f"(the first: {first or 'invalid'})")
     result = chain.batch(inputs.stamps, inputs.strokes, inputs.pressures, causal=causal)
     t = inputs.stamps - inputs.stamps[0]
     phases = detect_phases(t, result.theta, result.edge, ground_height=ground_height)
@@ -69,7 +75,7 @@ def analyze(path: str | PathLike[str], params: MachineParams, causal: bool = Fal
 
     Raises:
         BagError: unreadable bag, missing topics, wrong or unknown message types.
-        AnalysisError: no samples.
+        AnalysisError: no samples, or not one valid sample.
         KinematicsError: strokes the linkage cannot reach.
     """
     recording = read_sensor_recording(path, namespace=namespace)

@@ -119,12 +119,13 @@ def _swing(t: np.ndarray, unload_angle: float, *, abrupt: float) -> np.ndarray:
 
 def _ramp_profile(t: np.ndarray, begin: float, end: float, *, accel_time: float,
                   stop_time: float) -> np.ndarray:
-    """0 -> 1 between begin and end with a smooth trapezoidal speed profile."""
-    speed = (_smooth((t - begin) / accel_time) - _smooth((t - (end - stop_time)) / stop_time))
-    step = np.gradient(t) if len(t) > 1 else np.ones_like(t)
-    area = np.cumsum(speed * step)
-    total = (end - begin) - 0.5 * (accel_time + stop_time)
-    return np.clip(area / total, 0.0, 1.0)
+    """0 -> 1 between begin and end with a smooth trapezoidal speed profile (t within
+    one cycle)."""
+    grid = np.linspace(0.0, CYCLE_S, 20001)
+    speed = (_smooth((grid - begin) / accel_time)
+             - _smooth((grid - (end - stop_time)) / stop_time))
+    area = np.concatenate(([0.0], np.cumsum(0.5 * (speed[1:] + speed[:-1]) * np.diff(grid))))
+    return np.interp(t, grid, np.clip(area / area[-1], 0.0, 1.0))
 
 
 def simulate(params: MachineParams, *, rate_hz: float = 100.0, cycles: int = 1,

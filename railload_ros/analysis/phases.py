@@ -16,6 +16,9 @@ the swing angle theta2 and the cutting edge smoothed over ``smoothing`` seconds:
   ``ground_height`` (default 0: the top-of-rail plane), ``lift`` while it rises
   (faster than ``lift_speed``) after digging; otherwise the phase goes on as before;
 * stretches shorter than ``min_duration`` join the phase before them.
+
+Faster recordings are thinned to about ``PHASE_RATE`` first (the phases last seconds);
+every sample then gets the label of the thinned sample at or before it.
 """
 
 from __future__ import annotations
@@ -32,6 +35,8 @@ PHASES: tuple[str, ...] = ("digging", "lift", "swing_out", "unload", "swing_back
 DIGGING, LIFT, SWING_OUT, UNLOAD, SWING_BACK = range(len(PHASES))
 #: Label of samples without joint states (no valid sample at all).
 NO_PHASE = -1
+#: Rate [Hz] the rules are applied at.
+PHASE_RATE = 100.0
 
 
 class PhaseInterval(NamedTuple):
@@ -81,11 +86,16 @@ def detect_phases(t: np.ndarray, theta: np.ndarray, edge: np.ndarray, *,
     Returns:
         :class:`Phases`.
     """
-    t = np.asarray(t, dtype=float)
+    t_all = np.asarray(t, dtype=float)
+    known_all = np.isfinite(theta[:, 0]) & np.isfinite(edge[:, 2])
+    if len(t_all) == 0 or known_all.sum() < 3:
+        return Phases(np.full(len(t_all), NO_PHASE), [], float("nan"), float("nan"))
+    period_all = float(np.median(np.diff(t_all))) if len(t_all) > 1 else 1.0
+    stride = max(1, int(1.0 / (PHASE_RATE * period_all))) if period_all > 0 else 1
+    if known_all[::stride].sum() < 3:
+        stride = 1
+    t, theta, edge, known = t_all[::stride], theta[::stride], edge[::stride], known_all[::stride]
     count = len(t)
-    known = np.isfinite(theta[:, 0]) & np.isfinite(edge[:, 2])
-    if count == 0 or known.sum() < 3:
-        return Phases(np.full(count, NO_PHASE), [], float("nan"), float("nan"))
     swing = _filled(t, theta[:, 0], known)
     height = _filled(t, edge[:, 2], known)
     gap = max(float(np.max(np.diff(t))) if count > 1 else 1.0, 1e-9) * 1.01
@@ -109,22 +119,25 @@ def detect_phases(t: np.ndarray, theta: np.ndarray, edge: np.ndarray, *,
     below = height < ground_height
     rising = height_rate > lift_speed
 
-    labels = np.empty(count, dtype=np.int64)
+    labels = []
     state = DIGGING
-    for index in range(count):
-        if outward[index]:
-            state = DIGGING if (below[index] and state == DIGGING) else SWING_OUT
-        elif backward[index]:
+    for out, back, unload, dig, up in zip(outward.tolist(), backward.tolist(), far.tolist(),
+                                          below.tolist(), rising.tolist()):
+        if out:
+            state = DIGGING if (dig and state == DIGGING) else SWING_OUT
+        elif back:
             state = SWING_BACK
-        elif far[index]:
+        elif unload:
             state = UNLOAD
-        elif below[index]:
+        elif dig:
             state = DIGGING
-        elif state == DIGGING and rising[index]:
+        elif state == DIGGING and up:
             state = LIFT
-        labels[index] = state
-    labels = _merge_short(t, labels, min_duration)
-    return Phases(labels, _intervals(t, labels), dig_angle, unload_angle)
+        labels.append(state)
+    labels = _merge_short(t, np.array(labels, dtype=np.int64), min_duration)
+    if stride > 1:
+        labels = labels[np.clip(np.searchsorted(t, t_all, side="right") - 1, 0, count - 1)]
+    return Phases(labels, _intervals(t_all, labels), dig_angle, unload_angle)
 
 
 def _filled(t: np.ndarray, values: np.ndarray, known: np.ndarray) -> np.ndarray:

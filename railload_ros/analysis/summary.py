@@ -39,6 +39,8 @@ CARRY_CLEARANCE = 0.5
 #: ... and accelerate less than this [m/s^2] (the payload is lumped at the edge, so
 #: its inertia is modelled only roughly).
 CARRY_MAX_ACCEL = 2.0
+#: Rate [Hz] of the samples the payload estimate uses.
+PAYLOAD_RATE = 100.0
 
 
 @dataclass
@@ -260,7 +262,8 @@ def estimate_payload(result: BatchResult, t: np.ndarray, phases: Phases, params:
     least-squares mass of that sample); the estimate is their median.  Carrying
     samples: phases ``lift`` and ``swing_out`` (from the end of digging to the start
     of unloading), the edge at least :data:`CARRY_CLEARANCE` above ``ground_height``
-    and accelerating less than :data:`CARRY_MAX_ACCEL`.
+    and accelerating less than :data:`CARRY_MAX_ACCEL`, taken at about
+    :data:`PAYLOAD_RATE` (every k-th sample of faster recordings).
 
     Returns:
         (mass [kg], half the interquartile range [kg], samples used); NaN, NaN, 0 if
@@ -271,22 +274,25 @@ def estimate_payload(result: BatchResult, t: np.ndarray, phases: Phases, params:
     carrying &= np.where(usable, result.edge[:, 2], -np.inf) > ground_height + CARRY_CLEARANCE
     if carrying.sum() < 3:
         return math.nan, math.nan, 0
-    rows = np.flatnonzero(usable)
-    gap = 2.0 * params.max_gap
-    _, accel = offline_derivatives(t[rows], result.edge[rows], window=params.offline_window,
-                                   max_gap=gap)
-    edge_accel = np.full_like(result.edge, np.nan)
-    edge_accel[rows] = accel
-    effective = np.asarray(params.gravity)[None, :] - edge_accel
+    # The edge's acceleration at about PAYLOAD_RATE (enough for a median; the filter's
+    # cost grows with its length in samples).
+    steps = np.diff(t)
+    period = float(np.median(steps[steps > 0])) if (steps > 0).any() else 1.0
+    stride = max(1, int(1.0 / (PAYLOAD_RATE * period)))
+    rows = np.flatnonzero(usable)[::stride]
+    _, edge_accel = offline_derivatives(t[rows], result.edge[rows],
+                                        window=params.offline_window,
+                                        max_gap=stride * params.max_gap)
+    chosen = carrying[rows]
     with np.errstate(invalid="ignore"):
-        carrying &= np.linalg.norm(edge_accel, axis=1) < CARRY_MAX_ACCEL
-    if carrying.sum() < 3:
+        chosen &= np.linalg.norm(edge_accel, axis=1) < CARRY_MAX_ACCEL
+    if chosen.sum() < 3:
         return math.nan, math.nan, 0
-    down = effective[carrying]
-    masses = np.einsum("ij,ij->i", result.digging_force[carrying], down) / np.einsum(
+    down = np.asarray(params.gravity)[None, :] - edge_accel[chosen]
+    masses = np.einsum("ij,ij->i", result.digging_force[rows[chosen]], down) / np.einsum(
         "ij,ij->i", down, down)
     low, median, high = np.percentile(masses, [25, 50, 75])
-    return float(median), float(0.5 * (high - low)), int(carrying.sum())
+    return float(median), float(0.5 * (high - low)), int(chosen.sum())
 
 
 # ----------------------------------------------------------------------------- summary
@@ -371,6 +377,12 @@ def summarize(result: BatchResult, t: np.ndarray, phases: Phases, params: Machin
 
 
 # ----------------------------------------------------------------------------- report
+def _num(value: float, fmt: str, unit: str = "") -> str:
+    """A number with its unit, or '-' if unknown."""
+    text = format(value, fmt) if math.isfinite(value) else "-"
+    return f"{text} {unit}".rstrip()
+
+
 def _kn(value: float) -> str:
     return f"{value / 1e3:8.1f} kN" if math.isfinite(value) else "       - kN"
 
@@ -403,9 +415,12 @@ def format_report(summary: Summary, *, title: str = "") -> str:
                 default=math.nan)
     verdict = ("-" if not math.isfinite(worst) else
                "below" if worst < s.nadal_limit else "ABOVE")
-    lines.append(f"Y/Q          max {worst:.3f} ({verdict} Nadal's limit {s.nadal_limit:.3f}; "
-                 "over samples with Q above the alarm limit)")
-    if s.priming is not None:
+    lines.append(f"Y/Q          max {_num(worst, '.3f')} ({verdict} Nadal's limit "
+                 f"{s.nadal_limit:.3f}; over samples with Q above the alarm limit)")
+    if s.priming is not None and s.priming.open_end:
+        lines.append(f"priming      alarm raised throughout ({', '.join(s.priming.causes)}"
+                     "): the load never became known")
+    elif s.priming is not None:
         lines.append(f"priming      alarm raised {s.priming.start:.2f}-{s.priming.end:.2f} s "
                      f"until primed ({', '.join(s.priming.causes) or 'clear delay'}); "
                      "not a lift-off")
@@ -419,14 +434,16 @@ def format_report(summary: Summary, *, title: str = "") -> str:
                          f"{', '.join(item.causes)}  {min_q}".rstrip())
     else:
         lines.append("lift-off     none (after priming)")
-    lines.append(f"stability    min margin {s.margin_min:.3f} m {_at(s.t_margin_min)} "
-                 "(centre of pressure to the support rectangle's edge; < 0 outside)")
+    lines.append(f"stability    min margin {_num(s.margin_min, '.3f', 'm')} "
+                 f"{_at(s.t_margin_min)} (centre of pressure to the support rectangle's "
+                 "edge; < 0 outside)")
     lines.append(f"digging      max |W| {_kn(s.w_max).strip()} {_at(s.t_w_max)}; "
-                 f"W residual median {s.w_residual_median / 1e3:.2f} kN*m, "
-                 f"max {s.w_residual_max / 1e3:.2f} kN*m")
+                 f"W residual median {_num(s.w_residual_median / 1e3, '.2f', 'kN*m')}, "
+                 f"max {_num(s.w_residual_max / 1e3, '.2f', 'kN*m')}")
     lines.append(f"inertia      max |F_I - F_Is| {_kn(s.inertial_force_max).strip()} "
                  f"{_at(s.t_inertial_force_max)}; max |M_I - M_Is| "
-                 f"{s.inertial_moment_max / 1e3:.1f} kN*m {_at(s.t_inertial_moment_max)}")
+                 f"{_num(s.inertial_moment_max / 1e3, '.1f', 'kN*m')} "
+                 f"{_at(s.t_inertial_moment_max)}")
     if math.isfinite(s.payload):
         lines.append(f"payload      {s.payload:.0f} kg +- {s.payload_spread:.0f} kg "
                      f"(median of {s.payload_samples} carrying samples; a full bucket is "
@@ -435,5 +452,7 @@ def format_report(summary: Summary, *, title: str = "") -> str:
         lines.append("payload      - (no carrying samples)")
     if s.phases:
         parts = [f"{p.phase} {p.start:.1f}-{p.end:.1f}" for p in s.phases]
-        lines.append("phases [s]   " + ", ".join(parts))
+        for first in range(0, len(parts), 5):
+            lines.append(("phases [s]   " if first == 0 else " " * 13)
+                         + ", ".join(parts[first:first + 5]))
     return "\n".join(lines)

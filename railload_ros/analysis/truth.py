@@ -58,12 +58,20 @@ class TruthComparison:
     """(N, 4) the truth's wheel loads at the strokes samples [N] (NaN unmatched)."""
 
 
-def _matched(t_samples: np.ndarray, stamps: np.ndarray, values: np.ndarray,
-             tolerance: float) -> np.ndarray:
-    """(N, k) truth values at the sample stamps (NaN where no truth is near)."""
-    values = np.asarray(values, dtype=float).reshape(len(stamps), -1)
-    return np.column_stack([join_nearest(t_samples, stamps, column, tolerance)
-                            for column in values.T])
+def _nearest_rows(t_samples: np.ndarray, stamps: np.ndarray, tolerance: float) -> np.ndarray:
+    """Per sample, the index of the truth message with the nearest stamp within
+    ``tolerance`` (-1 if none), by the join rule of the analysis."""
+    index = join_nearest(t_samples, stamps, np.arange(len(stamps), dtype=float), tolerance)
+    return np.where(np.isfinite(index), index, -1).astype(np.int64)
+
+
+def _matched(rows: np.ndarray, values: np.ndarray) -> np.ndarray:
+    """(N, k) truth values at the samples (NaN where ``rows`` is -1)."""
+    values = np.asarray(values, dtype=float).reshape(len(values), -1)
+    out = np.full((len(rows), values.shape[1]), np.nan)
+    found = rows >= 0
+    out[found] = values[rows[found]]
+    return out
 
 
 def _error(estimate: np.ndarray, truth: np.ndarray, known: np.ndarray) -> VectorError:
@@ -102,13 +110,14 @@ def compare(analysis: Analysis) -> TruthComparison:
 
     digging = recording.truth_digging_force
     load = recording.truth_load_total
-    truth_w = _matched(stamps, digging.stamp, digging.force, tolerance)
-    truth_f = _matched(stamps, load.stamp, load.force, tolerance)
-    truth_m = _matched(stamps, load.stamp, load.torque, tolerance)
+    truth_w = _matched(_nearest_rows(stamps, digging.stamp, tolerance), digging.force)
+    load_rows = _nearest_rows(stamps, load.stamp, tolerance)
+    truth_f = _matched(load_rows, load.force)
+    truth_m = _matched(load_rows, load.torque)
     theta_rms = np.full(4, np.nan)
     joints = recording.truth_joint_states
     if joints is not None:
-        truth_theta = _matched(stamps, joints.stamp, joints.position, tolerance)
+        truth_theta = _matched(_nearest_rows(stamps, joints.stamp, tolerance), joints.position)
         both = known & np.isfinite(truth_theta).all(axis=1)
         if both.any():
             theta_rms = np.sqrt(np.mean((result.theta[both] - truth_theta[both]) ** 2, axis=0))
@@ -131,7 +140,7 @@ def compare(analysis: Analysis) -> TruthComparison:
         force=_error(result.force, truth_f, known),
         moment=_error(result.moment, truth_m, known),
         theta_rms=theta_rms, truth_priming=priming, truth_lift_off=intervals,
-        truth_q=_matched(stamps, load.stamp, q_own, tolerance))
+        truth_q=_matched(load_rows, q_own))
 
 
 def interval_offsets(estimated: list[Interval], truth: list[Interval]
