@@ -390,6 +390,13 @@ def test_cli_fails_in_one_line_on_a_bad_parameter_file(tmp_path, content):
     assert len(lines) == 1 and lines[0].startswith("railload urdf: error:"), result.stderr
 
 
+def test_cli_fails_in_one_line_on_an_unwritable_out_file(tmp_path):
+    result = _run_cli("--out", str(tmp_path / "no_such_folder" / "excavator.urdf"))
+    assert result.returncode == 2
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("railload urdf: error:"), result.stderr
+
+
 def test_cli_fails_in_one_line_on_a_missing_file(tmp_path):
     result = _run_cli("--params", str(tmp_path / "nowhere.yaml"))
     assert result.returncode != 0

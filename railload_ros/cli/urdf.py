@@ -12,7 +12,6 @@ import argparse
 import sys
 from pathlib import Path
 
-from railload_ros.cli.main import CommandError
 from railload_ros.core.params import default_params_path, load_params
 from railload_ros.urdf import urdf_from_params
 
@@ -42,7 +41,11 @@ def run(args: argparse.Namespace) -> int:
         try:
             Path(args.out).write_text(text, encoding="utf-8")
         except OSError as error:
-            raise CommandError(f"cannot write '{args.out}': {error.strerror}") from None
+            # Reported here, not raised as CommandError: under `python -m
+            # railload_ros.cli.main` the dispatcher's CommandError is another class.
+            print(f"railload urdf: error: cannot write '{args.out}': {error.strerror}",
+                  file=sys.stderr)
+            return 2
         return 0
     try:
         sys.stdout.write(text)
