@@ -31,6 +31,13 @@ The hydraulic cylinders are left out: each one's centre of mass moves against bo
 members it joins (and the bucket cylinder's rod end rides on the linkage's rocker),
 so no rigid link can carry it; the core counts their weight as point masses.  The
 swing motor is rigid with the platform and is a fixed point-mass link, as in the core.
+
+Joint limits: positions from the ``*.angle_range`` parameters (the swing turns without
+end: ``continuous``); effort = the torque at ``hydraulics.max_pressure`` on the piston
+side (swing: across the motor, through the gear) with the largest lever over the range;
+velocity = assumed typical rates (:data:`VELOCITY_LIMITS`).  The undercarriage inertia
+(not a parameter) is that of a uniform block; visual and collision shapes are simple
+boxes and cylinders, display only.
 """
 
 from __future__ import annotations
