@@ -84,4 +84,7 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    # ``python -m railload_ros.cli.main`` runs this file as __main__, a second copy of the
+    # module: hand over to the imported one so that CommandError is one class everywhere.
+    from railload_ros.cli import main as _dispatcher
+    sys.exit(_dispatcher.main())
