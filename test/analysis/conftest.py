@@ -1,0 +1,70 @@
+"""Fixtures of the analysis tests.
+
+``demo_bag`` / ``demo_safe_bag``: one 25 s cycle at 100 Hz written by
+``railload_ros.analysis.demo_cycle`` (the core's inverse dynamics run forwards, with
+sensor noise and the truth topics), for the plumbing tests.  ``paper_analysis`` /
+``safe_analysis``: the bundled bags ``bags/paper_cycle`` and ``bags/safe_cycle`` (made
+with ``railload synth``) analysed; the tests that need them skip, saying so, while a
+bag is not there.  ``RAILLOAD_TEST_BAGS=<folder>`` points them at another folder holding
+``paper_cycle`` and ``safe_cycle`` (bags made with ``railload synth``, say).
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import pytest
+
+from railload_ros.analysis import analyze
+from railload_ros.analysis.demo_cycle import write_bag
+from railload_ros.core.params import load_params
+
+BAGS = Path(os.environ.get('RAILLOAD_TEST_BAGS')
+            or Path(__file__).resolve().parents[2] / 'bags')
+
+
+def bundled_bag(name: str) -> Path:
+    """``bags/<name>``, or skip the test with the reason."""
+    path = BAGS / name
+    if not (path / 'metadata.yaml').is_file():
+        pytest.skip(f'{path} does not exist yet (it is made with railload synth); '
+                    'this test runs once it does')
+    return path
+
+
+@pytest.fixture(scope='session')
+def params():
+    """The bundled 17 t machine."""
+    return load_params()
+
+
+@pytest.fixture(scope='session')
+def demo_bag(tmp_path_factory, params) -> Path:
+    """One hard cycle (a wheel lifts) at 100 Hz with truth."""
+    path = tmp_path_factory.mktemp('demo') / 'demo_paper'
+    write_bag(path, params, scenario='paper')
+    return path
+
+
+@pytest.fixture(scope='session')
+def demo_safe_bag(tmp_path_factory, params) -> Path:
+    """The same cycle done gently (no wheel near lift-off)."""
+    path = tmp_path_factory.mktemp('demo') / 'demo_safe'
+    write_bag(path, params, scenario='safe')
+    return path
+
+
+@pytest.fixture(scope='session')
+def demo_analysis(demo_bag, params):
+    return analyze(demo_bag, params)
+
+
+@pytest.fixture(scope='session')
+def paper_analysis(params):
+    return analyze(bundled_bag('paper_cycle'), params)
+
+
+@pytest.fixture(scope='session')
+def safe_analysis(params):
+    return analyze(bundled_bag('safe_cycle'), params)
