@@ -101,24 +101,6 @@ def _truth_lines(truth: dict) -> list[str]:
 
 def run(args: argparse.Namespace) -> int:
     """Analyse the bag; print the report or JSON; write the CSV if asked."""
-    try:
-        return _run(args)
-    except CommandError as error:
-        return command_failed("analyze", error)
-
-
-def command_failed(command: str, error: Exception) -> int:
-    """Report a CommandError in the dispatcher's format and return its exit code.
-
-    ``python -m railload_ros.cli.main`` runs the dispatcher as ``__main__``, whose
-    CommandError is another class than ``railload_ros.cli.main.CommandError``, so the
-    dispatcher would not catch the one raised here; hence it is reported here.
-    """
-    print(f"railload {command}: error: {str(error).splitlines()[0]}", file=sys.stderr)
-    return 2
-
-
-def _run(args: argparse.Namespace) -> int:
     params = load_params(args.params)
     try:
         analysis = analyze(args.bag, params, causal=args.causal, namespace=args.namespace)

@@ -25,7 +25,6 @@ from pathlib import Path
 import numpy as np
 
 from railload_ros.analysis import analyze, Analysis, AnalysisError, PHASES
-from railload_ros.cli.analyze import command_failed
 from railload_ros.cli.main import CommandError
 from railload_ros.core.params import load_params
 
@@ -77,13 +76,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Analyse the bag and write the figures; print the files written."""
-    try:
-        return _run(args)
-    except CommandError as error:
-        return command_failed("plot", error)
-
-
-def _run(args: argparse.Namespace) -> int:
     params = load_params(args.params)
     out = Path(args.out)
     try:
