@@ -1,0 +1,53 @@
+"""``railload record``: record the suite's inputs and outputs to a rosbag2 bag.
+
+The messages are recorded as received (raw CDR bytes), stamped with their receive time.
+Stop with Ctrl-C or SIGTERM (or ``--duration``): the bag is closed and readable, with
+every message received up to the stop.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+EXAMPLES = """\
+examples:
+  railload record out/cycle                      # inputs and outputs, MCAP, until Ctrl-C
+  railload record out/cycle --duration 60 --storage sqlite3
+  railload record out/ex7 --namespace /excavator_7
+  railload record out/alarm --topics lift_off /diagnostics wheel/a/load
+"""
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Options of ``railload record``."""
+    parser.add_argument("out", help="rosbag2 folder to create (must not exist)")
+    parser.add_argument("--topics", nargs="+", metavar="TOPIC",
+                        help="topics to record (relative names resolve in the namespace); "
+                             "default: strokes, pressure/*, joint_states, load/*, "
+                             "digging_force, wheel/*/load, wheel/*/static_load, lift_off, "
+                             "/diagnostics")
+    parser.add_argument("--duration", type=float, metavar="S",
+                        help="stop after S seconds (default: until Ctrl-C / SIGTERM)")
+    parser.add_argument("--storage", choices=("mcap", "sqlite3"), default="mcap",
+                        help="storage plugin of the bag (default: mcap)")
+    parser.add_argument("--namespace", default="", metavar="NS",
+                        help="namespace of the machine's topics, e.g. /excavator_7")
+
+
+def run(args: argparse.Namespace) -> int:
+    """Record until stopped; 0 on a clean stop."""
+    from railload_ros.cli.main import CommandError
+
+    if Path(args.out).exists():
+        raise CommandError(f"'{args.out}' exists already, not overwriting")
+    if args.duration is not None and not args.duration > 0:
+        raise CommandError(f"--duration must be > 0, got {args.duration}")
+    from railload_ros.nodes.common import run_node
+    from railload_ros.nodes.record import RecorderNode
+
+    def factory() -> RecorderNode:
+        return RecorderNode(args.out, args.topics, storage=args.storage,
+                            duration=args.duration, namespace=args.namespace or None)
+
+    return run_node(factory, args=[])

@@ -1,0 +1,439 @@
+"""What every railload node shares: parameters, QoS, message conversion and ``main``.
+
+Parameters.  Every node that computes declares all of ``core.params.SCHEMA`` with a
+``ParameterDescriptor`` (description with the unit, ``read_only`` for the machine
+geometry, ``FloatingPointRange`` / ``IntegerRange`` where the schema gives limits) and no
+built-in defaults:
+
+* a node that got no machine parameter at all (no ``--params-file``, no overrides) takes
+  the bundled ``config/excavator_17t.yaml`` and says so in its log;
+* a node that got some machine parameters needs all of them, valid: otherwise it logs one
+  line naming the parameter (the :class:`~railload_ros.core.params.ParameterError`
+  message), publishes nothing and its ``main`` exits with code 2.
+
+The tunable parameters (``alarm.*``, ``ingest.*``, ``rates.*``, ...) may be set while the
+node runs; every change is validated again with ``params_from_flat`` and refused with
+the reason when invalid.  Setting a read-only (geometry) parameter is refused by rclpy.
+
+QoS.  Sensor inputs: ``qos_profile_sensor_data`` (best effort, volatile) with a deeper
+queue; outputs: reliable, volatile, keep last 100; ``lift_off``: reliable,
+transient local, keep last 1.
+
+Stamps.  Outputs carry the very ``builtin_interfaces/Time`` object of the input sample
+(so the stamps are equal bit for bit); the core works on float seconds
+``sec + nanosec * 1e-9``, the formula bagio uses for recordings.
+
+``run_node`` is the body of every ``main``: ``rclpy.init``, the node, an
+``EventsExecutor``, and on the way out (Ctrl-C, SIGTERM, the end of a replay)
+``destroy_node`` and ``rclpy.try_shutdown``.
+"""
+
+from __future__ import annotations
+
+import array
+import math
+import sys
+import time
+from collections import deque
+from typing import Any, Callable, Iterable, Mapping, Sequence
+
+import rclpy
+from builtin_interfaces.msg import Time
+from diagnostic_msgs.msg import DiagnosticStatus, KeyValue
+from geometry_msgs.msg import WrenchStamped
+from rcl_interfaces.msg import (
+    FloatingPointRange,
+    IntegerRange,
+    ParameterDescriptor,
+    ParameterType,
+    SetParametersResult,
+)
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rclpy.qos import (
+    DurabilityPolicy,
+    HistoryPolicy,
+    QoSProfile,
+    ReliabilityPolicy,
+    qos_profile_sensor_data,
+)
+
+from railload_ros.core.params import (
+    SCHEMA,
+    SPECS,
+    MachineParams,
+    ParamSpec,
+    ParameterError,
+    default_params_path,
+    params_from_flat,
+    read_yaml_parameters,
+)
+
+# ----------------------------------------------------------------------------- QoS
+#: Keep-last depth of the sensor subscriptions: a burst of 100 Hz samples from nine
+#: topics must not overflow the best-effort reader's queue.
+SENSOR_DEPTH = 50
+#: Keep-last depth of the reliable outputs (1 s of samples at 100 Hz).
+OUTPUT_DEPTH = 100
+
+
+def sensor_qos(depth: int = SENSOR_DEPTH) -> QoSProfile:
+    """``qos_profile_sensor_data`` (best effort, volatile) with a keep-last ``depth``."""
+    profile = QoSProfile(depth=depth)
+    profile.history = qos_profile_sensor_data.history
+    profile.reliability = qos_profile_sensor_data.reliability
+    profile.durability = qos_profile_sensor_data.durability
+    return profile
+
+
+def output_qos(depth: int = OUTPUT_DEPTH) -> QoSProfile:
+    """Outputs and the internal topics: reliable, volatile, keep last ``depth``."""
+    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=depth,
+                      reliability=ReliabilityPolicy.RELIABLE,
+                      durability=DurabilityPolicy.VOLATILE)
+
+
+def latched_qos() -> QoSProfile:
+    """``lift_off``: reliable, transient local (latched), keep last 1."""
+    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
+                      reliability=ReliabilityPolicy.RELIABLE,
+                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+
+#: The diagnostics topic (absolute: one per system, not per machine namespace).
+DIAGNOSTICS_TOPIC = "/diagnostics"
+
+# ----------------------------------------------------------------------------- stamps
+ZERO3 = (0.0, 0.0, 0.0)
+NAN3 = (math.nan, math.nan, math.nan)
+NAN4 = (math.nan,) * 4
+
+
+def stamp_seconds(stamp: Time) -> float:
+    """Float seconds of a header stamp: ``sec + nanosec * 1e-9`` (as bagio computes it)."""
+    return stamp.sec + stamp.nanosec * 1e-9
+
+
+def stamp_key(stamp: Time) -> tuple[int, int]:
+    """An exact, hashable key of a stamp (for pairing messages by identical stamp)."""
+    return (stamp.sec, stamp.nanosec)
+
+
+def seconds_stamp(seconds: float) -> Time:
+    """A ``builtin_interfaces/Time`` for float seconds, rounded to the nanosecond."""
+    sec = math.floor(seconds)
+    nanosec = int(round((seconds - sec) * 1e9))
+    if nanosec >= 1_000_000_000:
+        sec, nanosec = sec + 1, nanosec - 1_000_000_000
+    return Time(sec=int(sec), nanosec=nanosec)
+
+
+def wrench_msg(stamp: Time, frame_id: str, force: Sequence[float],
+               torque: Sequence[float] = ZERO3) -> WrenchStamped:
+    """A ``geometry_msgs/WrenchStamped`` with the given stamp object (not a copy)."""
+    msg = WrenchStamped()
+    msg.header.stamp = stamp
+    msg.header.frame_id = frame_id
+    vector = msg.wrench.force
+    vector.x, vector.y, vector.z = float(force[0]), float(force[1]), float(force[2])
+    vector = msg.wrench.torque
+    vector.x, vector.y, vector.z = float(torque[0]), float(torque[1]), float(torque[2])
+    return msg
+
+
+def wrench_vectors(msg: WrenchStamped) -> tuple[tuple[float, float, float],
+                                                tuple[float, float, float]]:
+    """(force, torque) of a WrenchStamped as tuples of floats."""
+    force, torque = msg.wrench.force, msg.wrench.torque
+    return (force.x, force.y, force.z), (torque.x, torque.y, torque.z)
+
+
+def all_finite(*vectors: Iterable[float]) -> bool:
+    """Whether every component of every vector is finite."""
+    return all(math.isfinite(value) for vector in vectors for value in vector)
+
+
+# ----------------------------------------------------------------------------- diagnostics
+#: DiagnosticStatus levels (bytes in rclpy).
+OK, WARN, ERROR, STALE = (DiagnosticStatus.OK, DiagnosticStatus.WARN,
+                          DiagnosticStatus.ERROR, DiagnosticStatus.STALE)
+
+
+def status_prefix(node: Node) -> str:
+    """``railload`` in the root namespace, ``railload /excavator_7`` under a namespace,
+    so that several machines can share the absolute ``/diagnostics`` topic."""
+    namespace = node.get_namespace()
+    return "railload" if namespace in ("", "/") else f"railload {namespace}"
+
+
+def diagnostic_status(name: str, level: bytes, message: str, hardware_id: str,
+                      values: Mapping[str, Any]) -> DiagnosticStatus:
+    """A DiagnosticStatus; floats in ``values`` are written with 6 significant digits."""
+    status = DiagnosticStatus()
+    status.name = name
+    status.level = level
+    status.message = message
+    status.hardware_id = hardware_id
+    status.values = [KeyValue(key=key, value=_shown(value)) for key, value in values.items()]
+    return status
+
+
+def _shown(value: Any) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float):
+        return f"{value:.6g}"
+    return str(value)
+
+
+class RateMeter:
+    """Message rate over a sliding wall-clock window, and the age of the newest message."""
+
+    def __init__(self, window: float = 2.0):
+        self.window = window
+        self._times: deque[float] = deque()
+        self.last: float | None = None
+        self.count = 0
+
+    def tick(self, now: float | None = None) -> None:
+        """Count one message received at ``now`` (monotonic seconds)."""
+        now = time.monotonic() if now is None else now
+        self._times.append(now)
+        self.last = now
+        self.count += 1
+        self._trim(now)
+
+    def _trim(self, now: float) -> None:
+        while self._times and self._times[0] < now - self.window:
+            self._times.popleft()
+
+    def rate(self, now: float | None = None) -> float:
+        """Messages per second over the window [Hz]."""
+        now = time.monotonic() if now is None else now
+        self._trim(now)
+        return len(self._times) / self.window
+
+    def age(self, now: float | None = None) -> float:
+        """Seconds since the newest message (inf if none yet)."""
+        now = time.monotonic() if now is None else now
+        return math.inf if self.last is None else now - self.last
+
+
+# ----------------------------------------------------------------------------- parameters
+_ROS_TYPES = {
+    "float": ParameterType.PARAMETER_DOUBLE,
+    "int": ParameterType.PARAMETER_INTEGER,
+    "str": ParameterType.PARAMETER_STRING,
+}
+
+
+def parameter_descriptor(spec: ParamSpec) -> ParameterDescriptor:
+    """The ROS descriptor of one schema parameter (description with unit, ranges)."""
+    kind = _ROS_TYPES.get(spec.kind, ParameterType.PARAMETER_DOUBLE_ARRAY)
+    bounds = []
+    if spec.positive:
+        bounds.append("> 0")
+    if spec.low is not None or spec.high is not None:
+        bounds.append(f"range [{'-inf' if spec.low is None else spec.low}, "
+                      f"{'inf' if spec.high is None else spec.high}]")
+    shape = "" if spec.kind in _ROS_TYPES else f" ({spec.kind[5:]} numbers)"
+    text = f"{spec.description} [{spec.unit}]{shape}"
+    if bounds:
+        text += "; " + ", ".join(bounds)
+    descriptor = ParameterDescriptor(name=spec.name, type=kind, description=text,
+                                     read_only=spec.read_only)
+    if spec.kind == "float" and (spec.low is not None or spec.high is not None):
+        descriptor.floating_point_range = [FloatingPointRange(
+            from_value=-sys.float_info.max if spec.low is None else float(spec.low),
+            to_value=sys.float_info.max if spec.high is None else float(spec.high),
+            step=0.0)]
+    elif spec.kind == "int" and spec.low is not None and spec.high is not None:
+        descriptor.integer_range = [IntegerRange(from_value=int(spec.low),
+                                                 to_value=int(spec.high), step=1)]
+    return descriptor
+
+
+def _plain(value: Any) -> Any:
+    """rclpy parameter values as plain Python (arrays -> lists)."""
+    if isinstance(value, (array.array, tuple, list)):
+        return list(value)
+    return value
+
+
+def _ros_value(spec: ParamSpec, value: Any) -> Any:
+    """A validated value in the type of the parameter's descriptor (ints of a float
+    parameter become floats)."""
+    if spec.kind == "float":
+        return float(value)
+    if spec.kind.startswith("float"):
+        return [float(item) for item in value]
+    return value
+
+
+def machine_overrides_given(node: Node) -> dict[str, Any]:
+    """The machine parameters among a node's overrides (params files, constructor)."""
+    overrides = getattr(node, "_parameter_overrides", {}) or {}
+    return {name: _plain(parameter.value) for name, parameter in overrides.items()
+            if name in SPECS}
+
+
+def machine_parameter_overrides(source: str | Mapping[str, Any] | None = None
+                                ) -> list[Parameter]:
+    """Machine parameters as ``parameter_overrides`` for constructing a node in-process.
+
+    Args:
+        source: a ROS 2 parameter file, a flat ``{"boom.mass": ...}`` mapping, or None
+            for the bundled ``config/excavator_17t.yaml``.
+    """
+    if source is None or isinstance(source, (str, bytes)) or hasattr(source, "__fspath__"):
+        flat = read_yaml_parameters(source or default_params_path())
+    else:
+        flat = dict(source)
+    return [Parameter(name, value=_plain(value)) for name, value in flat.items()
+            if name in SPECS]
+
+
+class MachineParameters:
+    """The machine parameters of one node: declared, validated, tunable at run time.
+
+    Args:
+        node: the node to declare them on (before it creates any publisher).
+        on_change: called with the new :class:`MachineParams` after an accepted change
+            of tunable parameters.
+
+    Raises:
+        ParameterError: a parameter is missing, of the wrong type or invalid; the node
+            has logged it (one line) and ``error.railload_logged`` is True.
+    """
+
+    def __init__(self, node: Node, on_change: Callable[[MachineParams], None] | None = None):
+        self.node = node
+        self.on_change = on_change
+        self._pending: tuple[MachineParams, dict[str, Any]] | None = None
+        given = machine_overrides_given(node)
+        try:
+            if given:
+                flat = given
+                self.source = "parameter overrides"
+            else:
+                path = default_params_path()
+                flat = read_yaml_parameters(path)
+                self.source = str(path)
+            self.params = params_from_flat(flat)
+        except ParameterError as error:
+            node.get_logger().fatal(str(error))
+            error.railload_logged = True
+            raise
+        if not given:
+            node.get_logger().info(f"no machine parameters given: using the bundled "
+                                   f"{self.source}")
+        self.flat = {spec.name: _ros_value(spec, self.params.flat[spec.name])
+                     for spec in SCHEMA}
+        node.declare_parameters("", [(spec.name, self.flat[spec.name],
+                                      parameter_descriptor(spec)) for spec in SCHEMA],
+                                ignore_override=True)
+        node.add_on_set_parameters_callback(self._validate)
+        node.add_post_set_parameters_callback(self._apply)
+
+    def _validate(self, parameters: list[Parameter]) -> SetParametersResult:
+        changed = {p.name: _plain(p.value) for p in parameters if p.name in SPECS}
+        if not changed:
+            return SetParametersResult(successful=True)
+        flat = dict(self.flat)
+        flat.update(changed)
+        try:
+            params = params_from_flat(flat)
+        except ParameterError as error:
+            return SetParametersResult(successful=False, reason=str(error))
+        self._pending = (params, flat)
+        return SetParametersResult(successful=True)
+
+    def _apply(self, parameters: list[Parameter]) -> None:
+        if self._pending is None:
+            return
+        params, flat = self._pending
+        self._pending = None
+        self.params = params
+        self.flat = {spec.name: _ros_value(spec, flat[spec.name]) for spec in SCHEMA}
+        names = ", ".join(p.name for p in parameters if p.name in SPECS)
+        self.node.get_logger().info(f"parameters changed: {names}")
+        if self.on_change is not None:
+            self.on_change(params)
+
+
+# ----------------------------------------------------------------------------- main
+class NodeStartupError(Exception):
+    """A node cannot start (bad parameter, unreadable bag); already logged by the node."""
+
+    railload_logged = True
+
+
+#: Exit code of a node that cannot start (invalid parameters, missing bag).
+EXIT_STARTUP = 2
+
+
+def spin(executor: Any, context: Any, *, until: Callable[[], bool] | None = None,
+         period: float = 0.1) -> None:
+    """Spin ``executor`` until the context shuts down or ``until()`` is True.
+
+    rclpy 7.1's ``EventsExecutor.spin()`` busy-waits and does not return on SIGTERM;
+    ``spin_once`` with a timeout does neither, so this loops over it.
+
+    Raises:
+        ExternalShutdownException: the context was shut down (SIGINT, SIGTERM).
+    """
+    while context.ok():
+        if until is not None and until():
+            return
+        executor.spin_once(timeout_sec=period)
+    raise ExternalShutdownException()
+
+
+def make_executor(context: Any) -> Any:
+    """The EventsExecutor of rclpy 7.1 (several times the rate of the others)."""
+    from rclpy.experimental import EventsExecutor
+    return EventsExecutor(context=context)
+
+
+def run_node(node_factory: Callable[..., Node], args: list[str] | None = None) -> int:
+    """The body of a node's ``main``: init, construct, spin, clean up; the exit code.
+
+    The node may define ``finished()`` (True when it is done, e.g. a replay at the end
+    of its bag) and ``exit_code`` (returned then).  SIGINT and SIGTERM end the spin
+    through rclpy's signal handlers (ExternalShutdownException): exit code 0.
+    Parameter and bag errors raised by the constructor give exit code 2.
+    """
+    try:
+        rclpy.init(args=args)
+    except Exception as error:  # noqa: BLE001 - e.g. an unparsable --params-file
+        message = " ".join(str(error).split()) or type(error).__name__
+        print(f"[FATAL] cannot initialize ROS: {message.splitlines()[0][:300]}",
+              file=sys.stderr)
+        return EXIT_STARTUP
+    node = None
+    code = 0
+    try:
+        node = node_factory()
+        executor = make_executor(node.context)
+        executor.add_node(node)
+        finished = getattr(node, "finished", None)
+        spin(executor, node.context, until=finished)
+        code = int(getattr(node, "exit_code", 0) or 0)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        code = int(getattr(node, "exit_code", 0) or 0) if node is not None else 0
+    except Exception as error:  # noqa: BLE001 - one line instead of a traceback
+        from railload_ros.bagio.errors import BagError
+        if not isinstance(error, (ParameterError, BagError, NodeStartupError)):
+            raise
+        if not getattr(error, "railload_logged", False):
+            rclpy.logging.get_logger("railload").fatal(str(error))
+        code = EXIT_STARTUP
+    finally:
+        if node is not None:
+            close = getattr(node, "close", None)
+            if close is not None:
+                close()
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return code

@@ -1,0 +1,181 @@
+"""The recorder behind ``railload record``: the suite's topics into a rosbag2 bag.
+
+Every topic is subscribed with ``raw=True`` and its CDR bytes go into the bag (bagio's
+``BagWriter.write_raw``) as they arrive, stamped with the receive time: rclpy's
+re-serialisation of some messages adds padding that rosbags rejects, the raw bytes are
+what was sent.  Topics of unknown type (``--topics`` beyond the suite's) are subscribed
+as soon as the ROS graph tells their type.  ``close()`` (called on SIGINT, SIGTERM, the
+end of ``--duration``) closes the bag, which writes its metadata: the bag is readable
+and holds every message received up to the stop.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from typing import Any, Sequence
+
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+from railload_ros.bagio.errors import BagError
+from railload_ros.bagio.messages import BOOL, FLUID_PRESSURE, JOINT_STATE, WRENCH_STAMPED
+from railload_ros.bagio.writer import BagWriter
+from railload_ros.core.names import PRESSURE_LINES, WHEELS, pressure_topic
+from railload_ros.nodes.common import DIAGNOSTICS_TOPIC, NodeStartupError
+from railload_ros.nodes.replay import message_class
+
+DIAGNOSTIC_ARRAY = "diagnostic_msgs/msg/DiagnosticArray"
+
+#: The suite's inputs: relative topic -> message type (recorded best effort).
+INPUT_TOPICS: dict[str, str] = {
+    "strokes": JOINT_STATE,
+    **{pressure_topic(line): FLUID_PRESSURE for line in PRESSURE_LINES},
+}
+
+#: The suite's outputs: topic -> message type.
+OUTPUT_TOPICS: dict[str, str] = {
+    "joint_states": JOINT_STATE,
+    "load/total": WRENCH_STAMPED,
+    "load/static": WRENCH_STAMPED,
+    "digging_force": WRENCH_STAMPED,
+    **{f"wheel/{wheel}/load": WRENCH_STAMPED for wheel in WHEELS},
+    **{f"wheel/{wheel}/static_load": WRENCH_STAMPED for wheel in WHEELS},
+    "lift_off": BOOL,
+    DIAGNOSTICS_TOPIC: DIAGNOSTIC_ARRAY,
+}
+
+#: The synthesizer's ground truth (recorded when asked for by --topics).
+TRUTH_TOPICS: dict[str, str] = {
+    "truth/joint_states": JOINT_STATE,
+    "truth/digging_force": WRENCH_STAMPED,
+    "truth/load/total": WRENCH_STAMPED,
+}
+
+KNOWN_TOPICS: dict[str, str] = {**INPUT_TOPICS, **OUTPUT_TOPICS, **TRUTH_TOPICS}
+
+#: Subscription queue depth: bursts of 100 Hz samples on twenty topics.
+RECORD_DEPTH = 1000
+
+
+def default_topics() -> list[str]:
+    """The inputs and outputs of the suite (no ground truth)."""
+    return [*INPUT_TOPICS, *OUTPUT_TOPICS]
+
+
+def _qos_of(topic: str) -> tuple[QoSProfile, str]:
+    """Subscription QoS and the offered profile kind to store in the bag."""
+    key = topic.lstrip("/")
+    if key == "lift_off":
+        return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
+                          reliability=ReliabilityPolicy.RELIABLE,
+                          durability=DurabilityPolicy.TRANSIENT_LOCAL), "latched"
+    if key in INPUT_TOPICS or topic not in KNOWN_TOPICS:
+        # Best effort matches every publisher (sensor drivers, bag_replay).
+        return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=RECORD_DEPTH,
+                          reliability=ReliabilityPolicy.BEST_EFFORT,
+                          durability=DurabilityPolicy.VOLATILE), (
+                              "sensor" if key in INPUT_TOPICS else "reliable")
+    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=RECORD_DEPTH,
+                      reliability=ReliabilityPolicy.RELIABLE,
+                      durability=DurabilityPolicy.VOLATILE), "reliable"
+
+
+class RecorderNode(Node):
+    """Records topics raw into a bag.
+
+    Args:
+        out: the rosbag2 folder to create (must not exist).
+        topics: topic names (relative ones resolve in the node's namespace).
+        storage: ``mcap`` or ``sqlite3``.
+        duration: stop after this many seconds (None: until stopped).
+        kwargs: for ``rclpy.node.Node`` (``namespace``, ``context``, ...).
+    """
+
+    def __init__(self, out: str, topics: Sequence[str] | None = None, *,
+                 storage: str = "mcap", duration: float | None = None,
+                 node_name: str = "railload_record", **kwargs: Any):
+        super().__init__(node_name, **kwargs)
+        self.out = out
+        self.duration = duration
+        self.requested = list(topics) if topics else default_topics()
+        self.counts: dict[str, int] = {}
+        self._subscriptions_by_topic: dict[str, Any] = {}
+        self._announced = False
+        self._closed = False
+        try:
+            self.writer = BagWriter(out, storage=storage)
+            self.writer.open()
+        except BagError as error:
+            self.get_logger().fatal(str(error))
+            self.destroy_node()
+            raise NodeStartupError(str(error)) from None
+        self.started = time.monotonic()
+        for topic in self.requested:
+            if topic in KNOWN_TOPICS:
+                self._subscribe(topic, KNOWN_TOPICS[topic])
+        self._discover()
+        self.create_timer(0.5, self._on_timer)
+        self.get_logger().info(f"recording {len(self.requested)} topics to '{out}' "
+                               f"({storage})")
+
+    # ------------------------------------------------------------------ subscriptions
+    def _subscribe(self, topic: str, msgtype: str) -> None:
+        qos, kind = _qos_of(topic)
+        name = self.resolve_topic_name(topic)
+        self.writer.add_topic(name, msgtype, kind)
+        self.counts[name] = 0
+        write = self.writer.write_raw
+        counts = self.counts
+
+        def record(raw: bytes, name: str = name) -> None:
+            if self._closed:
+                return
+            write(name, time.time_ns(), raw)
+            counts[name] += 1
+
+        self._subscriptions_by_topic[topic] = self.create_subscription(
+            message_class(msgtype), topic, record, qos, raw=True)
+
+    def _discover(self) -> None:
+        """Subscribe to requested topics of unknown type once the graph shows them."""
+        missing = [t for t in self.requested if t not in self._subscriptions_by_topic]
+        if not missing:
+            return
+        types = dict(self.get_topic_names_and_types())
+        for topic in missing:
+            found = types.get(self.resolve_topic_name(topic))
+            if found:
+                try:
+                    self._subscribe(topic, found[0])
+                except (BagError, ImportError, AttributeError, ValueError) as error:
+                    self.get_logger().warn(f"cannot record {topic}: {error}")
+                    self.requested.remove(topic)
+
+    def _on_timer(self) -> None:
+        self._discover()
+        if not self._announced and len(self._subscriptions_by_topic) == len(self.requested):
+            outputs = [s for t, s in self._subscriptions_by_topic.items()
+                       if t.lstrip("/") not in INPUT_TOPICS]
+            if all(s.get_publisher_count() > 0 for s in outputs):
+                self._announced = True
+                self.get_logger().info("recording: every output topic has a publisher")
+
+    # ------------------------------------------------------------------ running
+    def finished(self) -> bool:
+        """True after ``duration`` seconds."""
+        return self.duration is not None and time.monotonic() - self.started >= self.duration
+
+    def close(self) -> None:
+        """Close the bag (writes its metadata); idempotent."""
+        if self._closed:
+            return
+        self._closed = True
+        self.writer.close()
+        total = sum(self.counts.values())
+        busy = sum(1 for count in self.counts.values() if count)
+        summary = f"recorded {total} messages on {busy} topics to '{self.out}'"
+        if self.context.ok():
+            self.get_logger().info(summary)
+        else:  # after SIGINT/SIGTERM the logger can no longer reach /rosout
+            print(f"[railload_record] {summary}", file=sys.stderr)

@@ -1,0 +1,263 @@
+"""bag_replay: play a rosbag2 recording (MCAP or sqlite3) into the live suite.
+
+Parameters:
+    ``bag_path`` (string, required): the rosbag2 folder.
+    ``rate`` (double, 1.0): playback speed, 1 = as recorded.
+    ``loop`` (bool, false): start again at the end (the node then runs until stopped).
+    ``start_offset`` (double, 0.0 s): skip this much of the beginning of the bag.
+    ``wait_for_subscribers`` (double, 5.0 s): before playing, wait up to this long until
+        every recorded sensor topic (``strokes``, ``pressure/*``) has ``min_subscribers``
+        subscribers (discovery of a process started at the same time takes seconds);
+        0 = start at once.
+    ``min_subscribers`` (int, 1): how many subscribers each sensor topic must have.
+    ``play_truth`` (bool, false): also publish the synthesizer's ``truth/...`` topics.
+
+Every other recorded topic is published as the bytes recorded (the header stamps as
+recorded) with the recorded timing (receive times, divided by ``rate``) and the recorded
+QoS (the bag's offered_qos_profiles; without them sensor topics are best effort and
+the others reliable).  Topic names are made relative (the leading ``/`` is dropped), so
+``--ros-args -r __ns:=/excavator_7`` plays ``/strokes`` as ``/excavator_7/strokes``.
+
+The node exits 0 at the end of the bag (unless looping), and with code 2 after one line
+of error when the bag is missing, not a bag or damaged.
+"""
+
+from __future__ import annotations
+
+import importlib
+import threading
+import time
+from typing import Any
+
+from rcl_interfaces.msg import (
+    FloatingPointRange,
+    IntegerRange,
+    ParameterDescriptor,
+    ParameterType,
+)
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+from railload_ros.bagio.errors import BagError
+from railload_ros.bagio.reader import bag_info, iter_raw, replay_qos, topic_qos
+from railload_ros.nodes.common import EXIT_STARTUP, NodeStartupError, run_node
+
+#: After the last message, keep the publishers this long so reliable readers get it all.
+LINGER = 0.5
+
+
+def is_sensor_topic(name: str) -> bool:
+    """``strokes`` and ``pressure/<line>`` (under any namespace prefix)."""
+    key = name.lstrip("/")
+    return (key == "strokes" or key.endswith("/strokes") or key.startswith("pressure/")
+            or "/pressure/" in key)
+
+
+def is_truth_topic(name: str) -> bool:
+    """The synthesizer's ground truth, ``truth/...`` (under any namespace prefix)."""
+    key = name.lstrip("/")
+    return key.startswith("truth/") or "/truth/" in key
+
+
+def message_class(msgtype: str) -> Any:
+    """The rclpy message class of ``pkg/msg/Type``."""
+    package, kind, name = msgtype.split("/")
+    return getattr(importlib.import_module(f"{package}.{kind}"), name)
+
+
+def publisher_qos(name: str, connections) -> QoSProfile:
+    """The QoS to play a recorded topic with (see the module docstring)."""
+    profiles = [q for conn in connections for q in topic_qos(conn)]
+    if profiles:
+        choice = replay_qos(list(connections))
+        reliability = (ReliabilityPolicy.BEST_EFFORT if choice.reliability == "best_effort"
+                       else ReliabilityPolicy.RELIABLE)
+        durability = (DurabilityPolicy.TRANSIENT_LOCAL
+                      if choice.durability == "transient_local" else DurabilityPolicy.VOLATILE)
+        depth = choice.depth
+    else:
+        reliability = (ReliabilityPolicy.BEST_EFFORT if is_sensor_topic(name)
+                       else ReliabilityPolicy.RELIABLE)
+        durability = DurabilityPolicy.VOLATILE
+        depth = 10
+    if durability == DurabilityPolicy.VOLATILE:
+        depth = max(depth, 100)  # a local queue only: bursts must not drop messages
+    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=depth, reliability=reliability,
+                      durability=durability)
+
+
+class BagReplayNode(Node):
+    """Replays a bag from a thread of its own; ``finished()`` tells ``run_node`` to end."""
+
+    def __init__(self, node_name: str = "bag_replay", *, autostart: bool = True, **kwargs):
+        super().__init__(node_name, **kwargs)
+        self.exit_code = 0
+        self._done = threading.Event()
+        self._stop = threading.Event()
+        self.published = 0
+        try:
+            self._declare()
+            self._open()
+        except Exception:
+            self.destroy_node()
+            raise
+        self._thread = threading.Thread(target=self._run, name="bag_replay", daemon=True)
+        if autostart:
+            self.start()
+
+    # ------------------------------------------------------------------ setup
+    def _declare(self) -> None:
+        def descriptor(text: str, kind: int, *, low=None, high=None, integer=False):
+            d = ParameterDescriptor(description=text, type=kind, read_only=True)
+            if low is not None and integer:
+                d.integer_range = [IntegerRange(from_value=low, to_value=high, step=1)]
+            elif low is not None:
+                d.floating_point_range = [FloatingPointRange(from_value=low, to_value=high,
+                                                             step=0.0)]
+            return d
+
+        self.declare_parameter("bag_path", "", descriptor(
+            "rosbag2 folder to play (MCAP or sqlite3)", ParameterType.PARAMETER_STRING))
+        self.declare_parameter("rate", 1.0, descriptor(
+            "playback speed [-], 1 = as recorded", ParameterType.PARAMETER_DOUBLE,
+            low=0.01, high=100.0))
+        self.declare_parameter("loop", False, descriptor(
+            "start again at the end of the bag", ParameterType.PARAMETER_BOOL))
+        self.declare_parameter("start_offset", 0.0, descriptor(
+            "skip this much of the beginning of the bag [s]", ParameterType.PARAMETER_DOUBLE,
+            low=0.0, high=1e9))
+        self.declare_parameter("wait_for_subscribers", 5.0, descriptor(
+            "wait up to this long for subscribers of every sensor topic [s]; 0 = do not wait",
+            ParameterType.PARAMETER_DOUBLE, low=0.0, high=3600.0))
+        self.declare_parameter("min_subscribers", 1, descriptor(
+            "subscribers each sensor topic must have before playing [-]",
+            ParameterType.PARAMETER_INTEGER, low=1, high=100, integer=True))
+        self.declare_parameter("play_truth", False, descriptor(
+            "also publish the synthesizer's truth/... topics", ParameterType.PARAMETER_BOOL))
+        get = self.get_parameter
+        self.bag_path = get("bag_path").value
+        self.rate = float(get("rate").value)
+        self.loop = bool(get("loop").value)
+        self.start_offset = float(get("start_offset").value)
+        self.wait_for_subscribers = float(get("wait_for_subscribers").value)
+        self.min_subscribers = int(get("min_subscribers").value)
+        self.play_truth = bool(get("play_truth").value)
+
+    def _fail(self, message: str) -> None:
+        self.get_logger().fatal(message)
+        raise NodeStartupError(message)
+
+    def _open(self) -> None:
+        if not self.bag_path:
+            self._fail("parameter 'bag_path' is not set: the rosbag2 folder to play")
+        try:
+            info = bag_info(self.bag_path)
+        except BagError as error:
+            self._fail(str(error))
+        self.info = info
+        self.publishers_by_topic: dict[str, Any] = {}
+        self.sensor_publishers = []
+        for name, topic in sorted(info.topics.items()):
+            if is_truth_topic(name) and not self.play_truth:
+                continue
+            try:
+                kind = message_class(topic.msgtype)
+            except (ImportError, AttributeError, ValueError):
+                self.get_logger().warn(f"skipping {name}: unknown message type {topic.msgtype}")
+                continue
+            publisher = self.create_publisher(kind, name.lstrip("/"),
+                                              publisher_qos(name, topic.connections))
+            self.publishers_by_topic[name] = publisher
+            if is_sensor_topic(name):
+                self.sensor_publishers.append(publisher)
+        if not self.publishers_by_topic:
+            self._fail(f"bag '{self.bag_path}' has no topic to play")
+        self.start_ns = info.start_ns + int(round(self.start_offset * 1e9))
+        self.get_logger().info(
+            f"bag '{self.bag_path}' ({info.storage}, {info.message_count} messages, "
+            f"{info.duration:.2f} s): playing {len(self.publishers_by_topic)} topics at "
+            f"rate {self.rate:g}{', looping' if self.loop else ''}")
+
+    # ------------------------------------------------------------------ running
+    def start(self) -> None:
+        """Start playing (in a thread)."""
+        self._thread.start()
+
+    def finished(self) -> bool:
+        """Whether the replay is over (end of the bag, or an error)."""
+        return self._done.is_set()
+
+    def close(self) -> None:
+        """Stop playing and wait for the thread."""
+        self._stop.set()
+        if self._thread.is_alive():
+            self._thread.join(timeout=5.0)
+
+    def _run(self) -> None:
+        try:
+            self._wait_for_subscribers()
+            while not self._stop.is_set():
+                self._play_once()
+                if not self.loop:
+                    break
+            if not self._stop.is_set():
+                self.get_logger().info(f"end of the bag: {self.published} messages published")
+                self._stop.wait(LINGER)
+        except BagError as error:
+            self.get_logger().error(str(error))
+            self.exit_code = EXIT_STARTUP
+        except Exception as error:  # noqa: BLE001 - the node must end, with a reason
+            if not self._stop.is_set():
+                self.get_logger().error(f"replay failed: {type(error).__name__}: {error}")
+                self.exit_code = 1
+        finally:
+            self._done.set()
+            # Wake the executor so that run_node sees finished() at once.
+            try:
+                if self.context.ok():
+                    self.executor.wake()
+            except Exception:  # noqa: BLE001 - no executor (in-process use), or shut down
+                pass
+
+    def _wait_for_subscribers(self) -> None:
+        if self.wait_for_subscribers <= 0 or not self.sensor_publishers:
+            return
+        deadline = time.monotonic() + self.wait_for_subscribers
+        while not self._stop.is_set():
+            missing = [p.topic_name for p in self.sensor_publishers
+                       if p.get_subscription_count() < self.min_subscribers]
+            if not missing:
+                return
+            if time.monotonic() >= deadline:
+                self.get_logger().warn(
+                    f"playing without waiting longer: {len(missing)} sensor topics have "
+                    f"fewer than {self.min_subscribers} subscribers ({', '.join(missing[:3])}"
+                    f"{', ...' if len(missing) > 3 else ''})")
+                return
+            self._stop.wait(0.05)
+
+    def _play_once(self) -> None:
+        origin_ns = None
+        origin_wall = time.monotonic()
+        publishers = self.publishers_by_topic
+        for message in iter_raw(self.bag_path, list(publishers), start_ns=self.start_ns):
+            if self._stop.is_set():
+                return
+            if origin_ns is None:
+                origin_ns = message.timestamp_ns
+            due = origin_wall + (message.timestamp_ns - origin_ns) * 1e-9 / self.rate
+            delay = due - time.monotonic()
+            if delay > 0.0 and self._stop.wait(delay):
+                return
+            publishers[message.topic].publish(message.raw)
+            self.published += 1
+
+
+def main(args: list[str] | None = None) -> int:
+    """Entry point of ``ros2 run railload_ros bag_replay --ros-args -p bag_path:=BAG``."""
+    return run_node(BagReplayNode, args)
+
+
+if __name__ == "__main__":
+    import sys
+    sys.exit(main())

@@ -1,0 +1,296 @@
+"""wheel_load_node: load/total + load/static -> wheel loads and the lift-off alarm (stage 3).
+
+Subscribed (reliable): ``load/total`` and ``load/static`` (geometry_msgs/WrenchStamped
+in ``track_center``), paired by identical header stamp.
+Published, per pair, with its stamp:
+    ``wheel/<a|b|c|d>/load`` (WrenchStamped, frame ``wheel_<x>``, torque zero): the
+    force the wheel exerts on its rail (fx, fy, -Q) from the total load;
+    ``wheel/<x>/static_load``: the same from the static load.
+    NaN while the load is unknown.
+``lift_off`` (std_msgs/Bool, reliable, transient local): True at start, then on every
+change of the fail-safe alarm (core.alarm): raised while a wheel is at or below
+``alarm.min_wheel_load``, while tipping, and while the load is unknown (invalid input,
+filters not primed, or no input for ``ingest.input_timeout``: the watchdog); cleared
+after ``alarm.clear_delay`` s above the limit + ``alarm.hysteresis``.
+``/diagnostics`` (diagnostic_msgs/DiagnosticArray) at 1 Hz and at once on every alarm
+change: one status per wheel (``railload: wheel A`` ...; Q, Y, Y/Q, dQ/Q, margin;
+OK, WARN below ``alarm.warn_fraction`` of the nominal wheel load, ERROR at or below the
+limit or tipping, STALE while unknown) and one for this node (input age, message rate,
+alarm state and reason).  Its header stamp is the stamp of the latest sample.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from diagnostic_msgs.msg import DiagnosticArray
+from geometry_msgs.msg import WrenchStamped
+from rclpy.node import Node
+from std_msgs.msg import Bool
+
+from railload_ros.core import alarm as alarm_rule
+from railload_ros.core.alarm import AlarmLimits, AlarmState
+from railload_ros.core.chain import WheelModel, WheelResult, alarm_reason_of
+from railload_ros.core.names import WHEELS, wheel_frame
+from railload_ros.core.params import MachineParams
+from railload_ros.core.xp import SCALAR
+from railload_ros.nodes.common import (
+    DIAGNOSTICS_TOPIC,
+    ERROR,
+    NAN3,
+    OK,
+    STALE,
+    WARN,
+    MachineParameters,
+    RateMeter,
+    all_finite,
+    diagnostic_status,
+    latched_qos,
+    output_qos,
+    run_node,
+    stamp_key,
+    stamp_seconds,
+    status_prefix,
+    wrench_msg,
+    wrench_vectors,
+)
+
+#: Why the load is unknown when the loads arrive as NaN.
+UNKNOWN_INPUT = "invalid input or rate filter not primed"
+#: Largest number of unpaired stamps kept per topic.
+_MAX_UNPAIRED = 200
+
+
+@dataclass
+class Sample:
+    """The outcome of the latest sample (for /diagnostics)."""
+
+    stamp: object
+    known: bool
+    wheels: WheelResult | None
+    reason: str
+
+
+def wheel_level(params: MachineParams, q: float, tipping: bool) -> tuple[bytes, str]:
+    """Diagnostic level and message of one wheel with vertical load ``q`` [N]."""
+    if not q > params.min_wheel_load:
+        return ERROR, f"lift-off: Q = {q / 1e3:.2f} kN at or below the limit"
+    if tipping:
+        return ERROR, "tipping: centre of pressure outside the support rectangle"
+    if q < params.warn_fraction * params.nominal_wheel_load:
+        return WARN, f"low: Q = {q / 1e3:.2f} kN"
+    return OK, f"Q = {q / 1e3:.2f} kN"
+
+
+class WheelLoadNode(Node):
+    """Wheel loads, the lift-off alarm and /diagnostics; see the module docstring."""
+
+    def __init__(self, node_name: str = "wheel_load_node", **kwargs):
+        super().__init__(node_name, **kwargs)
+        try:
+            self.machine = MachineParameters(self, on_change=self._configure)
+        except Exception:
+            self.destroy_node()
+            raise
+        self.alarm = AlarmState(AlarmLimits.from_params(self.params))
+        self._configure(self.params)
+        self._totals: dict[tuple[int, int], WrenchStamped] = {}
+        self._statics: dict[tuple[int, int], WrenchStamped] = {}
+        self.meter = RateMeter()
+        self.sample_count = 0
+        self.unknown_count = 0
+        self.latest: Sample | None = None
+        self.alarm_reason = f"{alarm_rule.REASON_UNKNOWN}: no input yet"
+        self.stale = True
+        self.published_alarm: bool | None = None
+
+        qos = output_qos()
+        self.load_publishers = [self.create_publisher(WrenchStamped, f"wheel/{wheel}/load", qos)
+                                for wheel in WHEELS]
+        self.static_publishers = [
+            self.create_publisher(WrenchStamped, f"wheel/{wheel}/static_load", qos)
+            for wheel in WHEELS]
+        self.lift_off_publisher = self.create_publisher(Bool, "lift_off", latched_qos())
+        self.diagnostics_publisher = self.create_publisher(DiagnosticArray, DIAGNOSTICS_TOPIC,
+                                                           output_qos(10))
+        self.create_subscription(WrenchStamped, "load/total", self._on_total, qos)
+        self.create_subscription(WrenchStamped, "load/static", self._on_static, qos)
+        self._publish_alarm()
+        self.watchdog = None
+        self._start_watchdog()
+        self.create_timer(1.0, self.publish_diagnostics)
+        self.get_logger().info("wheel_load_node ready: load/total + load/static -> "
+                               "wheel/*/load, lift_off (raised until the load is known)")
+
+    # ------------------------------------------------------------------ parameters
+    @property
+    def params(self) -> MachineParams:
+        """The current machine parameters."""
+        return self.machine.params
+
+    def _configure(self, params: MachineParams) -> None:
+        self.model = WheelModel(params)
+        self.alarm.limits = self.model.limits
+        if getattr(self, "watchdog", None) is not None:
+            self._start_watchdog()
+
+    def _start_watchdog(self) -> None:
+        if self.watchdog is not None:
+            self.destroy_timer(self.watchdog)
+        self.watchdog = self.create_timer(self.params.input_timeout / 4.0, self._on_watchdog)
+
+    # ------------------------------------------------------------------ inputs
+    def _on_total(self, msg: WrenchStamped) -> None:
+        key = stamp_key(msg.header.stamp)
+        static = self._statics.pop(key, None)
+        if static is None:
+            self._keep(self._totals, key, msg)
+        else:
+            self._process(msg, static)
+
+    def _on_static(self, msg: WrenchStamped) -> None:
+        key = stamp_key(msg.header.stamp)
+        total = self._totals.pop(key, None)
+        if total is None:
+            self._keep(self._statics, key, msg)
+        else:
+            self._process(total, msg)
+
+    @staticmethod
+    def _keep(store: dict, key: tuple[int, int], msg: WrenchStamped) -> None:
+        store[key] = msg
+        while len(store) > _MAX_UNPAIRED:
+            del store[next(iter(store))]
+
+    # ------------------------------------------------------------------ one sample
+    def _process(self, total: WrenchStamped, static: WrenchStamped) -> None:
+        self.meter.tick()
+        self.sample_count += 1
+        stamp = total.header.stamp
+        force, moment = wrench_vectors(total)
+        static_force, static_moment = wrench_vectors(static)
+        known = all_finite(force, moment, static_force, static_moment)
+        wheels = None
+        if known:
+            wheels = self.model.evaluate(force, moment, static_force, static_moment, SCALAR)
+            known = wheels.min_q == wheels.min_q
+        if not known:
+            self.unknown_count += 1
+        min_q = wheels.min_q if known else math.nan
+        tipping = wheels.tipping if known else True
+        bad, good = alarm_rule.conditions(self.alarm.limits, min_q, tipping, known)
+        was_raised = self.alarm.raised
+        raised = self.alarm.update(stamp_seconds(stamp), bad, good)
+        reason = alarm_reason_of(self.alarm.limits, "" if known else UNKNOWN_INPUT, known,
+                                 wheels, raised)
+        self.alarm_reason = reason
+        self.stale = False
+        self.latest = Sample(stamp, known, wheels, reason)
+
+        for k in range(4):
+            if known:
+                self.load_publishers[k].publish(
+                    wrench_msg(stamp, wheel_frame(WHEELS[k]), wheels.force[k]))
+                self.static_publishers[k].publish(
+                    wrench_msg(stamp, wheel_frame(WHEELS[k]), wheels.static_force[k]))
+            else:
+                self.load_publishers[k].publish(wrench_msg(stamp, wheel_frame(WHEELS[k]), NAN3))
+                self.static_publishers[k].publish(
+                    wrench_msg(stamp, wheel_frame(WHEELS[k]), NAN3))
+        if raised != was_raised or raised != self.published_alarm:
+            self._log_alarm(raised, stamp_seconds(stamp), reason, min_q)
+            self._publish_alarm()
+            self.publish_diagnostics()
+
+    def _log_alarm(self, raised: bool, stamp: float, reason: str, min_q: float) -> None:
+        shown = f"{min_q / 1e3:.2f} kN" if math.isfinite(min_q) else "unknown"
+        if raised:
+            self.get_logger().warn(f"LIFT-OFF ALARM raised at t = {stamp:.3f} s: {reason} "
+                                   f"(min Q = {shown})")
+        else:
+            self.get_logger().info(f"lift-off alarm cleared at t = {stamp:.3f} s: {reason} "
+                                   f"(min Q = {shown})")
+
+    def _publish_alarm(self) -> None:
+        self.published_alarm = self.alarm.raised
+        self.lift_off_publisher.publish(Bool(data=self.alarm.raised))
+
+    # ------------------------------------------------------------------ watchdog
+    def _on_watchdog(self) -> None:
+        age = self.meter.age()
+        if self.stale or age <= self.params.input_timeout:
+            return
+        self.stale = True
+        self.alarm.reset()
+        self.alarm_reason = f"{alarm_rule.REASON_UNKNOWN}: no input for {age:.2f} s"
+        if self.published_alarm is not True:
+            self.get_logger().warn(f"LIFT-OFF ALARM raised: {self.alarm_reason}")
+            self._publish_alarm()
+        else:
+            self.get_logger().info(f"input stale: {self.alarm_reason}")
+        self.publish_diagnostics()
+
+    # ------------------------------------------------------------------ diagnostics
+    def diagnostic_array(self) -> DiagnosticArray:
+        """The statuses of the four wheels and of this node, as published."""
+        p = self.params
+        prefix = status_prefix(self)
+        hardware = self.get_fully_qualified_name()
+        sample = self.latest
+        known = sample is not None and sample.known and not self.stale
+        statuses = []
+        for k, wheel in enumerate(WHEELS):
+            name = f"{prefix}: wheel {wheel.upper()}"
+            if known:
+                w = sample.wheels
+                level, message = wheel_level(p, w.q[k], w.tipping)
+                values = {"Q [N]": w.q[k], "Y [N]": w.y[k], "Y/Q": w.y_over_q[k],
+                          "dQ/Q": w.unloading[k], "static Q [N]": w.static_q[k],
+                          "stability margin [m]": w.margin,
+                          "Nadal limit Y/Q": self.model.nadal}
+            else:
+                level, message = STALE, "load unknown"
+                values = {"Q [N]": "nan", "Y [N]": "nan", "Y/Q": "nan", "dQ/Q": "nan",
+                          "stability margin [m]": "nan"}
+            statuses.append(diagnostic_status(name, level, message, hardware, values))
+        age = self.meter.age()
+        if not known:
+            level = STALE
+        elif not self.alarm.raised:
+            level = OK
+        elif self.alarm_reason == alarm_rule.REASON_RECOVERING:
+            level = WARN
+        else:
+            level = ERROR
+        state = "LIFT-OFF ALARM" if self.alarm.raised else "clear"
+        values = {
+            "input age [s]": age if math.isfinite(age) else "inf",
+            "message rate [Hz]": self.meter.rate(),
+            "alarm": self.alarm.raised,
+            "reason": self.alarm_reason,
+            "min Q [N]": (sample.wheels.min_q if known else "nan"),
+            "samples": self.sample_count,
+            "unknown samples": self.unknown_count,
+        }
+        statuses.append(diagnostic_status(f"{prefix}: wheel_load_node", level,
+                                          f"{state}: {self.alarm_reason}", hardware, values))
+        array = DiagnosticArray()
+        array.header.stamp = (sample.stamp if sample is not None
+                              else self.get_clock().now().to_msg())
+        array.status = statuses
+        return array
+
+    def publish_diagnostics(self) -> None:
+        """Publish :meth:`diagnostic_array`."""
+        self.diagnostics_publisher.publish(self.diagnostic_array())
+
+
+def main(args: list[str] | None = None) -> int:
+    """Entry point of ``ros2 run railload_ros wheel_load_node``."""
+    return run_node(WheelLoadNode, args)
+
+
+if __name__ == "__main__":
+    import sys
+    sys.exit(main())
