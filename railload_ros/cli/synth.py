@@ -1,0 +1,109 @@
+"""``railload synth``: write a bag of what the 17 t machine's sensors record during a task.
+
+The task is synthesized (railload_ros.synth), not measured: a prescribed C2-smooth
+joint motion and a soil-resistance model go through the inverse dynamics and the
+hydraulics to strokes and line pressures, with transducer noise, quantisation and
+clock jitter; the ground truth is recorded next to them (truth/joint_states,
+truth/digging_force, truth/load/total).
+"""
+
+from __future__ import annotations
+
+import argparse
+import shutil
+import sys
+import time
+from pathlib import Path
+
+from railload_ros.cli.main import CommandError
+
+EXAMPLES = """\
+examples:
+  railload synth --out /tmp/paper_cycle
+      the paper's task: one 25 s cycle at 100 Hz, MCAP, seed 0
+  railload synth --out bags/safe_cycle --scenario safe --seed 0
+      the same kind of work done gently (the alarm never fires)
+  railload synth --out /tmp/bench --rate 1000 --cycles 4 --storage sqlite3
+      a 100 s, 1 kHz recording for benchmarks
+  railload synth --out /tmp/other --params my_machine.yaml --seed 7
+
+scenarios:
+  paper  digging 1.5 m below the rail that nearly tips the machine about the right
+         rail (t = 2.5 s), abrupt lift (6 s), swing to 33 deg with an abrupt stop
+         (14.5 s), unloading from about 4 m, return to the next digging plane
+  safe   shallow digging with a moderate soil force, smaller bites, slow swing
+
+The bag holds /strokes, /pressure/<line> (8 lines; sensor-data QoS) and the ground
+truth /truth/joint_states, /truth/digging_force, /truth/load/total (reliable).
+The same arguments always give the same message payloads."""
+
+#: Bags with more samples than this report their progress every 10 %.
+PROGRESS_SAMPLES = 20_000
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Options of ``railload synth``."""
+    from railload_ros.synth import SCENARIOS
+
+    parser.add_argument("--out", required=True, metavar="PATH",
+                        help="rosbag2 folder to create (must not exist)")
+    parser.add_argument("--scenario", default="paper", choices=sorted(SCENARIOS),
+                        help="the task (default: paper)")
+    parser.add_argument("--rate", type=float, default=100.0, metavar="HZ",
+                        help="sampling rate of every sensor (default: 100 Hz)")
+    parser.add_argument("--cycles", type=int, default=1, metavar="N",
+                        help="number of 25 s cycles back to back (default: 1)")
+    parser.add_argument("--seed", type=int, default=0, metavar="S",
+                        help="seed of the sensor noise, jitter and delays (default: 0)")
+    parser.add_argument("--storage", default="mcap", choices=("mcap", "sqlite3"),
+                        help="rosbag2 storage (default: mcap)")
+    parser.add_argument("--params", default=None, metavar="FILE",
+                        help="machine parameter file (default: config/excavator_17t.yaml)")
+
+
+def run(args: argparse.Namespace) -> int:
+    """Synthesize and write the bag; one line of summary on stdout."""
+    from railload_ros.core.params import load_params
+    from railload_ros.synth import message_count, synthesize, SynthesisError, write_bag
+
+    out = Path(args.out)
+    if out.exists() or out.is_symlink():
+        raise CommandError(f"'{out}' exists already; not overwriting it")
+    if not out.parent.is_dir():
+        raise CommandError(f"'{out.parent}' is not a folder")
+    params = load_params(args.params)
+    began = time.monotonic()
+    try:
+        synthesis = synthesize(params, scenario=args.scenario, rate=args.rate,
+                               cycles=args.cycles, seed=args.seed)
+    except SynthesisError as error:
+        raise CommandError(str(error)) from None
+    report = _progress_printer(synthesis.count)
+    try:
+        written = write_bag(synthesis, out, storage=args.storage, progress=report)
+    except BaseException:
+        if out.is_dir():  # the folder did not exist before: remove the broken bag
+            shutil.rmtree(out, ignore_errors=True)
+        raise
+    assert written == message_count(synthesis)
+    seconds = time.monotonic() - began
+    print(f"railload synth: wrote {out} ({args.storage}): scenario {args.scenario}, "
+          f"{synthesis.cycles} cycle(s), {synthesis.count} samples at {synthesis.rate:g} Hz, "
+          f"{written} messages, seed {args.seed}, in {seconds:.1f} s")
+    return 0
+
+
+def _progress_printer(total: int):
+    """Report every 10 % of a big bag on stderr (nothing for small ones)."""
+    if total <= PROGRESS_SAMPLES:
+        return None
+    state = {"next": 10}
+
+    def report(done: int, count: int) -> None:
+        percent = 100 * done // count
+        while percent >= state["next"] and state["next"] <= 100:
+            print(f"railload synth: {state['next']} % ({done} of {count} samples)",
+                  file=sys.stderr, flush=True)
+            state["next"] += 10
+
+    return report

@@ -1,0 +1,116 @@
+"""A :class:`~railload_ros.synth.synthesize.Synthesis` as a rosbag2 bag.
+
+Topics (stored with absolute names, as ``ros2 bag record`` stores them in the root
+namespace; the bagio reader accepts them with or without a namespace):
+
+======================  ===============================  ===========  ======================
+topic                   type                             QoS          content
+======================  ===============================  ===========  ======================
+/strokes                sensor_msgs/msg/JointState       sensor data  STROKE_NAMES, position
+/pressure/<line>        sensor_msgs/msg/FluidPressure    sensor data  Pa, 8 lines
+/truth/joint_states     sensor_msgs/msg/JointState       reliable     theta, rate, torque
+/truth/digging_force    geometry_msgs/msg/WrenchStamped  reliable     W (track_center)
+/truth/load/total       geometry_msgs/msg/WrenchStamped  reliable     F_I, M_I about O
+======================  ===============================  ===========  ======================
+
+Every message of a sample carries the sample's header stamp; the bag time of a
+message is its receive time (stamp plus transport delay; the truth arrives with the
+strokes).  The messages are encoded in bulk (``bagio.cdr``) and written in chunks in
+bag-time order.
+"""
+
+from __future__ import annotations
+
+from os import PathLike
+from typing import Callable, Literal
+
+from railload_ros.bagio.writer import (
+    BagWriter,
+    FLUID_PRESSURE,
+    fluid_pressure_batch,
+    JOINT_STATE,
+    joint_state_batch,
+    WRENCH_STAMPED,
+    wrench_batch,
+)
+from railload_ros.core.names import (
+    JOINT_NAMES,
+    PRESSURE_LINES,
+    pressure_topic,
+    STROKE_NAMES,
+    TRACK_FRAME,
+)
+from railload_ros.synth.synthesize import Synthesis
+
+STROKES_TOPIC = "strokes"
+TRUTH_JOINT_STATES_TOPIC = "truth/joint_states"
+TRUTH_DIGGING_FORCE_TOPIC = "truth/digging_force"
+TRUTH_LOAD_TOTAL_TOPIC = "truth/load/total"
+
+#: Every topic of a synthesized bag: (relative name, message type, QoS kind).
+TOPICS: tuple[tuple[str, str, str], ...] = (
+    (STROKES_TOPIC, JOINT_STATE, "sensor"),
+    *((pressure_topic(line), FLUID_PRESSURE, "sensor") for line in PRESSURE_LINES),
+    (TRUTH_JOINT_STATES_TOPIC, JOINT_STATE, "reliable"),
+    (TRUTH_DIGGING_FORCE_TOPIC, WRENCH_STAMPED, "reliable"),
+    (TRUTH_LOAD_TOTAL_TOPIC, WRENCH_STAMPED, "reliable"),
+)
+
+#: Most samples encoded and written at a time (a twentieth of the bag if that is less).
+CHUNK_SAMPLES = 10_000
+
+Progress = Callable[[int, int], None]
+
+
+def write_bag(synthesis: Synthesis, path: str | PathLike[str], *,
+              storage: Literal["mcap", "sqlite3"] = "mcap",
+              progress: Progress | None = None) -> int:
+    """Write a synthesized recording to a new rosbag2 folder.
+
+    Args:
+        synthesis: the recording.
+        path: the bag folder to create (must not exist).
+        storage: ``mcap`` or ``sqlite3``.
+        progress: called as ``progress(samples_done, samples_total)`` after each chunk.
+
+    Returns:
+        The number of messages written.
+
+    Raises:
+        BagError: the bag cannot be created or written (e.g. ``path`` exists).
+    """
+    s = synthesis
+    truth = s.truth
+    count = s.count
+    written = 0
+    variance = s.sensors.pressure_noise ** 2 if s.noise else 0.0
+    with BagWriter(path, storage=storage) as bag:
+        for topic, msgtype, qos in TOPICS:
+            bag.add_topic(topic, msgtype, qos)
+        step = max(1, min(CHUNK_SAMPLES, -(-count // 20)))
+        for begin in range(0, count, step):
+            rows = slice(begin, min(begin + step, count))
+            stamps = s.stamps[rows]
+            recv = s.stroke_recv_ns[rows]
+            batches = [joint_state_batch(STROKES_TOPIC, stamps, STROKE_NAMES,
+                                         s.strokes[rows], recv_ns=recv)]
+            for column, line in enumerate(PRESSURE_LINES):
+                batches.append(fluid_pressure_batch(
+                    pressure_topic(line), stamps, s.pressures[rows, column],
+                    variance=variance, recv_ns=s.pressure_recv_ns[rows, column]))
+            batches.append(joint_state_batch(
+                TRUTH_JOINT_STATES_TOPIC, stamps, JOINT_NAMES, truth.theta[rows],
+                velocity=truth.rate[rows], effort=truth.torque[rows], recv_ns=recv))
+            batches.append(wrench_batch(TRUTH_DIGGING_FORCE_TOPIC, stamps, TRACK_FRAME,
+                                        truth.digging_force[rows], recv_ns=recv))
+            batches.append(wrench_batch(TRUTH_LOAD_TOTAL_TOPIC, stamps, TRACK_FRAME,
+                                        truth.force[rows], truth.moment[rows], recv_ns=recv))
+            written += bag.write_batches(*batches)
+            if progress is not None:
+                progress(rows.stop, count)
+    return written
+
+
+def message_count(synthesis: Synthesis) -> int:
+    """Messages :func:`write_bag` writes for a recording."""
+    return synthesis.count * len(TOPICS)

@@ -1,0 +1,193 @@
+"""The manipulation tasks: key poses, swing timing, soil resistance and payload.
+
+A task (paper section 3-4) is one cycle of ``period`` seconds, repeated back to back:
+
+* digging in the plane theta2 = dig plane (the cutting edge follows :class:`ArmKey`
+  targets down into the cut and back, while the soil pushes on the bucket,
+  :class:`SoilKey`);
+* an abrupt lift of the loaded bucket out of the channel (a short quintic ramp of the
+  boom, given as a joint-space :class:`ArmKey`);
+* a swing with abrupt start and stop to the unloading plane while the arm rises to
+  the unloading height, the material (``bucket.capacity * bucket.material_density``)
+  carried from the end of digging to unloading;
+* unloading (opening the bucket; the material leaves over ``dump``);
+* the return swing to the next digging plane and lowering the bucket into the soil.
+
+Times are seconds from the start of the cycle, angles of key poses in degrees (the
+only non-SI values, for legibility; converted on use).  The soil resistance is given
+in the rotating plane basis: ``along`` = outward along d (the soil resisting the
+bucket being pulled towards the machine pushes it outwards, > 0), ``up`` = +z,
+``across`` = e = z x d.
+
+``paper`` nearly tips the machine about the right rail at ``tip_time``: the upward
+soil force of that key is calibrated so that the smaller of the four-point loads Q_a,
+Q_c (paper eq. 13-14) is ``tip_fraction`` of a quarter of the machine's weight.
+``safe`` does the same kind of work gently.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+
+@dataclass(frozen=True)
+class ArmKey:
+    """A key pose of the arm at time ``t`` [s]: joint angles theta3, theta4, theta5 [deg]
+    (``delta`` True: added to the previous key's), and optionally the joint rates at the
+    key [deg/s] (None entries: automatic, monotone; see :mod:`.trajectory`)."""
+
+    t: float
+    boom: float
+    stick: float
+    bucket: float
+    delta: bool = False
+    rates: tuple[float | None, float | None, float | None] | None = None
+
+
+@dataclass(frozen=True)
+class SoilKey:
+    """Soil resistance on the bucket at a time [s]: components [N] in (d, e, z)."""
+
+    t: float
+    along: float
+    up: float
+    across: float = 0.0
+
+
+@dataclass(frozen=True)
+class Swing:
+    """A swing from rest to rest: start, stop [s]; acceleration and braking ramps [s];
+    optionally the swing rate reached by the first ramp and left by the last [deg/s]
+    (None: a trapezoid with one cruise rate)."""
+
+    start: float
+    stop: float
+    accel_time: float
+    decel_time: float
+    start_rate: float | None = None
+    stop_rate: float | None = None
+
+
+@dataclass(frozen=True)
+class TaskSpec:
+    """One manipulation task (module docstring)."""
+
+    name: str
+    description: str
+    period: float
+    dig_planes: tuple[float, ...]          # [deg], cycle k digs in dig_planes[k % n]
+    unload_plane: float                    # [deg]
+    arm: tuple[ArmKey, ...]
+    swing_out: Swing
+    swing_back: Swing
+    soil: tuple[SoilKey, ...]
+    fill: tuple[float, float]              # material enters the bucket [s]
+    dump: tuple[float, float]              # material leaves the bucket [s]
+    fill_fraction: float = 1.0             # of the bucket's capacity
+    tip_time: float | None = None          # [s] calibrated near-tipping instant
+    tip_fraction: float = 0.025            # of the nominal wheel load
+    notes: dict = field(default_factory=dict)
+
+
+#: The paper's manipulation task (section 3-4): dig to 1.5 m below the rail, nearly tip
+#: about the right rail at 2.5 s, lift abruptly at 6 s, swing to 33 deg with an abrupt
+#: stop at 14.5 s, unload from about 4 m, return to a digging plane 7 deg further on.
+PAPER = TaskSpec(
+    name="paper",
+    description="the paper's manipulation task: hard digging 1.5 m below the rail that "
+                "nearly tips the machine, abrupt lift and swing stop",
+    period=25.0,
+    dig_planes=(0.0, -7.0),
+    unload_plane=33.0,
+    arm=(
+        ArmKey(0.0, 5.0, -72.0, 8.0),
+        ArmKey(1.2, 1.0, -73.0, 0.0),
+        ArmKey(2.5, -4.0, -76.0, -20.0),
+        ArmKey(3.6, -6.0, -80.0, -32.0),
+        ArmKey(4.6, -8.0, -88.0, -58.0),
+        ArmKey(5.8, -9.0, -97.0, -100.0, rates=(0.0, 0.0, 0.0)),
+        # the abrupt lift: boom up and stick out in half a second
+        ArmKey(6.3, 2.0, 3.0, 0.0, delta=True, rates=(8.0, 12.0, 0.0)),
+        ArmKey(6.9, 4.8, 3.6, 0.0, delta=True, rates=(None, 0.0, None)),
+        ArmKey(9.5, 20.0, -90.4, -115.0),
+        ArmKey(12.0, 32.0, -75.0, -140.0),
+        # reaching out over the unloading point, stopped with the swing
+        ArmKey(14.1, 37.2, -56.6, -140.0, rates=(-3.5, 11.0, 0.0)),
+        ArmKey(14.5, -0.7, 2.2, 0.0, delta=True, rates=(0.0, 0.0, 0.0)),
+        ArmKey(14.9, 0.0, 0.0, 0.0, delta=True, rates=(0.0, 0.0, 0.0)),
+        # unloading: the bucket opens
+        ArmKey(16.4, 36.0, -56.0, -45.0, rates=(0.0, 0.0, 0.0)),
+        ArmKey(18.0, 36.0, -56.0, -45.0, rates=(0.0, 0.0, 0.0)),
+        # return to the next digging plane, bucket down into the soil
+        ArmKey(21.0, 26.0, -90.0, -60.0),
+        ArmKey(23.0, 18.0, -96.0, -55.0),
+        ArmKey(25.0, 5.0, -72.0, 8.0),
+    ),
+    swing_out=Swing(6.7, 14.5, 0.35, 0.35, start_rate=7.0, stop_rate=4.9),
+    swing_back=Swing(18.0, 23.0, 1.2, 1.2),
+    soil=(
+        SoilKey(0.0, 3.0e3, -1.0e3),
+        SoilKey(0.8, 9.0e3, -4.0e3, 300.0),
+        SoilKey(1.6, 17.0e3, 6.0e3, -300.0),
+        SoilKey(2.5, 24.0e3, 25.0e3, 400.0),
+        SoilKey(3.4, 22.0e3, 16.0e3, -200.0),
+        SoilKey(4.3, 14.0e3, 7.0e3, 200.0),
+        SoilKey(5.2, 6.0e3, 4.0e3),
+        SoilKey(5.8, 3.0e3, 3.0e3),
+        SoilKey(6.3, 0.0, 0.0),
+        SoilKey(24.4, 0.0, 0.0),
+        SoilKey(25.0, 3.0e3, -1.0e3),
+    ),
+    fill=(4.0, 5.8),
+    dump=(14.9, 16.4),
+    tip_time=2.5,
+    tip_fraction=0.025,
+)
+
+#: The same kind of work done gently: a shallow cut with a moderate soil force, a
+#: slow swing with long ramps, unloading close in.
+SAFE = TaskSpec(
+    name="safe",
+    description="the same kind of work done gently: a shallow cut with a moderate soil "
+                "force, smaller bites (35 % of a bucket), a slow swing with long ramps; "
+                "no wheel comes near lift-off",
+    period=25.0,
+    dig_planes=(0.0, -7.0),
+    unload_plane=30.0,
+    arm=(
+        ArmKey(0.0, 12.0, -86.0, 0.0),
+        ArmKey(1.5, 6.0, -84.0, -15.0),
+        ArmKey(3.0, 2.0, -86.0, -35.0),
+        ArmKey(4.5, 0.5, -92.0, -65.0),
+        ArmKey(5.8, 0.0, -97.0, -95.0, rates=(0.0, 0.0, 0.0)),
+        ArmKey(8.2, 9.0, -104.0, -118.0),
+        ArmKey(10.0, 20.0, -100.0, -125.0),
+        ArmKey(14.5, 32.0, -80.0, -140.0, rates=(0.0, 0.0, 0.0)),
+        ArmKey(15.0, 32.0, -80.0, -140.0, rates=(0.0, 0.0, 0.0)),
+        ArmKey(16.8, 33.0, -80.0, -40.0, rates=(0.0, 0.0, 0.0)),
+        ArmKey(18.0, 33.0, -80.0, -40.0, rates=(0.0, 0.0, 0.0)),
+        ArmKey(21.0, 24.0, -88.0, -50.0),
+        ArmKey(23.0, 16.0, -90.0, -40.0),
+        ArmKey(25.0, 12.0, -86.0, 0.0),
+    ),
+    swing_out=Swing(7.0, 14.5, 1.8, 1.8),
+    swing_back=Swing(18.0, 23.0, 1.8, 1.8),
+    soil=(
+        SoilKey(0.0, 2.0e3, -0.3e3),
+        SoilKey(1.0, 4.5e3, -0.8e3, 100.0),
+        SoilKey(2.0, 7.0e3, 2.5e3, -100.0),
+        SoilKey(3.0, 9.0e3, 5.0e3, 150.0),
+        SoilKey(4.2, 7.0e3, 3.5e3, -100.0),
+        SoilKey(5.2, 4.0e3, 2.0e3),
+        SoilKey(5.8, 2.0e3, 1.0e3),
+        SoilKey(6.5, 0.0, 0.0),
+        SoilKey(24.4, 0.0, 0.0),
+        SoilKey(25.0, 2.0e3, -0.3e3),
+    ),
+    fill=(4.0, 5.8),
+    dump=(15.0, 16.8),
+    fill_fraction=0.35,
+)
+
+#: Every task by name (the ``--scenario`` choices).
+SCENARIOS: dict[str, TaskSpec] = {spec.name: spec for spec in (PAPER, SAFE)}
