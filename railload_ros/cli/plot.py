@@ -359,7 +359,9 @@ def _cycle(f: _Figures, path: Path) -> Path:
     if math.isfinite(s.margin_min):
         ax.annotate(f"min {s.margin_min:.2f} m at {s.t_margin_min:.1f} s",
                     (s.t_margin_min, s.margin_min), textcoords="offset points",
-                    xytext=(10, 6), fontsize=8)
+                    xytext=(10, 6), fontsize=8,
+                    bbox={"boxstyle": "round,pad=0.2", "fc": "white", "ec": "none",
+                          "alpha": 0.85})
     from matplotlib.lines import Line2D
     handles = _line_handles([(f"Q_{w} ({WHEEL_WHERE[w]})", WHEEL_COLORS[w]) for w in "abcd"])
     handles += [Line2D([], [], color=LIFT_OFF_COLOR, lw=1.0, ls="--",

@@ -108,3 +108,14 @@ def test_chain_input_is_what_the_chain_gets(demo_bag, demo_analysis, params):
     np.testing.assert_array_equal(demo_analysis.result.q, direct.q)
     np.testing.assert_array_equal(demo_analysis.result.lift_off, direct.lift_off)
     np.testing.assert_allclose(demo_analysis.t, inputs.stamps - inputs.stamps[0])
+
+
+def test_namespaced_bag(tmp_path, params):
+    """A machine's suite under a namespace: found by itself, or named."""
+    from railload_ros.analysis.demo_cycle import write_bag
+    path = tmp_path / 'ns'
+    write_bag(path, params, namespace='excavator_7', truth=False)
+    found = load_recording(path, params)
+    named = load_recording(path, params, namespace='/excavator_7')
+    np.testing.assert_array_equal(found.pressures, named.pressures)
+    assert len(found.stamps) == 2500
