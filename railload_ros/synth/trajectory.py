@@ -9,8 +9,9 @@ last the value is held (the end knots must be at rest for that to stay C2; see
 
 Rates and accelerations not given at a knot come from its neighbours (a clamped
 cubic spline, or monotone slopes; :meth:`Profile.from_knots`).  An "abrupt" motion is
-a short quintic ramp between two knots, never a jump: a velocity change dv over a ramp of T seconds
-has a peak acceleration of 1.875 dv / T.
+a short quintic ramp between two knots, never a jump: from rest to the rate v in T
+seconds (zero acceleration at both ends) the rate follows a smoothstep and the
+acceleration peaks at 1.5 v / T.
 """
 
 from __future__ import annotations
