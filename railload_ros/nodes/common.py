@@ -396,6 +396,21 @@ def make_executor(context: Any) -> Any:
     return EventsExecutor(context=context)
 
 
+def params_file_problem(argv: Sequence[str]) -> str:
+    """Why a ``--params-file`` of the command line cannot be read ('' if all can).
+
+    rcl would refuse them too, but with a multi-line message at ``rclpy.init``.
+    """
+    argv = list(argv)
+    for index, word in enumerate(argv[:-1]):
+        if word == "--params-file":
+            try:
+                read_yaml_parameters(argv[index + 1])
+            except ParameterError as error:
+                return str(error)
+    return ""
+
+
 def run_node(node_factory: Callable[..., Node], args: list[str] | None = None) -> int:
     """The body of a node's ``main``: init, construct, spin, clean up; the exit code.
 
@@ -404,6 +419,10 @@ def run_node(node_factory: Callable[..., Node], args: list[str] | None = None) -
     through rclpy's signal handlers (ExternalShutdownException): exit code 0.
     Parameter and bag errors raised by the constructor give exit code 2.
     """
+    problem = params_file_problem(sys.argv if args is None else args)
+    if problem:
+        print(f"[FATAL] {problem}", file=sys.stderr)
+        return EXIT_STARTUP
     try:
         rclpy.init(args=args)
     except Exception as error:  # noqa: BLE001 - e.g. an unparsable --params-file

@@ -197,8 +197,11 @@ class IngestNode(Node):
                 rate = NAN4
         else:
             self.invalid_count += 1
-            if reason != self.last_reason:
-                self.get_logger().warn(f"invalid sample at t = {stamp:.3f} s: {reason}")
+            text = f"invalid sample at t = {stamp:.3f} s: {reason}"
+            if not self.last_reason:  # the first of a run of invalid samples
+                self.get_logger().warn(text)
+            else:
+                self.get_logger().warn(text, throttle_duration_sec=2.0)
         self.last_reason = reason
         self.last_stamp = msg.header.stamp
         out = JointState()

@@ -196,6 +196,8 @@ class BagReplayNode(Node):
     def _run(self) -> None:
         try:
             self._wait_for_subscribers()
+            if not self._stop.is_set():
+                self.get_logger().info("starting playback")
             while not self._stop.is_set():
                 self._play_once()
                 if not self.loop:
@@ -238,13 +240,14 @@ class BagReplayNode(Node):
 
     def _play_once(self) -> None:
         origin_ns = None
-        origin_wall = time.monotonic()
+        origin_wall = 0.0
         publishers = self.publishers_by_topic
         for message in iter_raw(self.bag_path, list(publishers), start_ns=self.start_ns):
             if self._stop.is_set():
                 return
-            if origin_ns is None:
+            if origin_ns is None:  # the clock starts with the first message, once read
                 origin_ns = message.timestamp_ns
+                origin_wall = time.monotonic()
             due = origin_wall + (message.timestamp_ns - origin_ns) * 1e-9 / self.rate
             delay = due - time.monotonic()
             if delay > 0.0 and self._stop.wait(delay):

@@ -1,0 +1,136 @@
+"""bag_replay: the recorded bytes, timing and QoS; namespaces; errors in one line."""
+
+from __future__ import annotations
+
+import subprocess
+import time
+
+import numpy as np
+import pytest
+
+pytest.importorskip("rclpy")
+
+from rclpy.parameter import Parameter  # noqa: E402
+from rclpy.qos import DurabilityPolicy, ReliabilityPolicy  # noqa: E402
+from sensor_msgs.msg import FluidPressure, JointState  # noqa: E402
+
+from railload_ros.bagio.reader import iter_raw  # noqa: E402
+from railload_ros.nodes.replay import BagReplayNode  # noqa: E402
+from synthetic import write_sensor_bag  # noqa: E402
+
+pytestmark = pytest.mark.ros
+
+QOS_DEPTH = 1000
+
+
+@pytest.fixture(scope="module")
+def short_bag(tmp_path_factory):
+    """1 s at 100 Hz with the synthesizer-style truth topics."""
+    return write_sensor_bag(tmp_path_factory.mktemp("replay") / "short", duration=1.0,
+                            truth=True)
+
+
+def replay_node(harness, bag, **parameters):
+    values = {"bag_path": str(bag), **parameters}
+    return BagReplayNode(context=harness.context, autostart=False,
+                         namespace=values.pop("namespace", None),
+                         parameter_overrides=[Parameter(k, value=v) for k, v in values.items()])
+
+
+def raw_collector(harness, msg_type, topic):
+    from rclpy.qos import QoSProfile
+    received = []
+    harness.driver.create_subscription(
+        msg_type, topic, lambda raw: received.append((time.monotonic(), raw)),
+        QoSProfile(depth=QOS_DEPTH, reliability=ReliabilityPolicy.BEST_EFFORT), raw=True)
+    return received
+
+
+def test_the_recorded_bytes_are_published_with_the_recorded_timing(harness, short_bag):
+    strokes = raw_collector(harness, JointState, "strokes")
+    boom = raw_collector(harness, FluidPressure, "pressure/boom_head")
+    truth = raw_collector(harness, JointState, "truth/joint_states")
+    node = harness.add(replay_node(harness, short_bag, min_subscribers=1))
+    node.start()
+    assert harness.spin_until(node.finished, timeout=10.0)
+    harness.spin_for(0.2)
+    assert node.exit_code == 0
+    recorded = [m for m in iter_raw(short_bag, ["strokes"])]
+    assert [raw for _, raw in strokes] == [m.raw for m in recorded]  # byte for byte
+    assert [raw for _, raw in boom] == [m.raw for m in iter_raw(short_bag,
+                                                                ["pressure/boom_head"])]
+    assert truth == []  # the synthesizer's truth is not played by default
+    # Recorded timing: the receive times step as the bag's times do.
+    wall = np.array([t for t, _ in strokes])
+    bag_times = np.array([m.timestamp_ns for m in recorded]) * 1e-9
+    lag = (wall - wall[0]) - (bag_times - bag_times[0])
+    assert np.abs(lag).max() < 0.05
+    assert wall[-1] - wall[0] == pytest.approx(bag_times[-1] - bag_times[0], abs=0.05)
+
+
+def test_rate_start_offset_and_truth(harness, short_bag):
+    strokes = raw_collector(harness, JointState, "strokes")
+    truth = raw_collector(harness, JointState, "truth/joint_states")
+    node = harness.add(replay_node(harness, short_bag, rate=2.0, start_offset=0.5,
+                                   play_truth=True))
+    node.start()
+    assert harness.spin_until(node.finished, timeout=10.0)
+    harness.spin_for(0.2)
+    recorded = [m for m in iter_raw(short_bag, ["strokes"])]
+    start = recorded[0].timestamp_ns + 500_000_000
+    expected = [m.raw for m in recorded if m.timestamp_ns >= start]
+    assert [raw for _, raw in strokes] == expected
+    assert len(truth) == len(expected)
+    wall = [t for t, _ in strokes]
+    assert wall[-1] - wall[0] == pytest.approx(
+        (recorded[-1].timestamp_ns - start) * 1e-9 / 2.0, abs=0.05)
+
+
+def test_recorded_qos_and_a_namespace(harness, short_bag):
+    node = harness.add(replay_node(harness, short_bag, namespace="/excavator_7"))
+    strokes = node.publishers_by_topic["/strokes"]
+    assert strokes.topic_name == "/excavator_7/strokes"
+    assert strokes.qos_profile.reliability == ReliabilityPolicy.BEST_EFFORT
+    truth = [name for name in node.publishers_by_topic if "truth" in name]
+    assert truth == []
+    truth_node = harness.add(replay_node(harness, short_bag, play_truth=True))
+    truth_pub = truth_node.publishers_by_topic["/truth/joint_states"]
+    assert truth_pub.qos_profile.reliability == ReliabilityPolicy.RELIABLE
+    assert truth_pub.qos_profile.durability == DurabilityPolicy.VOLATILE
+
+
+def run(processes, *args, timeout=30.0):
+    process = processes.start("bag_replay", "--ros-args", *args)
+    try:
+        process.wait(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        pytest.fail(f"bag_replay did not end:\n{processes.summary()}")
+    return process.returncode, processes.log("bag_replay")
+
+
+def test_the_executable_plays_the_bag_and_exits_0(processes, short_bag):
+    code, output = run(processes, "-p", f"bag_path:={short_bag}", "-p",
+                       "wait_for_subscribers:=0.0")
+    assert code == 0, output
+    assert "end of the bag: 900 messages published" in output
+
+
+@pytest.mark.parametrize("problem", ["missing", "not a bag", "corrupt", "unset"])
+def test_a_bad_bag_is_one_line_and_a_non_zero_exit(processes, tmp_path, short_bag, problem):
+    if problem == "missing":
+        bag = tmp_path / "nowhere"
+    elif problem == "not a bag":
+        bag = tmp_path / "empty"
+        bag.mkdir()
+    elif problem == "corrupt":
+        bag = tmp_path / "corrupt"
+        bag.mkdir()
+        (bag / "metadata.yaml").write_bytes((short_bag / "metadata.yaml").read_bytes())
+        source = next(short_bag.glob("*.mcap"))
+        (bag / source.name).write_bytes(source.read_bytes()[:3000])
+    args = [] if problem == "unset" else ["-p", f"bag_path:={bag}"]
+    code, output = run(processes, *args)
+    assert code == 2
+    lines = [line for line in output.splitlines() if line.strip()]
+    assert len(lines) == 1, output
+    assert "bag" in lines[0]

@@ -1,0 +1,133 @@
+"""dynamics_node in-process: loads from joint_states, causal rates, unknown as NaN."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+pytest.importorskip("rclpy")
+
+from geometry_msgs.msg import WrenchStamped  # noqa: E402
+from sensor_msgs.msg import JointState  # noqa: E402
+
+from railload_ros.core.chain import Ingest, LoadModel  # noqa: E402
+from railload_ros.core.names import JOINT_NAMES, TRACK_FRAME  # noqa: E402
+from railload_ros.core.rates import CausalDerivatives  # noqa: E402
+from railload_ros.core.xp import NUMPY, SCALAR  # noqa: E402
+from railload_ros.nodes.common import seconds_stamp  # noqa: E402
+from railload_ros.nodes.dynamics import DynamicsNode  # noqa: E402
+from synthetic import sensor_samples  # noqa: E402
+
+pytestmark = pytest.mark.ros
+
+
+def joint_msg(stamp, theta, effort):
+    msg = JointState()
+    msg.header.stamp = seconds_stamp(stamp)
+    msg.name = list(JOINT_NAMES)
+    msg.position = [float(v) for v in theta]
+    msg.velocity = [math.nan] * 4
+    msg.effort = [float(v) for v in effort]
+    return msg
+
+
+@pytest.fixture(scope="module")
+def joints(params):
+    """0.6 s of the synthetic motion while the 40 kN digging force acts."""
+    stamps, strokes, pressures = sensor_samples(params, duration=3.0)
+    rows = slice(240, 300)
+    theta, torque, _ = Ingest(params).convert(tuple(strokes[rows].T),
+                                              tuple(pressures[rows].T), NUMPY)
+    return stamps[rows], np.stack(theta, axis=1), np.stack(torque, axis=1)
+
+
+class Rig:
+    def __init__(self, harness):
+        self.harness = harness
+        self.node = harness.add(DynamicsNode(context=harness.context))
+        self.total = harness.collect(WrenchStamped, "load/total")
+        self.static = harness.collect(WrenchStamped, "load/static")
+        self.digging = harness.collect(WrenchStamped, "digging_force")
+        self.joints = harness.publisher(JointState, "joint_states")
+        assert harness.spin_until(lambda: all(
+            p.get_subscription_count() > 0 for p in (
+                self.node.total_publisher, self.node.static_publisher,
+                self.node.digging_publisher)))
+
+    def send(self, msg):
+        self.joints.publish(msg)
+        self.harness.spin_for(0.003)
+
+    def wait(self, count):
+        assert self.harness.spin_until(lambda: min(
+            len(self.total), len(self.static), len(self.digging)) >= count)
+        self.harness.spin_for(0.1)
+        assert len(self.total) == len(self.static) == len(self.digging) == count
+
+
+def vectors(msg):
+    f, t = msg.wrench.force, msg.wrench.torque
+    return (f.x, f.y, f.z), (t.x, t.y, t.z)
+
+
+def test_loads_are_the_model_with_causal_rates(harness, params, joints):
+    rig = Rig(harness)
+    stamps, theta, torque = joints
+    for i in range(len(stamps)):
+        rig.send(joint_msg(float(stamps[i]), theta[i], torque[i]))
+    rig.wait(len(stamps))
+    model = LoadModel(params)
+    rates = CausalDerivatives(4, window=params.causal_window, max_gap=params.max_gap)
+    for i in range(len(stamps)):
+        rate, accel, primed = rates.update(float(stamps[i]), tuple(theta[i]))
+        total_force, total_moment = vectors(rig.total[i])
+        static_force, static_moment = vectors(rig.static[i])
+        w_force, w_torque = vectors(rig.digging[i])
+        for msg in (rig.total[i], rig.static[i], rig.digging[i]):
+            assert msg.header.frame_id == TRACK_FRAME
+            assert msg.header.stamp == seconds_stamp(float(stamps[i]))
+        assert w_torque == (0.0, 0.0, 0.0)
+        if not primed:
+            assert all(math.isnan(v) for v in (*total_force, *static_force, *w_force))
+            continue
+        loads = model.evaluate(tuple(theta[i]), rate, accel, tuple(torque[i]), SCALAR)
+        assert total_force == pytest.approx(loads.force, rel=1e-12)
+        assert total_moment == pytest.approx(loads.moment, rel=1e-12)
+        assert static_force == pytest.approx(loads.static_force, rel=1e-12)
+        assert static_moment == pytest.approx(loads.static_moment, rel=1e-12)
+        assert w_force == pytest.approx(loads.digging_force, rel=1e-12, abs=1e-9)
+        # The physics: the node recovers the 40 kN upward digging force the synthetic
+        # pressures were made with (within the causal filter's lag), and the machine of
+        # 16 950 kg loads the track statically with its weight less that force.
+        assert w_force[2] == pytest.approx(40e3, abs=1.5e3)
+        weight = params.total_mass * 9.81
+        assert -static_force[2] == pytest.approx(weight - w_force[2], rel=1e-9)
+        # ... and with the inertia of the slowly moving members, about the same.
+        assert -total_force[2] == pytest.approx(weight - w_force[2], rel=1e-2)
+    assert rig.node.unknown_count == params.causal_window - 1
+
+
+def test_an_invalid_sample_is_unknown_and_a_stamp_jump_restarts_the_filter(harness, params,
+                                                                          joints):
+    rig = Rig(harness)
+    stamps, theta, torque = joints
+    window = params.causal_window
+    sent = 0
+    for i in range(window + 2):
+        if i == window:
+            rig.send(joint_msg(float(stamps[i]), [math.nan] * 4, [math.nan] * 4))
+        else:
+            rig.send(joint_msg(float(stamps[i]), theta[i], torque[i]))
+        sent += 1
+    # After a gap larger than rates.max_gap the filter needs a full window again.
+    jump = float(stamps[window + 2]) + 10 * params.max_gap
+    for k in range(window):
+        rig.send(joint_msg(jump + 0.01 * k, theta[window + 2 + k], torque[window + 2 + k]))
+        sent += 1
+    rig.wait(sent)
+    known = [math.isfinite(m.wrench.force.z) for m in rig.total]
+    expected = ([False] * (window - 1) + [True, False, True]
+                + [False] * (window - 1) + [True])
+    assert known == expected

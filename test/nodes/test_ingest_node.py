@@ -1,0 +1,171 @@
+"""ingest_node in-process: the join, the conversion, one output per strokes message."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+pytest.importorskip("rclpy")
+
+from sensor_msgs.msg import FluidPressure, JointState  # noqa: E402
+
+from railload_ros.core.chain import Ingest  # noqa: E402
+from railload_ros.core.names import JOINT_NAMES, PRESSURE_LINES, STROKE_NAMES  # noqa: E402
+from railload_ros.core.names import pressure_topic  # noqa: E402
+from railload_ros.core.rates import CausalDerivatives  # noqa: E402
+from railload_ros.core.xp import SCALAR  # noqa: E402
+from railload_ros.nodes.common import seconds_stamp, sensor_qos  # noqa: E402
+from railload_ros.nodes.ingest import IngestNode, strokes_from_message  # noqa: E402
+from synthetic import sensor_samples  # noqa: E402
+
+pytestmark = pytest.mark.ros
+
+
+def strokes_msg(stamp, values, names=STROKE_NAMES):
+    msg = JointState()
+    msg.header.stamp = seconds_stamp(stamp) if isinstance(stamp, float) else stamp
+    msg.name = list(names)
+    by_name = dict(zip(STROKE_NAMES, values))
+    msg.position = [float(by_name.get(name, 0.0)) for name in names]
+    return msg
+
+
+def pressure_msg(stamp, value):
+    msg = FluidPressure()
+    msg.header.stamp = seconds_stamp(stamp)
+    msg.fluid_pressure = float(value)
+    return msg
+
+
+class Rig:
+    """ingest_node with publishers of its inputs and a collector of joint_states."""
+
+    def __init__(self, harness):
+        self.harness = harness
+        self.node = harness.add(IngestNode(context=harness.context))
+        self.out = harness.collect(JointState, "joint_states")
+        self.strokes = harness.publisher(JointState, "strokes", sensor_qos())
+        self.lines = [harness.publisher(FluidPressure, pressure_topic(line), sensor_qos())
+                      for line in PRESSURE_LINES]
+        assert harness.spin_until(
+            lambda: self.node.joint_publisher.get_subscription_count() > 0)
+
+    def pressures(self, stamp, values):
+        for publisher, value in zip(self.lines, values):
+            publisher.publish(pressure_msg(stamp, value))
+
+    def wait(self, count, timeout=5.0):
+        assert self.harness.spin_until(lambda: len(self.out) >= count, timeout), \
+            f"{len(self.out)} of {count} joint_states"
+
+
+@pytest.fixture
+def rig(harness):
+    return Rig(harness)
+
+
+@pytest.fixture(scope="module")
+def samples(params):
+    return sensor_samples(params, duration=0.3)
+
+
+def test_each_sample_is_joined_and_converted_as_the_core_does(rig, params, samples):
+    stamps, strokes, pressures = samples
+    shuffled = ("bucket_cylinder", "swing", "stick_cylinder", "boom_cylinder")
+    sent = []
+    for i in range(len(stamps)):
+        msg = strokes_msg(float(stamps[i]), strokes[i], shuffled if i % 2 else STROKE_NAMES)
+        sent.append(msg.header.stamp)
+        rig.strokes.publish(msg)
+        rig.pressures(float(stamps[i]), pressures[i])
+        rig.harness.spin_for(0.005)
+    rig.wait(len(stamps))
+    rig.harness.spin_for(0.2)
+    assert len(rig.out) == len(stamps)  # exactly one output per strokes message
+    ingest = Ingest(params)
+    rates = CausalDerivatives(4, window=params.causal_window, max_gap=params.max_gap)
+    for i, msg in enumerate(rig.out):
+        assert (msg.header.stamp.sec, msg.header.stamp.nanosec) == (
+            sent[i].sec, sent[i].nanosec)
+        assert list(msg.name) == list(JOINT_NAMES)
+        theta, torque, _ = ingest.convert(tuple(strokes[i]), tuple(pressures[i]), SCALAR)
+        rate, _, primed = rates.update(float(stamps[i]), theta)
+        assert list(msg.position) == pytest.approx(theta, rel=1e-12, abs=1e-12)
+        assert list(msg.effort) == pytest.approx(torque, rel=1e-12, abs=1e-9)
+        if primed:
+            assert list(msg.velocity) == pytest.approx(rate, rel=1e-9, abs=1e-12)
+        else:
+            assert all(math.isnan(v) for v in msg.velocity)
+    assert i + 1 >= params.causal_window
+    assert rig.node.invalid_count == 0
+
+
+def test_a_sample_waits_for_its_pressures(rig, samples):
+    stamps, strokes, pressures = samples
+    rig.pressures(float(stamps[0]) - 0.03, pressures[0] * 0.5)   # older readings
+    rig.harness.spin_for(0.05)
+    rig.strokes.publish(strokes_msg(float(stamps[0]), strokes[0]))
+    rig.harness.spin_for(0.01)
+    assert not rig.out  # waiting: no line has a reading at or after the stamp yet
+    rig.pressures(float(stamps[0]) + 0.001, pressures[0])   # nearer: these are joined
+    rig.wait(1)
+    reference = strokes_msg(float(stamps[0]), strokes[0])
+    assert strokes_from_message(reference)[0] == tuple(strokes[0])
+    assert rig.node.last_reason == ""
+    joined = rig.node.join.join(float(stamps[0]))
+    assert joined == pytest.approx(tuple(pressures[0]))
+
+
+def test_without_pressures_the_wait_ends_and_the_sample_is_unknown(rig, params, samples):
+    stamps, strokes, _ = samples
+    rig.strokes.publish(strokes_msg(float(stamps[0]), strokes[0]))
+    rig.wait(1, timeout=2.0 + params.max_pressure_age)
+    (msg,) = rig.out
+    assert all(math.isnan(v) for v in [*msg.position, *msg.velocity, *msg.effort])
+    assert "pressure/swing_a" in rig.node.last_reason
+
+
+def test_the_next_strokes_sample_ends_the_wait(rig, samples):
+    stamps, strokes, pressures = samples
+    rig.pressures(float(stamps[0]) - 0.005, pressures[0])  # all before the stamp
+    rig.harness.spin_for(0.05)
+    rig.strokes.publish(strokes_msg(float(stamps[0]), strokes[0]))
+    rig.harness.spin_for(0.005)
+    rig.strokes.publish(strokes_msg(float(stamps[1]), strokes[1]))
+    rig.wait(1, timeout=0.02)
+    assert rig.node.last_reason == ""   # joined with the readings 5 ms before
+    assert np.isfinite(list(rig.out[0].position)).all()
+
+
+@pytest.mark.parametrize("names, positions, why", [
+    (("swing", "swing", "stick_cylinder", "bucket_cylinder"), 4, "duplicate"),
+    (("swing", "boom_cylinder", "stick_cylinder", "arm"), 4, "unknown"),
+    (("swing", "boom_cylinder", "stick_cylinder"), 3, "missing"),
+    (STROKE_NAMES, 3, "positions"),
+])
+def test_a_bad_message_gives_one_unknown_output_with_the_reason(rig, samples, names,
+                                                                positions, why):
+    stamps, strokes, pressures = samples
+    msg = strokes_msg(float(stamps[0]), strokes[0], names)
+    msg.position = list(msg.position)[:positions]
+    rig.strokes.publish(msg)
+    rig.pressures(float(stamps[0]), pressures[0])
+    rig.wait(1)
+    rig.harness.spin_for(0.1)
+    assert len(rig.out) == 1
+    assert all(math.isnan(v) for v in rig.out[0].position)
+    assert why in rig.node.last_reason
+    assert rig.node.invalid_count == 1
+
+
+def test_an_implausible_pressure_makes_the_sample_unknown(rig, params, samples):
+    stamps, strokes, pressures = samples
+    bad = np.array(pressures[0])
+    bad[2] = params.max_pressure * 1.5
+    rig.strokes.publish(strokes_msg(float(stamps[0]), strokes[0]))
+    rig.pressures(float(stamps[0]), bad)
+    rig.wait(1)
+    assert all(math.isnan(v) for v in rig.out[0].effort)
+    assert "pressure/boom_head" in rig.node.last_reason

@@ -1,0 +1,198 @@
+"""wheel_load_node in-process: equilibrium of the wheel forces, the alarm, diagnostics."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+pytest.importorskip("rclpy")
+
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus  # noqa: E402
+from geometry_msgs.msg import WrenchStamped  # noqa: E402
+from std_msgs.msg import Bool  # noqa: E402
+
+from railload_ros.core.names import TRACK_FRAME, WHEELS, wheel_frame  # noqa: E402
+from railload_ros.nodes.common import latched_qos, seconds_stamp, wrench_msg  # noqa: E402
+from railload_ros.nodes.wheel_load import WheelLoadNode  # noqa: E402
+
+pytestmark = pytest.mark.ros
+
+G = 9.81
+#: Sample period of the fed loads: a binary fraction, so that stamp differences are exact.
+DT = 1.0 / 64.0
+
+
+def load_at(params, fraction_of_weight: float, cop_x: float, cop_y: float,
+            lateral: float = 0.0):
+    """Force and moment about O of a vertical load with its centre of pressure at
+    (cop_x, cop_y), plus a lateral force ``lateral`` at the rail top."""
+    q = fraction_of_weight * params.total_mass * G
+    return (0.0, lateral, -q), (-cop_y * q, cop_x * q, 0.0)
+
+
+class Rig:
+    def __init__(self, harness, **kwargs):
+        self.harness = harness
+        self.node = harness.add(WheelLoadNode(context=harness.context, **kwargs))
+        self.loads = [harness.collect(WrenchStamped, f"wheel/{w}/load") for w in WHEELS]
+        self.statics = [harness.collect(WrenchStamped, f"wheel/{w}/static_load")
+                        for w in WHEELS]
+        self.diagnostics = harness.collect(DiagnosticArray, "/diagnostics")
+        self.total = harness.publisher(WrenchStamped, "load/total")
+        self.static = harness.publisher(WrenchStamped, "load/static")
+        assert harness.spin_until(lambda: all(
+            p.get_subscription_count() > 0 for p in self.node.load_publishers))
+        self.t = 100.0
+
+    def lift_off_listener(self):
+        """A late-joining latched subscriber: the list of lift_off values it gets."""
+        values = []
+        self.harness.driver.create_subscription(Bool, "lift_off",
+                                                lambda m: values.append(m.data), latched_qos())
+        return values
+
+    def send(self, force, moment, static=None, *, dt=DT, static_first=False):
+        self.t += dt
+        stamp = seconds_stamp(self.t)
+        static_force, static_moment = static or (force, moment)
+        total = wrench_msg(stamp, TRACK_FRAME, force, moment)
+        still = wrench_msg(stamp, TRACK_FRAME, static_force, static_moment)
+        for publisher, msg in ((self.static, still), (self.total, total)) if static_first \
+                else ((self.total, total), (self.static, still)):
+            publisher.publish(msg)
+        self.harness.spin_for(0.002)
+        return stamp
+
+    def wait(self, count):
+        assert self.harness.spin_until(lambda: len(self.loads[3]) >= count)
+
+
+def test_the_wheel_forces_are_statically_equivalent_to_the_load(harness, params):
+    rig = Rig(harness)
+    half_l, half_h = params.wheelbase / 2.0, params.gauge / 2.0
+    positions = {"a": (-half_l, half_h), "b": (-half_l, -half_h),
+                 "c": (half_l, half_h), "d": (half_l, -half_h)}
+    rng = np.random.default_rng(7)
+    cases = []
+    for _ in range(20):
+        # Inside the diamond |xi| + |eta| < 1: all four wheels down.
+        xi, eta = rng.uniform(-0.45, 0.45, 2)
+        force, moment = load_at(params, rng.uniform(0.7, 1.3), xi * half_l, eta * half_h,
+                                lateral=rng.uniform(-8e3, 8e3))
+        force = (rng.uniform(-5e3, 5e3), force[1], force[2])
+        moment = (moment[0], moment[1], rng.uniform(-4e3, 4e3))
+        cases.append((rig.send(force, moment, static_first=bool(rng.integers(2))),
+                      force, moment))
+    rig.wait(len(cases))
+    for i, (stamp, force, moment) in enumerate(cases):
+        total_f = np.zeros(3)
+        total_m = np.zeros(3)
+        for k, wheel in enumerate(WHEELS):
+            msg = rig.loads[k][i]
+            assert msg.header.stamp == stamp
+            assert msg.header.frame_id == wheel_frame(wheel)
+            f = np.array([msg.wrench.force.x, msg.wrench.force.y, msg.wrench.force.z])
+            assert (msg.wrench.torque.x, msg.wrench.torque.y, msg.wrench.torque.z) == (0, 0, 0)
+            assert -f[2] > params.min_wheel_load  # Q = -force.z, pressing
+            x, y = positions[wheel]
+            total_f += f
+            total_m += np.cross([x, y, 0.0], f)
+            assert rig.statics[k][i].header.stamp == stamp
+        assert total_f == pytest.approx(force, abs=1e-6)
+        assert total_m == pytest.approx(moment, abs=1e-6)
+
+
+def test_the_alarm_starts_raised_clears_after_the_delay_and_fires_at_once(harness, params):
+    rig = Rig(harness)
+    early = rig.lift_off_listener()
+    assert harness.spin_until(lambda: early == [True])  # latched: raised at start
+    steady = load_at(params, 1.0, 0.0, 0.0)
+    steps = math.ceil(params.clear_delay / DT)
+    for _ in range(steps):
+        rig.send(*steady)
+    rig.wait(steps)
+    harness.spin_for(0.05)
+    assert rig.node.alarm.raised and early == [True]
+    rig.send(*steady)  # clear_delay after the first good sample
+    assert harness.spin_until(lambda: early == [True, False])
+    diagnostics_before = len(rig.diagnostics)
+
+    # The centre of pressure far to the front left: wheel B (rear right) lifts.
+    lifting = load_at(params, 1.0, 0.6 * params.wheelbase / 2, 0.6 * params.gauge / 2)
+    stamp = rig.send(*lifting)
+    assert harness.spin_until(lambda: early == [True, False, True])
+    assert "wheel B" in rig.node.alarm_reason
+    # Diagnostics at once on the change, stamped with the sample that raised the alarm.
+    assert harness.spin_until(lambda: any(a.header.stamp == stamp
+                                          for a in rig.diagnostics[diagnostics_before:]))
+    array = next(a for a in rig.diagnostics if a.header.stamp == stamp)
+    levels = {s.name: s.level for s in array.status}
+    assert levels["railload: wheel B"] == DiagnosticStatus.ERROR
+    assert levels["railload: wheel C"] == DiagnosticStatus.OK
+    assert levels["railload: wheel_load_node"] == DiagnosticStatus.ERROR
+    values = {kv.key: kv.value for kv in array.status[1].values}
+    assert float(values["Q [N]"]) <= params.min_wheel_load
+
+    late = rig.lift_off_listener()  # a subscriber joining now gets the latest value
+    assert harness.spin_until(lambda: late == [True])
+
+
+def test_unknown_load_raises_the_alarm_and_the_watchdog_when_input_stops(harness, params):
+    rig = Rig(harness)
+    states = rig.lift_off_listener()
+    steady = load_at(params, 1.0, 0.0, 0.0)
+    for _ in range(math.ceil(params.clear_delay / DT) + 2):
+        rig.send(*steady)
+    assert harness.spin_until(lambda: states[-1:] == [False])
+    # A NaN load (invalid input, filter not primed) is unknown: alarm, NaN wheel loads.
+    rig.send((math.nan,) * 3, (math.nan,) * 3)
+    assert harness.spin_until(lambda: states[-1:] == [True])
+    assert all(math.isnan(rig.loads[k][-1].wrench.force.z) for k in range(4))
+    assert rig.node.alarm_reason.startswith("load unknown")
+    for _ in range(math.ceil(params.clear_delay / DT) + 2):
+        rig.send(*steady)
+    assert harness.spin_until(lambda: states[-1:] == [False])
+    # No input for ingest.input_timeout: the watchdog raises the alarm, STALE statuses.
+    count = len(rig.diagnostics)
+    assert harness.spin_until(lambda: states[-1:] == [True],
+                              timeout=params.input_timeout + 1.0)
+    assert "no input" in rig.node.alarm_reason
+    assert harness.spin_until(lambda: len(rig.diagnostics) > count)
+    assert {s.level for s in rig.diagnostics[-1].status} == {DiagnosticStatus.STALE}
+
+
+def test_diagnostics_levels_follow_the_wheel_loads(harness, params):
+    rig = Rig(harness)
+    warn = params.warn_fraction * params.nominal_wheel_load
+    # Lean to the left (y_p > 0) so that the right wheels B and D carry less than
+    # the WARN level but more than the limit.
+    half_h = params.gauge / 2.0
+    q_total = params.total_mass * G
+    eta = 1.0 - 2.0 * (0.5 * (warn + params.min_wheel_load)) / (q_total / 2.0)
+    force, moment = load_at(params, 1.0, 0.0, eta * half_h)
+    for _ in range(5):
+        rig.send(force, moment)
+    rig.wait(5)
+    array = rig.node.diagnostic_array()
+    levels = {s.name: s.level for s in array.status}
+    assert levels["railload: wheel A"] == DiagnosticStatus.OK
+    assert levels["railload: wheel B"] == DiagnosticStatus.WARN
+    assert levels["railload: wheel C"] == DiagnosticStatus.OK
+    assert levels["railload: wheel D"] == DiagnosticStatus.WARN
+    node_status = array.status[-1]
+    keys = {kv.key for kv in node_status.values}
+    assert {"input age [s]", "message rate [Hz]", "alarm", "reason"} <= keys
+    wheel_keys = {kv.key for kv in array.status[0].values}
+    assert {"Q [N]", "Y [N]", "Y/Q", "dQ/Q", "stability margin [m]"} <= wheel_keys
+
+
+def test_statuses_name_the_namespace(harness):
+    node = harness.add(WheelLoadNode(context=harness.context, namespace="/excavator_7"))
+    names = [s.name for s in node.diagnostic_array().status]
+    assert names[0] == "railload /excavator_7: wheel A"
+    assert names[-1] == "railload /excavator_7: wheel_load_node"
+    assert node.load_publishers[0].topic_name == "/excavator_7/wheel/a/load"
+    assert node.lift_off_publisher.topic_name == "/excavator_7/lift_off"
+    assert node.diagnostics_publisher.topic_name == "/diagnostics"
