@@ -79,12 +79,17 @@ def test_demo_alarm_fires_only_in_the_hard_cycle(demo_analysis, demo_safe_bag, p
 
 def test_causal_lift_off_also_matches_the_truth(paper_analysis, params):
     """What the nodes would publish finds the same intervals, later by at most the
-    causal filter's lag (about (window - 1)/2 samples) plus the 50 ms."""
+    causal filter's lag (about (window - 1)/2 samples) plus the 50 ms.
+
+    (``rates.causal_window`` counts samples: 9 samples span 80 ms at 100 Hz, but only
+    8 ms at 1 kHz, where the second derivative of the sensors' noise swamps the loads
+    and the alarm never clears; this holds for a 100 Hz recording.)"""
     causal = analyze(paper_analysis.path, params, causal=True)
     truth = compare(paper_analysis).truth_lift_off
     steps = np.diff(paper_analysis.result.stamps)
     lag = 0.5 * (params.causal_window - 1) * float(np.median(steps))
-    assert len(causal.summary.lift_off) == len(truth)
+    assert len(causal.summary.lift_off) == len(truth), (
+        [(i.start, i.end) for i in causal.summary.lift_off], [(i.start, i.end) for i in truth])
     for estimate, exact in zip(causal.summary.lift_off, truth):
         assert abs(estimate.start - exact.start) <= INTERVAL_LIMIT + lag
         assert abs(estimate.end - exact.end) <= INTERVAL_LIMIT + lag
