@@ -6,7 +6,7 @@ A task (paper section 3-4) is one cycle of ``period`` seconds, repeated back to 
   targets down into the cut and back, while the soil pushes on the bucket,
   :class:`SoilKey`);
 * an abrupt lift of the loaded bucket out of the channel (a short quintic ramp of the
-  boom, given as a joint-space :class:`ArmKey`);
+  boom and stick rates, keys with given rates);
 * a swing with abrupt start and stop to the unloading plane while the arm rises to
   the unloading height, the material (``bucket.capacity * bucket.material_density``)
   carried from the end of digging to unloading;
@@ -34,7 +34,8 @@ from dataclasses import dataclass, field
 class ArmKey:
     """A key pose of the arm at time ``t`` [s]: joint angles theta3, theta4, theta5 [deg]
     (``delta`` True: added to the previous key's), and optionally the joint rates at the
-    key [deg/s] (None entries: automatic, monotone; see :mod:`.trajectory`)."""
+    key [deg/s] (None entries: those of the cubic spline through the neighbouring keys;
+    see :meth:`.trajectory.Profile.from_knots`)."""
 
     t: float
     boom: float
@@ -129,11 +130,11 @@ PAPER = TaskSpec(
         SoilKey(0.0, 3.0e3, -1.0e3),
         SoilKey(0.8, 9.0e3, -4.0e3, 300.0),
         SoilKey(1.6, 17.0e3, 6.0e3, -300.0),
-        SoilKey(2.5, 24.0e3, 25.0e3, 400.0),
+        SoilKey(2.5, 24.0e3, 25.0e3, 400.0),    # up: replaced by the calibrated value
         SoilKey(3.4, 22.0e3, 16.0e3, -200.0),
         SoilKey(4.3, 14.0e3, 7.0e3, 200.0),
         SoilKey(5.2, 6.0e3, 4.0e3),
-        SoilKey(5.8, 3.0e3, 3.0e3),
+        SoilKey(5.8, 3.0e3, 3.0e3),             # the curled bucket leaving the cut
         SoilKey(6.3, 0.0, 0.0),
         SoilKey(24.4, 0.0, 0.0),
         SoilKey(25.0, 3.0e3, -1.0e3),
@@ -144,8 +145,8 @@ PAPER = TaskSpec(
     tip_fraction=0.025,
 )
 
-#: The same kind of work done gently: a shallow cut with a moderate soil force, a
-#: slow swing with long ramps, unloading close in.
+#: The same kind of work done gently: a shallow cut with a moderate soil force, smaller
+#: bites, no abrupt motion, a slow swing with long ramps.
 SAFE = TaskSpec(
     name="safe",
     description="the same kind of work done gently: a shallow cut with a moderate soil "
