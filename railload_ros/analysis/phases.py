@@ -11,7 +11,8 @@ the swing angle theta2 and the cutting edge smoothed over ``smoothing`` seconds:
   ``min_swing_rate``); towards the unloading side = ``swing_out``, towards the digging
   plane = ``swing_back``; a swing that starts with the edge still below
   ``ground_height`` stays ``digging`` until the edge is out;
-* not swinging, more than half-way to the unloading side: ``unload``;
+* not swinging, more than half-way to the unloading side (if theta2 goes at least
+  ``min_swing_span`` from the digging plane at all): ``unload``;
 * not swinging, near the digging plane: ``digging`` while the edge is below
   ``ground_height`` (default 0: the top-of-rail plane), ``lift`` while it rises
   (faster than ``lift_speed``) after digging; otherwise the phase goes on as before;
@@ -70,7 +71,8 @@ class Phases:
 def detect_phases(t: np.ndarray, theta: np.ndarray, edge: np.ndarray, *,
                   ground_height: float = 0.0, smoothing: float = 0.3,
                   swing_fraction: float = 0.1, min_swing_rate: float = 0.02,
-                  lift_speed: float = 0.15, min_duration: float = 0.3) -> Phases:
+                  lift_speed: float = 0.15, min_duration: float = 0.3,
+                  min_swing_span: float = 0.087) -> Phases:
     """Label every sample with a phase of the task (module docstring).
 
     Args:
@@ -82,6 +84,7 @@ def detect_phases(t: np.ndarray, theta: np.ndarray, edge: np.ndarray, *,
         swing_fraction, min_swing_rate: what counts as swinging [-, rad/s].
         lift_speed: the edge rising faster than this [m/s] after digging is the lift.
         min_duration: shorter stretches are merged into the one before [s].
+        min_swing_span: a smaller range of theta2 has no unloading plane [rad].
 
     Returns:
         :class:`Phases`.
@@ -115,7 +118,10 @@ def detect_phases(t: np.ndarray, theta: np.ndarray, edge: np.ndarray, *,
     swinging = np.abs(swing_rate) > threshold
     outward = swinging & (np.sign(swing_rate) == side)
     backward = swinging & ~outward
-    far = np.abs(away) > 0.5 * abs(span) if span != 0.0 else np.zeros(count, dtype=bool)
+    if abs(span) >= min_swing_span:
+        far = np.abs(away) > 0.5 * abs(span)
+    else:
+        far = np.zeros(count, dtype=bool)
     below = height < ground_height
     rising = height_rate > lift_speed
 

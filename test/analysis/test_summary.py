@@ -120,3 +120,14 @@ def test_summary_figures_and_json(demo_analysis, params):
     text = json.dumps(summary.to_dict())
     assert 'NaN' not in text and 'Infinity' not in text
     assert json.loads(text)['lift_off'][0]['duration'] > 0
+
+
+def test_phases_without_a_swing(params):
+    """Digging in place (theta2 still, noisy): no unloading plane, no swing phases."""
+    t = np.arange(2000) / 100.0
+    rng = np.random.default_rng(0)
+    theta = np.column_stack([rng.normal(0.0, 2e-4, t.size), np.zeros((t.size, 3))])
+    edge = np.column_stack([np.zeros(t.size), np.full(t.size, 5.0),
+                            -0.5 + 0.4 * np.sin(0.5 * t)])
+    phases = detect_phases(t, theta, edge)
+    assert set(np.unique(phases.labels)) <= {PHASES.index('digging'), PHASES.index('lift')}
