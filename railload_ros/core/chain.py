@@ -206,9 +206,16 @@ class BatchResult:
         """A result of len(stamps) rows, all unknown (NaN, not primed, alarm raised)."""
         count = len(stamps)
 
+        unknown = ~valid
+        every = not unknown.any()
+
         def nan(*shape):
-            # Column-major: the chunks write one component (column) at a time.
-            return np.full((count, *shape), np.nan, order="F")
+            # Column-major: the chunks write one component (column) at a time.  Rows of
+            # valid samples are all written by the chain, so only the others need NaN.
+            out = np.empty((count, *shape), order="F")
+            if not every:
+                out[unknown] = np.nan
+            return out
 
         return cls(stamps=stamps, valid=valid, primed=np.zeros(count, dtype=bool),
                    theta=nan(4), rate=nan(4), accel=nan(4), torque=nan(4), edge=nan(3),
