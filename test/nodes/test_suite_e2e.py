@@ -1,0 +1,280 @@
+"""The live suite end to end: ingest_node, dynamics_node and wheel_load_node as separate
+processes from the install space, a bundled bag played by bag_replay, the outputs
+recorded by ``railload record``, and the recording held against the offline chain
+(``Chain.batch(..., causal=True)``) on the same bag.
+
+What it shows, per run: a wheel load for every input sample (none lost at 100 Hz) with
+the input's stamp; the four wheel forces sum to load/total; every live value equals the
+batch value to 1e-6 relative; lift_off changes within two samples of where the batch
+changes it; the diagnostics levels are those the batch implies.  Runs: bags/paper_cycle
+(the alarm fires), bags/safe_cycle (it must not, once primed), and bags/paper_cycle
+under the namespace /excavator_7.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytest.importorskip("rclpy")
+
+from railload_ros.bagio.cdr import decode_joint_states, decode_wrenches  # noqa: E402
+from railload_ros.bagio.messages import ns_seconds, typestore  # noqa: E402
+from railload_ros.bagio.reader import iter_raw, read_sensor_recording  # noqa: E402
+from railload_ros.core.chain import BatchResult, Chain  # noqa: E402
+from railload_ros.core.join import join_nearest  # noqa: E402
+from railload_ros.core.names import JOINT_NAMES, PRESSURE_LINES, WHEELS  # noqa: E402
+from railload_ros.core.params import MachineParams  # noqa: E402
+
+pytestmark = [pytest.mark.ros, pytest.mark.slow]
+
+REPO_ROOT = Path(__file__).resolve().parents[2]
+BAGS = Path(os.environ.get("RAILLOAD_TEST_BAGS") or REPO_ROOT / "bags")
+NAMESPACE = "/excavator_7"
+RTOL = 1e-6
+#: DiagnosticStatus levels as rosbags decodes them (uint8 as int).
+OK, WARN, ERROR, STALE = 0, 1, 2, 3
+
+
+def required_bag(name: str) -> Path:
+    """A bundled bag; they exist now (railload synth), so a missing one is a failure."""
+    path = BAGS / name
+    assert (path / "metadata.yaml").is_file(), f"{path} is missing (railload synth makes it)"
+    return path
+
+
+# ----------------------------------------------------------------------------- running
+def run_suite(processes, bag: Path, out: Path, *, namespace: str | None = None) -> None:
+    """The three nodes and the recorder, then the replay of ``bag`` to its end."""
+    ros = ["--ros-args"] + (["-r", f"__ns:={namespace}"] if namespace else [])
+    nodes = [processes.start(name, *ros)
+             for name in ("ingest_node", "dynamics_node", "wheel_load_node")]
+    recorder = processes.start("railload", "record", str(out),
+                               *(["--namespace", namespace] if namespace else []),
+                               label="record")
+    assert processes.wait_for_line("record", "every output topic has a publisher",
+                                   timeout=60.0), processes.summary()
+    # Each sensor topic has two subscribers: ingest_node and the recorder.
+    player = processes.start("bag_replay", *ros, "-p", f"bag_path:={bag}",
+                             "-p", "min_subscribers:=2", "-p", "wait_for_subscribers:=30.0")
+    player.wait(timeout=120.0)
+    assert player.returncode == 0, processes.summary()
+    assert "fewer than" not in processes.log("bag_replay"), processes.summary()
+    # The last samples through the chain, then the watchdog (input_timeout) fires.
+    processes.wait_for_line("wheel_load_node", "no input for", timeout=5.0)
+    for process in [*nodes, recorder]:
+        assert processes.stop(process) == 0, processes.summary()  # SIGTERM: a clean exit
+
+
+# ----------------------------------------------------------------------------- reading
+@dataclass
+class Recorded:
+    """What the recorder got."""
+
+    stroke_stamp: np.ndarray
+    stroke_recv: np.ndarray
+    joints: object
+    wrenches: dict[str, object]
+    lift_off: list[tuple[float, bool]]
+    diagnostics: list[object]
+
+
+def read_outputs(out: Path, prefix: str) -> Recorded:
+    inputs = read_sensor_recording(out)
+    assert inputs.namespace == prefix
+
+    def payloads(topic):
+        messages = list(iter_raw(out, [f"/{prefix}{topic}"]))
+        return [m.raw for m in messages], ns_seconds([m.timestamp_ns for m in messages])
+
+    joints = decode_joint_states(payloads("joint_states")[0], JOINT_NAMES)
+    wrench_topics = ["load/total", "load/static", "digging_force",
+                     *[f"wheel/{w}/load" for w in WHEELS],
+                     *[f"wheel/{w}/static_load" for w in WHEELS]]
+    wrenches = {topic: decode_wrenches(payloads(topic)[0]) for topic in wrench_topics}
+    raw, recv = payloads("lift_off")
+    store = typestore()
+    lift_off = [(float(t), bool(store.deserialize_cdr(r, "std_msgs/msg/Bool").data))
+                for r, t in zip(raw, recv)]
+    diagnostics = [store.deserialize_cdr(m.raw, "diagnostic_msgs/msg/DiagnosticArray")
+                   for m in iter_raw(out, ["/diagnostics"])]
+    return Recorded(inputs.stroke_stamp, inputs.stroke_recv, joints, wrenches, lift_off,
+                    diagnostics)
+
+
+def batch_of(bag: Path, params: MachineParams) -> BatchResult:
+    """The offline chain with the live (causal) filter and the live join rule."""
+    recording = read_sensor_recording(bag)
+    stamps = recording.stroke_stamp
+    pressures = np.stack([join_nearest(stamps, recording.pressures[line].stamp,
+                                       recording.pressures[line].value,
+                                       params.max_pressure_age)
+                          for line in PRESSURE_LINES], axis=1)
+    return Chain(params).batch(stamps, recording.strokes, pressures, causal=True)
+
+
+def assert_rows_close(live: np.ndarray, batch: np.ndarray, rows: np.ndarray, what: str):
+    """Row by row (a vector per sample): |live - batch| <= 1e-6 |batch| (+ 1e-9)."""
+    live = live.reshape(len(live), -1)[rows]
+    batch = batch.reshape(len(batch), -1)[rows]
+    error = np.linalg.norm(live - batch, axis=1)
+    scale = np.linalg.norm(batch, axis=1)
+    worst = int(np.argmax(error - RTOL * scale))
+    assert np.all(error <= RTOL * scale + 1e-9), (
+        f"{what}: row {np.flatnonzero(rows)[worst]} live {live[worst]} batch {batch[worst]}")
+
+
+def expected_levels(params: MachineParams, batch: BatchResult, i: int, known: np.ndarray):
+    """Wheel levels and the node level that the batch implies at sample i."""
+    if not known[i]:
+        return [STALE] * 4, STALE
+    levels = []
+    for k in range(4):
+        q = batch.q[i, k]
+        if not q > params.min_wheel_load or batch.tipping[i]:
+            levels.append(ERROR)
+        elif q < params.warn_fraction * params.nominal_wheel_load:
+            levels.append(WARN)
+        else:
+            levels.append(OK)
+    if not batch.lift_off[i]:
+        return levels, OK
+    recovering = bool(np.all(batch.q[i] > params.min_wheel_load) and not batch.tipping[i])
+    return levels, WARN if recovering else ERROR
+
+
+# ----------------------------------------------------------------------------- checks
+def check_run(bag: Path, out: Path, params: MachineParams, namespace: str | None) -> dict:
+    prefix = f"{namespace.strip('/')}/" if namespace else ""
+    source = read_sensor_recording(bag)
+    live = read_outputs(out, prefix)
+    batch = batch_of(bag, params)
+    count = source.n_strokes
+    known = batch.valid & batch.primed
+
+    # No input lost on the way into the recorder either.
+    np.testing.assert_array_equal(live.stroke_stamp, source.stroke_stamp)
+
+    # One output of each kind per input sample, with the input's stamp.
+    assert len(live.joints.stamp) == count
+    np.testing.assert_array_equal(live.joints.stamp, source.stroke_stamp)
+    for topic, wrench in live.wrenches.items():
+        assert len(wrench.stamp) == count, topic
+        np.testing.assert_array_equal(wrench.stamp, source.stroke_stamp, err_msg=topic)
+
+    # Unknown travels as NaN, exactly where the batch does not know.
+    total = live.wrenches["load/total"]
+    assert np.array_equal(np.isfinite(total.force).all(axis=1), known)
+    assert np.array_equal(np.isfinite(live.joints.position).all(axis=1), batch.valid)
+
+    # Equilibrium: the four wheel forces sum to the total load.
+    wheel_sum = sum(live.wrenches[f"wheel/{w}/load"].force for w in WHEELS)
+    assert_rows_close(wheel_sum, total.force, known, "sum of the wheel forces")
+
+    # The live values are the batch values.
+    valid = batch.valid
+    assert_rows_close(live.joints.position, batch.theta, valid, "joint positions")
+    assert_rows_close(live.joints.effort, batch.torque, valid, "joint torques")
+    assert_rows_close(live.joints.velocity, batch.rate, known, "joint rates")
+    assert np.isnan(live.joints.velocity[~known]).all()
+    assert_rows_close(total.force, batch.force, known, "load/total force")
+    assert_rows_close(total.torque, batch.moment, known, "load/total moment")
+    static = live.wrenches["load/static"]
+    assert_rows_close(static.force, batch.static_force, known, "load/static force")
+    assert_rows_close(static.torque, batch.static_moment, known, "load/static moment")
+    digging = live.wrenches["digging_force"]
+    assert_rows_close(digging.force, batch.digging_force, known, "digging_force")
+    assert not digging.torque.any()
+    for k, w in enumerate(WHEELS):
+        assert_rows_close(live.wrenches[f"wheel/{w}/load"].force, batch.wheel_force[:, k],
+                          known, f"wheel/{w}/load")
+        assert_rows_close(live.wrenches[f"wheel/{w}/static_load"].force,
+                          batch.wheel_static_force[:, k], known, f"wheel/{w}/static_load")
+        assert np.isnan(live.wrenches[f"wheel/{w}/load"].force[~known]).all()
+
+    # lift_off: latched True at the start, then the batch's changes within two samples.
+    assert live.lift_off[0][1] is True
+    last_input = live.stroke_recv[-1]
+    changes = [(t, value) for t, value in live.lift_off[1:]
+               if t <= last_input + 0.05 or not value]
+    batch_changes = [(i, bool(batch.lift_off[i])) for i in range(1, count)
+                     if batch.lift_off[i] != batch.lift_off[i - 1]]
+    assert [value for _, value in changes] == [value for _, value in batch_changes]
+    for (t, value), (i, _) in zip(changes, batch_changes):
+        index = int(np.searchsorted(live.stroke_recv, t, side="right")) - 1
+        assert abs(index - i) <= 2, f"lift_off -> {value} at sample {index}, batch {i}"
+    # After the end of the input the watchdog raises the alarm (load unknown).
+    assert live.lift_off[-1][1] is True
+
+    # /diagnostics: the levels the batch implies, at the stamp each array carries.
+    name = f"railload {namespace}" if namespace else "railload"
+    index_of = {float(s): i for i, s in enumerate(source.stroke_stamp)}
+    checked = 0
+    for array in live.diagnostics:
+        statuses = {s.name: s for s in array.status}
+        node = statuses.get(f"{name}: wheel_load_node")
+        if node is None:
+            continue
+        stamp = array.header.stamp.sec + array.header.stamp.nanosec * 1e-9
+        values = {kv.key: kv.value for kv in node.values}
+        if stamp not in index_of or "no input" in values["reason"]:
+            continue  # before the first sample, or after the last (watchdog)
+        i = index_of[stamp]
+        wheel_levels, node_level = expected_levels(params, batch, i, known)
+        got = [statuses[f"{name}: wheel {w.upper()}"].level for w in WHEELS]
+        assert got == wheel_levels, f"sample {i}: wheel levels {got}, batch {wheel_levels}"
+        assert node.level == node_level, f"sample {i}: node level {node.level!r}"
+        assert values["alarm"] == ("true" if batch.lift_off[i] else "false")
+        checked += 1
+    assert checked >= len(batch_changes) + int(count / 100) - 3  # 1 Hz + every change
+    return {"count": count, "changes": batch_changes, "diagnostics": checked}
+
+
+# ----------------------------------------------------------------------------- runs
+def test_paper_cycle(processes, tmp_path, params):
+    bag = required_bag("paper_cycle")
+    run_suite(processes, bag, tmp_path / "out")
+    result = check_run(bag, tmp_path / "out", params, None)
+    raised = [i for i, value in result["changes"] if value]
+    assert raised, "the paper cycle must raise the lift-off alarm"
+
+
+def test_safe_cycle(processes, tmp_path, params):
+    bag = required_bag("safe_cycle")
+    run_suite(processes, bag, tmp_path / "out")
+    result = check_run(bag, tmp_path / "out", params, None)
+    # Once primed the alarm clears, and it stays clear to the end of the bag.
+    assert [value for _, value in result["changes"]] == [False]
+
+
+def test_paper_cycle_in_a_namespace(processes, tmp_path, params):
+    bag = required_bag("paper_cycle")
+    run_suite(processes, bag, tmp_path / "out", namespace=NAMESPACE)
+    check_run(bag, tmp_path / "out", params, NAMESPACE)
+
+
+@pytest.mark.parametrize("node", ["ingest_node", "dynamics_node", "wheel_load_node"])
+def test_a_bad_parameter_file_stops_the_node_with_one_line(processes, tmp_path, node,
+                                                           flat_params):
+    import yaml
+
+    tree: dict = {}
+    for key, value in flat_params.items():
+        if key == "boom.mass":
+            continue  # missing
+        parts = key.split(".")
+        branch = tree
+        for part in parts[:-1]:
+            branch = branch.setdefault(part, {})
+        branch[parts[-1]] = value
+    path = tmp_path / "incomplete.yaml"
+    path.write_text(yaml.safe_dump({"/**": {"ros__parameters": tree}}))
+    process = processes.start(node, "--ros-args", "--params-file", str(path))
+    process.wait(timeout=30.0)
+    assert process.returncode == 2
+    lines = processes.log(node).strip().splitlines()
+    assert len(lines) == 1 and "boom.mass" in lines[0], lines
