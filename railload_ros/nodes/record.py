@@ -179,3 +179,13 @@ class RecorderNode(Node):
             self.get_logger().info(summary)
         else:  # after SIGINT/SIGTERM the logger can no longer reach /rosout
             print(f"[railload_record] {summary}", file=sys.stderr)
+
+
+def main(args: list[str] | None = None) -> int:
+    """``railload record`` as a plain entry point: ``python -m railload_ros.nodes.record``."""
+    from railload_ros.cli.main import main as railload_main
+    return railload_main(["record", *(sys.argv[1:] if args is None else args)])
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Callable
 
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import WrenchStamped
@@ -64,12 +65,13 @@ _MAX_UNPAIRED = 200
 
 @dataclass
 class Sample:
-    """The outcome of the latest sample (for /diagnostics)."""
+    """The outcome of one sample (for /diagnostics and in-process listeners)."""
 
-    stamp: object
-    known: bool
-    wheels: WheelResult | None
-    reason: str
+    stamp: object          #: builtin_interfaces/Time of the input sample
+    known: bool            #: finite loads
+    wheels: WheelResult | None  #: the wheel model's result (None while unknown)
+    reason: str            #: why the alarm is in its state
+    lift_off: bool = True  #: the alarm after this sample
 
 
 def wheel_level(params: MachineParams, q: float, tipping: bool) -> tuple[bytes, str]:
@@ -104,6 +106,8 @@ class WheelLoadNode(Node):
         self.alarm_reason = f"{alarm_rule.REASON_UNKNOWN}: no input yet"
         self.stale = True
         self.published_alarm: bool | None = None
+        #: Called with each processed :class:`Sample` (for an in-process monitor).
+        self.sample_listeners: list[Callable[[Sample], None]] = []
 
         qos = output_qos()
         self.load_publishers = [self.create_publisher(WrenchStamped, f"wheel/{wheel}/load", qos)
@@ -186,7 +190,7 @@ class WheelLoadNode(Node):
                                  wheels, raised)
         self.alarm_reason = reason
         self.stale = False
-        self.latest = Sample(stamp, known, wheels, reason)
+        self.latest = Sample(stamp, known, wheels, reason, raised)
 
         for k in range(4):
             if known:
@@ -202,6 +206,8 @@ class WheelLoadNode(Node):
             self._log_alarm(raised, stamp_seconds(stamp), reason, min_q)
             self._publish_alarm()
             self.publish_diagnostics()
+        for listener in self.sample_listeners:
+            listener(self.latest)
 
     def _log_alarm(self, raised: bool, stamp: float, reason: str, min_q: float) -> None:
         shown = f"{min_q / 1e3:.2f} kN" if math.isfinite(min_q) else "unknown"

@@ -134,3 +134,16 @@ def test_a_bad_bag_is_one_line_and_a_non_zero_exit(processes, tmp_path, short_ba
     lines = [line for line in output.splitlines() if line.strip()]
     assert len(lines) == 1, output
     assert "bag" in lines[0]
+
+
+def test_loop_plays_the_bag_again_until_stopped(harness, short_bag):
+    strokes = raw_collector(harness, JointState, "strokes")
+    node = harness.add(replay_node(harness, short_bag, loop=True, rate=4.0))
+    node.start()
+    recorded = [m.raw for m in iter_raw(short_bag, ["strokes"])]
+    assert harness.spin_until(lambda: len(strokes) > 2 * len(recorded), timeout=10.0)
+    assert not node.finished()
+    node.close()
+    assert node.finished() and node.exit_code == 0
+    got = [raw for _, raw in strokes]
+    assert got[:2 * len(recorded)] == recorded + recorded

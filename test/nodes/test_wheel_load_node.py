@@ -106,6 +106,8 @@ def test_the_wheel_forces_are_statically_equivalent_to_the_load(harness, params)
 
 def test_the_alarm_starts_raised_clears_after_the_delay_and_fires_at_once(harness, params):
     rig = Rig(harness)
+    samples = []
+    rig.node.sample_listeners.append(samples.append)  # as an in-process monitor would
     early = rig.lift_off_listener()
     assert harness.spin_until(lambda: early == [True])  # latched: raised at start
     steady = load_at(params, 1.0, 0.0, 0.0)
@@ -124,6 +126,10 @@ def test_the_alarm_starts_raised_clears_after_the_delay_and_fires_at_once(harnes
     stamp = rig.send(*lifting)
     assert harness.spin_until(lambda: early == [True, False, True])
     assert "wheel B" in rig.node.alarm_reason
+    assert samples[-1].stamp == stamp and samples[-1].lift_off
+    assert samples[-1].wheels.q[1] <= params.min_wheel_load
+    assert [s.lift_off for s in samples[:steps]] == [True] * steps
+    assert samples[steps].lift_off is False
     # Diagnostics at once on the change, stamped with the sample that raised the alarm.
     assert harness.spin_until(lambda: any(a.header.stamp == stamp
                                           for a in rig.diagnostics[diagnostics_before:]))
