@@ -141,10 +141,11 @@ def test_6_c_unloads_while_b_rises_during_the_transfer(cycle):
     (front left) loses load to A and B, but Q_c -> 0 would need the centre of pressure
     behind-right of the rectangle's diagonal B-C, i.e. on the right rail's side, which
     the equilibrium of a machine with its arm and payload on the left cannot give (in
-    bags/paper_cycle the centre of pressure at the stop is about (-0.44, +0.53) m).
+    bags/paper_cycle the centre of pressure at the stop, 14.3 s, is at (-0.44, +0.53) m).
     So this asserts what the model gives: Q_c falls and Q_b rises over 10-15.5 s, the
-    fall of Q_c being at least 10 % of a quarter weight, and Q_c's smallest value in the
-    window is reported (about 135 % of a quarter weight, nowhere near 5 %).
+    fall of Q_c being at least 10 % of a quarter weight.  bags/paper_cycle: Q_c 74.4 ->
+    64.2 kN (its smallest, 56.3 kN at 15.2 s, is 135 % of a quarter weight of 41.6 kN,
+    nowhere near 5 %), Q_b 13.1 -> 22.9 kN.
     """
     window = cycle.window(10.0, 15.5)
     q_c, q_b = cycle.q[:, 2], cycle.q[:, 1]
