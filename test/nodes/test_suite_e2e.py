@@ -48,9 +48,36 @@ def required_bag(name: str) -> Path:
 
 
 # ----------------------------------------------------------------------------- running
-def run_suite(processes, bag: Path, out: Path, *, namespace: str | None = None) -> None:
+@pytest.fixture(scope="module")
+def suite_params(tmp_path_factory) -> Path:
+    """The bundled parameter file with a watchdog of 1 s instead of 0.2 s.
+
+    On a loaded two-core test machine a process can stall for more than 0.2 s; the
+    watchdog would then (rightly) make the load unknown, and the live alarm would part
+    from the batch.  The watchdog itself is tested in-process (test_wheel_load_node).
+    """
+    import yaml
+
+    from railload_ros.core.params import default_params_path
+
+    document = yaml.safe_load(default_params_path().read_text())
+    document["/**"]["ros__parameters"]["ingest"]["input_timeout"] = 1.0
+    path = tmp_path_factory.mktemp("params") / "excavator_17t_e2e.yaml"
+    path.write_text(yaml.safe_dump(document))
+    return path
+
+
+@pytest.fixture(scope="module")
+def params(suite_params):
+    from railload_ros.core.params import load_params
+    return load_params(suite_params)
+
+
+def run_suite(processes, bag: Path, out: Path, params_file: Path, *,
+              namespace: str | None = None) -> None:
     """The three nodes and the recorder, then the replay of ``bag`` to its end."""
-    ros = ["--ros-args"] + (["-r", f"__ns:={namespace}"] if namespace else [])
+    ros = ["--ros-args", "--params-file", str(params_file)]
+    ros += ["-r", f"__ns:={namespace}"] if namespace else []
     nodes = [processes.start(name, *ros)
              for name in ("ingest_node", "dynamics_node", "wheel_load_node")]
     recorder = processes.start("railload", "record", str(out),
@@ -65,7 +92,7 @@ def run_suite(processes, bag: Path, out: Path, *, namespace: str | None = None) 
     assert player.returncode == 0, processes.summary()
     assert "fewer than" not in processes.log("bag_replay"), processes.summary()
     # The last samples through the chain, then the watchdog (input_timeout) fires.
-    processes.wait_for_line("wheel_load_node", "no input for", timeout=5.0)
+    assert processes.wait_for_line("wheel_load_node", "no input for", timeout=10.0)
     for process in [*nodes, recorder]:
         assert processes.stop(process) == 0, processes.summary()  # SIGTERM: a clean exit
 
@@ -235,25 +262,25 @@ def check_run(bag: Path, out: Path, params: MachineParams, namespace: str | None
 
 
 # ----------------------------------------------------------------------------- runs
-def test_paper_cycle(processes, tmp_path, params):
+def test_paper_cycle(processes, tmp_path, params, suite_params):
     bag = required_bag("paper_cycle")
-    run_suite(processes, bag, tmp_path / "out")
+    run_suite(processes, bag, tmp_path / "out", suite_params)
     result = check_run(bag, tmp_path / "out", params, None)
     raised = [i for i, value in result["changes"] if value]
     assert raised, "the paper cycle must raise the lift-off alarm"
 
 
-def test_safe_cycle(processes, tmp_path, params):
+def test_safe_cycle(processes, tmp_path, params, suite_params):
     bag = required_bag("safe_cycle")
-    run_suite(processes, bag, tmp_path / "out")
+    run_suite(processes, bag, tmp_path / "out", suite_params)
     result = check_run(bag, tmp_path / "out", params, None)
     # Once primed the alarm clears, and it stays clear to the end of the bag.
     assert [value for _, value in result["changes"]] == [False]
 
 
-def test_paper_cycle_in_a_namespace(processes, tmp_path, params):
+def test_paper_cycle_in_a_namespace(processes, tmp_path, params, suite_params):
     bag = required_bag("paper_cycle")
-    run_suite(processes, bag, tmp_path / "out", namespace=NAMESPACE)
+    run_suite(processes, bag, tmp_path / "out", suite_params, namespace=NAMESPACE)
     check_run(bag, tmp_path / "out", params, NAMESPACE)
 
 
