@@ -109,8 +109,8 @@ def test_loads_are_the_model_with_causal_rates(harness, params, joints):
     assert rig.node.unknown_count == params.causal_window - 1
 
 
-def test_an_invalid_sample_is_unknown_and_a_stamp_jump_restarts_the_filter(harness, params,
-                                                                          joints):
+def test_an_invalid_sample_is_unknown_and_a_jump_restarts_the_filter(harness, params,
+                                                                     joints):
     rig = Rig(harness)
     stamps, theta, torque = joints
     window = params.causal_window
