@@ -109,8 +109,8 @@
       max_pressure: 4.0e+07     # [Pa] assumed: above 40 MPa a transducer reading is a fault
                                 #     (relief valves of such machines open at 32-35 MPa)
     rates:
-      causal_window: 9          # [samples] live (causal) quadratic fit; lag of the
-                                #     acceleration ~ (window-1)/2 samples
+      causal_window: 0.09       # [s] live (causal) quadratic fit (9 samples at 100 Hz);
+                                #     the acceleration lags by ~ half of it
       offline_window: 0.21      # [s] Savitzky-Golay window of the offline analysis
       max_gap: 0.05             # [s] a larger gap between stamps restarts the rate filter
     alarm:

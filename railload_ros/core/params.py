@@ -139,8 +139,8 @@ SCHEMA: tuple[ParamSpec, ...] = tuple([
               low=-1, high=1),
     ParamSpec("hydraulics.max_pressure", "float", "Pa", "highest plausible line pressure; "
               "above it a reading is a fault", read_only=False, positive=True),
-    ParamSpec("rates.causal_window", "int", "samples", "live quadratic-fit window for rates "
-              "and accelerations", read_only=False, low=3, high=201),
+    ParamSpec("rates.causal_window", "float", "s", "live (causal) quadratic-fit window for "
+              "rates and accelerations", read_only=False, low=0.005, high=2.0),
     ParamSpec("rates.offline_window", "float", "s", "Savitzky-Golay window of the offline "
               "analysis", read_only=False, positive=True),
     ParamSpec("rates.max_gap", "float", "s", "a larger gap between stamps restarts the rate "
@@ -254,7 +254,7 @@ class MachineParams:
     bucket_cylinder: Cylinder
     linkage: Linkage
     max_pressure: float
-    causal_window: int
+    causal_window: float
     offline_window: float
     max_gap: float
     min_wheel_load: float

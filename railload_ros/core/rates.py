@@ -3,11 +3,14 @@
 Offline (non-causal): scipy's Savitzky-Golay filter (quadratic, centred window of
 ``rates.offline_window`` seconds) on each stretch of uniformly sampled data.
 
-Live (causal): a least-squares quadratic through the last ``n = rates.causal_window``
-samples at their real stamps, evaluated at the newest sample.  The rate of a signal
+Live (causal): a least-squares quadratic through the samples of the last
+``rates.causal_window`` seconds at their real stamps, evaluated at the newest sample.
+The window is a fixed number of samples n = max(5, round(window / period)), the period
+being the median spacing of the first five samples after each (re)start, so a 100 Hz
+and a 1 kHz machine get the same filter in time (9 samples at 100 Hz for 0.09 s).  The rate of a signal
 that is locally quadratic comes out without lag; the acceleration is the fit's
 constant second derivative, i.e. the mean acceleration over the window, so it lags
-by about (n - 1)/2 samples (40 ms for n = 9 at 100 Hz; measured in
+by about (n - 1)/2 samples (40 ms for 0.09 s at 100 Hz; measured in
 test/core/test_rates.py).  The fit restarts when a stamp does not increase or jumps
 by more than ``rates.max_gap``; until n samples are in, the filter is not primed and
 reports zeros (the alarm treats that as unknown).
@@ -17,6 +20,8 @@ the same arithmetic, so ``railload analyze --causal`` reproduces the nodes.
 """
 
 from __future__ import annotations
+
+import statistics
 
 import numpy as np
 from numpy.lib.stride_tricks import sliding_window_view
@@ -77,13 +82,32 @@ def _adjugate(s0, s1, s2, s3, s4):
     return a10, a11, a12, a20, a21, a22, det
 
 
-def causal_derivatives(stamps: np.ndarray, values: np.ndarray, *, window: int,
+#: Samples after a (re)start whose spacing fixes the window's length in samples.
+PERIOD_SAMPLES = 5
+#: Fewest samples in a window.
+MIN_WINDOW = 5
+
+
+def window_samples(first_stamps, window: float) -> int:
+    """Samples per window: ``window`` [s] over the median spacing of ``first_stamps``
+    (the first :data:`PERIOD_SAMPLES` stamps of a stretch; plain floats, so that the
+    batch and the live path get the same number)."""
+    stamps = [float(t) for t in first_stamps]
+    period = statistics.median(b - a for a, b in zip(stamps[:-1], stamps[1:]))
+    return max(MIN_WINDOW, int(round(window / period)))
+
+
+def causal_derivatives(stamps: np.ndarray, values: np.ndarray, *, window: float,
                        max_gap: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Batch form of :class:`CausalDerivatives` (same results, vectorized).
+
+    Args:
+        window: length of the fit window [s].
 
     Returns:
         (rates (N, k), accelerations (N, k), primed (N,) bool).
     """
+    window_s = window
     values = np.asarray(values, dtype=float)
     count = len(stamps)
     rates = np.zeros_like(values)
@@ -91,6 +115,9 @@ def causal_derivatives(stamps: np.ndarray, values: np.ndarray, *, window: int,
     primed = np.zeros(count, dtype=bool)
     starts = list(segment_starts(stamps, max_gap)) + [count]
     for begin, end in zip(starts[:-1], starts[1:]):
+        if end - begin < PERIOD_SAMPLES:
+            continue
+        window = window_samples(stamps[begin:begin + PERIOD_SAMPLES], window_s)
         if end - begin < window:
             continue
         times = sliding_window_view(stamps[begin:end], window)
@@ -117,21 +144,22 @@ def causal_derivatives(stamps: np.ndarray, values: np.ndarray, *, window: int,
 class CausalDerivatives:
     """Live quadratic-fit rates and accelerations of k signals (module docstring)."""
 
-    def __init__(self, size: int, *, window: int, max_gap: float):
+    def __init__(self, size: int, *, window: float, max_gap: float):
         self.size = size
-        self.window = window
+        self.window = window          # [s]
         self.max_gap = max_gap
         self.reset()
 
     def reset(self) -> None:
-        """Forget the history (a restart: not primed until ``window`` new samples)."""
+        """Forget the history (a restart: not primed until the window is full again)."""
         self._stamps: list[float] = []
         self._values: list[tuple[float, ...]] = []
+        self.samples: int | None = None     # window length in samples, once known
 
     @property
     def primed(self) -> bool:
         """Whether the window is full."""
-        return len(self._stamps) == self.window
+        return self.samples is not None and len(self._stamps) == self.samples
 
     def update(self, stamp: float, values) -> tuple[tuple[float, ...], tuple[float, ...], bool]:
         """Add one sample; return (rates, accelerations, primed).
@@ -145,10 +173,13 @@ class CausalDerivatives:
                 self.reset()
         self._stamps.append(stamp)
         self._values.append(tuple(values))
-        if len(self._stamps) > self.window:
+        if self.samples is None and len(self._stamps) == PERIOD_SAMPLES:
+            self.samples = window_samples(self._stamps, self.window)
+        count = self.samples
+        if count is not None and len(self._stamps) > count:
             del self._stamps[0]
             del self._values[0]
-        if len(self._stamps) < self.window:
+        if count is None or len(self._stamps) < count:
             zeros = (0.0,) * self.size
             return zeros, zeros, False
         offsets = [t - stamp for t in self._stamps]
@@ -159,7 +190,7 @@ class CausalDerivatives:
             s2 += tau2
             s3 += tau2 * tau
             s4 += tau2 * tau2
-        a10, a11, a12, a20, a21, a22, det = _adjugate(float(self.window), s1, s2, s3, s4)
+        a10, a11, a12, a20, a21, a22, det = _adjugate(float(count), s1, s2, s3, s4)
         inv = 1.0 / det
         weights = [((a10 + a11 * tau + a12 * tau * tau) * inv,
                     2.0 * (a20 + a21 * tau + a22 * tau * tau) * inv) for tau in offsets]

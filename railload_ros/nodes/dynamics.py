@@ -9,7 +9,7 @@ Published (reliable), one of each per joint_states message, with its header stam
     ``digging_force``: W at the cutting edge in track_center axes (torque zero).
     ``/diagnostics``: the node's status at 1 Hz.
 
-Rates and accelerations come from the causal quadratic fit over ``rates.causal_window``
+Rates and accelerations come from the causal quadratic fit over ``rates.causal_window`` seconds
 samples (core.rates.CausalDerivatives) on the positions; until it is primed, and for an
 invalid (NaN) sample, the loads are NaN ("unknown").  The filter restarts by itself
 when the stamps jump by more than ``rates.max_gap`` or do not increase.

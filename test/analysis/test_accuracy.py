@@ -81,13 +81,11 @@ def test_causal_lift_off_also_matches_the_truth(paper_analysis, params):
     """What the nodes would publish finds the same intervals, later by at most the
     causal filter's lag (about (window - 1)/2 samples) plus the 50 ms.
 
-    (``rates.causal_window`` counts samples: 9 samples span 80 ms at 100 Hz, but only
-    8 ms at 1 kHz, where the second derivative of the sensors' noise swamps the loads
-    and the alarm never clears; this holds for a 100 Hz recording.)"""
+    (``rates.causal_window`` is a time: the same window at 100 Hz and at 1 kHz.)"""
     causal = analyze(paper_analysis.path, params, causal=True)
     truth = compare(paper_analysis).truth_lift_off
     steps = np.diff(paper_analysis.result.stamps)
-    lag = 0.5 * (params.causal_window - 1) * float(np.median(steps))
+    lag = 0.5 * params.causal_window + float(np.median(steps))
     assert len(causal.summary.lift_off) == len(truth), (
         [(i.start, i.end) for i in causal.summary.lift_off], [(i.start, i.end) for i in truth])
     for estimate, exact in zip(causal.summary.lift_off, truth):

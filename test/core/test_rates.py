@@ -4,9 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from railload_ros.core.rates import CausalDerivatives, causal_derivatives, offline_derivatives
+from railload_ros.core.rates import (CausalDerivatives, causal_derivatives,
+                                     offline_derivatives, window_samples)
 
-WINDOW = 9
+WINDOW = 0.09     # [s]: 9 samples at 100 Hz
 
 
 def _live(stamps, values):
@@ -21,7 +22,9 @@ def test_causal_fit_is_exact_for_a_quadratic_even_with_jittered_stamps():
     stamps = np.cumsum(rng.uniform(0.008, 0.012, 200))
     values = np.stack([1.0 + 0.5 * stamps - 0.8 * stamps ** 2, -2.0 + 3.0 * stamps ** 2], 1)
     rates, accels, primed = causal_derivatives(stamps, values, window=WINDOW, max_gap=0.05)
-    assert not primed[:WINDOW - 1].any() and primed[WINDOW - 1:].all()
+    count = window_samples(stamps[:5], WINDOW)
+    assert 7 <= count <= 11
+    assert not primed[:count - 1].any() and primed[count - 1:].all()
     ok = primed
     assert np.allclose(rates[ok, 0], 0.5 - 1.6 * stamps[ok], atol=1e-8)
     assert np.allclose(rates[ok, 1], 6.0 * stamps[ok], atol=1e-8)
@@ -37,8 +40,10 @@ def test_live_and_batch_causal_filters_agree():
     batch = causal_derivatives(stamps, values, window=WINDOW, max_gap=0.05)
     live = _live(stamps, values)
     assert np.array_equal(batch[2], live[2])
-    assert not batch[2][200:200 + WINDOW - 1].any()
-    assert not batch[2][350:350 + WINDOW - 1].any()
+    for start in (200, 350):
+        count = window_samples(stamps[start:start + 5], WINDOW)
+        assert not batch[2][start:start + count - 1].any()
+        assert batch[2][start + count - 1]
     assert np.allclose(batch[0], live[0], rtol=1e-9, atol=1e-9)
     assert np.allclose(batch[1], live[1], rtol=1e-9, atol=1e-7)
 
@@ -51,7 +56,7 @@ def test_causal_acceleration_lags_by_half_the_window():
     values = (stamps ** 3 / 6.0)[:, None]
     rates, accels, primed = causal_derivatives(stamps, values, window=WINDOW, max_gap=0.05)
     lag = stamps[primed] - accels[primed, 0]
-    assert np.allclose(lag, (WINDOW - 1) / 2 * period, atol=1e-9)
+    assert np.allclose(lag, (9 - 1) / 2 * period, atol=1e-9)
     # The rate of a cubic is not exact, but its error stays small (< 1 % here).
     assert np.abs(rates[primed, 0] - stamps[primed] ** 2 / 2)[50:].max() < 1e-2 * 0.5
 
@@ -64,3 +69,14 @@ def test_offline_filter_is_accurate_and_centred():
     inner = slice(20, -20)
     assert np.abs(rates[inner, 0] - 1.3 * np.cos(1.3 * stamps[inner])).max() < 5e-3
     assert np.abs(accels[inner, 0] + 1.69 * np.sin(1.3 * stamps[inner])).max() < 1e-2
+
+
+def test_the_window_is_the_same_in_time_at_any_sample_rate():
+    for period, samples in ((0.01, 9), (0.001, 90), (0.002, 45)):
+        stamps = np.arange(400) * period
+        assert window_samples(stamps[:5], WINDOW) == samples
+        values = (stamps ** 2)[:, None]
+        rates, accels, primed = causal_derivatives(stamps, values, window=WINDOW,
+                                                   max_gap=0.05)
+        assert np.flatnonzero(primed)[0] == samples - 1
+        assert np.allclose(accels[primed], 2.0, atol=1e-6)

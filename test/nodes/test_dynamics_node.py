@@ -14,7 +14,7 @@ from sensor_msgs.msg import JointState  # noqa: E402
 
 from railload_ros.core.chain import Ingest, LoadModel  # noqa: E402
 from railload_ros.core.names import JOINT_NAMES, TRACK_FRAME  # noqa: E402
-from railload_ros.core.rates import CausalDerivatives  # noqa: E402
+from railload_ros.core.rates import CausalDerivatives, window_samples  # noqa: E402
 from railload_ros.core.xp import NUMPY, SCALAR  # noqa: E402
 from railload_ros.nodes.common import seconds_stamp  # noqa: E402
 from railload_ros.nodes.dynamics import DynamicsNode  # noqa: E402
@@ -106,14 +106,14 @@ def test_loads_are_the_model_with_causal_rates(harness, params, joints):
         assert -static_force[2] == pytest.approx(weight - w_force[2], rel=1e-9)
         # ... and with the inertia of the slowly moving members, about the same.
         assert -total_force[2] == pytest.approx(weight - w_force[2], rel=1e-2)
-    assert rig.node.unknown_count == params.causal_window - 1
+    assert rig.node.unknown_count == window_samples(stamps[:5], params.causal_window) - 1
 
 
 def test_an_invalid_sample_is_unknown_and_a_jump_restarts_the_filter(harness, params,
                                                                      joints):
     rig = Rig(harness)
     stamps, theta, torque = joints
-    window = params.causal_window
+    window = window_samples(stamps[:5], params.causal_window)
     sent = 0
     for i in range(window + 2):
         if i == window:

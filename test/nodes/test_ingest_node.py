@@ -14,7 +14,7 @@ from sensor_msgs.msg import FluidPressure, JointState  # noqa: E402
 from railload_ros.core.chain import Ingest  # noqa: E402
 from railload_ros.core.names import JOINT_NAMES, PRESSURE_LINES, STROKE_NAMES  # noqa: E402
 from railload_ros.core.names import pressure_topic  # noqa: E402
-from railload_ros.core.rates import CausalDerivatives  # noqa: E402
+from railload_ros.core.rates import CausalDerivatives, window_samples  # noqa: E402
 from railload_ros.core.xp import SCALAR  # noqa: E402
 from railload_ros.nodes.common import seconds_stamp, sensor_qos  # noqa: E402
 from railload_ros.nodes.ingest import IngestNode, strokes_from_message  # noqa: E402
@@ -98,7 +98,7 @@ def test_each_sample_is_joined_and_converted_as_the_core_does(rig, params, sampl
             assert list(msg.velocity) == pytest.approx(rate, rel=1e-9, abs=1e-12)
         else:
             assert all(math.isnan(v) for v in msg.velocity)
-    assert i + 1 >= params.causal_window
+    assert i + 1 >= window_samples(stamps[:5], params.causal_window)
     assert rig.node.invalid_count == 0
 
 

@@ -87,7 +87,7 @@ def test_explicit_overrides_are_used(harness, flat_params):
 @pytest.mark.parametrize("change, named", [
     ({"boom__mass": None}, "boom.mass"),
     ({"support__gauge": "wide"}, "support.gauge"),
-    ({"rates__causal_window": 9.5}, "rates.causal_window"),
+    ({"rates__causal_window": "fast"}, "rates.causal_window"),
     ({"stick__length": -1.8}, "stick.length"),
     ({"alarm__split": "sideways"}, "alarm.split"),
     ({"platform__com": [0.1, 0.2]}, "platform.com"),
@@ -130,9 +130,9 @@ def test_rate_filter_and_join_follow_their_parameters(harness):
     ingest = harness.add(IngestNode(context=harness.context))
     dynamics = harness.add(DynamicsNode(context=harness.context))
     for node in (ingest, dynamics):
-        (ok,) = node.set_parameters([Parameter("rates.causal_window", value=15)])
+        (ok,) = node.set_parameters([Parameter("rates.causal_window", value=0.15)])
         assert ok.successful
-        assert node.rates.window == 15
+        assert node.rates.window == 0.15
     (ok,) = ingest.set_parameters([Parameter("ingest.max_pressure_age", value=0.02)])
     assert ok.successful and ingest.join.max_age == 0.02
 
