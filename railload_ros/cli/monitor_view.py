@@ -39,6 +39,7 @@ class ViewState:
     reason: str = "waiting for data"
     samples: int = 0
     finished: bool = False
+    footer: list = field(default_factory=list)   # further lines under the frame
 
 
 def _bar(value: float, static: float, limit: float, full_scale: float, width: int) -> str:
@@ -103,4 +104,5 @@ def render(state: ViewState, *, limit: float, nadal: float, full_scale: float,
                  f"Nadal '*' Y/Q > {nadal:.2f}")
     if state.finished:
         lines.append("replay finished")
+    lines.extend(state.footer)
     return [line[:width - 1] if not color else line for line in lines]

@@ -1,0 +1,574 @@
+"""``railload monitor``: the whole live suite in one process, with a terminal view.
+
+ingest_node, dynamics_node, wheel_load_node (and bag_replay when a BAG is given) are
+constructed in this process on one context and spun by one ``EventsExecutor``.  They
+talk over their normal topics, so ``ros2 topic echo`` and ``railload record`` see the
+outputs (under ``--namespace`` if given).  The view is filled from the wheel_load node's
+in-process sample listeners (:attr:`WheelLoadNode.sample_listeners`) and redrawn a few
+times per second with ANSI escapes (home, then the lines of
+:func:`railload_ros.cli.monitor_view.render`); colours only on a terminal.
+
+With BAG the monitor ends, exit code 0, once the replay is over and every strokes
+sample of the bag has been through the chain, with a final frame and a one-line
+summary (samples, lift-off alarms, min Q per wheel).  Without BAG it works on the live
+topics until Ctrl-C / SIGTERM (or, with ``--until-end``, until the input stops).
+A missing or damaged bag and an invalid parameter file are refused before ROS starts:
+one line on stderr, exit code 2.  SIGINT and SIGTERM end it cleanly (exit code 0).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import shutil
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, TextIO
+
+from railload_ros.cli.monitor_view import ViewState, render
+
+EXAMPLES = """\
+examples:
+  railload monitor bags/paper_cycle                  # replay as recorded, with the view
+  railload monitor bags/paper_cycle --rate 4         # four times the recorded speed
+  railload monitor bags/paper_cycle --namespace /excavator_7 --params my_machine.yaml
+  railload monitor                                   # live strokes and pressure/* topics
+  railload monitor --namespace /excavator_7 --until-end --no-view
+
+  # record what the monitor publishes (start the recorder first):
+  railload record out/cycle &  railload monitor bags/paper_cycle --wait-for-subscribers 30
+"""
+
+#: Seconds between two frames of the view.
+FRAME_PERIOD = 0.2
+#: How long the executor waits for an event before the loop looks around again [s].
+SPIN_PERIOD = 0.05
+#: After the replay: how long to wait for samples still on their way [s].
+DRAIN_TIMEOUT = 3.0
+#: Without BAG and with --until-end: the input has ended after this long without a sample.
+END_QUIET = 2.0
+#: Longest wait for the in-process subscriptions to match the publishers [s].
+MATCH_TIMEOUT = 5.0
+
+CLEAR = "\x1b[2J"
+HOME = "\x1b[H"
+ERASE_LINE = "\x1b[K"
+ERASE_BELOW = "\x1b[J"
+HIDE_CURSOR = "\x1b[?25l"
+SHOW_CURSOR = "\x1b[?25h"
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Options of ``railload monitor``."""
+    parser.add_argument("bag", metavar="BAG", nargs="?", default=None,
+                        help="rosbag2 folder (MCAP or sqlite3) to replay through the suite; "
+                             "without it the suite works on the live topics")
+    parser.add_argument("--params", metavar="FILE", default=None,
+                        help="parameter file (default: the bundled config/excavator_17t.yaml)")
+    parser.add_argument("--rate", type=float, default=1.0, metavar="R",
+                        help="replay speed, 1 = as recorded (default 1)")
+    parser.add_argument("--namespace", metavar="NS", default=None,
+                        help="namespace of the machine's topics, e.g. /excavator_7 (default: "
+                             "the root, or the namespace the bag was recorded in)")
+    parser.add_argument("--no-view", action="store_true",
+                        help="no terminal view: the nodes' log lines and the summary only")
+    parser.add_argument("--until-end", action="store_true",
+                        help="end when the input ends: without BAG, once samples came in and "
+                             f"then none for {END_QUIET:g} s (with BAG this is always so)")
+    parser.add_argument("--wait-for-subscribers", type=float, default=0.0, metavar="S",
+                        help="with BAG: before playing, wait up to S seconds until another "
+                             "process (e.g. 'railload record') subscribes to every sensor and "
+                             "output topic, so that it sees the whole replay (default 0)")
+
+
+# ----------------------------------------------------------------------------- the samples
+@dataclass
+class Tally:
+    """What the monitor keeps of the processed samples (no ROS; fed one Sample at a time).
+
+    ``alarm_stamps`` are the stamps at which the alarm went from clear to raised: the
+    raised state before the first clear (filters not primed) is no lift-off alarm.
+    """
+
+    samples: int = 0
+    known: int = 0
+    first_stamp: float = math.nan
+    last_stamp: float = math.nan
+    min_q: list = field(default_factory=lambda: [math.inf] * 4)
+    min_q_stamp: list = field(default_factory=lambda: [math.nan] * 4)
+    alarm_stamps: list = field(default_factory=list)
+    latest: Any = None
+    _previous_alarm: bool | None = None
+
+    def add(self, sample: Any) -> None:
+        """Count one :class:`railload_ros.nodes.wheel_load.Sample`."""
+        stamp = sample.stamp.sec + sample.stamp.nanosec * 1e-9
+        if self.samples == 0:
+            self.first_stamp = stamp
+        self.samples += 1
+        self.last_stamp = stamp
+        self.latest = sample
+        if sample.known:
+            self.known += 1
+            for k, q in enumerate(sample.wheels.q):
+                if q < self.min_q[k]:
+                    self.min_q[k] = q
+                    self.min_q_stamp[k] = stamp
+        if sample.lift_off and self._previous_alarm is False:
+            self.alarm_stamps.append(stamp)
+        self._previous_alarm = bool(sample.lift_off)
+
+    def since_start(self, stamp: float) -> float:
+        """Seconds from the first sample to ``stamp``."""
+        return stamp - self.first_stamp
+
+    def summary(self, expected: int | None = None) -> str:
+        """The one-line summary: samples, lift-off alarms, min Q per wheel."""
+        count = f"{self.samples}" if expected is None else f"{self.samples}/{expected}"
+        alarms = len(self.alarm_stamps)
+        when = ", ".join(f"{self.since_start(t):.2f} s" for t in self.alarm_stamps[:5])
+        when += ", ..." if alarms > 5 else ""
+        text = (f"railload monitor: {count} samples ({self.known} with known loads), "
+                f"{alarms} lift-off alarm{'' if alarms == 1 else 's'}"
+                f"{f' (at {when})' if alarms else ''}, min Q: ")
+        parts = []
+        for k, wheel in enumerate("ABCD"):
+            if math.isfinite(self.min_q[k]):
+                parts.append(f"{wheel} {self.min_q[k] / 1e3:.2f} kN at "
+                             f"{self.since_start(self.min_q_stamp[k]):.2f} s")
+            else:
+                parts.append(f"{wheel} --")
+        return text + ", ".join(parts)
+
+
+def view_state(tally: Tally, *, source: str, rate: float, stale_reason: str | None,
+               waiting: str) -> ViewState:
+    """The view of the latest sample.
+
+    Args:
+        tally: the samples so far.
+        source: what feeds the suite (shown in the header).
+        rate: samples per second through the chain.
+        stale_reason: the watchdog's reason while the input is stale (None: fresh).
+        waiting: the reason shown before the first sample.
+    """
+    state = ViewState(source=source, rate=rate, samples=tally.samples)
+    sample = tally.latest
+    if sample is None:
+        state.reason = waiting
+        return state
+    state.stamp = tally.since_start(tally.last_stamp)
+    if sample.known:
+        wheels = sample.wheels
+        state.q = list(wheels.q)
+        state.static_q = list(wheels.static_q)
+        state.y = list(wheels.y)
+        state.y_over_q = list(wheels.y_over_q)
+        state.unloading = list(wheels.unloading)
+        state.margin = wheels.margin
+    state.lift_off = bool(sample.lift_off)
+    state.reason = sample.reason
+    if stale_reason is not None:
+        state.lift_off, state.reason = True, stale_reason
+    return state
+
+
+class Screen:
+    """Draws frames in place: home, the lines (each erased to its end), erase below."""
+
+    def __init__(self, stream: TextIO, params: Any, nadal: float):
+        self.stream = stream
+        self.tty = bool(getattr(stream, "isatty", lambda: False)())
+        self.limit = params.min_wheel_load
+        self.nadal = nadal
+        nominal = params.nominal_wheel_load
+        self.full_scale = math.ceil(2.2 * nominal / 1e4) * 1e4
+        self.started = False
+
+    def width(self) -> int:
+        columns = shutil.get_terminal_size(fallback=(100, 24)).columns
+        return max(70, min(columns, 120))
+
+    def draw(self, state: ViewState) -> None:
+        lines = render(state, limit=self.limit, nadal=self.nadal, full_scale=self.full_scale,
+                       width=self.width(), color=self.tty)
+        head = HOME
+        if not self.started:
+            head = (HIDE_CURSOR if self.tty else "") + CLEAR + HOME
+            self.started = True
+        self.stream.write(head + "".join(line + ERASE_LINE + "\n" for line in lines)
+                          + ERASE_BELOW)
+        self.stream.flush()
+
+    def close(self) -> None:
+        if self.started and self.tty:
+            self.stream.write(SHOW_CURSOR)
+            self.stream.flush()
+
+
+# ----------------------------------------------------------------------------- checks
+def normalized_namespace(text: str | None) -> str:
+    """``/excavator_7`` for ``excavator_7``, ``/excavator_7/`` ...; ``''`` for the root."""
+    from railload_ros.cli.main import CommandError
+
+    if not text or not text.strip("/"):
+        return ""
+    namespace = "/" + text.strip("/")
+    from rclpy.exceptions import InvalidNamespaceException
+    from rclpy.validate_namespace import validate_namespace
+    try:
+        validate_namespace(namespace)
+    except InvalidNamespaceException as error:
+        reason = str(error).splitlines()[0].rstrip(" :")
+        raise CommandError(f"invalid --namespace '{text}': {reason}") from None
+    return namespace
+
+
+@dataclass
+class Setup:
+    """Everything checked before ROS starts."""
+
+    params: Any
+    params_path: Path | None
+    namespace: str
+    bag: Path | None = None
+    bag_prefix: str = ""
+    expected: int | None = None
+    bag_topics: tuple = ()
+
+
+def check_arguments(args: argparse.Namespace) -> Setup:
+    """Validate the parameter file, the bag and the options (one-line errors).
+
+    Raises:
+        CommandError, ParameterError, BagError: what the dispatcher reports in one line.
+    """
+    from railload_ros.cli.main import CommandError
+    from railload_ros.core.params import load_params
+
+    if not 0.01 <= args.rate <= 100.0:
+        raise CommandError(f"--rate must be within [0.01, 100], got {args.rate:g}")
+    if not args.wait_for_subscribers >= 0.0:
+        raise CommandError(f"--wait-for-subscribers must be >= 0, got "
+                           f"{args.wait_for_subscribers:g}")
+    if args.wait_for_subscribers and args.bag is None:
+        raise CommandError("--wait-for-subscribers needs a BAG to replay")
+    params_path = Path(args.params) if args.params else None
+    if params_path is not None and not params_path.is_file():
+        raise CommandError(f"parameter file '{params_path}' does not exist")
+    params = load_params(params_path)
+    namespace = normalized_namespace(args.namespace)
+    setup = Setup(params, params_path, namespace)
+    if args.bag is None:
+        return setup
+    from railload_ros.bagio.reader import bag_info, read_sensor_recording
+    # Reading the sensors finds missing topics, wrong types and damaged data before
+    # anything plays; the strokes count tells when every sample has been through.
+    recording = read_sensor_recording(args.bag)
+    if recording.n_strokes == 0:
+        raise CommandError(f"bag '{args.bag}' has no strokes message")
+    info = bag_info(args.bag)
+    setup.bag = Path(args.bag)
+    setup.bag_prefix = recording.namespace
+    setup.expected = recording.n_strokes
+    setup.bag_topics = tuple(info.topics)
+    if not namespace and recording.namespace:
+        setup.namespace = "/" + recording.namespace.strip("/")
+    return setup
+
+
+# ----------------------------------------------------------------------------- the suite
+class Suite:
+    """The nodes on one context and one EventsExecutor.
+
+    Args:
+        context: an initialized rclpy context.
+        setup: the checked arguments.
+        rate: replay speed.
+    """
+
+    def __init__(self, context: Any, setup: Setup, *, rate: float):
+        from rclpy.parameter import Parameter
+
+        from railload_ros.nodes.common import machine_parameter_overrides, make_executor
+        from railload_ros.nodes.dynamics import DynamicsNode
+        from railload_ros.nodes.ingest import IngestNode
+        from railload_ros.nodes.wheel_load import WheelLoadNode
+
+        self.context = context
+        self.setup = setup
+        self.nodes: list[Any] = []
+        self.replay = None
+        self.executor = make_executor(context)
+        overrides = machine_parameter_overrides(
+            str(setup.params_path) if setup.params_path else None)
+        common = {"context": context, "namespace": setup.namespace or "/"}
+        try:
+            self.ingest = self._add(IngestNode(parameter_overrides=overrides, **common))
+            self.dynamics = self._add(DynamicsNode(parameter_overrides=overrides, **common))
+            self.wheel_load = self._add(WheelLoadNode(parameter_overrides=overrides,
+                                                      **common))
+            if setup.bag is not None:
+                from railload_ros.nodes.replay import BagReplayNode, is_sensor_topic
+
+                replay_overrides = [
+                    Parameter("bag_path", value=str(setup.bag)),
+                    Parameter("rate", value=float(rate)),
+                    Parameter("wait_for_subscribers", value=MATCH_TIMEOUT),
+                ]
+                self.replay = self._add(BagReplayNode(
+                    autostart=False, parameter_overrides=replay_overrides,
+                    cli_args=self._prefix_remaps(), **common))
+                # Play the sensors only: a bag made by 'railload record' also holds the
+                # outputs of an earlier run, which must not mix with this run's.
+                self.replay.publishers_by_topic = {
+                    name: publisher
+                    for name, publisher in self.replay.publishers_by_topic.items()
+                    if is_sensor_topic(name)}
+        except Exception:
+            self.close()
+            raise
+
+    def _add(self, node: Any) -> Any:
+        self.nodes.append(node)
+        self.executor.add_node(node)
+        return node
+
+    def _prefix_remaps(self) -> list[str]:
+        """Remaps from the bag's namespace to the suite's (relative names)."""
+        prefix = self.setup.bag_prefix
+        if not prefix:
+            return []
+        rules = ["--ros-args"]
+        for name in self.setup.bag_topics:
+            relative = name.lstrip("/")
+            if relative.startswith(prefix):
+                rules += ["-r", f"{relative}:={relative[len(prefix):]}"]
+        return rules if len(rules) > 1 else []
+
+    # ------------------------------------------------------------------ matching
+    def _internal_matched(self) -> bool:
+        return (self.ingest.joint_publisher.get_subscription_count() >= 1
+                and self.dynamics.total_publisher.get_subscription_count() >= 1
+                and self.dynamics.static_publisher.get_subscription_count() >= 1)
+
+    def _external_subscribed(self) -> bool:
+        """Whether every sensor and output topic has a subscriber outside this process's
+        own chain (in-process: ingest on the sensors, dynamics on joint_states,
+        wheel_load on load/*)."""
+        wanted = [(publisher, 2) for publisher in self.replay.sensor_publishers]
+        wanted += [(self.ingest.joint_publisher, 2), (self.dynamics.total_publisher, 2),
+                   (self.dynamics.static_publisher, 2), (self.dynamics.digging_publisher, 1),
+                   (self.wheel_load.lift_off_publisher, 1)]
+        wanted += [(publisher, 1) for publisher in (*self.wheel_load.load_publishers,
+                                                    *self.wheel_load.static_publishers)]
+        return all(publisher.get_subscription_count() >= count
+                   for publisher, count in wanted)
+
+    def spin_once(self) -> None:
+        """One turn of the executor.
+
+        Raises:
+            ExternalShutdownException: the context was shut down (SIGINT, SIGTERM), also
+                when that made a callback fail half-way (its publisher became invalid).
+        """
+        from rclpy.executors import ExternalShutdownException
+
+        try:
+            self.executor.spin_once(timeout_sec=SPIN_PERIOD)
+        except ExternalShutdownException:
+            raise
+        except Exception:
+            if not self.context.ok():
+                raise ExternalShutdownException() from None
+            raise
+
+    def spin_until(self, predicate, timeout: float, tick=None) -> bool:
+        """Spin until ``predicate()`` or ``timeout``; ``tick()`` after each spin."""
+        deadline = time.monotonic() + timeout
+        while self.context.ok():
+            if predicate():
+                return True
+            if time.monotonic() >= deadline:
+                return False
+            self.spin_once()
+            if tick is not None:
+                tick()
+        return False
+
+    def start_replay(self, external_wait: float, tick=None) -> str:
+        """Start playing once the subscriptions match; a warning text ('' if none)."""
+        warning = ""
+        if not self.spin_until(self._internal_matched, MATCH_TIMEOUT, tick):
+            warning = "the in-process subscriptions did not all match"
+        if external_wait > 0 and not self.spin_until(self._external_subscribed,
+                                                     external_wait, tick):
+            warning = (f"no other process subscribed to every topic within "
+                       f"{external_wait:g} s; playing anyway")
+        if self.context.ok():
+            self.replay.start()
+        return warning
+
+    # ------------------------------------------------------------------ the end
+    def close(self) -> None:
+        """Stop the replay, destroy the nodes (the context is the caller's)."""
+        if self.replay is not None:
+            self.replay.close()
+        for node in reversed(self.nodes):
+            try:
+                self.executor.remove_node(node)
+            except Exception:  # noqa: BLE001 - shutting down anyway
+                pass
+            node.destroy_node()
+        self.nodes.clear()
+        shutdown = getattr(self.executor, "shutdown", None)
+        if shutdown is not None:
+            try:
+                shutdown()
+            except Exception:  # noqa: BLE001 - shutting down anyway
+                pass
+
+
+# ----------------------------------------------------------------------------- run
+def _source_label(setup: Setup, rate: float) -> str:
+    where = setup.namespace or "/"
+    if setup.bag is None:
+        return f"live topics {where}"
+    speed = "" if rate == 1.0 else f" at {rate:g}x"
+    return f"bag {setup.bag.name}{speed} -> {where}"
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the suite (and the replay) with the view; the exit code."""
+    from railload_ros.cli.main import CommandError
+
+    setup = check_arguments(args)
+
+    import rclpy
+    from rclpy.context import Context
+    from rclpy.executors import ExternalShutdownException
+    from rclpy.signals import SignalHandlerOptions
+
+    from railload_ros.bagio.errors import BagError
+    from railload_ros.core.params import ParameterError
+    from railload_ros.nodes.common import NodeStartupError
+
+    view = not args.no_view
+    context = Context()
+    ros_args = ["railload_monitor"]
+    if view:  # the nodes' log lines would scroll the view away; they still go to the log
+        ros_args += ["--ros-args", "--disable-stdout-logs"]
+    rclpy.init(args=ros_args, context=context,
+               signal_handler_options=SignalHandlerOptions.ALL)
+    suite = None
+    screen = None
+    tally = Tally()
+    code = 0
+    stopped = False
+    complete = False
+    try:
+        try:
+            suite = Suite(context, setup, rate=args.rate)
+        except (ParameterError, BagError, NodeStartupError) as error:
+            raise CommandError(str(error).splitlines()[0]) from None
+        suite.wheel_load.sample_listeners.append(tally.add)
+        screen = Screen(sys.stdout, setup.params, suite.wheel_load.model.nadal)
+        source = _source_label(setup, args.rate)
+        if setup.bag is None:
+            waiting = (f"waiting for {setup.namespace or ''}/strokes and "
+                       f"{setup.namespace or ''}/pressure/*")
+        else:
+            waiting = "waiting for the replay to start"
+        next_frame = [0.0]
+
+        def frame(*, force: bool = False, finished: bool = False, footer=()) -> None:
+            now = time.monotonic()
+            if not view or (not force and now < next_frame[0]):
+                return
+            next_frame[0] = now + FRAME_PERIOD
+            node = suite.wheel_load
+            stale = node.alarm_reason if (node.stale and tally.samples and not finished) \
+                else None
+            state = view_state(tally, source=source, rate=node.meter.rate(),
+                               stale_reason=stale, waiting=waiting)
+            state.finished = finished
+            state.footer = list(footer)
+            screen.draw(state)
+
+        warning = ""
+        try:
+            if suite.replay is not None:
+                if args.wait_for_subscribers > 0:
+                    waiting = "waiting for another process to subscribe"
+                warning = suite.start_replay(args.wait_for_subscribers, frame)
+                waiting = "waiting for the first sample"
+            complete = _spin(suite, setup, tally, args, frame)
+        except (KeyboardInterrupt, ExternalShutdownException):
+            stopped = True
+        if not context.ok():
+            stopped = True
+        footer = []
+        if stopped:
+            footer.append("stopped")
+        if warning:
+            footer.append(f"note: {warning}")
+        frame(force=True, finished=complete, footer=footer)
+        if view:
+            screen.close()
+            screen = None
+        print(tally.summary(setup.expected), flush=True)
+        if suite.replay is not None and suite.replay.exit_code:
+            print(f"railload monitor: error: the replay of '{setup.bag}' failed (see the "
+                  f"log of bag_replay)", file=sys.stderr)
+            code = suite.replay.exit_code
+        elif setup.bag is not None and not complete and not stopped:
+            lost = setup.expected - tally.samples
+            print(f"railload monitor: error: {lost} of the bag's {setup.expected} samples "
+                  f"did not reach the wheel loads", file=sys.stderr)
+            code = 1
+    except KeyboardInterrupt:
+        code = 0
+    finally:
+        if screen is not None:
+            screen.close()
+        if suite is not None:
+            suite.close()
+        rclpy.try_shutdown(context=context)
+    return code
+
+
+def _spin(suite: Suite, setup: Setup, tally: Tally, args: argparse.Namespace,
+          frame) -> bool:
+    """Spin until the end; True when a replay ended with every sample processed.
+
+    Raises:
+        ExternalShutdownException: SIGINT / SIGTERM shut the context down.
+    """
+    from rclpy.executors import ExternalShutdownException
+
+    context = suite.context
+    replay = suite.replay
+    drain_deadline = None
+    while context.ok():
+        suite.spin_once()
+        frame()
+        if replay is not None:
+            if tally.samples >= setup.expected and replay.finished():
+                return True
+            if replay.finished():
+                if replay.exit_code:
+                    return False
+                now = time.monotonic()
+                if drain_deadline is None:
+                    drain_deadline = now + DRAIN_TIMEOUT
+                    progress = tally.samples
+                elif tally.samples != progress:
+                    drain_deadline, progress = now + DRAIN_TIMEOUT, tally.samples
+                elif now >= drain_deadline:
+                    return False
+        elif args.until_end and tally.samples and \
+                suite.wheel_load.meter.age() > END_QUIET:
+            return False
+    raise ExternalShutdownException()
