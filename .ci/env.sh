@@ -13,6 +13,7 @@
 #   AMENT_PREFIX_PATH      the colcon install space install/railload_ros if it exists (by
 #                          sourcing install/setup.bash), then the venv prefix (the ament
 #                          index of the ROS wheels)
+#   PATH (install)         install/railload_ros/lib/railload_ros: the railload command
 #   ROS_DOMAIN_ID          a private domain 1..101 per shell: PID-derived, and held with a
 #                          lock file under /tmp so that parallel runs do not share one
 #                          (kept if already set, unless RAILLOAD_FRESH_DOMAIN=1)
@@ -58,6 +59,9 @@ fi
 if [ "${RAILLOAD_NO_INSTALL:-0}" != 1 ] && [ -f "$railload_root/install/setup.bash" ]; then
     # shellcheck disable=SC1091
     source "$railload_root/install/setup.bash"
+    # ament_python puts executables in lib/<package> (where `ros2 run` finds them); put
+    # them on PATH too, so that `railload ...` works as the README writes it.
+    _railload_prepend PATH "$railload_root/install/railload_ros/lib/railload_ros"
 fi
 
 railload_private_domain() {

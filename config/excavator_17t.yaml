@@ -80,7 +80,7 @@
       max_length: 2.88          # [m] fully extended, assumed (theta3 ~ +49 deg)
       com_fraction: 0.45        # [-] assumed: centre of mass 45 % of the way base -> rod pin
     stick_cylinder:             # C4
-      count: 1
+      count: 1                  # [-] paper Table 1 "1xC4"
       mass: 280.0               # [kg] paper Table 1
       piston_diameter: 0.140    # d41 [m] paper Table 1
       rod_diameter: 0.090       # d42 [m] paper Table 1
@@ -90,7 +90,7 @@
       max_length: 2.47          # [m] assumed (theta4 ~ -149 deg)
       com_fraction: 0.45        # [-] assumed
     bucket_cylinder:            # C5, drives the bucket through a four-bar linkage
-      count: 1
+      count: 1                  # [-] paper Table 1 "1xC5"
       mass: 190.0               # [kg] paper Table 1
       piston_diameter: 0.115    # d51 [m] paper Table 1
       rod_diameter: 0.080       # d52 [m] paper Table 1
@@ -109,10 +109,11 @@
       max_pressure: 4.0e+07     # [Pa] assumed: above 40 MPa a transducer reading is a fault
                                 #     (relief valves of such machines open at 32-35 MPa)
     rates:
-      causal_window: 0.09       # [s] live (causal) quadratic fit (9 samples at 100 Hz);
-                                #     the acceleration lags by ~ half of it
-      offline_window: 0.21      # [s] Savitzky-Golay window of the offline analysis
-      max_gap: 0.05             # [s] a larger gap between stamps restarts the rate filter
+      causal_window: 0.09       # [s] chosen: live (causal) quadratic fit (9 samples at
+                                #     100 Hz); the acceleration lags by ~ half of it
+      offline_window: 0.21      # [s] chosen: Savitzky-Golay window of the offline analysis
+      max_gap: 0.05             # [s] chosen: a larger gap between stamps restarts the rate
+                                #     filter (5 periods at 100 Hz)
     alarm:
       min_wheel_load: 2000.0    # [N] assumed: ~5 % of a quarter of the machine's weight;
                                 #     at or below it a wheel counts as lifting off
@@ -123,5 +124,7 @@
       split: "rigid"            # "rigid" (three-point after lift-off) or "paper" (eq. 13-14
                                 #     clipped): which wheel-load model feeds the alarm
     ingest:
-      max_pressure_age: 0.05    # [s] a strokes sample joins pressures no older than this
-      input_timeout: 0.2        # [s] watchdog: no valid strokes for this long = unknown
+      max_pressure_age: 0.05    # [s] chosen: a strokes sample joins pressures stamped no
+                                #     further from it than this
+      input_timeout: 0.2        # [s] chosen: watchdog, no input for this long = unknown
+                                #     (20 periods at 100 Hz)

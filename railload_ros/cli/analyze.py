@@ -10,6 +10,7 @@ synthesizer also gets the accuracy against its ground truth.
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 import json
 import math
 import os
@@ -109,6 +110,7 @@ def run(args: argparse.Namespace) -> int:
     rows = None
     if args.csv:
         try:
+            Path(args.csv).parent.mkdir(parents=True, exist_ok=True)
             rows = write_csv(args.csv, analysis)
         except OSError as error:
             raise CommandError(f"cannot write '{args.csv}': {error.strerror or error}"
