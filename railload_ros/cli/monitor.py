@@ -49,6 +49,8 @@ SPIN_PERIOD = 0.05
 DRAIN_TIMEOUT = 3.0
 #: Without BAG and with --until-end: the input has ended after this long without a sample.
 END_QUIET = 2.0
+#: After another process subscribed (--wait-for-subscribers): wait this long more [s].
+SETTLE = 0.5
 #: Longest wait for the in-process subscriptions to match the publishers [s].
 MATCH_TIMEOUT = 5.0
 
@@ -79,8 +81,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              f"then none for {END_QUIET:g} s (with BAG this is always so)")
     parser.add_argument("--wait-for-subscribers", type=float, default=0.0, metavar="S",
                         help="with BAG: before playing, wait up to S seconds until another "
-                             "process (e.g. 'railload record') subscribes to every sensor and "
-                             "output topic, so that it sees the whole replay (default 0)")
+                             "process (e.g. 'railload record') subscribes to strokes and to "
+                             "every output topic, so that it sees the whole replay (default 0)")
 
 
 # ----------------------------------------------------------------------------- the samples
@@ -355,10 +357,12 @@ class Suite:
                 and self.dynamics.static_publisher.get_subscription_count() >= 1)
 
     def _external_subscribed(self) -> bool:
-        """Whether every sensor and output topic has a subscriber outside this process's
-        own chain (in-process: ingest on the sensors, dynamics on joint_states,
+        """Whether ``strokes`` and every output topic have a subscriber outside the
+        suite's own chain (in-process: ingest on the sensors, dynamics on joint_states,
         wheel_load on load/*)."""
-        wanted = [(publisher, 2) for publisher in self.replay.sensor_publishers]
+        strokes = [publisher for publisher in self.replay.sensor_publishers
+                   if publisher.topic_name.endswith("/strokes")]
+        wanted = [(publisher, 2) for publisher in strokes]
         wanted += [(self.ingest.joint_publisher, 2), (self.dynamics.total_publisher, 2),
                    (self.dynamics.static_publisher, 2), (self.dynamics.digging_publisher, 1),
                    (self.wheel_load.lift_off_publisher, 1)]
@@ -403,10 +407,13 @@ class Suite:
         warning = ""
         if not self.spin_until(self._internal_matched, MATCH_TIMEOUT, tick):
             warning = "the in-process subscriptions did not all match"
-        if external_wait > 0 and not self.spin_until(self._external_subscribed,
-                                                     external_wait, tick):
-            warning = (f"no other process subscribed to every topic within "
-                       f"{external_wait:g} s; playing anyway")
+        if external_wait > 0:
+            if self.spin_until(self._external_subscribed, external_wait, tick):
+                # The rest of the other process's subscriptions match meanwhile.
+                self.spin_until(lambda: False, SETTLE, tick)
+            else:
+                warning = (f"no other process subscribed to strokes and every output "
+                           f"topic within {external_wait:g} s; played anyway")
         if self.context.ok():
             self.replay.start()
         return warning
@@ -504,6 +511,8 @@ def run(args: argparse.Namespace) -> int:
                     waiting = "waiting for another process to subscribe"
                 warning = suite.start_replay(args.wait_for_subscribers, frame)
                 waiting = "waiting for the first sample"
+                if warning and not view:
+                    print(f"railload monitor: warning: {warning}", file=sys.stderr)
             complete = _spin(suite, setup, tally, args, frame)
         except (KeyboardInterrupt, ExternalShutdownException):
             stopped = True
