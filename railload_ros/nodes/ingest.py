@@ -11,21 +11,44 @@ Published (reliable):
     header of the strokes message.  Exactly one per strokes message: an invalid sample
     (bad message shape, stale or implausible pressure, stroke out of range) gives NaN
     and its reason is logged and shown in ``/diagnostics``.
-    ``/diagnostics``: the node's status at 1 Hz.
+    ``/diagnostics``: the node's status at 1 Hz, and at once when the input turns bad,
+    good again or silent (at most ten times a second).
+
+Fail-safe input handling:
+
+* ``strokes`` is taken as serialized bytes: a message larger than
+  :data:`MAX_STROKES_BYTES` is rejected unread (its length is all that is looked at; a
+  stroke message of four joints is a few hundred bytes), the others are deserialized and
+  checked (names missing, duplicated or unknown, unequal array lengths).
+* A pressure line without a reading within ``ingest.max_pressure_age`` of a sample is
+  *stale*: the sample is unknown and the status STALE, naming the line.
+* No strokes for ``ingest.input_timeout`` (wall time): the status turns STALE at once
+  (wheel_load_node's watchdog raises the alarm).
+* Strokes stamps going back by more than ``ingest.max_pressure_age`` (a looping bag, a
+  restarted clock) start a new epoch: the waiting samples are processed, the pressure
+  readings of the old epoch are dropped, the rate filter restarts (core.rates).
 
 The join (core.join): each strokes sample takes, per line, the pressure reading nearest
-to its stamp within ``ingest.max_pressure_age``.  It waits until every line has a
-reading stamped at or after it, or until the next strokes message arrives, or for
-``ingest.max_pressure_age`` of wall time, whichever comes first.
+to its stamp within ``ingest.max_pressure_age`` (a = that age).  It waits, in order of
+arrival, until every line has a reading stamped at or after it, or until a strokes
+sample stamped more than a later than it arrives (no reading that could still join it
+is due then), or for a of wall time, whichever comes first.  So while the pressures
+arrive within a of their strokes, late or out of order, the live join equals the
+offline one (core.join.join_nearest).
 """
 
 from __future__ import annotations
 
+import bisect
+import math
+import struct
 import time
 from collections import deque
 
+from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.node import Node
+from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import FluidPressure, JointState
 
 from railload_ros.core.chain import Ingest
@@ -37,10 +60,10 @@ from railload_ros.core.rates import CausalDerivatives
 from railload_ros.core.xp import SCALAR
 from railload_ros.nodes.common import (
     DIAGNOSTICS_TOPIC,
+    ERROR,
     NAN4,
     OK,
     STALE,
-    WARN,
     MachineParameters,
     RateMeter,
     diagnostic_status,
@@ -52,6 +75,15 @@ from railload_ros.nodes.common import (
 )
 
 _STROKE_INDEX = {name: index for index, name in enumerate(STROKE_NAMES)}
+
+#: Largest serialized strokes message decoded [bytes].  Four joints with names, positions,
+#: velocities and efforts and a long frame id take well under 1 kB; anything beyond this
+#: is rejected from its length alone, before any element is converted.
+MAX_STROKES_BYTES = 16 * 1024
+#: Most samples waiting for their pressures (a bound for a flood of strokes messages).
+MAX_PENDING = 2000
+#: Fewest seconds between two diagnostics published at once on a change of state.
+CHANGE_PERIOD = 0.1
 
 
 def strokes_from_message(msg: JointState) -> tuple[tuple[float, ...] | None, str]:
@@ -79,6 +111,105 @@ def strokes_from_message(msg: JointState) -> tuple[tuple[float, ...] | None, str
     return tuple(values), ""
 
 
+def peek_stamp(raw: bytes) -> Time | None:
+    """The header stamp of a serialized message (CDR), read without decoding the rest."""
+    try:
+        endian = "<" if raw[1] & 1 else ">"
+        sec, nanosec = struct.unpack_from(endian + "iI", raw, 4)
+    except (struct.error, IndexError):
+        return None
+    if not 0 <= nanosec < 1_000_000_000:
+        return None
+    return Time(sec=sec, nanosec=nanosec)
+
+
+def peek_name_count(raw: bytes) -> int | None:
+    """The length of a serialized JointState's ``name`` sequence, read in O(1)."""
+    try:
+        endian = "<" if raw[1] & 1 else ">"
+        (frame_length,) = struct.unpack_from(endian + "I", raw, 12)
+        at = 16 + frame_length
+        at = 4 + ((at - 4 + 3) & ~3)  # 4-byte alignment after the encapsulation header
+        (count,) = struct.unpack_from(endian + "I", raw, at)
+    except (struct.error, IndexError):
+        return None
+    return count
+
+
+def strokes_from_cdr(raw: bytes) -> tuple[Time | None, str, tuple[float, ...] | None, str]:
+    """(stamp, frame_id, strokes, reason) of a serialized strokes message.
+
+    A message above :data:`MAX_STROKES_BYTES` is refused from its length (and, for the
+    reason, the O(1) count of its names); only smaller ones are deserialized.
+    """
+    size = len(raw)
+    if size > MAX_STROKES_BYTES:
+        count = peek_name_count(raw)
+        names = f", {count} names" if count is not None else ""
+        return (peek_stamp(raw), "", None,
+                f"strokes: message of {size} bytes{names} rejected unread (a strokes "
+                f"message has {len(STROKE_NAMES)} joints; limit {MAX_STROKES_BYTES} bytes)")
+    try:
+        msg = deserialize_message(raw, JointState)
+    except Exception as error:  # noqa: BLE001 - whatever rmw makes of broken bytes
+        return peek_stamp(raw), "", None, f"strokes: undecodable message ({error})"
+    strokes, reason = strokes_from_message(msg)
+    return msg.header.stamp, msg.header.frame_id, strokes, reason
+
+
+class EpochJoin(PressureJoin):
+    """:class:`~railload_ros.core.join.PressureJoin` that survives stamps going back.
+
+    A reading stamped more than ``max_age`` before the newest of its line starts a new
+    epoch of that line (the line's older readings are dropped: kept, they would stay the
+    newest and push every new reading out of the bounded buffer); :meth:`forget_after`
+    drops readings of an old epoch that lie ahead of a restarted strokes clock.
+    """
+
+    def starts_epoch(self, line: int, stamp: float) -> bool:
+        """Whether a reading stamped ``stamp`` starts a new epoch of ``line``."""
+        stamps = self._stamps[line]
+        return bool(stamps) and stamp < stamps[-1] - self.max_age
+
+    def add(self, line: int, stamp: float, value: float) -> None:
+        """Store one reading (after dropping the line's old epoch if it starts one)."""
+        if self.starts_epoch(line, stamp):
+            self._stamps[line].clear()
+            self._values[line].clear()
+        super().add(line, stamp, value)
+
+    def forget_after(self, stamp: float) -> None:
+        """Drop every reading stamped after ``stamp``."""
+        for stamps, values in zip(self._stamps, self._values):
+            if stamps and stamps[-1] > stamp:
+                at = bisect.bisect_right(stamps, stamp)
+                del stamps[at:]
+                del values[at:]
+
+    def gap(self, line: int, stamp: float) -> float:
+        """Distance from ``stamp`` to the nearest reading of ``line`` [s] (inf: none)."""
+        stamps = self._stamps[line]
+        at = bisect.bisect_left(stamps, stamp)
+        before = stamp - stamps[at - 1] if at > 0 else math.inf
+        after = stamps[at] - stamp if at < len(stamps) else math.inf
+        return min(before, after)
+
+
+class _Sample:
+    """A strokes message waiting for its pressures."""
+
+    __slots__ = ("stamp", "t", "frame_id", "strokes", "reason", "arrived")
+
+    def __init__(self, stamp: Time | None, frame_id: str, strokes, reason: str,
+                 arrived: float):
+        self.stamp = stamp
+        self.t = stamp_seconds(stamp) if stamp is not None else None
+        self.frame_id = frame_id
+        self.strokes = strokes
+        self.reason = reason
+        self.arrived = arrived
+
+
 class IngestNode(Node):
     """Strokes + pressures -> joint_states; see the module docstring.
 
@@ -94,22 +225,30 @@ class IngestNode(Node):
         except Exception:
             self.destroy_node()
             raise
-        self._pending: deque[tuple[JointState, float]] = deque()
-        self.join: PressureJoin | None = None
+        self._pending: deque[_Sample] = deque()
+        self.join: EpochJoin | None = None
         self.rates: CausalDerivatives | None = None
         self._configure(self.machine.params)
 
         self.output_count = 0
         self.invalid_count = 0
+        self.rejected_count = 0
+        self.time_resets = 0
         self.last_reason = ""
+        self.last_level = OK
         self.last_stamp = None
+        self._last_t: float | None = None
+        self._strokes_stale = False
+        self._published_state: tuple[bytes, str] = (OK, "")
+        self._published_at = -math.inf
         self.strokes_meter = RateMeter()
         self.pressure_meters = [RateMeter() for _ in PRESSURE_LINES]
 
         self.joint_publisher = self.create_publisher(JointState, "joint_states", output_qos())
         self.diagnostics_publisher = self.create_publisher(DiagnosticArray, DIAGNOSTICS_TOPIC,
                                                            output_qos(10))
-        self.create_subscription(JointState, "strokes", self._on_strokes, sensor_qos())
+        self.create_subscription(JointState, "strokes", self._on_strokes, sensor_qos(),
+                                 raw=True)
         for index, line in enumerate(PRESSURE_LINES):
             self.create_subscription(
                 FluidPressure, pressure_topic(line),
@@ -129,7 +268,7 @@ class IngestNode(Node):
         """(Re)build the stages from the parameters (at start and after a change)."""
         self.ingest = Ingest(params)
         if self.join is None:
-            self.join = PressureJoin(len(PRESSURE_LINES), params.max_pressure_age)
+            self.join = EpochJoin(len(PRESSURE_LINES), params.max_pressure_age)
         if self.join.max_age != params.max_pressure_age:
             self.join.max_age = params.max_pressure_age
             if getattr(self, "_wait_timer", None) is not None:
@@ -141,7 +280,8 @@ class IngestNode(Node):
 
     def _start_wait_timer(self) -> None:
         """The timer that ends a sample's wait for its pressures after
-        ``ingest.max_pressure_age`` of wall time (checked twice per that period)."""
+        ``ingest.max_pressure_age`` of wall time (checked twice per that period), and
+        notices silent strokes."""
         if self._wait_timer is not None:
             self.destroy_timer(self._wait_timer)
         self._wait_timer = self.create_timer(self.params.max_pressure_age / 2.0,
@@ -150,89 +290,170 @@ class IngestNode(Node):
     # ------------------------------------------------------------------ inputs
     def _on_pressure(self, index: int, msg: FluidPressure) -> None:
         self.pressure_meters[index].tick()
-        self.join.add(index, stamp_seconds(msg.header.stamp), float(msg.fluid_pressure))
-        self._drain(force=False)
+        stamp = stamp_seconds(msg.header.stamp)
+        if self.join.starts_epoch(index, stamp):
+            # A new epoch of this line: the samples waiting now get what there is first.
+            self._drain(force=True)
+        self.join.add(index, stamp, float(msg.fluid_pressure))
+        self._drain()
 
-    def _on_strokes(self, msg: JointState) -> None:
+    def _on_strokes(self, raw: bytes) -> None:
         self.strokes_meter.tick()
-        # The sample before this one waits no longer.
+        if self._strokes_stale:
+            self._strokes_stale = False
+            self.get_logger().info("strokes received again")
+        stamp, frame_id, strokes, reason = strokes_from_cdr(raw)
+        sample = _Sample(stamp, frame_id, strokes, reason, time.monotonic())
+        t = sample.t
+        if t is not None:
+            last = self._last_t
+            if last is not None and t < last - self.join.max_age:
+                self._new_epoch(t, last)
+            self._last_t = t
+        self._pending.append(sample)
+        if len(self._pending) > MAX_PENDING:
+            self._process(self._pending.popleft())
+        self._drain(stream=t)
+
+    def _new_epoch(self, t: float, last: float) -> None:
+        """Strokes stamps went back: finish the old epoch, drop its readings."""
         self._drain(force=True)
-        self._pending.append((msg, time.monotonic()))
-        self._drain(force=False)
+        self.join.forget_after(t + self.join.max_age)
+        self.time_resets += 1
+        self.get_logger().warn(
+            f"strokes stamps went back by {last - t:.3f} s (a looping bag, a restarted "
+            "clock): a new epoch, the rate filter restarts")
 
     def _on_wait_timer(self) -> None:
-        if not self._pending:
-            return
-        deadline = time.monotonic() - self.params.max_pressure_age
-        while self._pending and self._pending[0][1] <= deadline:
-            self._process(self._pending.popleft()[0])
-        self._drain(force=False)
+        now = time.monotonic()
+        if self._pending:
+            deadline = now - self.params.max_pressure_age
+            while self._pending and self._pending[0].arrived <= deadline:
+                self._process(self._pending.popleft())
+            self._drain()
+        if not self._strokes_stale and self.strokes_meter.last is not None:
+            age = self.strokes_meter.age(now)
+            if age > self.params.input_timeout:
+                self._strokes_stale = True
+                self.get_logger().warn(
+                    f"no strokes for {age:.2f} s (ingest.input_timeout "
+                    f"{self.params.input_timeout:g} s): no joint_states, the load is unknown")
+                self.publish_diagnostics()
 
-    def _drain(self, *, force: bool) -> None:
-        """Process the waiting samples whose pressures are complete (all if ``force``)."""
-        while self._pending:
-            msg = self._pending[0][0]
-            if not force and not self.join.ready(stamp_seconds(msg.header.stamp)):
+    def _drain(self, *, force: bool = False, stream: float | None = None) -> None:
+        """Process the waiting samples, in order, whose pressures are complete (all if
+        ``force``; also those stamped more than max_pressure_age before ``stream``)."""
+        pending = self._pending
+        join = self.join
+        while pending:
+            head = pending[0]
+            t = head.t
+            if not (force or head.reason or t is None or join.ready(t)
+                    or (stream is not None and stream > t + join.max_age)):
                 return
-            self._pending.popleft()
-            self._process(msg)
+            pending.popleft()
+            self._process(head)
 
     # ------------------------------------------------------------------ one sample
-    def _process(self, msg: JointState) -> None:
-        stamp = stamp_seconds(msg.header.stamp)
-        strokes, reason = strokes_from_message(msg)
-        pressures = self.join.join(stamp)
+    def _stale_reason(self, t: float, pressures) -> str:
+        """Why the sample lacks pressures ('' if every line has a reading near it)."""
+        join = self.join
+        stale = []
+        for index, value in enumerate(pressures):
+            if value != value:
+                gap = join.gap(index, t)
+                if gap > join.max_age:
+                    stale.append((PRESSURE_LINES[index], gap))
+        if not stale:
+            return ""
+        lines = ", ".join(f"pressure/{line}" for line, _ in stale)
+        gap = min(gap for _, gap in stale)
+        where = ("no reading received" if math.isinf(gap)
+                 else f"nearest reading {gap:.3f} s from the sample")
+        return (f"{lines} stale: {where} (ingest.max_pressure_age "
+                f"{join.max_age:g} s)")
+
+    def _process(self, sample: _Sample) -> None:
+        stamp = sample.stamp if sample.stamp is not None else Time()
+        reason = sample.reason
+        level = ERROR
         theta = torque = rate = NAN4
+        if reason:
+            self.rejected_count += 1
+        else:
+            t = sample.t
+            pressures = self.join.join(t)
+            reason = self._stale_reason(t, pressures)
+            if reason:
+                level = STALE
+            else:
+                reason = self.ingest.check(sample.strokes, pressures)
+            if not reason:
+                try:
+                    theta, torque, _ = self.ingest.convert(sample.strokes, pressures, SCALAR)
+                except KinematicsError as error:
+                    reason = str(error)
+                    theta = torque = NAN4
         if not reason:
-            reason = self.ingest.check(strokes, pressures)
-        if not reason:
-            try:
-                theta, torque, _ = self.ingest.convert(strokes, pressures, SCALAR)
-            except KinematicsError as error:
-                reason = str(error)
-                theta = torque = NAN4
-        if not reason:
-            rate, _, primed = self.rates.update(stamp, theta)
+            rate, _, primed = self.rates.update(sample.t, theta)
             if not primed:
                 rate = NAN4
+            level = OK
         else:
             self.invalid_count += 1
-            text = f"invalid sample at t = {stamp:.3f} s: {reason}"
+            text = f"invalid sample at t = {stamp_seconds(stamp):.3f} s: {reason}"
             if not self.last_reason:  # the first of a run of invalid samples
                 self.get_logger().warn(text)
             else:
                 self.get_logger().warn(text, throttle_duration_sec=2.0)
         self.last_reason = reason
-        self.last_stamp = msg.header.stamp
+        self.last_level = level
+        self.last_stamp = stamp
         out = JointState()
-        out.header.stamp = msg.header.stamp
-        out.header.frame_id = msg.header.frame_id
+        out.header.stamp = stamp
+        out.header.frame_id = sample.frame_id
         out.name = list(JOINT_NAMES)
         out.position = [float(value) for value in theta]
         out.velocity = [float(value) for value in rate]
         out.effort = [float(value) for value in torque]
         self.joint_publisher.publish(out)
         self.output_count += 1
+        if (level, reason) != self._published_state:
+            self._state_changed(level)
+
+    def _state_changed(self, level: bytes) -> None:
+        """Publish the status at once when it changes (a new level always, a new reason at
+        most every CHANGE_PERIOD seconds; the 1 Hz status catches up with the rest)."""
+        now = time.monotonic()
+        if level != self._published_state[0] or now - self._published_at >= CHANGE_PERIOD:
+            self.publish_diagnostics()
 
     # ------------------------------------------------------------------ diagnostics
+    def status(self) -> tuple[bytes, str]:
+        """(level, message) of the node now."""
+        age = self.strokes_meter.age()
+        if age > self.params.input_timeout:
+            return STALE, ("no strokes received yet" if self.strokes_meter.last is None
+                           else f"no strokes for {age:.1f} s")
+        if self.last_reason:
+            kind = "stale input" if self.last_level == STALE else "invalid input"
+            return self.last_level, f"{kind}: {self.last_reason}"
+        return OK, "joining strokes and pressures"
+
     def publish_diagnostics(self) -> None:
         """The node's status: input age and rate, the last sample's validity."""
         now = time.monotonic()
         age = self.strokes_meter.age(now)
-        if age > self.params.input_timeout:
-            level = STALE
-            message = ("no strokes received yet" if self.strokes_meter.last is None
-                       else f"no strokes for {age:.1f} s")
-        elif self.last_reason:
-            level, message = WARN, f"invalid input: {self.last_reason}"
-        else:
-            level, message = OK, "joining strokes and pressures"
+        level, message = self.status()
         values = {
-            "input age [s]": age,
+            "input age [s]": age if math.isfinite(age) else "inf",
             "strokes rate [Hz]": self.strokes_meter.rate(now),
+            "strokes received": self.strokes_meter.count,
             "samples published": self.output_count,
             "invalid samples": self.invalid_count,
+            "rejected strokes messages": self.rejected_count,
             "waiting samples": len(self._pending),
+            "time resets": self.time_resets,
             "last reason": self.last_reason or "-",
         }
         for line, meter in zip(PRESSURE_LINES, self.pressure_meters):
@@ -244,6 +465,8 @@ class IngestNode(Node):
                                           message, self.get_fully_qualified_name(),
                                           values)]
         self.diagnostics_publisher.publish(array)
+        self._published_state = (self.last_level, self.last_reason)
+        self._published_at = now
 
 
 def main(args: list[str] | None = None) -> int:

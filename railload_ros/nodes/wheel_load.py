@@ -13,10 +13,18 @@ change of the fail-safe alarm (core.alarm): raised while a wheel is at or below
 filters not primed, or no input for ``ingest.input_timeout``: the watchdog); cleared
 after ``alarm.clear_delay`` s above the limit + ``alarm.hysteresis``.
 ``/diagnostics`` (diagnostic_msgs/DiagnosticArray) at 1 Hz and at once on every alarm
-change: one status per wheel (``railload: wheel A`` ...; Q, Y, Y/Q, dQ/Q, margin;
-OK, WARN below ``alarm.warn_fraction`` of the nominal wheel load, ERROR at or below the
+change and every pre-warning (a wheel falling below ``alarm.warn_fraction`` of the
+nominal wheel load, before it reaches the alarm limit): one status per wheel
+(``railload: wheel A`` ...; Q, Y, Y/Q, dQ/Q, margin; OK, WARN below ``alarm.warn_fraction`` of the nominal wheel load, ERROR at or below the
 limit or tipping, STALE while unknown) and one for this node (input age, message rate,
 alarm state and reason).  Its header stamp is the stamp of the latest sample.
+
+Events: every change of the alarm (raised, cleared, with the reason and the smallest
+wheel load) and every pre-warning is logged through the ROS logger, so it lands on
+``/rosout``, which ``railload record`` records by default.
+
+Pairing: load/total and load/static of one sample carry the same stamp; two samples
+with the same stamp (a duplicated stamp) are paired in order of arrival.
 """
 
 from __future__ import annotations
@@ -63,6 +71,17 @@ UNKNOWN_INPUT = "invalid input or rate filter not primed"
 _MAX_UNPAIRED = 200
 
 
+def _take(store: dict, key: tuple[int, int]):
+    """The oldest waiting message with stamp ``key`` (None if there is none)."""
+    waiting = store.get(key)
+    if waiting is None:
+        return None
+    msg = waiting.pop(0)
+    if not waiting:
+        del store[key]
+    return msg
+
+
 @dataclass
 class Sample:
     """The outcome of one sample (for /diagnostics and in-process listeners)."""
@@ -106,6 +125,9 @@ class WheelLoadNode(Node):
         self.alarm_reason = f"{alarm_rule.REASON_UNKNOWN}: no input yet"
         self.stale = True
         self.published_alarm: bool | None = None
+        #: Wheels (A..D) in pre-warning: below ``warn_load`` (left above + hysteresis).
+        self.low_wheels = (False,) * 4
+        self.warning_count = 0
         #: Called with each processed :class:`Sample` (for an in-process monitor).
         self.sample_listeners: list[Callable[[Sample], None]] = []
 
@@ -136,6 +158,8 @@ class WheelLoadNode(Node):
     def _configure(self, params: MachineParams) -> None:
         self.model = WheelModel(params)
         self.alarm.limits = self.model.limits
+        #: Pre-warning: a wheel below this [N] (enter), above it + hysteresis (leave).
+        self.warn_load = params.warn_fraction * params.nominal_wheel_load
         if getattr(self, "watchdog", None) is not None:
             self._start_watchdog()
 
@@ -147,7 +171,7 @@ class WheelLoadNode(Node):
     # ------------------------------------------------------------------ inputs
     def _on_total(self, msg: WrenchStamped) -> None:
         key = stamp_key(msg.header.stamp)
-        static = self._statics.pop(key, None)
+        static = _take(self._statics, key)
         if static is None:
             self._keep(self._totals, key, msg)
         else:
@@ -155,7 +179,7 @@ class WheelLoadNode(Node):
 
     def _on_static(self, msg: WrenchStamped) -> None:
         key = stamp_key(msg.header.stamp)
-        total = self._totals.pop(key, None)
+        total = _take(self._totals, key)
         if total is None:
             self._keep(self._statics, key, msg)
         else:
@@ -163,7 +187,11 @@ class WheelLoadNode(Node):
 
     @staticmethod
     def _keep(store: dict, key: tuple[int, int], msg: WrenchStamped) -> None:
-        store[key] = msg
+        waiting = store.get(key)
+        if waiting is None:
+            store[key] = [msg]
+        else:
+            waiting.append(msg)
         while len(store) > _MAX_UNPAIRED:
             del store[next(iter(store))]
 
@@ -202,15 +230,46 @@ class WheelLoadNode(Node):
                 self.load_publishers[k].publish(wrench_msg(stamp, wheel_frame(WHEELS[k]), NAN3))
                 self.static_publishers[k].publish(
                     wrench_msg(stamp, wheel_frame(WHEELS[k]), NAN3))
+        warned = self._update_warning(wheels if known else None, stamp)
         if raised != was_raised or raised != self.published_alarm:
-            self._log_alarm(raised, stamp_seconds(stamp), reason, min_q)
+            self._log_alarm(raised, stamp_seconds(stamp), reason, wheels if known else None)
             self._publish_alarm()
+            self.publish_diagnostics()
+        elif warned:
             self.publish_diagnostics()
         for listener in self.sample_listeners:
             listener(self.latest)
 
-    def _log_alarm(self, raised: bool, stamp: float, reason: str, min_q: float) -> None:
-        shown = f"{min_q / 1e3:.2f} kN" if math.isfinite(min_q) else "unknown"
+    def _update_warning(self, wheels: WheelResult | None, stamp) -> bool:
+        """Track the wheels in pre-warning; log a wheel entering it.  True if a wheel
+        entered it (the diagnostics then go out at once)."""
+        before = self.low_wheels
+        if wheels is None:
+            low = (False,) * 4
+        else:
+            enter = self.warn_load
+            leave = enter + self.alarm.limits.hysteresis
+            low = tuple((q < enter) if not was else not (q > leave)
+                        for q, was in zip(wheels.q, before))
+        if low == before:
+            return False
+        self.low_wheels = low
+        entered = [k for k in range(4) if low[k] and not before[k]]
+        if not entered:
+            return False
+        self.warning_count += 1
+        p = self.params
+        shown = ", ".join(f"wheel {WHEELS[k].upper()} Q = {wheels.q[k] / 1e3:.2f} kN"
+                          for k in entered)
+        self.get_logger().warn(
+            f"pre-warning at t = {stamp_seconds(stamp):.3f} s: {shown}, below "
+            f"{100 * p.warn_fraction:g} % of the nominal wheel load "
+            f"({self.warn_load / 1e3:.2f} kN; alarm at {p.min_wheel_load / 1e3:.2f} kN)")
+        return True
+
+    def _log_alarm(self, raised: bool, stamp: float, reason: str,
+                   wheels: WheelResult | None) -> None:
+        shown = _min_q_text(wheels)
         if raised:
             self.get_logger().warn(f"LIFT-OFF ALARM raised at t = {stamp:.3f} s: {reason} "
                                    f"(min Q = {shown})")
@@ -231,7 +290,8 @@ class WheelLoadNode(Node):
         self.alarm.reset()
         self.alarm_reason = f"{alarm_rule.REASON_UNKNOWN}: no input for {age:.2f} s"
         if self.published_alarm is not True:
-            self.get_logger().warn(f"LIFT-OFF ALARM raised: {self.alarm_reason}")
+            self.get_logger().warn(f"LIFT-OFF ALARM raised: {self.alarm_reason} "
+                                   "(min Q = unknown)")
             self._publish_alarm()
         else:
             self.get_logger().info(f"input stale: {self.alarm_reason}")
@@ -278,6 +338,7 @@ class WheelLoadNode(Node):
             "min Q [N]": (sample.wheels.min_q if known else "nan"),
             "samples": self.sample_count,
             "unknown samples": self.unknown_count,
+            "pre-warnings": self.warning_count,
         }
         statuses.append(diagnostic_status(f"{prefix}: wheel_load_node", level,
                                           f"{state}: {self.alarm_reason}", hardware, values))
@@ -290,6 +351,14 @@ class WheelLoadNode(Node):
     def publish_diagnostics(self) -> None:
         """Publish :meth:`diagnostic_array`."""
         self.diagnostics_publisher.publish(self.diagnostic_array())
+
+
+def _min_q_text(wheels: WheelResult | None) -> str:
+    """``1.23 kN at wheel B`` (the smallest wheel load), or ``unknown``."""
+    if wheels is None or not math.isfinite(wheels.min_q):
+        return "unknown"
+    k = min(range(4), key=lambda i: wheels.q[i])
+    return f"{wheels.min_q / 1e3:.2f} kN at wheel {WHEELS[k].upper()}"
 
 
 def main(args: list[str] | None = None) -> int:

@@ -127,14 +127,21 @@ def test_without_pressures_the_wait_ends_and_the_sample_is_unknown(rig, params, 
     assert "pressure/swing_a" in rig.node.last_reason
 
 
-def test_the_next_strokes_sample_ends_the_wait(rig, samples):
+def test_a_strokes_sample_beyond_the_pressure_age_ends_the_wait(rig, params, samples):
+    # The wait ends once a strokes sample stamped more than ingest.max_pressure_age
+    # later arrives (no reading that could still join the first is due then); the next
+    # sample alone does not end it, since late pressures may still be on their way.
     stamps, strokes, pressures = samples
     rig.pressures(float(stamps[0]) - 0.005, pressures[0])  # all before the stamp
     rig.harness.spin_for(0.05)
     rig.strokes.publish(strokes_msg(float(stamps[0]), strokes[0]))
     rig.harness.spin_for(0.005)
     rig.strokes.publish(strokes_msg(float(stamps[1]), strokes[1]))
-    rig.wait(1, timeout=0.02)
+    rig.harness.spin_for(0.005)
+    assert not rig.out
+    later = float(stamps[1]) + params.max_pressure_age + 0.01
+    rig.strokes.publish(strokes_msg(later, strokes[2]))
+    rig.wait(2, timeout=0.02)
     assert rig.node.last_reason == ""   # joined with the readings 5 ms before
     assert np.isfinite(list(rig.out[0].position)).all()
 
