@@ -15,9 +15,10 @@ after ``alarm.clear_delay`` s above the limit + ``alarm.hysteresis``.
 ``/diagnostics`` (diagnostic_msgs/DiagnosticArray) at 1 Hz and at once on every alarm
 change and every pre-warning (a wheel falling below ``alarm.warn_fraction`` of the
 nominal wheel load, before it reaches the alarm limit): one status per wheel
-(``railload: wheel A`` ...; Q, Y, Y/Q, dQ/Q, margin; OK, WARN below ``alarm.warn_fraction`` of the nominal wheel load, ERROR at or below the
-limit or tipping, STALE while unknown) and one for this node (input age, message rate,
-alarm state and reason).  Its header stamp is the stamp of the latest sample.
+(``railload: wheel A`` ...; Q, Y, Y/Q, dQ/Q, margin; OK, WARN below
+``alarm.warn_fraction`` of the nominal wheel load, ERROR at or below the limit or
+tipping, STALE while unknown) and one for this node (input age, message rate, alarm
+state and reason).  Its header stamp is the stamp of the latest sample.
 
 Events: every change of the alarm (raised, cleared, with the reason and the smallest
 wheel load) and every pre-warning is logged through the ROS logger, so it lands on
