@@ -26,7 +26,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="topics to record (relative names resolve in the namespace); "
                              "default: strokes, pressure/*, joint_states, load/*, "
                              "digging_force, wheel/*/load, wheel/*/static_load, lift_off, "
-                             "/diagnostics")
+                             "/diagnostics, /rosout (the alarm events)")
     parser.add_argument("--duration", type=float, metavar="S",
                         help="stop after S seconds (default: until Ctrl-C / SIGTERM)")
     parser.add_argument("--storage", choices=("mcap", "sqlite3"), default="mcap",

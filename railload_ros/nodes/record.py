@@ -7,6 +7,10 @@ what was sent.  Topics of unknown type (``--topics`` beyond the suite's) are sub
 as soon as the ROS graph tells their type.  ``close()`` (called on SIGINT, SIGTERM, the
 end of ``--duration``) closes the bag, which writes its metadata: the bag is readable
 and holds every message received up to the stop.
+
+``/rosout`` is recorded by default: the nodes log every alarm event there (raised,
+cleared, why, the smallest wheel load), every pre-warning and the first of every run of
+invalid input samples with its reason, so a recording tells what happened and why.
 """
 
 from __future__ import annotations
@@ -26,6 +30,9 @@ from railload_ros.nodes.common import DIAGNOSTICS_TOPIC, NodeStartupError
 from railload_ros.nodes.replay import message_class
 
 DIAGNOSTIC_ARRAY = "diagnostic_msgs/msg/DiagnosticArray"
+LOG = "rcl_interfaces/msg/Log"
+#: The ROS log topic (absolute: every node of the system logs there).
+ROSOUT_TOPIC = "/rosout"
 
 #: The suite's inputs: relative topic -> message type (recorded best effort).
 INPUT_TOPICS: dict[str, str] = {
@@ -43,6 +50,7 @@ OUTPUT_TOPICS: dict[str, str] = {
     **{f"wheel/{wheel}/static_load": WRENCH_STAMPED for wheel in WHEELS},
     "lift_off": BOOL,
     DIAGNOSTICS_TOPIC: DIAGNOSTIC_ARRAY,
+    ROSOUT_TOPIC: LOG,
 }
 
 #: The synthesizer's ground truth (recorded when asked for by --topics).
