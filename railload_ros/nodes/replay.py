@@ -19,7 +19,11 @@ the others reliable).  Topic names are made relative (the leading ``/`` is dropp
 ``--ros-args -r __ns:=/excavator_7`` plays ``/strokes`` as ``/excavator_7/strokes``.
 
 The node exits 0 at the end of the bag (unless looping), and with code 2 after one line
-of error when the bag is missing, not a bag or damaged.
+of error when the bag is missing, not a bag or damaged, or lacks what the suite needs:
+``strokes`` and the eight ``pressure/<line>`` topics (in one namespace), of their types
+(sensor_msgs/msg/JointState and FluidPressure).  Damage found while playing (a chunk
+that does not decode) ends the replay with one error line and code 2.  Another topic of
+a message type this installation does not know is skipped with a warning.
 """
 
 from __future__ import annotations
@@ -39,7 +43,15 @@ from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from railload_ros.bagio.errors import BagError
-from railload_ros.bagio.reader import bag_info, iter_raw, replay_qos, topic_qos
+from railload_ros.bagio.messages import FLUID_PRESSURE, JOINT_STATE
+from railload_ros.bagio.reader import (
+    bag_info,
+    detect_namespace,
+    iter_raw,
+    replay_qos,
+    topic_qos,
+)
+from railload_ros.core.names import PRESSURE_LINES, pressure_topic
 from railload_ros.nodes.common import EXIT_STARTUP, NodeStartupError, run_node
 
 #: After the last message, keep the publishers this long so reliable readers get it all.
@@ -57,6 +69,41 @@ def is_truth_topic(name: str) -> bool:
     """The synthesizer's ground truth, ``truth/...`` (under any namespace prefix)."""
     key = name.lstrip("/")
     return key.startswith("truth/") or "/truth/" in key
+
+
+#: The topics the suite needs (relative to the bag's namespace) and their types.
+NEEDED_TOPICS: dict[str, str] = {
+    "strokes": JOINT_STATE,
+    **{pressure_topic(line): FLUID_PRESSURE for line in PRESSURE_LINES},
+}
+
+
+def sensor_problem(path: str, topics: dict[str, Any]) -> str:
+    """Why a bag cannot feed the suite ('' if it can): missing sensor topics, or sensor
+    topics of another or an unknown message type.
+
+    Args:
+        path: the bag, for the message.
+        topics: ``BagInfo.topics`` (absolute name -> topic with ``msgtype``).
+    """
+    try:
+        prefix = detect_namespace(list(topics), path=path)
+    except BagError as error:
+        return str(error)
+    by_key = {name.lstrip("/"): topic for name, topic in topics.items()}
+    missing = [key for key in NEEDED_TOPICS if prefix + key not in by_key]
+    if missing:
+        return f"bag '{path}' lacks the topics {', '.join(prefix + key for key in missing)}"
+    for key, expected in NEEDED_TOPICS.items():
+        topic = by_key[prefix + key]
+        if topic.msgtype == expected:
+            continue
+        try:
+            message_class(topic.msgtype)
+        except (ImportError, AttributeError, ValueError):
+            return f"bag '{path}': unknown message type {topic.msgtype} on {topic.name}"
+        return f"bag '{path}': topic {topic.name} has type {topic.msgtype}, expected {expected}"
+    return ""
 
 
 def message_class(msgtype: str) -> Any:
@@ -155,6 +202,9 @@ class BagReplayNode(Node):
         except BagError as error:
             self._fail(str(error))
         self.info = info
+        problem = sensor_problem(self.bag_path, info.topics)
+        if problem:
+            self._fail(problem)
         self.publishers_by_topic: dict[str, Any] = {}
         self.sensor_publishers = []
         for name, topic in sorted(info.topics.items()):
