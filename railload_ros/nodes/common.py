@@ -26,13 +26,24 @@ Stamps.  Outputs carry the very ``builtin_interfaces/Time`` object of the input 
 ``run_node`` is the body of every ``main``: ``rclpy.init``, the node, an
 ``EventsExecutor``, and on the way out (Ctrl-C, SIGTERM, the end of a replay)
 ``destroy_node`` and ``rclpy.try_shutdown``.
+
+DDS memory.  With rmw_fastrtps' defaults a subscription keeps a payload buffer per
+history slot, each grown to the largest message it ever held and never shrunk: a few
+oversized messages (a faulty driver sending 10^6-element arrays) make a node grow by up
+to depth x their size, for good.  ``run_node`` therefore gives Fast DDS, before
+``rclpy.init`` and unless the environment chooses a Fast DDS profile itself, the profile
+:data:`FASTDDS_PROFILE`: subscriptions free a payload once it is taken (``DYNAMIC``),
+publishers keep rmw_fastrtps' defaults (asynchronous, preallocated with realloc).
 """
 
 from __future__ import annotations
 
 import array
+import hashlib
 import math
+import os
 import sys
+import tempfile
 import time
 from collections import deque
 from typing import Any, Callable, Iterable, Mapping, Sequence
@@ -411,6 +422,56 @@ def params_file_problem(argv: Sequence[str]) -> str:
     return ""
 
 
+#: The Fast DDS XML profile of the suite's processes (see the module docstring).
+FASTDDS_PROFILE = """\
+<?xml version="1.0" encoding="UTF-8"?>
+<!-- railload_ros: subscriptions free each payload once taken; publishers as rmw_fastrtps
+     makes them by default.  Written by railload_ros.nodes.common.use_fastdds_profile. -->
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <subscriber profile_name="railload subscriber" is_default_profile="true">
+      <historyMemoryPolicy>DYNAMIC</historyMemoryPolicy>
+    </subscriber>
+    <publisher profile_name="railload publisher" is_default_profile="true">
+      <qos><publishMode><kind>ASYNCHRONOUS</kind></publishMode></qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </publisher>
+  </profiles>
+</dds>
+"""
+
+#: Environment variables by which a user chooses Fast DDS profiles (then left alone).
+_PROFILE_VARIABLES = ("FASTRTPS_DEFAULT_PROFILES_FILE", "FASTDDS_DEFAULT_PROFILES_FILE",
+                      "RMW_FASTRTPS_USE_QOS_FROM_XML")
+
+
+def use_fastdds_profile(environ: dict | None = None) -> str:
+    """Point Fast DDS at :data:`FASTDDS_PROFILE` (call before ``rclpy.init``).
+
+    Nothing happens when another RMW is chosen or the environment names a Fast DDS
+    profile already.  Returns the profile file used ('' if none).
+    """
+    env = os.environ if environ is None else environ
+    if env.get("RMW_IMPLEMENTATION", "rmw_fastrtps_cpp") not in ("rmw_fastrtps_cpp",
+                                                                  "rmw_fastrtps_dynamic_cpp"):
+        return ""
+    if any(env.get(name) for name in _PROFILE_VARIABLES):
+        return ""
+    digest = hashlib.sha1(FASTDDS_PROFILE.encode()).hexdigest()[:12]
+    path = os.path.join(tempfile.gettempdir(), f"railload_fastdds_{os.getuid()}_{digest}.xml")
+    try:
+        if not os.path.isfile(path):
+            scratch = f"{path}.{os.getpid()}"
+            with open(scratch, "w") as handle:
+                handle.write(FASTDDS_PROFILE)
+            os.replace(scratch, path)
+    except OSError:
+        return ""  # no writable temp folder: rmw_fastrtps' defaults
+    env["FASTRTPS_DEFAULT_PROFILES_FILE"] = path
+    env["RMW_FASTRTPS_USE_QOS_FROM_XML"] = "1"
+    return path
+
+
 def run_node(node_factory: Callable[..., Node], args: list[str] | None = None) -> int:
     """The body of a node's ``main``: init, construct, spin, clean up; the exit code.
 
@@ -423,6 +484,7 @@ def run_node(node_factory: Callable[..., Node], args: list[str] | None = None) -
     if problem:
         print(f"[FATAL] {problem}", file=sys.stderr)
         return EXIT_STARTUP
+    use_fastdds_profile()
     try:
         rclpy.init(args=args)
     except Exception as error:  # noqa: BLE001 - e.g. an unparsable --params-file
