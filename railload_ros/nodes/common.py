@@ -33,7 +33,10 @@ oversized messages (a faulty driver sending 10^6-element arrays) make a node gro
 to depth x their size, for good.  ``run_node`` therefore gives Fast DDS, before
 ``rclpy.init`` and unless the environment chooses a Fast DDS profile itself, the profile
 :data:`FASTDDS_PROFILE`: subscriptions free a payload once it is taken (``DYNAMIC``),
-publishers keep rmw_fastrtps' defaults (asynchronous, preallocated with realloc).
+publishers keep rmw_fastrtps' defaults (synchronous, preallocated with realloc;
+rmw_fastrtps publishes synchronously since ros2/rmw_fastrtps#571: an asynchronous
+publisher hands every message to a thread of its own, a context switch per message
+that costs a relay ~60 us of CPU per message on a 2-core machine).
 """
 
 from __future__ import annotations
@@ -433,7 +436,7 @@ FASTDDS_PROFILE = """\
       <historyMemoryPolicy>DYNAMIC</historyMemoryPolicy>
     </subscriber>
     <publisher profile_name="railload publisher" is_default_profile="true">
-      <qos><publishMode><kind>ASYNCHRONOUS</kind></publishMode></qos>
+      <qos><publishMode><kind>SYNCHRONOUS</kind></publishMode></qos>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </publisher>
   </profiles>
