@@ -1,0 +1,334 @@
+"""The rig of the fail-safe suite: the live nodes under bad input, missing sensors, faults.
+
+Reused from test/nodes (its conftest, loaded as a module, not copied): ``harness`` (a private
+``rclpy.context.Context`` with an EventsExecutor and a driver node), ``processes``
+(installed executables in process groups of their own, stopped by group), the
+synthetic bags and the parameter fixtures.
+
+New here: :class:`Suite`, the three computing nodes (ingest_node, dynamics_node,
+wheel_load_node) in one private context, fed sample by sample by the driver with a
+smooth, safe motion (test/nodes/synthetic.py: sines through the inverse dynamics, the
+hydraulics and the inverse kinematics, so the chain recovers it), and watched through
+their topics (``lift_off``, ``/diagnostics``, ``/rosout``, the loads) and wheel_load's
+in-process sample listener (one :class:`~railload_ros.nodes.wheel_load.Sample` per
+input sample: whether its load was known, the alarm after it).
+
+Every case of docs/what_happens_when.md follows the same pattern: the alarm is brought
+to "clear" with good input, the fault is applied, the alarm must be raised and the
+diagnostics must name the cause, then good input again must clear the alarm (every node
+still runs and computes).
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import math
+import sys
+import time
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+import pytest
+
+HERE = Path(__file__).resolve().parent
+REPO_ROOT = HERE.parents[1]
+NODES_TESTS = REPO_ROOT / "test" / "nodes"
+
+
+def _load_nodes_conftest():
+    """test/nodes/conftest.py as a module of its own name (its fixtures are reused)."""
+    name = "railload_test_nodes_conftest"
+    if name in sys.modules:
+        return sys.modules[name]
+    spec = importlib.util.spec_from_file_location(name, NODES_TESTS / "conftest.py")
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module
+    spec.loader.exec_module(module)
+    return module
+
+
+_nodes = _load_nodes_conftest()
+Harness = _nodes.Harness
+Processes = _nodes.Processes
+bundled_bag = _nodes.bundled_bag
+
+#: The fixtures of test/nodes (conftest.py of test/failsafe offers them under these names).
+NODES_FIXTURES = _nodes
+
+from synthetic import motion  # noqa: E402  (test/nodes/synthetic.py, on sys.path now)
+
+#: The suite's alarm clears this long after the load is known and high again [s]; the
+#: bundled 0.5 s is shortened so that a test can clear the alarm between faults quickly
+#: (the rule itself is the same; test/core and test/nodes hold the bundled value).
+FAST_CLEAR_DELAY = 0.1
+#: Sampling rate of the synthetic motion [Hz].
+RATE = 100.0
+
+
+def rss_bytes(pid: int | str = "self") -> int:
+    """Resident set size of a process [bytes] (/proc/<pid>/status VmRSS)."""
+    for line in Path(f"/proc/{pid}/status").read_text().splitlines():
+        if line.startswith("VmRSS:"):
+            return int(line.split()[1]) * 1024
+    raise RuntimeError(f"no VmRSS for {pid}")
+
+
+def flat_with(flat: dict, **changes) -> dict:
+    """The flat parameters with changes (``alarm__clear_delay=0.1``; None removes)."""
+    values = dict(flat)
+    for key, value in changes.items():
+        name = key.replace("__", ".")
+        if value is None:
+            values.pop(name, None)
+        else:
+            values[name] = value
+    return values
+
+
+def params_file(path: Path, flat: dict) -> Path:
+    """Write a flat mapping as a ROS 2 parameter file (``/**: ros__parameters:``)."""
+    import yaml
+
+    tree: dict = {}
+    for key, value in flat.items():
+        parts = key.split(".")
+        branch = tree
+        for part in parts[:-1]:
+            branch = branch.setdefault(part, {})
+        branch[parts[-1]] = list(value) if isinstance(value, tuple) else value
+    path.write_text(yaml.safe_dump({"/**": {"ros__parameters": tree}}))
+    return path
+
+
+class Suite:
+    """The three computing nodes in-process, a sensor driver and output collectors.
+
+    Args:
+        harness: the private ROS world (test/nodes ``harness``).
+        flat: machine parameters (flat mapping); default the bundled file with
+            ``alarm.clear_delay`` = :data:`FAST_CLEAR_DELAY`.
+        lift_force: the upward digging force of the synthetic motion [N] (0: safe).
+    """
+
+    def __init__(self, harness, flat: dict | None = None, *, lift_force: float = 0.0,
+                 duration: float = 60.0):
+        from diagnostic_msgs.msg import DiagnosticArray
+        from geometry_msgs.msg import WrenchStamped
+        from rcl_interfaces.msg import Log
+        from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+        from sensor_msgs.msg import FluidPressure, JointState
+        from std_msgs.msg import Bool
+
+        from railload_ros.core.names import PRESSURE_LINES, pressure_topic
+        from railload_ros.core.params import default_params_path, params_from_flat
+        from railload_ros.core.params import read_yaml_parameters
+        from railload_ros.nodes.common import latched_qos, machine_parameter_overrides
+        from railload_ros.nodes.common import sensor_qos
+        from railload_ros.nodes.dynamics import DynamicsNode
+        from railload_ros.nodes.ingest import IngestNode
+        from railload_ros.nodes.wheel_load import WheelLoadNode
+
+        if flat is None:
+            flat = flat_with(read_yaml_parameters(default_params_path()),
+                             alarm__clear_delay=FAST_CLEAR_DELAY)
+        self.flat = flat
+        self.params = params_from_flat(flat)
+        self.harness = harness
+        kwargs = {"context": harness.context,
+                  "parameter_overrides": machine_parameter_overrides(flat)}
+        self.ingest = harness.add(IngestNode(**kwargs))
+        self.dynamics = harness.add(DynamicsNode(**kwargs))
+        self.wheels = harness.add(WheelLoadNode(**kwargs))
+        self.samples: list = []
+        self.wheels.sample_listeners.append(self.samples.append)
+
+        driver = harness.driver
+        self.lift_off: list[tuple[float, bool]] = []
+        driver.create_subscription(
+            Bool, "lift_off", lambda m: self.lift_off.append((time.monotonic(), m.data)),
+            latched_qos())
+        self.diagnostics = harness.collect(DiagnosticArray, "/diagnostics")
+        self.logs: list = []
+        driver.create_subscription(
+            Log, "/rosout", self.logs.append,
+            QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE,
+                       durability=DurabilityPolicy.VOLATILE))
+        self.joint_states = harness.collect(JointState, "joint_states")
+        self.total = harness.collect(WrenchStamped, "load/total")
+        self.static = harness.collect(WrenchStamped, "load/static")
+        self.wheel_d = harness.collect(WrenchStamped, "wheel/d/load")
+        self.strokes = harness.publisher(JointState, "strokes", sensor_qos())
+        self.lines = [harness.publisher(FluidPressure, pressure_topic(line), sensor_qos())
+                      for line in PRESSURE_LINES]
+        self.line_names = PRESSURE_LINES
+        assert harness.spin_until(lambda: (
+            self.ingest.joint_publisher.get_subscription_count() >= 2
+            and self.dynamics.total_publisher.get_subscription_count() >= 2
+            and self.dynamics.static_publisher.get_subscription_count() >= 2
+            and self.wheels.load_publishers[3].get_subscription_count() >= 1
+            and self.wheels.lift_off_publisher.get_subscription_count() >= 1
+            and self.wheels.diagnostics_publisher.get_subscription_count() >= 1)), \
+            "the suite's topics did not match"
+        assert harness.spin_until(lambda: self.lift_off[-1:] and self.lift_off[-1][1])
+
+        data = motion(self.params, rate=RATE, duration=duration, lift_force=lift_force)
+        self.stamps = data["stamps"]
+        self.stroke_values = data["strokes"]
+        self.pressure_values = data["pressures"]
+        self.index = 0              # next sample of the motion
+        self.offset = 0.0           # added to the motion's stamps
+        self.sent = 0               # strokes messages published
+        self.sent_stamps: list[float] = []
+
+    # ------------------------------------------------------------------ sending
+    def strokes_msg(self, stamp: float, strokes, names=None):
+        """A strokes JointState (names in STROKE_NAMES order unless given)."""
+        from sensor_msgs.msg import JointState
+
+        from railload_ros.core.names import STROKE_NAMES
+        from railload_ros.nodes.common import seconds_stamp
+
+        msg = JointState()
+        msg.header.stamp = seconds_stamp(stamp)
+        names = list(STROKE_NAMES if names is None else names)
+        by_name = dict(zip(STROKE_NAMES, strokes))
+        msg.name = names
+        msg.position = [float(by_name.get(name, 0.0)) for name in names]
+        return msg
+
+    def pressure_msg(self, stamp: float, value: float):
+        from sensor_msgs.msg import FluidPressure
+
+        from railload_ros.nodes.common import seconds_stamp
+
+        msg = FluidPressure()
+        msg.header.stamp = seconds_stamp(stamp)
+        msg.fluid_pressure = float(value)
+        return msg
+
+    def next_sample(self) -> tuple[float, np.ndarray, np.ndarray]:
+        """(stamp, strokes, pressures) of the next sample of the motion."""
+        i = self.index
+        self.index += 1
+        return (float(self.stamps[i]) + self.offset, self.stroke_values[i].copy(),
+                self.pressure_values[i].copy())
+
+    def send(self, stamp: float, strokes, pressures, *, msg=None, lines=None,
+             wait: bool = True, timeout: float = 3.0, publisher=None) -> float:
+        """Publish one sample: its strokes (or ``msg``: a message or serialized bytes,
+        by ``publisher`` if given) and its pressure readings (only the line indices in
+        ``lines`` if given); with ``wait``, spin until wheel_load_node has processed it."""
+        (publisher or self.strokes).publish(
+            msg if msg is not None else self.strokes_msg(stamp, strokes))
+        for index, publisher in enumerate(self.lines):
+            if lines is None or index in lines:
+                publisher.publish(self.pressure_msg(stamp, pressures[index]))
+        self.sent += 1
+        self.sent_stamps.append(stamp)
+        if wait:
+            self.wait_processed(timeout)
+        else:
+            self.harness.spin_for(0.002)
+        return stamp
+
+    def wait_processed(self, timeout: float = 3.0) -> None:
+        """Spin until wheel_load_node has seen a sample for every strokes message sent."""
+        assert self.harness.spin_until(lambda: len(self.samples) >= self.sent, timeout), \
+            f"{len(self.samples)} of {self.sent} samples through the suite"
+
+    def feed(self, count: int, **kwargs) -> None:
+        """Send the next ``count`` good samples of the motion."""
+        for _ in range(count):
+            self.send(*self.next_sample(), **kwargs)
+
+    def until_clear(self, limit: int = 400) -> int:
+        """Send good samples until the alarm clears; the number sent."""
+        for count in range(1, limit + 1):
+            self.send(*self.next_sample())
+            if not self.samples[-1].lift_off:
+                assert self.harness.spin_until(lambda: self.alarm() is False), \
+                    "lift_off did not follow the cleared alarm"
+                return count
+        raise AssertionError(f"the alarm did not clear within {limit} good samples "
+                             f"(last reason: {self.samples[-1].reason})")
+
+    # ------------------------------------------------------------------ watching
+    def alarm(self) -> bool | None:
+        """The latest lift_off value received (None before the first)."""
+        return self.lift_off[-1][1] if self.lift_off else None
+
+    def wait_alarm(self, value: bool, timeout: float = 2.0) -> bool:
+        """Spin until lift_off has ``value``."""
+        return self.harness.spin_until(lambda: self.alarm() is value, timeout)
+
+    def statuses(self, node: str) -> list:
+        """Every DiagnosticStatus received whose name ends with ``: <node>``."""
+        return [status for array in self.diagnostics for status in array.status
+                if status.name.endswith(f": {node}")]
+
+    def wait_status(self, node: str, predicate: Callable, timeout: float = 2.0,
+                    since: int = 0):
+        """The first status of ``node`` (among arrays from index ``since``) that
+        satisfies ``predicate``; fails after ``timeout``."""
+        found = []
+
+        def look():
+            for array in self.diagnostics[since:]:
+                for status in array.status:
+                    if status.name.endswith(f": {node}") and predicate(status):
+                        found.append(status)
+                        return True
+            return False
+
+        if not self.harness.spin_until(look, timeout):
+            shown = [f"{s.level!r} {s.message}" for s in self.statuses(node)[-3:]]
+            raise AssertionError(f"no status of {node} as expected; latest: {shown}")
+        return found[0]
+
+    def log_lines(self, node: str | None = None) -> list[str]:
+        """The /rosout messages received (of the logger ``node`` if given)."""
+        return [log.msg for log in self.logs if node is None or log.name.endswith(node)]
+
+    def inertial_force(self, rows=None) -> np.ndarray:
+        """|F_I - F_Is| of every load/total received [N] (NaN where unknown)."""
+        out = []
+        for total, static in zip(self.total, self.static):
+            assert total.header.stamp == static.header.stamp
+            f, s = total.wrench.force, static.wrench.force
+            out.append(math.hypot(f.x - s.x, f.y - s.y, f.z - s.z))
+        return np.array(out)
+
+
+def fault_then_recover(suite: Suite, inject: Callable[[Suite], float], *, names: str,
+                       ingest_level, node: str = "ingest_node"):
+    """The common pattern: clear, inject one fault, check alarm and status, recover.
+
+    Args:
+        inject: sends the faulty sample(s); returns the stamp of the (last) faulty one.
+        names: text the status of ``node`` must contain (the cause).
+        ingest_level: DiagnosticStatus level ``node`` must report.
+
+    Returns:
+        The matching status of ``node``.
+    """
+    from diagnostic_msgs.msg import DiagnosticStatus
+
+    suite.until_clear()
+    since = len(suite.diagnostics)
+    inject(suite)
+    sample = suite.samples[-1]
+    assert sample.lift_off and not sample.known, sample
+    assert suite.wait_alarm(True), "lift_off was not raised by the fault"
+    status = suite.wait_status(node, lambda s: names in s.message, since=since)
+    assert status.level == ingest_level, (status.level, status.message)
+    alarm_status = suite.wait_status("wheel_load_node",
+                                     lambda s: s.message.startswith("LIFT-OFF ALARM"),
+                                     since=since)
+    assert alarm_status.level == DiagnosticStatus.STALE, alarm_status
+    assert "load unknown" in alarm_status.message
+    # Every node still runs: good input clears the alarm again.
+    suite.until_clear()
+    return status
+
+

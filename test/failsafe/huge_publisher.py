@@ -1,0 +1,92 @@
+"""Helper process of test_bad_messages: publishes huge strokes messages.
+
+    python huge_publisher.py COUNT START   (with FASTRTPS_DEFAULT_PROFILES_FILE=BIG_SHM)
+
+Publishes COUNT strokes messages of 10^6 names and 10^6 positions (16 MB, stamped
+START, START + 1, ...), each followed by three normal ones, 0.1 s apart, then prints
+``rejected N``: the "rejected strokes messages" of ingest_node's latest status.
+
+A message of 16 MB reaches another process over Fast DDS' shared memory only if the
+publisher's segment holds it (the default of 512 kB does not: best effort drops every
+fragment that does not fit), hence a process of its own with :data:`BIG_SHM_PROFILE`.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+
+import rclpy
+from diagnostic_msgs.msg import DiagnosticArray
+from sensor_msgs.msg import JointState
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from railload_ros.core.names import STROKE_NAMES  # noqa: E402
+from railload_ros.nodes.common import output_qos, seconds_stamp, sensor_qos  # noqa: E402
+
+#: A Fast DDS profile with a 128 MB shared-memory segment for this process's writers.
+BIG_SHM_PROFILE = """\
+<?xml version="1.0" encoding="UTF-8"?>
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>big_shm</transport_id>
+        <type>SHM</type>
+        <segment_size>134217728</segment_size>
+      </transport_descriptor>
+    </transport_descriptors>
+    <participant profile_name="big shm participant" is_default_profile="true">
+      <rtps>
+        <userTransports><transport_id>big_shm</transport_id></userTransports>
+        <useBuiltinTransports>true</useBuiltinTransports>
+      </rtps>
+    </participant>
+  </profiles>
+</dds>
+"""
+
+
+def main(argv: list[str]) -> int:
+    from test_bad_messages import joint_state_cdr
+
+    count, start = int(argv[1]), float(argv[2])
+    rclpy.init()
+    node = rclpy.create_node("huge_publisher")
+    latest: dict[str, str] = {}
+
+    def on_diagnostics(array):
+        for status in array.status:
+            if status.name.endswith(": ingest_node"):
+                latest.update({kv.key: kv.value for kv in status.values})
+
+    node.create_subscription(DiagnosticArray, "/diagnostics", on_diagnostics, output_qos(10))
+    huge = node.create_publisher(JointState, "strokes", sensor_qos(1))
+
+    def spin(seconds):
+        deadline = time.monotonic() + seconds
+        while time.monotonic() < deadline:
+            rclpy.spin_once(node, timeout_sec=0.02)
+
+    deadline = time.monotonic() + 30.0
+    while huge.get_subscription_count() < 1 and time.monotonic() < deadline:
+        spin(0.05)
+    spin(1.0)  # the subscriber's side of the discovery too
+    for k in range(count):
+        huge.publish(joint_state_cdr(start + k, 10**6, 10**6))
+        for j in range(3):
+            msg = JointState(name=list(STROKE_NAMES), position=[0.0, 2.0, 2.0, 1.8])
+            msg.header.stamp = seconds_stamp(start + k + 0.1 * (j + 1))
+            huge.publish(msg)
+        spin(0.1)
+    spin(1.5)  # one status of ingest_node after the last message
+    print(f"rejected {latest.get('rejected strokes messages', -1)}", flush=True)
+    node.destroy_node()
+    rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))

@@ -1,0 +1,177 @@
+"""Cases 4 and 9: malformed strokes messages, and huge ones.
+
+Case 4: a strokes message with missing, duplicated or unknown names, or arrays of
+unequal lengths, is one unknown sample: the alarm is raised, ingest_node's status is
+ERROR and says what is wrong with the message, the next good samples clear the alarm.
+
+Case 9: a strokes message with 10^6-element arrays is rejected from its length alone
+(ingest_node takes strokes as serialized bytes; nothing of a message above
+ingest.MAX_STROKES_BYTES is converted), and many of them do not make the process grow.
+"""
+
+from __future__ import annotations
+
+import os
+import struct
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytest.importorskip("rclpy")
+
+from diagnostic_msgs.msg import DiagnosticStatus  # noqa: E402
+from rclpy.serialization import deserialize_message, serialize_message  # noqa: E402
+from sensor_msgs.msg import JointState  # noqa: E402
+
+from failsafe_rig import fault_then_recover, rss_bytes  # noqa: E402
+from railload_ros.core.names import STROKE_NAMES  # noqa: E402
+from railload_ros.nodes.common import seconds_stamp, sensor_qos  # noqa: E402
+from railload_ros.nodes.ingest import MAX_STROKES_BYTES, strokes_from_cdr  # noqa: E402
+
+pytestmark = pytest.mark.ros
+
+HERE = Path(__file__).resolve().parent
+
+ERROR = DiagnosticStatus.ERROR
+
+
+def malformed(names, positions=None, velocity=(), effort=()):
+    """Inject a strokes message with these names and arrays (positions default: one per
+    name, from the motion)."""
+    def inject(suite):
+        stamp, strokes, pressures = suite.next_sample()
+        msg = suite.strokes_msg(stamp, strokes, names)
+        if positions is not None:
+            msg.position = [float(v) for v in positions]
+        msg.velocity = [float(v) for v in velocity]
+        msg.effort = [float(v) for v in effort]
+        return suite.send(stamp, strokes, pressures, msg=msg)
+    return inject
+
+
+@pytest.mark.parametrize("names, positions, velocity, effort, named", [
+    (STROKE_NAMES[:3], None, (), (), "strokes: missing bucket_cylinder"),
+    ((), None, (), (), "strokes: missing swing, boom_cylinder, stick_cylinder, "
+                       "bucket_cylinder"),
+    (("swing", "boom_cylinder", "swing", "bucket_cylinder"), None, (), (),
+     "strokes: duplicate names swing"),
+    ((*STROKE_NAMES, "boom_cylinder"), None, (), (), "strokes: duplicate names boom_cylinder"),
+    (STROKE_NAMES, (0.1, 2.0, 2.0), (), (), "strokes: 4 names but 3 positions"),
+    (STROKE_NAMES, None, (0.0, 0.0), (), "strokes: 4 names but 2 velocity values"),
+    (STROKE_NAMES, None, (), (1.0,) * 5, "strokes: 4 names but 5 effort values"),
+    (("swing", "boom_cylinder", "stick_cylinder", "arm"), None, (), (),
+     "strokes: unknown names arm"),
+    ((*STROKE_NAMES, "track_motor"), None, (), (), "strokes: unknown names track_motor"),
+], ids=["missing", "empty", "duplicate", "duplicate-extra", "positions", "velocity",
+        "effort", "unknown", "unknown-extra"])
+def test_case4_a_malformed_strokes_message(suite, names, positions, velocity, effort,
+                                           named):
+    status = fault_then_recover(suite, malformed(names, positions, velocity, effort),
+                                names=named, ingest_level=ERROR)
+    assert status.message == f"invalid input: {named}"
+    assert suite.ingest.rejected_count == 1
+
+
+def test_case4_undecodable_bytes(suite):
+    def inject(suite):
+        stamp, strokes, pressures = suite.next_sample()
+        raw = serialize_message(suite.strokes_msg(stamp, strokes))
+        return suite.send(stamp, strokes, pressures, msg=raw[:30])   # cut short
+    fault_then_recover(suite, inject, names="strokes: undecodable message",
+                       ingest_level=ERROR)
+
+
+# ----------------------------------------------------------------------------- case 9
+def joint_state_cdr(stamp: float, name_count: int, position_count: int) -> bytes:
+    """A serialized JointState (CDR, little endian) with ``name_count`` names ("x") and
+    ``position_count`` positions, built without per-element Python work."""
+    time_ = seconds_stamp(stamp)
+    parts = [b"\x00\x01\x00\x00", struct.pack("<iI", time_.sec, time_.nanosec),
+             struct.pack("<I", 1), b"\x00\x00\x00\x00",          # frame_id "" (+ pad)
+             struct.pack("<I", name_count),
+             (struct.pack("<I", 2) + b"x\x00\x00\x00") * name_count,
+             struct.pack("<I", position_count)]
+    offset = sum(len(p) for p in parts) - 4
+    if position_count:
+        parts.append(b"\x00" * (-offset % 8))
+        parts.append(np.arange(position_count, dtype="<f8").tobytes())
+    parts.append(struct.pack("<II", 0, 0))                         # velocity, effort
+    return b"".join(parts)
+
+
+def test_the_test_message_builder_is_valid_cdr():
+    for names, positions in ((0, 0), (1, 1), (3, 5), (4, 4), (7, 2)):
+        msg = deserialize_message(joint_state_cdr(12.5, names, positions), JointState)
+        assert list(msg.name) == ["x"] * names
+        assert list(msg.position) == list(range(positions))
+        assert (msg.header.stamp.sec, msg.header.stamp.nanosec) == (12, 500_000_000)
+
+
+@pytest.mark.parametrize("names, positions", [(10**6, 10**6), (4, 10**6), (10**6, 4)],
+                         ids=["names+positions", "positions", "names"])
+def test_case9_a_huge_message_is_rejected_from_its_length(names, positions):
+    raw = joint_state_cdr(1000.0, names, positions)
+    assert len(raw) > MAX_STROKES_BYTES
+    start = time.perf_counter()
+    stamp, _, strokes, reason = strokes_from_cdr(raw)
+    spent = time.perf_counter() - start
+    assert strokes is None
+    assert reason.startswith(f"strokes: message of {len(raw)} bytes, {names} names "
+                             "rejected unread")
+    assert (stamp.sec, stamp.nanosec) == (1000, 0)
+    # No per-element work: microseconds, where deserializing it would take ~0.1 s.
+    assert spent < 1e-3, spent
+
+
+def test_case9_a_huge_message_through_the_suite(suite, harness):
+    """In the running suite: one unknown sample, named, then business as usual."""
+    huge = harness.publisher(JointState, "strokes", sensor_qos(depth=1))
+
+    def inject(suite):
+        stamp, strokes, pressures = suite.next_sample()
+        return suite.send(stamp, strokes, pressures,
+                          msg=joint_state_cdr(stamp, 10**6, 10**6), publisher=huge,
+                          timeout=10.0)
+
+    status = fault_then_recover(suite, inject, names="rejected unread", ingest_level=ERROR)
+    assert "1000000 names" in status.message
+    assert suite.ingest.rejected_count == 1
+
+
+@pytest.mark.slow
+def test_case9_many_huge_messages_do_not_grow_the_node(processes, install_env, tmp_path):
+    """ingest_node as a process of its own (its memory alone): after ten huge messages
+    (the allocator settles), fifty more do not make it grow.  Without the Fast DDS
+    profile of nodes/common.py the subscription's history would keep a buffer as large
+    as the largest message per slot (up to 50 x 16 MB)."""
+    import subprocess
+    import sys
+
+    from huge_publisher import BIG_SHM_PROFILE
+
+    node = processes.start("ingest_node")
+    profile = tmp_path / "big_shm.xml"
+    profile.write_text(BIG_SHM_PROFILE)
+    env = dict(install_env, FASTRTPS_DEFAULT_PROFILES_FILE=str(profile))
+    env["PYTHONPATH"] = os.pathsep.join([str(HERE), env.get("PYTHONPATH", "")])
+
+    def publish(count, start):
+        done = subprocess.run([sys.executable, str(HERE / "huge_publisher.py"), str(count),
+                               str(start)], env=env, capture_output=True, text=True,
+                              timeout=120)
+        assert done.returncode == 0, done.stderr[-2000:]
+        return int(done.stdout.split()[-1])
+
+    assert publish(10, 1000.0) == 10, processes.summary()
+    before = rss_bytes(node.pid)
+    count = 50
+    assert publish(count, 2000.0) == 10 + count, processes.summary()
+    after = rss_bytes(node.pid)
+    assert node.poll() is None, processes.summary()
+    growth = after - before
+    size = len(joint_state_cdr(0.0, 10**6, 10**6))
+    print(f"ingest_node RSS {before / 2**20:.1f} MiB -> {after / 2**20:.1f} MiB after "
+          f"{count} more messages of {size / 2**20:.1f} MiB")
+    assert growth < 5 * 2**20, f"ingest_node grew by {growth / 2**20:.1f} MiB"
