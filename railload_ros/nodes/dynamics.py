@@ -20,6 +20,7 @@ from __future__ import annotations
 import math
 import time
 
+from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import WrenchStamped
 from rclpy.node import Node
@@ -44,10 +45,9 @@ from railload_ros.nodes.common import (
     diagnostic_status,
     output_qos,
     run_node,
-    stamp_seconds,
     status_prefix,
-    wrench_msg,
 )
+from railload_ros.nodes.wire import WrenchPacker, joint_state_from_cdr
 
 _JOINT_INDEX = {name: index for index, name in enumerate(JOINT_NAMES)}
 
@@ -69,6 +69,29 @@ def joints_from_message(msg: JointState) -> tuple[tuple, tuple, str]:
     return tuple(theta), tuple(effort), ""
 
 
+def joints_from_fields(fields) -> tuple[tuple, tuple, str]:
+    """:func:`joints_from_message` of a JointState read by ``wire.joint_state_from_cdr``."""
+    names = fields.names
+    if (len(names) != len(JOINT_NAMES) or sorted(names) != _SORTED_NAMES
+            or len(fields.position) != len(names) or len(fields.effort) != len(names)):
+        return NAN4, NAN4, "joint_states: unexpected names or array lengths"
+    if names == JOINT_NAMES:
+        theta, effort = fields.position, fields.effort
+    else:
+        theta = [0.0] * 4
+        effort = [0.0] * 4
+        for name, position, torque in zip(names, fields.position, fields.effort):
+            index = _JOINT_INDEX[name]
+            theta[index] = position
+            effort[index] = torque
+    if not all_finite(theta, effort):
+        return NAN4, NAN4, "invalid input sample"
+    return tuple(theta), tuple(effort), ""
+
+
+_SORTED_NAMES = sorted(JOINT_NAMES)
+
+
 class DynamicsNode(Node):
     """joint_states -> loads on the track and W; see the module docstring."""
 
@@ -85,7 +108,8 @@ class DynamicsNode(Node):
         self.input_count = 0
         self.unknown_count = 0
         self.last_reason = "no input yet"
-        self.last_stamp = None
+        self._last_stamp: tuple[int, int] | None = None
+        self._track_wrench = WrenchPacker(TRACK_FRAME)
 
         qos = output_qos()
         self.total_publisher = self.create_publisher(WrenchStamped, "load/total", qos)
@@ -93,7 +117,10 @@ class DynamicsNode(Node):
         self.digging_publisher = self.create_publisher(WrenchStamped, "digging_force", qos)
         self.diagnostics_publisher = self.create_publisher(DiagnosticArray, DIAGNOSTICS_TOPIC,
                                                            output_qos(10))
-        self.create_subscription(JointState, "joint_states", self._on_joint_states, qos)
+        # Taken raw and published as bytes (nodes.wire): the message conversion of rclpy
+        # cost more than the load model.
+        self.create_subscription(JointState, "joint_states", self._on_joint_states, qos,
+                                 raw=True)
         self.create_timer(1.0, self.publish_diagnostics)
         self.get_logger().info("dynamics_node ready: joint_states -> load/total, "
                                "load/static, digging_force")
@@ -110,14 +137,23 @@ class DynamicsNode(Node):
             self.rates = CausalDerivatives(len(JOINT_NAMES), window=params.causal_window,
                                            max_gap=params.max_gap)
 
-    def _on_joint_states(self, msg: JointState) -> None:
+    @property
+    def last_stamp(self) -> Time | None:
+        """The header stamp of the latest joint_states message."""
+        key = self._last_stamp
+        return None if key is None else Time(sec=key[0], nanosec=key[1])
+
+    def _on_joint_states(self, raw: bytes) -> None:
+        fields = joint_state_from_cdr(raw)
+        if fields is None:
+            return  # undecodable: dropped, as a typed subscription drops it
         self.meter.tick()
         self.input_count += 1
-        stamp = msg.header.stamp
-        theta, effort, reason = joints_from_message(msg)
+        sec, nanosec = fields.sec, fields.nanosec
+        theta, effort, reason = joints_from_fields(fields)
         force = moment = static_force = static_moment = digging = NAN3
         if not reason:
-            rate, accel, primed = self.rates.update(stamp_seconds(stamp), theta)
+            rate, accel, primed = self.rates.update(sec + nanosec * 1e-9, theta)
             if not primed:
                 rate = accel = NAN4
                 reason = "rate filter not primed"
@@ -132,11 +168,11 @@ class DynamicsNode(Node):
         if reason:
             self.unknown_count += 1
         self.last_reason = reason
-        self.last_stamp = stamp
-        self.total_publisher.publish(wrench_msg(stamp, TRACK_FRAME, force, moment))
-        self.static_publisher.publish(wrench_msg(stamp, TRACK_FRAME, static_force,
-                                                 static_moment))
-        self.digging_publisher.publish(wrench_msg(stamp, TRACK_FRAME, digging))
+        self._last_stamp = (sec, nanosec)
+        pack = self._track_wrench.pack
+        self.total_publisher.publish(pack(sec, nanosec, force, moment))
+        self.static_publisher.publish(pack(sec, nanosec, static_force, static_moment))
+        self.digging_publisher.publish(pack(sec, nanosec, digging))
 
     def publish_diagnostics(self) -> None:
         """The node's status: input age and rate, whether the loads are known."""
