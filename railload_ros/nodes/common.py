@@ -36,7 +36,12 @@ to depth x their size, for good.  ``run_node`` therefore gives Fast DDS, before
 publishers keep rmw_fastrtps' defaults (synchronous, preallocated with realloc;
 rmw_fastrtps publishes synchronously since ros2/rmw_fastrtps#571: an asynchronous
 publisher hands every message to a thread of its own, a context switch per message
-that costs a relay ~60 us of CPU per message on a 2-core machine).
+that costs a relay ~60 us of CPU per message on a 2-core machine).  And ``run_node``
+fixes glibc's mmap threshold at its initial 128 kB (:func:`return_large_blocks`): freed
+blocks above it go back to the system at once, where glibc would otherwise raise the
+threshold to the size of the first large block freed and keep later ones in its heaps
+(one per thread).  Together: a node's memory after any number of oversized messages is
+what it was before them (test/failsafe/test_bad_messages.py).
 """
 
 from __future__ import annotations
@@ -475,6 +480,23 @@ def use_fastdds_profile(environ: dict | None = None) -> str:
     return path
 
 
+#: glibc's initial (and, fixed, only) mmap threshold [bytes]; M_MMAP_THRESHOLD = -3.
+MMAP_THRESHOLD = 128 * 1024
+_M_MMAP_THRESHOLD = -3
+
+
+def return_large_blocks() -> bool:
+    """Fix glibc's mmap threshold (see the module docstring); False without glibc."""
+    import ctypes
+    import ctypes.util
+
+    try:
+        libc = ctypes.CDLL(ctypes.util.find_library("c") or "libc.so.6")
+        return bool(libc.mallopt(_M_MMAP_THRESHOLD, MMAP_THRESHOLD))
+    except (OSError, AttributeError):
+        return False
+
+
 def run_node(node_factory: Callable[..., Node], args: list[str] | None = None) -> int:
     """The body of a node's ``main``: init, construct, spin, clean up; the exit code.
 
@@ -488,6 +510,7 @@ def run_node(node_factory: Callable[..., Node], args: list[str] | None = None) -
         print(f"[FATAL] {problem}", file=sys.stderr)
         return EXIT_STARTUP
     use_fastdds_profile()
+    return_large_blocks()
     try:
         rclpy.init(args=args)
     except Exception as error:  # noqa: BLE001 - e.g. an unparsable --params-file
