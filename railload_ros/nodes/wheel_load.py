@@ -34,6 +34,7 @@ import math
 from dataclasses import dataclass
 from typing import Callable
 
+from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import WrenchStamped
 from rclpy.node import Node
@@ -59,12 +60,10 @@ from railload_ros.nodes.common import (
     latched_qos,
     output_qos,
     run_node,
-    stamp_key,
     stamp_seconds,
     status_prefix,
-    wrench_msg,
-    wrench_vectors,
 )
+from railload_ros.nodes.wire import WrenchPacker, wrench_from_cdr
 
 #: Why the load is unknown when the loads arrive as NaN.
 UNKNOWN_INPUT = "invalid input or rate filter not primed"
@@ -117,8 +116,10 @@ class WheelLoadNode(Node):
             raise
         self.alarm = AlarmState(AlarmLimits.from_params(self.params))
         self._configure(self.params)
-        self._totals: dict[tuple[int, int], WrenchStamped] = {}
-        self._statics: dict[tuple[int, int], WrenchStamped] = {}
+        # Waiting inputs by stamp: (sec, nanosec, force, torque) of wire.wrench_from_cdr.
+        self._totals: dict[tuple[int, int], list[tuple]] = {}
+        self._statics: dict[tuple[int, int], list[tuple]] = {}
+        self._wheel_wrenches = [WrenchPacker(wheel_frame(wheel)) for wheel in WHEELS]
         self.meter = RateMeter()
         self.sample_count = 0
         self.unknown_count = 0
@@ -141,8 +142,10 @@ class WheelLoadNode(Node):
         self.lift_off_publisher = self.create_publisher(Bool, "lift_off", latched_qos())
         self.diagnostics_publisher = self.create_publisher(DiagnosticArray, DIAGNOSTICS_TOPIC,
                                                            output_qos(10))
-        self.create_subscription(WrenchStamped, "load/total", self._on_total, qos)
-        self.create_subscription(WrenchStamped, "load/static", self._on_static, qos)
+        # Taken raw and published as bytes (nodes.wire): rclpy's message conversion of
+        # two inputs and eight outputs cost more than the wheel model.
+        self.create_subscription(WrenchStamped, "load/total", self._on_total, qos, raw=True)
+        self.create_subscription(WrenchStamped, "load/static", self._on_static, qos, raw=True)
         self._publish_alarm()
         self.watchdog = None
         self._start_watchdog()
@@ -170,16 +173,22 @@ class WheelLoadNode(Node):
         self.watchdog = self.create_timer(self.params.input_timeout / 4.0, self._on_watchdog)
 
     # ------------------------------------------------------------------ inputs
-    def _on_total(self, msg: WrenchStamped) -> None:
-        key = stamp_key(msg.header.stamp)
+    def _on_total(self, raw: bytes) -> None:
+        msg = wrench_from_cdr(raw)
+        if msg is None:
+            return  # undecodable: dropped, as a typed subscription drops it
+        key = (msg[0], msg[1])
         static = _take(self._statics, key)
         if static is None:
             self._keep(self._totals, key, msg)
         else:
             self._process(msg, static)
 
-    def _on_static(self, msg: WrenchStamped) -> None:
-        key = stamp_key(msg.header.stamp)
+    def _on_static(self, raw: bytes) -> None:
+        msg = wrench_from_cdr(raw)
+        if msg is None:
+            return
+        key = (msg[0], msg[1])
         total = _take(self._totals, key)
         if total is None:
             self._keep(self._statics, key, msg)
@@ -187,7 +196,7 @@ class WheelLoadNode(Node):
             self._process(total, msg)
 
     @staticmethod
-    def _keep(store: dict, key: tuple[int, int], msg: WrenchStamped) -> None:
+    def _keep(store: dict, key: tuple[int, int], msg: tuple) -> None:
         waiting = store.get(key)
         if waiting is None:
             store[key] = [msg]
@@ -197,12 +206,13 @@ class WheelLoadNode(Node):
             del store[next(iter(store))]
 
     # ------------------------------------------------------------------ one sample
-    def _process(self, total: WrenchStamped, static: WrenchStamped) -> None:
+    def _process(self, total: tuple, static: tuple) -> None:
+        """One sample from its two inputs, each (sec, nanosec, force, torque)."""
         self.meter.tick()
         self.sample_count += 1
-        stamp = total.header.stamp
-        force, moment = wrench_vectors(total)
-        static_force, static_moment = wrench_vectors(static)
+        sec, nanosec, force, moment = total
+        static_force, static_moment = static[2], static[3]
+        stamp = Time(sec=sec, nanosec=nanosec)
         known = all_finite(force, moment, static_force, static_moment)
         wheels = None
         if known:
@@ -221,16 +231,14 @@ class WheelLoadNode(Node):
         self.stale = False
         self.latest = Sample(stamp, known, wheels, reason, raised)
 
-        for k in range(4):
+        for k, packer in enumerate(self._wheel_wrenches):
             if known:
-                self.load_publishers[k].publish(
-                    wrench_msg(stamp, wheel_frame(WHEELS[k]), wheels.force[k]))
+                self.load_publishers[k].publish(packer.pack(sec, nanosec, wheels.force[k]))
                 self.static_publishers[k].publish(
-                    wrench_msg(stamp, wheel_frame(WHEELS[k]), wheels.static_force[k]))
+                    packer.pack(sec, nanosec, wheels.static_force[k]))
             else:
-                self.load_publishers[k].publish(wrench_msg(stamp, wheel_frame(WHEELS[k]), NAN3))
-                self.static_publishers[k].publish(
-                    wrench_msg(stamp, wheel_frame(WHEELS[k]), NAN3))
+                self.load_publishers[k].publish(packer.pack(sec, nanosec, NAN3))
+                self.static_publishers[k].publish(packer.pack(sec, nanosec, NAN3))
         warned = self._update_warning(wheels if known else None, stamp)
         if raised != was_raised or raised != self.published_alarm:
             self._log_alarm(raised, stamp_seconds(stamp), reason, wheels if known else None)
