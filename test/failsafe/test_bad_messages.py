@@ -164,10 +164,12 @@ def test_case9_many_huge_messages_do_not_grow_the_node(processes, install_env, t
         assert done.returncode == 0, done.stderr[-2000:]
         return int(done.stdout.split()[-1])
 
-    assert publish(10, 1000.0) == 10, processes.summary()
+    # The first messages may go before the node has discovered the publisher.
+    warm = publish(10, 1000.0)
+    assert warm >= 5, processes.summary()
     before = rss_bytes(node.pid)
     count = 50
-    assert publish(count, 2000.0) == 10 + count, processes.summary()
+    assert publish(count, 2000.0) == warm + count, processes.summary()
     after = rss_bytes(node.pid)
     assert node.poll() is None, processes.summary()
     growth = after - before
