@@ -7,7 +7,8 @@ Published (reliable), one of each per joint_states message, with its header stam
     about O, with the inertial terms (paper eq. 4-8);
     ``load/static``: the same without the inertial terms (F_Is, M_Is);
     ``digging_force``: W at the cutting edge in track_center axes (torque zero).
-    ``/diagnostics``: the node's status at 1 Hz.
+    ``/diagnostics``: the node's status at 1 Hz, and at once when the loads turn unknown
+    or known again (at most ten times a second).
 
 Rates and accelerations come from the causal quadratic fit over ``rates.causal_window`` seconds
 samples (core.rates.CausalDerivatives) on the positions; until it is primed, and for an
@@ -48,6 +49,9 @@ from railload_ros.nodes.common import (
     status_prefix,
 )
 from railload_ros.nodes.wire import WrenchPacker, joint_state_from_cdr
+
+#: Fewest seconds between two diagnostics published at once on a change of state.
+CHANGE_PERIOD = 0.1
 
 _JOINT_INDEX = {name: index for index, name in enumerate(JOINT_NAMES)}
 
@@ -108,6 +112,8 @@ class DynamicsNode(Node):
         self.input_count = 0
         self.unknown_count = 0
         self.last_reason = "no input yet"
+        self._published_unknown = True
+        self._published_at = -math.inf
         self._last_stamp: tuple[int, int] | None = None
         self._track_wrench = WrenchPacker(TRACK_FRAME)
 
@@ -167,12 +173,23 @@ class DynamicsNode(Node):
                 digging = loads.digging_force
         if reason:
             self.unknown_count += 1
+        changed = reason != self.last_reason
         self.last_reason = reason
         self._last_stamp = (sec, nanosec)
         pack = self._track_wrench.pack
         self.total_publisher.publish(pack(sec, nanosec, force, moment))
         self.static_publisher.publish(pack(sec, nanosec, static_force, static_moment))
         self.digging_publisher.publish(pack(sec, nanosec, digging))
+        if changed:
+            self._state_changed()
+
+    def _state_changed(self) -> None:
+        """The status at once when the loads turn unknown or known again (a new reason at
+        most every CHANGE_PERIOD seconds; the 1 Hz status catches up with the rest)."""
+        now = time.monotonic()
+        if (bool(self.last_reason) != self._published_unknown
+                or now - self._published_at >= CHANGE_PERIOD):
+            self.publish_diagnostics()
 
     def publish_diagnostics(self) -> None:
         """The node's status: input age and rate, whether the loads are known."""
@@ -198,6 +215,8 @@ class DynamicsNode(Node):
                               else self.get_clock().now().to_msg())
         array.status = [diagnostic_status(f"{status_prefix(self)}: dynamics_node", level,
                                           message, self.get_fully_qualified_name(), values)]
+        self._published_unknown = bool(self.last_reason)
+        self._published_at = now
         self.diagnostics_publisher.publish(array)
 
 
