@@ -73,6 +73,7 @@ from railload_ros.nodes.common import (
     stamp_seconds,
     status_prefix,
 )
+from railload_ros.nodes.wire import JointStatePacker, fluid_pressure_from_cdr
 
 _STROKE_INDEX = {name: index for index, name in enumerate(STROKE_NAMES)}
 
@@ -245,6 +246,7 @@ class IngestNode(Node):
         self.pressure_meters = [RateMeter() for _ in PRESSURE_LINES]
 
         self.joint_publisher = self.create_publisher(JointState, "joint_states", output_qos())
+        self._joint_state = JointStatePacker(JOINT_NAMES)
         self.diagnostics_publisher = self.create_publisher(DiagnosticArray, DIAGNOSTICS_TOPIC,
                                                            output_qos(10))
         self.create_subscription(JointState, "strokes", self._on_strokes, sensor_qos(),
@@ -252,7 +254,8 @@ class IngestNode(Node):
         for index, line in enumerate(PRESSURE_LINES):
             self.create_subscription(
                 FluidPressure, pressure_topic(line),
-                lambda msg, index=index: self._on_pressure(index, msg), sensor_qos())
+                lambda raw, index=index: self._on_pressure(index, raw), sensor_qos(),
+                raw=True)  # read with struct (nodes.wire): 8 messages a sample
         self._wait_timer = None
         self._start_wait_timer()
         self.create_timer(1.0, self.publish_diagnostics)
@@ -288,13 +291,17 @@ class IngestNode(Node):
                                              self._on_wait_timer)
 
     # ------------------------------------------------------------------ inputs
-    def _on_pressure(self, index: int, msg: FluidPressure) -> None:
+    def _on_pressure(self, index: int, raw: bytes) -> None:
+        reading = fluid_pressure_from_cdr(raw)
+        if reading is None:
+            return  # undecodable: dropped, as a typed subscription drops it
         self.pressure_meters[index].tick()
-        stamp = stamp_seconds(msg.header.stamp)
+        sec, nanosec, value = reading
+        stamp = sec + nanosec * 1e-9  # stamp_seconds
         if self.join.starts_epoch(index, stamp):
             # A new epoch of this line: the samples waiting now get what there is first.
             self._drain(force=True)
-        self.join.add(index, stamp, float(msg.fluid_pressure))
+        self.join.add(index, stamp, value)
         self._drain()
 
     def _on_strokes(self, raw: bytes) -> None:
@@ -409,14 +416,9 @@ class IngestNode(Node):
         self.last_reason = reason
         self.last_level = level
         self.last_stamp = stamp
-        out = JointState()
-        out.header.stamp = stamp
-        out.header.frame_id = sample.frame_id
-        out.name = list(JOINT_NAMES)
-        out.position = [float(value) for value in theta]
-        out.velocity = [float(value) for value in rate]
-        out.effort = [float(value) for value in torque]
-        self.joint_publisher.publish(out)
+        # Packed bytes (nodes.wire), the JointState rclpy would make of these values.
+        self.joint_publisher.publish(self._joint_state.pack(
+            stamp.sec, stamp.nanosec, sample.frame_id, theta, rate, torque))
         self.output_count += 1
         if (level, reason) != self._published_state:
             self._state_changed(level)
