@@ -51,6 +51,10 @@ DRAIN_TIMEOUT = 3.0
 END_QUIET = 2.0
 #: After another process subscribed (--wait-for-subscribers): wait this long more [s].
 SETTLE = 0.5
+#: Without BAG: how long to look for a suite already running in the namespace [s].
+PROBE_WAIT = 1.0
+#: How often the ROS graph is checked for a second suite in the namespace [s].
+GRAPH_CHECK = 1.0
 #: Longest wait for the in-process subscriptions to match the publishers [s].
 MATCH_TIMEOUT = 5.0
 
@@ -102,6 +106,10 @@ class Tally:
     min_q_stamp: list = field(default_factory=lambda: [math.nan] * 4)
     alarm_stamps: list = field(default_factory=list)
     latest: Any = None
+    #: Why the alarm was last raised from clear (kept while it is held).
+    raised_reason: str = ""
+    #: The alarm changed since the view last looked (it then draws at once).
+    changed: bool = False
     _previous_alarm: bool | None = None
 
     def add(self, sample: Any) -> None:
@@ -120,6 +128,9 @@ class Tally:
                     self.min_q_stamp[k] = stamp
         if sample.lift_off and self._previous_alarm is False:
             self.alarm_stamps.append(stamp)
+            self.raised_reason = sample.reason
+        if bool(sample.lift_off) != self._previous_alarm:
+            self.changed = True
         self._previous_alarm = bool(sample.lift_off)
 
     def since_start(self, stamp: float) -> float:
@@ -172,6 +183,11 @@ def view_state(tally: Tally, *, source: str, rate: float, stale_reason: str | No
         state.margin = wheels.margin
     state.lift_off = bool(sample.lift_off)
     state.reason = sample.reason
+    if state.lift_off and tally.alarm_stamps and sample.reason != tally.raised_reason:
+        # Held (e.g. recovering): first what raised it, however briefly that lasted.
+        state.reason = (f"{tally.raised_reason} (at "
+                        f"{tally.since_start(tally.alarm_stamps[-1]):.2f} s; now "
+                        f"{sample.reason})")
     if stale_reason is not None:
         state.lift_off, state.reason = True, stale_reason
     return state
@@ -418,6 +434,25 @@ class Suite:
             self.replay.start()
         return warning
 
+    def duplicate_node(self) -> str:
+        """The name of one of the suite's nodes that runs twice in its namespace (here and
+        in another process: every output would go out twice); '' if none."""
+        where = self.setup.namespace or "/"
+        ours = {node.get_name() for node in self.nodes}
+        seen: dict[str, int] = {}
+        for name, space in self.wheel_load.get_node_names_and_namespaces():
+            if space == where and name in ours:
+                seen[name] = seen.get(name, 0) + 1
+        return next((name for name, count in sorted(seen.items()) if count > 1), "")
+
+    def stage_counts(self) -> str:
+        """How many samples each stage has seen (where samples were lost)."""
+        strokes = getattr(getattr(self.ingest, "strokes_meter", None), "count", "?")
+        return (f"strokes received {strokes}, joint_states published "
+                f"{getattr(self.ingest, 'output_count', '?')}, received "
+                f"{getattr(self.dynamics, 'input_count', '?')}, wheel loads computed "
+                f"{self.wheel_load.sample_count}")
+
     # ------------------------------------------------------------------ the end
     def close(self) -> None:
         """Stop the replay, destroy the nodes (the context is the caller's)."""
@@ -447,6 +482,37 @@ def _source_label(setup: Setup, rate: float) -> str:
     return f"bag {setup.bag.name}{speed} -> {where}"
 
 
+def running_suite(context: Any, namespace: str, wait: float) -> str:
+    """The name of a suite node that already runs in ``namespace`` ('' if none seen
+    within ``wait`` seconds): a second suite there would publish every output twice."""
+    import rclpy
+
+    names = {"ingest_node", "dynamics_node", "wheel_load_node"}
+    where = namespace or "/"
+    probe = rclpy.create_node("railload_monitor", context=context, namespace=where)
+    try:
+        deadline = time.monotonic() + wait
+        while context.ok():
+            found = sorted(name for name, space in probe.get_node_names_and_namespaces()
+                           if space == where and name in names)
+            if found or time.monotonic() >= deadline:
+                return found[0] if found else ""
+            time.sleep(0.05)
+        return ""
+    finally:
+        probe.destroy_node()
+
+
+def already_running(name: str, namespace: str) -> str:
+    """The error text for a suite node found running in the namespace."""
+    return (f"{name} already runs in {namespace or '/'}: a second suite there would "
+            f"publish every output twice (stop it, or use another --namespace)")
+
+
+#: Outcomes of the spin.
+COMPLETE, INCOMPLETE, ENDED = "complete", "incomplete", "ended"
+
+
 def run(args: argparse.Namespace) -> int:
     """Run the suite (and the replay) with the view; the exit code."""
     from railload_ros.cli.main import CommandError
@@ -473,9 +539,11 @@ def run(args: argparse.Namespace) -> int:
     screen = None
     tally = Tally()
     code = 0
-    stopped = False
-    complete = False
     try:
+        if setup.bag is None:
+            other = running_suite(context, setup.namespace, PROBE_WAIT)
+            if other:
+                raise CommandError(already_running(other, setup.namespace))
         try:
             suite = Suite(context, setup, rate=args.rate)
         except (ParameterError, BagError, NodeStartupError) as error:
@@ -492,8 +560,9 @@ def run(args: argparse.Namespace) -> int:
 
         def frame(*, force: bool = False, finished: bool = False, footer=()) -> None:
             now = time.monotonic()
-            if not view or (not force and now < next_frame[0]):
+            if not view or (not force and not tally.changed and now < next_frame[0]):
                 return
+            tally.changed = False  # an alarm change is drawn at once
             next_frame[0] = now + FRAME_PERIOD
             node = suite.wheel_load
             stale = node.alarm_reason if (node.stale and tally.samples and not finished) \
@@ -505,6 +574,7 @@ def run(args: argparse.Namespace) -> int:
             screen.draw(state)
 
         warning = ""
+        outcome = None
         try:
             if suite.replay is not None:
                 if args.wait_for_subscribers > 0:
@@ -513,17 +583,15 @@ def run(args: argparse.Namespace) -> int:
                 waiting = "waiting for the first sample"
                 if warning and not view:
                     print(f"railload monitor: warning: {warning}", file=sys.stderr)
-            complete = _spin(suite, setup, tally, args, frame)
+            outcome = _spin(suite, setup, tally, args, frame)
         except (KeyboardInterrupt, ExternalShutdownException):
-            stopped = True
+            outcome = None
         if not context.ok():
-            stopped = True
-        footer = []
-        if stopped:
-            footer.append("stopped")
+            outcome = None  # stopped by SIGINT / SIGTERM
+        footer = {None: ["stopped"], ENDED: ["input ended"]}.get(outcome, [])
         if warning:
             footer.append(f"note: {warning}")
-        frame(force=True, finished=complete, footer=footer)
+        frame(force=True, finished=outcome == COMPLETE, footer=footer)
         if view:
             screen.close()
             screen = None
@@ -532,10 +600,11 @@ def run(args: argparse.Namespace) -> int:
             print(f"railload monitor: error: the replay of '{setup.bag}' failed (see the "
                   f"log of bag_replay)", file=sys.stderr)
             code = suite.replay.exit_code
-        elif setup.bag is not None and not complete and not stopped:
+        elif outcome == INCOMPLETE:
             lost = setup.expected - tally.samples
             print(f"railload monitor: error: {lost} of the bag's {setup.expected} samples "
-                  f"did not reach the wheel loads", file=sys.stderr)
+                  f"did not reach the wheel loads ({suite.stage_counts()}; the machine is "
+                  f"too busy for --rate {args.rate:g}?)", file=sys.stderr)
             code = 1
     except KeyboardInterrupt:
         code = 0
@@ -549,35 +618,43 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _spin(suite: Suite, setup: Setup, tally: Tally, args: argparse.Namespace,
-          frame) -> bool:
-    """Spin until the end; True when a replay ended with every sample processed.
+          frame) -> str:
+    """Spin until the end of the replay (COMPLETE: every sample processed, INCOMPLETE)
+    or, with --until-end and no replay, of the input (ENDED).
 
     Raises:
         ExternalShutdownException: SIGINT / SIGTERM shut the context down.
     """
     from rclpy.executors import ExternalShutdownException
 
+    from railload_ros.cli.main import CommandError
+
     context = suite.context
     replay = suite.replay
     drain_deadline = None
+    progress = 0
+    next_check = time.monotonic() + GRAPH_CHECK
     while context.ok():
         suite.spin_once()
         frame()
+        if time.monotonic() >= next_check:
+            next_check = time.monotonic() + GRAPH_CHECK
+            other = suite.duplicate_node()
+            if other:
+                raise CommandError(already_running(other, setup.namespace))
         if replay is not None:
-            if tally.samples >= setup.expected and replay.finished():
-                return True
-            if replay.finished():
-                if replay.exit_code:
-                    return False
-                now = time.monotonic()
-                if drain_deadline is None:
-                    drain_deadline = now + DRAIN_TIMEOUT
-                    progress = tally.samples
-                elif tally.samples != progress:
-                    drain_deadline, progress = now + DRAIN_TIMEOUT, tally.samples
-                elif now >= drain_deadline:
-                    return False
+            if not replay.finished():
+                continue
+            if tally.samples >= setup.expected:
+                return COMPLETE
+            if replay.exit_code:
+                return INCOMPLETE
+            now = time.monotonic()
+            if drain_deadline is None or tally.samples != progress:
+                drain_deadline, progress = now + DRAIN_TIMEOUT, tally.samples
+            elif now >= drain_deadline:
+                return INCOMPLETE
         elif args.until_end and tally.samples and \
                 suite.wheel_load.meter.age() > END_QUIET:
-            return False
+            return ENDED
     raise ExternalShutdownException()

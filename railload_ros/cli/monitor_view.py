@@ -83,26 +83,29 @@ def render(state: ViewState, *, limit: float, nadal: float, full_scale: float,
     rate = "" if not math.isfinite(state.rate) else f"  {state.rate:5.0f} Hz"
     lines = [f"{state.title}  [{state.source}]  t = {stamp}{rate}  samples {state.samples}"]
     if state.lift_off:
-        alarm = f"LIFT-OFF ALARM: {state.reason}"
+        alarm = f"LIFT-OFF ALARM: {state.reason}"[:width - 1]
         lines.append((RED + alarm.ljust(width - 1) + RESET) if color else alarm)
     else:
-        ok = f"ok: {state.reason}"
+        ok = f"ok: {state.reason}"[:width - 1]
         lines.append((GREEN + ok.ljust(width - 1) + RESET) if color else ok)
     lines.append(f"wheel          Q kN  static  0{' ' * (bar_width - 6)}{full_scale / 1e3:4.0f}"
                  f"  Y kN   Y/Q  dQ/Q")
     for k in range(4):
         ratio = state.y_over_q[k]
         flag = "*" if math.isfinite(ratio) and ratio > nadal or ratio == math.inf else " "
-        lines.append(
-            f"{WHEEL_NAMES[k]} {WHEEL_PLACES[k]:<11}{_num(state.q[k], 1e3)}"
-            f"{_num(state.static_q[k], 1e3)}  "
-            f"{_bar(state.q[k], state.static_q[k], limit, full_scale, bar_width)}"
-            f"{_num(state.y[k], 1e3, 1, 6)}{_num(ratio, 1.0, 2, 6)}{flag}"
-            f"{_num(state.unloading[k], 1.0, 2, 5)}")
+        row = (f"{WHEEL_NAMES[k]} {WHEEL_PLACES[k]:<11}{_num(state.q[k], 1e3)}"
+               f"{_num(state.static_q[k], 1e3)}  "
+               f"{_bar(state.q[k], state.static_q[k], limit, full_scale, bar_width)}"
+               f"{_num(state.y[k], 1e3, 1, 6)}{_num(ratio, 1.0, 2, 6)}{flag}"
+               f"{_num(state.unloading[k], 1.0, 2, 5)}")[:width - 1]
+        if color and math.isfinite(state.q[k]) and not state.q[k] > limit:
+            row = RED + row + RESET  # this wheel is at or below the alarm limit
+        lines.append(row)
     margin = "--" if not math.isfinite(state.margin) else f"{state.margin:+.3f} m"
     lines.append(f"stability margin {margin}  limit '!' {limit / 1e3:.1f} kN  static '|'  "
                  f"Nadal '*' Y/Q > {nadal:.2f}")
     if state.finished:
         lines.append("replay finished")
     lines.extend(state.footer)
-    return [line[:width - 1] if not color else line for line in lines]
+    # Coloured lines are cut to the width above; the escapes take no columns.
+    return [line if line.startswith("\x1b") else line[:width - 1] for line in lines]

@@ -171,8 +171,10 @@ def test_the_view_shows_the_wheels_the_alarm_and_the_summary(root_run, batch, pa
     frames = [f for f in run.frames() if len(f) >= 8]
     lifting = [f for f in frames if f[1].startswith("LIFT-OFF ALARM: lift-off: wheel")]
     assert lifting, "no frame showed the lift-off alarm"
-    for frame in lifting:  # shown only while the batch has the wheels at the limit
-        assert stamps[raise_at] - 1e-9 <= frame_time(frame) <= stamps[clear_at], frame[0]
+    shown = 0.006  # the header shows t to 0.01 s
+    for frame in lifting:  # shown only while the batch holds that alarm
+        assert stamps[raise_at] - shown <= frame_time(frame) <= stamps[clear_at] + shown, \
+            frame[0]
         assert "wheel A" in frame[1] or "wheel C" in frame[1]
     clear = [frame_time(f) for f in frames if f[1].startswith("ok: all wheels loaded")]
     assert any(t < stamps[raise_at] for t in clear) and any(t > stamps[clear_at]
@@ -295,6 +297,60 @@ def test_in_a_namespace(namespace_run, paper_bag, machine, batch):
     assert f"-> {NAMESPACE}]" in run.frames()[-1][0]
     assert f"railload monitor: {len(batch.stamps)}/{len(batch.stamps)} samples" in run.text
     check_outputs(paper_bag, out, machine, batch, NAMESPACE)
+
+
+# ----------------------------------------------------------------------------- live topics
+@pytest.mark.ros
+@pytest.mark.slow
+def test_on_live_topics_until_the_input_ends(tmp_path, paper_bag, monitor_params):
+    """Without BAG: the suite on the topics a bag_replay process publishes in the
+    namespace; --until-end ends it once they stop, every sample processed."""
+    from railload_ros.bagio.reader import bag_info, iter_raw
+
+    namespace, offset = "/railload_live_test", 20.0
+    start_ns = bag_info(paper_bag).start_ns + int(round(offset * 1e9))
+    expected = sum(1 for m in iter_raw(paper_bag, ["/strokes"]) if m.timestamp_ns >= start_ns)
+    with open(tmp_path / "replay.log", "wb") as log:
+        player = subprocess.Popen(
+            [sys.executable, "-m", "railload_ros.nodes.replay", "--ros-args",
+             "-p", f"bag_path:={paper_bag}", "-p", f"rate:={RATE}",
+             "-p", f"start_offset:={offset}", "-p", "wait_for_subscribers:=60.0",
+             "-r", f"__ns:={namespace}"],
+            env=source_env(), stdin=subprocess.DEVNULL, stdout=log, stderr=subprocess.STDOUT,
+            start_new_session=True)
+    try:
+        run = run_in_pty(["monitor", "--namespace", namespace, "--until-end",
+                          "--params", monitor_params], stderr_path=tmp_path / "stderr",
+                         timeout=90.0)
+        assert player.wait(timeout=30.0) == 0, (tmp_path / "replay.log").read_text()
+    finally:
+        stop_group(player)
+    assert run.returncode == 0, run.text[-2000:] + run.stderr
+    final = run.frames()[-1]
+    assert final[0].startswith(f"railload monitor  [live topics {namespace}]")
+    assert "input ended" in final
+    assert f"railload monitor: {expected} samples" in run.text
+
+
+def test_a_suite_already_running_in_the_namespace_is_refused(railload, tmp_path):
+    """A second ingest/dynamics/wheel_load in one namespace would double every output."""
+    pytest.importorskip("rclpy")
+    namespace = "/railload_guard_test"
+    with open(tmp_path / "node.log", "wb") as log:
+        node = subprocess.Popen([sys.executable, "-m", "railload_ros.nodes.wheel_load",
+                                 "--ros-args", "-r", f"__ns:={namespace}"],
+                                env=source_env(), stdin=subprocess.DEVNULL, stdout=log,
+                                stderr=subprocess.STDOUT, start_new_session=True)
+    try:
+        deadline = time.monotonic() + 30.0
+        while "ready" not in (tmp_path / "node.log").read_text() and \
+                time.monotonic() < deadline:
+            time.sleep(0.1)
+        line = _one_line_error(railload("monitor", "--namespace", namespace, "--no-view",
+                                        timeout=60.0))
+    finally:
+        stop_group(node)
+    assert f"wheel_load_node already runs in {namespace}" in line
 
 
 # ----------------------------------------------------------------------------- (4) errors
