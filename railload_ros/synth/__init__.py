@@ -4,7 +4,8 @@ Public API::
 
     synthesize(params=None, *, scenario="paper", rate=100.0, cycles=1, seed=0,
                noise=True) -> Synthesis        # the recording and its ground truth
-    write_bag(synthesis, path, *, storage="mcap", progress=None) -> int
+    write_bag(synthesis, path, *, storage="mcap", progress=None, namespace="",
+              truth=True) -> int
     SCENARIOS                                  # {"paper": TaskSpec, "safe": TaskSpec}
     TaskSpec, ArmKey, SoilKey, Swing           # to describe another task
     Task, Truth, SynthesisError, SensorModel

@@ -13,6 +13,9 @@ topic                   type                             QoS          content
 /truth/load/total       geometry_msgs/msg/WrenchStamped  reliable     F_I, M_I about O
 ======================  ===============================  ===========  ======================
 
+``namespace`` puts every topic under a machine's namespace (``/excavator_7/strokes``,
+...); ``truth=False`` leaves the ``truth/*`` topics out (a bag like a real recording).
+
 Every message of a sample carries the sample's header stamp; the bag time of a
 message is its receive time (stamp plus transport delay; the truth arrives with the
 strokes).  The messages are encoded in bulk (``bagio.cdr``) and written in chunks in
@@ -56,6 +59,10 @@ TOPICS: tuple[tuple[str, str, str], ...] = (
     (TRUTH_LOAD_TOTAL_TOPIC, WRENCH_STAMPED, "reliable"),
 )
 
+#: The ground-truth topics (left out with ``truth=False``).
+TRUTH_TOPICS = frozenset((TRUTH_JOINT_STATES_TOPIC, TRUTH_DIGGING_FORCE_TOPIC,
+                          TRUTH_LOAD_TOTAL_TOPIC))
+
 #: Most samples encoded and written at a time (a twentieth of the bag if that is less).
 CHUNK_SAMPLES = 10_000
 
@@ -64,7 +71,8 @@ Progress = Callable[[int, int], None]
 
 def write_bag(synthesis: Synthesis, path: str | PathLike[str], *,
               storage: Literal["mcap", "sqlite3"] = "mcap",
-              progress: Progress | None = None) -> int:
+              progress: Progress | None = None, namespace: str = "",
+              truth: bool = True) -> int:
     """Write a synthesized recording to a new rosbag2 folder.
 
     Args:
@@ -72,6 +80,9 @@ def write_bag(synthesis: Synthesis, path: str | PathLike[str], *,
         path: the bag folder to create (must not exist).
         storage: ``mcap`` or ``sqlite3``.
         progress: called as ``progress(samples_done, samples_total)`` after each chunk.
+        namespace: prefix of every topic (``excavator_7`` or ``/excavator_7/`` gives
+            ``/excavator_7/strokes``, ...); ``""``: the root namespace.
+        truth: also write the ``truth/*`` topics.
 
     Returns:
         The number of messages written.
@@ -80,37 +91,48 @@ def write_bag(synthesis: Synthesis, path: str | PathLike[str], *,
         BagError: the bag cannot be created or written (e.g. ``path`` exists).
     """
     s = synthesis
-    truth = s.truth
+    exact = s.truth
     count = s.count
     written = 0
     variance = s.sensors.pressure_noise ** 2 if s.noise else 0.0
+    stripped = namespace.strip("/")
+    prefix = f"/{stripped}/" if stripped else ""
+
+    def name(topic: str) -> str:
+        return prefix + topic
+
     with BagWriter(path, storage=storage) as bag:
         for topic, msgtype, qos in TOPICS:
-            bag.add_topic(topic, msgtype, qos)
+            if truth or topic not in TRUTH_TOPICS:
+                bag.add_topic(name(topic), msgtype, qos)
         step = max(1, min(CHUNK_SAMPLES, -(-count // 20)))
         for begin in range(0, count, step):
             rows = slice(begin, min(begin + step, count))
             stamps = s.stamps[rows]
             recv = s.stroke_recv_ns[rows]
-            batches = [joint_state_batch(STROKES_TOPIC, stamps, STROKE_NAMES,
+            batches = [joint_state_batch(name(STROKES_TOPIC), stamps, STROKE_NAMES,
                                          s.strokes[rows], recv_ns=recv)]
             for column, line in enumerate(PRESSURE_LINES):
                 batches.append(fluid_pressure_batch(
-                    pressure_topic(line), stamps, s.pressures[rows, column],
+                    name(pressure_topic(line)), stamps, s.pressures[rows, column],
                     variance=variance, recv_ns=s.pressure_recv_ns[rows, column]))
-            batches.append(joint_state_batch(
-                TRUTH_JOINT_STATES_TOPIC, stamps, JOINT_NAMES, truth.theta[rows],
-                velocity=truth.rate[rows], effort=truth.torque[rows], recv_ns=recv))
-            batches.append(wrench_batch(TRUTH_DIGGING_FORCE_TOPIC, stamps, TRACK_FRAME,
-                                        truth.digging_force[rows], recv_ns=recv))
-            batches.append(wrench_batch(TRUTH_LOAD_TOTAL_TOPIC, stamps, TRACK_FRAME,
-                                        truth.force[rows], truth.moment[rows], recv_ns=recv))
+            if truth:
+                batches.append(joint_state_batch(
+                    name(TRUTH_JOINT_STATES_TOPIC), stamps, JOINT_NAMES, exact.theta[rows],
+                    velocity=exact.rate[rows], effort=exact.torque[rows], recv_ns=recv))
+                batches.append(wrench_batch(name(TRUTH_DIGGING_FORCE_TOPIC), stamps,
+                                            TRACK_FRAME, exact.digging_force[rows],
+                                            recv_ns=recv))
+                batches.append(wrench_batch(name(TRUTH_LOAD_TOTAL_TOPIC), stamps, TRACK_FRAME,
+                                            exact.force[rows], exact.moment[rows],
+                                            recv_ns=recv))
             written += bag.write_batches(*batches)
             if progress is not None:
                 progress(rows.stop, count)
     return written
 
 
-def message_count(synthesis: Synthesis) -> int:
-    """Messages :func:`write_bag` writes for a recording."""
-    return synthesis.count * len(TOPICS)
+def message_count(synthesis: Synthesis, *, truth: bool = True) -> int:
+    """Messages :func:`write_bag` writes for a recording (``truth`` as there)."""
+    topics = len(TOPICS) if truth else len(TOPICS) - len(TRUTH_TOPICS)
+    return synthesis.count * topics

@@ -97,6 +97,43 @@ def test_topics_types_qos_and_metadata(tmp_path, paper_noisy):
     assert wrench.header.frame_id == 'track_center'
 
 
+@pytest.mark.parametrize('namespace', ['excavator_7', '/excavator_7/'])
+def test_namespace_and_no_truth(tmp_path, paper_noisy, namespace):
+    """namespace= puts every topic under the machine's namespace, truth=False leaves the
+    truth topics out; the sensors are the same messages as in the root-namespace bag."""
+    path = tmp_path / 'ns'
+    written = write_bag(paper_noisy, path, namespace=namespace, truth=False)
+    assert written == message_count(paper_noisy, truth=False) == 9 * paper_noisy.count
+    info = bag_info(path)
+    expected = {'/excavator_7/' + name: (msgtype, qos) for name, msgtype, qos in TOPICS
+                if not name.startswith('truth/')}
+    assert set(info.topics) == set(expected) and len(expected) == 9
+    for name, topic in info.topics.items():
+        assert topic.msgtype == expected[name][0] and topic.count == paper_noisy.count
+    recording = read_sensor_recording(path)
+    assert recording.namespace == 'excavator_7/'
+    assert recording.truth_joint_states is None and recording.truth_load_total is None
+    np.testing.assert_array_equal(recording.strokes, paper_noisy.strokes)
+    for column, line in enumerate(PRESSURE_LINES):
+        np.testing.assert_array_equal(recording.pressures[line].value,
+                                      paper_noisy.pressures[:, column])
+    # The same payloads and bag times as the root bag's sensor topics.
+    root = tmp_path / 'root'
+    write_bag(paper_noisy, root)
+    def sensors(bag, prefix):
+        return [(m.topic.removeprefix(prefix), m.timestamp_ns, bytes(m.raw))
+                for m in iter_raw(bag) if not m.topic.startswith(prefix + 'truth/')]
+    assert sensors(path, '/excavator_7/') == sensors(root, '/')
+
+
+def test_namespace_with_truth(tmp_path, paper_noisy):
+    path = tmp_path / 'ns_truth'
+    assert write_bag(paper_noisy, path, namespace='excavator_7') == message_count(paper_noisy)
+    assert set(bag_info(path).topics) == {'/excavator_7/' + name for name, _, _ in TOPICS}
+    recording = read_sensor_recording(path, namespace='excavator_7')
+    np.testing.assert_array_equal(recording.truth_load_total.force, paper_noisy.truth.force)
+
+
 def test_mcap_reader_reads_the_bag(tmp_path, paper_noisy):
     from mcap.reader import make_reader
 
