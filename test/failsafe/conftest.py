@@ -1,7 +1,8 @@
 """Fixtures of the fail-safe suite (see failsafe_rig.py for the rig and the pattern).
 
 ``harness``, ``processes``, ``params``, ``flat_params``, ``synthetic_bag`` and
-``synthetic_safe_bag`` are those of test/nodes; ``suite`` is the in-process suite.
+``synthetic_safe_bag`` are those of test/nodes; ``railload``, ``cycle_bag`` and
+``broken_bags`` those of test/cli; ``suite`` is the in-process suite.
 """
 
 from __future__ import annotations
@@ -13,7 +14,7 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from failsafe_rig import NODES_FIXTURES, Suite  # noqa: E402
+from failsafe_rig import CLI_FIXTURES, NODES_FIXTURES, Suite  # noqa: E402
 
 harness = NODES_FIXTURES.harness
 processes = NODES_FIXTURES.processes
@@ -21,6 +22,9 @@ params = NODES_FIXTURES.params
 flat_params = NODES_FIXTURES.flat_params
 synthetic_bag = NODES_FIXTURES.synthetic_bag
 synthetic_safe_bag = NODES_FIXTURES.synthetic_safe_bag
+railload = CLI_FIXTURES.railload
+cycle_bag = CLI_FIXTURES.cycle_bag
+broken_bags = CLI_FIXTURES.broken_bags
 
 
 @pytest.fixture

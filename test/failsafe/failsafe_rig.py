@@ -48,7 +48,24 @@ def _load_nodes_conftest():
     return module
 
 
+def _load_cli_conftest():
+    """test/cli/conftest.py as a module of its own name (its bag fixtures are reused)."""
+    name = "railload_test_cli_conftest"
+    if name in sys.modules:
+        return sys.modules[name]
+    spec = importlib.util.spec_from_file_location(
+        name, REPO_ROOT / "test" / "cli" / "conftest.py")
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module
+    spec.loader.exec_module(module)
+    return module
+
+
 _nodes = _load_nodes_conftest()
+#: The fixtures of test/cli: ``railload`` (the command in a subprocess), ``cycle_bag``
+#: and ``broken_bags`` (missing, truncated, corrupt, not_a_bag, missing_topics,
+#: unknown_type).
+CLI_FIXTURES = _load_cli_conftest()
 Harness = _nodes.Harness
 Processes = _nodes.Processes
 bundled_bag = _nodes.bundled_bag
