@@ -1,8 +1,9 @@
 """Fixtures of the analysis tests.
 
-``demo_bag`` / ``demo_safe_bag``: one 25 s cycle at 100 Hz written by
-``railload_ros.analysis.demo_cycle`` (the core's inverse dynamics run forwards, with
-sensor noise and the truth topics), for the plumbing tests.  ``paper_analysis`` /
+``demo_bag`` / ``demo_safe_bag``: one 25 s cycle of the ``paper`` / ``safe`` task at
+100 Hz written by the synthesizer (``railload_ros.synth``: sensor noise and the truth
+topics) with seed 1, another noise realisation than the bundled bags' seed 0, for the
+plumbing tests.  ``paper_analysis`` /
 ``safe_analysis``: the bundled bags ``bags/paper_cycle`` and ``bags/safe_cycle`` (made
 with ``railload synth``) analysed; the tests that need them skip, saying so, while a
 bag is not there.  ``RAILLOAD_TEST_BAGS=<folder>`` points them at another folder holding
@@ -17,8 +18,11 @@ from pathlib import Path
 import pytest
 
 from railload_ros.analysis import analyze
-from railload_ros.analysis.demo_cycle import write_bag
 from railload_ros.core.params import load_params
+from railload_ros.synth import synthesize, write_bag
+
+#: Seed of the demo bags' noise (the bundled bags have seed 0).
+DEMO_SEED = 1
 
 BAGS = Path(os.environ.get('RAILLOAD_TEST_BAGS')
             or Path(__file__).resolve().parents[2] / 'bags')
@@ -43,7 +47,7 @@ def params():
 def demo_bag(tmp_path_factory, params) -> Path:
     """One hard cycle (a wheel lifts) at 100 Hz with truth."""
     path = tmp_path_factory.mktemp('demo') / 'demo_paper'
-    write_bag(path, params, scenario='paper')
+    write_bag(synthesize(params, scenario='paper', rate=100.0, seed=DEMO_SEED), path)
     return path
 
 
@@ -51,7 +55,7 @@ def demo_bag(tmp_path_factory, params) -> Path:
 def demo_safe_bag(tmp_path_factory, params) -> Path:
     """The same cycle done gently (no wheel near lift-off)."""
     path = tmp_path_factory.mktemp('demo') / 'demo_safe'
-    write_bag(path, params, scenario='safe')
+    write_bag(synthesize(params, scenario='safe', rate=100.0, seed=DEMO_SEED), path)
     return path
 
 

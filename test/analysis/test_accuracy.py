@@ -4,7 +4,7 @@ Limits (project issue "Recorded excavator cycles"): the RMS error of W within 5 
 F_I within 2 %, of M_I within 3 % of their peak magnitudes; lift-off intervals within
 50 ms of the truth's (the truth's: the core's wheel split and alarm rule run on
 ``truth/load/total``).  On the bundled ``bags/paper_cycle`` (with the synthesizer's
-sensor noise) and on the demo bag.
+sensor noise) and on the demo bag (the same task synthesized with another seed).
 """
 
 from __future__ import annotations

@@ -6,11 +6,11 @@ import numpy as np
 import pytest
 
 from railload_ros.analysis import analyze, AnalysisError, load_recording
-from railload_ros.analysis.demo_cycle import simulate
 from railload_ros.bagio.writer import BagWriter
 from railload_ros.core.chain import Chain
 from railload_ros.core.join import join_nearest
 from railload_ros.core.names import PRESSURE_LINES, pressure_topic, STROKE_NAMES
+from railload_ros.synth import synthesize, write_bag
 
 
 def _write(path, stamps, strokes, pressure_stamps, pressures, *, bad_rows=()):
@@ -28,9 +28,11 @@ def _write(path, stamps, strokes, pressure_stamps, pressures, *, bad_rows=()):
                                            pressures[column])
 
 
-@pytest.fixture
+@pytest.fixture(scope='module')
 def cycle(params):
-    return simulate(params, rate_hz=100.0)
+    """One synthesized cycle at 100 Hz (sensor noise, clock jitter): stamps, strokes,
+    pressures."""
+    return synthesize(params, scenario='paper', rate=100.0, seed=1)
 
 
 def test_pressures_join_by_the_live_rule(tmp_path, params, cycle):
@@ -110,12 +112,11 @@ def test_chain_input_is_what_the_chain_gets(demo_bag, demo_analysis, params):
     np.testing.assert_allclose(demo_analysis.t, inputs.stamps - inputs.stamps[0])
 
 
-def test_namespaced_bag(tmp_path, params):
+def test_namespaced_bag(tmp_path, params, cycle):
     """A machine's suite under a namespace: found by itself, or named."""
-    from railload_ros.analysis.demo_cycle import write_bag
     path = tmp_path / 'ns'
-    write_bag(path, params, namespace='excavator_7', truth=False)
+    write_bag(cycle, path, namespace='excavator_7', truth=False)
     found = load_recording(path, params)
     named = load_recording(path, params, namespace='/excavator_7')
     np.testing.assert_array_equal(found.pressures, named.pressures)
-    assert len(found.stamps) == 2500
+    assert len(found.stamps) == cycle.count == 2501   # 25 s at 100 Hz, both ends

@@ -8,8 +8,8 @@ import math
 import numpy as np
 
 from railload_ros.analysis import alarm_intervals, detect_phases, PHASES
-from railload_ros.analysis.demo_cycle import simulate
 from railload_ros.core import alarm as alarm_rule
+from railload_ros.synth import synthesize
 
 
 def _series(params, min_q, *, known=None, rate=100.0):
@@ -68,7 +68,7 @@ def test_unknown_input_mid_recording_and_open_end(params):
 
 
 def test_payload_estimate_is_the_carried_mass(demo_analysis, params):
-    """The demo cycle carries a full bucket (0.6 m^3 * 1500 kg/m^3) from digging to
+    """The paper task carries a full bucket (0.6 m^3 * 1500 kg/m^3) from digging to
     unloading; its W then is that mass times (g - a)."""
     summary = demo_analysis.summary
     assert summary.payload_samples > 100
@@ -76,33 +76,29 @@ def test_payload_estimate_is_the_carried_mass(demo_analysis, params):
 
 
 def test_phases_follow_the_task(demo_analysis, params):
-    """digging -> lift -> swing out -> unload -> swing back, at the demo's times."""
+    """digging -> lift -> swing out -> unload -> swing back, at the task's times (the
+    synthesizer's ``paper`` timeline, synth/scenario.py and bags/README.md)."""
     phases = demo_analysis.phases
     order = [interval.phase for interval in phases.intervals]
     assert order[:5] == list(PHASES)
     start = {interval.phase: interval.start for interval in phases.intervals[:5]}
-    assert 4.5 < start['lift'] < 5.8            # bucket out of the ground after the curl
-    assert 5.6 < start['swing_out'] < 6.6       # swing starts at 5.6 s
+    assert 5.0 < start['lift'] < 6.3            # the curl ends at 5.8 s, abrupt lift to 6.3 s
+    assert 6.7 < start['swing_out'] < 7.7       # swing starts at 6.7 s
     assert 13.8 < start['unload'] < 14.6        # stops at 14.5 s
     assert 17.9 < start['swing_back'] < 18.6    # returns from 18 s
     theta2 = demo_analysis.result.theta[:, 0]
-    assert abs(phases.dig_angle) < 0.01 and abs(phases.unload_angle - math.radians(30)) < 0.01
+    # Digs in the plane theta2 = 0, unloads at 33 deg.
+    assert abs(phases.dig_angle) < 0.01 and abs(phases.unload_angle - math.radians(33)) < 0.01
     out = phases.mask('swing_out')
     assert (np.diff(theta2)[out[1:]] > -1e-3).mean() > 0.95
 
 
 def test_phases_of_several_cycles_at_1khz(params):
     """Thinned to 100 Hz internally, every cycle gets its five phases."""
-    cycle = simulate(params, rate_hz=1000.0, cycles=2)
-    t = cycle.stamps - cycle.stamps[0]
-    from railload_ros.core.kinematics import Geometry
-    from railload_ros.core.xp import NUMPY
-    geometry = Geometry(params)
-    plane = geometry.edge_position(*cycle.theta[:, 1:].T, NUMPY)
-    psi = params.zero_yaw + cycle.theta[:, 0]
-    edge = np.column_stack([plane.real * np.cos(psi), plane.real * np.sin(psi),
-                            params.swing_axis[2] + plane.imag])
-    phases = detect_phases(t, cycle.theta, edge)
+    synthesis = synthesize(params, scenario='paper', rate=1000.0, cycles=2, seed=1)
+    t = synthesis.stamps - synthesis.stamps[0]
+    truth = synthesis.truth   # theta and the cutting edge (track_center) at the stamps
+    phases = detect_phases(t, truth.theta, truth.edge)
     assert len(phases.labels) == len(t)
     names = [interval.phase for interval in phases.intervals]
     assert names[:10] == list(PHASES) * 2

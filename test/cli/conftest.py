@@ -18,11 +18,11 @@ import pytest
 from rosbags.rosbag2 import StoragePlugin, Writer
 from rosbags.typesys import get_types_from_msg, get_typestore, Stores
 
-from railload_ros.analysis.demo_cycle import write_bag
 from railload_ros.bagio.messages import FLUID_PRESSURE
 from railload_ros.bagio.writer import BagWriter
 from railload_ros.core.names import PRESSURE_LINES, pressure_topic, STROKE_NAMES
 from railload_ros.core.params import load_params
+from railload_ros.synth import synthesize, write_bag
 
 SOURCE = Path(__file__).resolve().parents[2]
 
@@ -42,9 +42,9 @@ def railload():
 
 @pytest.fixture(scope='session')
 def cycle_bag(tmp_path_factory) -> Path:
-    """One hard demo cycle at 100 Hz with truth (a wheel lifts)."""
+    """One synthesized hard cycle (``paper``, seed 1) at 100 Hz with truth (a wheel lifts)."""
     path = tmp_path_factory.mktemp('cli') / 'cycle'
-    write_bag(path, load_params(), scenario='paper')
+    write_bag(synthesize(load_params(), scenario='paper', rate=100.0, seed=1), path)
     return path
 
 
