@@ -14,8 +14,8 @@ iterates (``cli_s``, ``cli_raw_s``, ``cli_ratio``: both pay the interpreter's st
 and their imports, for the analysis mostly numpy, scipy.signal and rosbags); and the
 stages of one analysis (``read_s``, ``join_s``, ``chain_s``, ``summary_s``) to
 show where the time goes.  Without a bag it writes one with ``railload synth --rate
-1000 --cycles 4`` (or, where the synthesizer is not installed, with
-:mod:`railload_ros.analysis.demo_cycle`) into a temporary folder.
+1000 --cycles 4`` (or, where the command is not installed, with the same synthesizer
+in this process, :mod:`railload_ros.synth`) into a temporary folder.
 
 ``python -m railload_ros.analysis.bench [BAG]`` prints the result (with ``cli=True``)
 as JSON.
@@ -50,7 +50,7 @@ RATIO_LIMIT = 1.5
 
 def make_bench_bag(path: str | PathLike[str], params: MachineParams | None = None, *,
                    rate_hz: float = 1000.0, cycles: int = 4) -> str:
-    """Write the benchmark bag; return how (``railload synth`` or ``demo_cycle``).
+    """Write the benchmark bag; return how (``railload synth`` or ``railload_ros.synth``).
 
     Raises:
         RuntimeError: ``railload synth`` failed.
@@ -62,9 +62,9 @@ def make_bench_bag(path: str | PathLike[str], params: MachineParams | None = Non
         if done.returncode != 0:
             raise RuntimeError(f"{' '.join(command)} failed: {done.stderr.strip()}")
         return "railload synth"
-    from .demo_cycle import write_bag
-    write_bag(path, params or load_params(), rate_hz=rate_hz, cycles=cycles)
-    return "railload_ros.analysis.demo_cycle"
+    from railload_ros.synth import synthesize, write_bag
+    write_bag(synthesize(params or load_params(), rate=rate_hz, cycles=cycles), path)
+    return "railload_ros.synth"
 
 
 def _timed(func) -> float:
