@@ -21,7 +21,9 @@ from __future__ import annotations
 import argparse
 import math
 import shutil
+import signal
 import sys
+import threading
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -226,6 +228,38 @@ class Screen:
             self.stream.flush()
 
 
+class StopSignals:
+    """SIGINT and SIGTERM set :attr:`event`: the loops end, then the final frame and the
+    summary are shown and the nodes destroyed.  A second signal raises KeyboardInterrupt.
+
+    (rclpy's own handlers would shut the context down and raise KeyboardInterrupt at a
+    moment of their choosing, possibly in the middle of the final frame.)
+    """
+
+    SIGNALS = (signal.SIGINT, signal.SIGTERM)
+
+    def __init__(self):
+        self.event = threading.Event()
+        self._previous: dict[int, Any] = {}
+
+    def install(self) -> None:
+        """Take over SIGINT and SIGTERM (from the main thread only)."""
+        if threading.current_thread() is threading.main_thread():
+            for sig in self.SIGNALS:
+                self._previous[sig] = signal.signal(sig, self._handle)
+
+    def _handle(self, signum: int, frame: Any) -> None:
+        if self.event.is_set():
+            raise KeyboardInterrupt
+        self.event.set()
+
+    def restore(self) -> None:
+        """The handlers from before."""
+        for sig, handler in self._previous.items():
+            signal.signal(sig, handler)
+        self._previous.clear()
+
+
 # ----------------------------------------------------------------------------- checks
 def normalized_namespace(text: str | None) -> str:
     """``/excavator_7`` for ``excavator_7``, ``/excavator_7/`` ...; ``''`` for the root."""
@@ -307,7 +341,8 @@ class Suite:
         rate: replay speed.
     """
 
-    def __init__(self, context: Any, setup: Setup, *, rate: float):
+    def __init__(self, context: Any, setup: Setup, *, rate: float,
+                 stop: threading.Event | None = None):
         from rclpy.parameter import Parameter
 
         from railload_ros.nodes.common import machine_parameter_overrides, make_executor
@@ -317,6 +352,7 @@ class Suite:
 
         self.context = context
         self.setup = setup
+        self.stop = stop or threading.Event()
         self.nodes: list[Any] = []
         self.replay = None
         self.executor = make_executor(context)
@@ -391,11 +427,14 @@ class Suite:
         """One turn of the executor.
 
         Raises:
-            ExternalShutdownException: the context was shut down (SIGINT, SIGTERM), also
-                when that made a callback fail half-way (its publisher became invalid).
+            ExternalShutdownException: SIGINT or SIGTERM came (:attr:`stop`), or the
+                context was shut down, also when that made a callback fail half-way (its
+                publisher became invalid).
         """
         from rclpy.executors import ExternalShutdownException
 
+        if self.stop.is_set():
+            raise ExternalShutdownException()
         try:
             self.executor.spin_once(timeout_sec=SPIN_PERIOD)
         except ExternalShutdownException:
@@ -430,7 +469,7 @@ class Suite:
             else:
                 warning = (f"no other process subscribed to strokes and every output "
                            f"topic within {external_wait:g} s; played anyway")
-        if self.context.ok():
+        if self.context.ok() and not self.stop.is_set():
             self.replay.start()
         return warning
 
@@ -482,7 +521,8 @@ def _source_label(setup: Setup, rate: float) -> str:
     return f"bag {setup.bag.name}{speed} -> {where}"
 
 
-def running_suite(context: Any, namespace: str, wait: float) -> str:
+def running_suite(context: Any, namespace: str, wait: float,
+                  stop: threading.Event) -> str:
     """The name of a suite node that already runs in ``namespace`` ('' if none seen
     within ``wait`` seconds): a second suite there would publish every output twice."""
     import rclpy
@@ -492,7 +532,7 @@ def running_suite(context: Any, namespace: str, wait: float) -> str:
     probe = rclpy.create_node("railload_monitor", context=context, namespace=where)
     try:
         deadline = time.monotonic() + wait
-        while context.ok():
+        while context.ok() and not stop.is_set():
             found = sorted(name for name, space in probe.get_node_names_and_namespaces()
                            if space == where and name in names)
             if found or time.monotonic() >= deadline:
@@ -533,19 +573,21 @@ def run(args: argparse.Namespace) -> int:
     ros_args = ["railload_monitor"]
     if view:  # the nodes' log lines would scroll the view away; they still go to the log
         ros_args += ["--ros-args", "--disable-stdout-logs"]
+    signals = StopSignals()
     rclpy.init(args=ros_args, context=context,
-               signal_handler_options=SignalHandlerOptions.ALL)
+               signal_handler_options=SignalHandlerOptions.NO)
+    signals.install()
     suite = None
     screen = None
     tally = Tally()
     code = 0
     try:
         if setup.bag is None:
-            other = running_suite(context, setup.namespace, PROBE_WAIT)
+            other = running_suite(context, setup.namespace, PROBE_WAIT, signals.event)
             if other:
                 raise CommandError(already_running(other, setup.namespace))
         try:
-            suite = Suite(context, setup, rate=args.rate)
+            suite = Suite(context, setup, rate=args.rate, stop=signals.event)
         except (ParameterError, BagError, NodeStartupError) as error:
             raise CommandError(str(error).splitlines()[0]) from None
         suite.wheel_load.sample_listeners.append(tally.add)
@@ -586,7 +628,7 @@ def run(args: argparse.Namespace) -> int:
             outcome = _spin(suite, setup, tally, args, frame)
         except (KeyboardInterrupt, ExternalShutdownException):
             outcome = None
-        if not context.ok():
+        if not context.ok() or signals.event.is_set():
             outcome = None  # stopped by SIGINT / SIGTERM
         footer = {None: ["stopped"], ENDED: ["input ended"]}.get(outcome, [])
         if warning:
@@ -614,6 +656,7 @@ def run(args: argparse.Namespace) -> int:
         if suite is not None:
             suite.close()
         rclpy.try_shutdown(context=context)
+        signals.restore()  # the demo runs further commands in this process
     return code
 
 
@@ -623,7 +666,7 @@ def _spin(suite: Suite, setup: Setup, tally: Tally, args: argparse.Namespace,
     or, with --until-end and no replay, of the input (ENDED).
 
     Raises:
-        ExternalShutdownException: SIGINT / SIGTERM shut the context down.
+        ExternalShutdownException: SIGINT / SIGTERM (see :meth:`Suite.spin_once`).
     """
     from rclpy.executors import ExternalShutdownException
 
