@@ -12,6 +12,11 @@ Parameters:
     ``min_subscribers`` (int, 1): how many subscribers each sensor topic must have.
     ``play_truth`` (bool, false): also publish the synthesizer's ``truth/...`` topics.
 
+Status: ``/diagnostics`` at 1 Hz, ``railload: bag_replay``: messages and strokes
+published, passes over the bag done, how far behind the recorded timing the replay is
+now and was at worst (OK on time, WARN more than :data:`BEHIND_WARN` s behind: the
+replay cannot keep up with the bag's rate).
+
 Every other recorded topic is published as the bytes recorded (the header stamps as
 recorded) with the recorded timing (receive times, divided by ``rate``) and the recorded
 QoS (the bag's offered_qos_profiles; without them sensor topics are best effort and
@@ -33,6 +38,7 @@ import threading
 import time
 from typing import Any
 
+from diagnostic_msgs.msg import DiagnosticArray
 from rcl_interfaces.msg import (
     FloatingPointRange,
     IntegerRange,
@@ -52,10 +58,22 @@ from railload_ros.bagio.reader import (
     topic_qos,
 )
 from railload_ros.core.names import PRESSURE_LINES, pressure_topic
-from railload_ros.nodes.common import EXIT_STARTUP, NodeStartupError, run_node
+from railload_ros.nodes.common import (
+    DIAGNOSTICS_TOPIC,
+    EXIT_STARTUP,
+    OK,
+    WARN,
+    NodeStartupError,
+    diagnostic_status,
+    output_qos,
+    run_node,
+    status_prefix,
+)
 
 #: After the last message, keep the publishers this long so reliable readers get it all.
 LINGER = 0.5
+#: Behind the recorded timing by more than this [s], the status is WARN.
+BEHIND_WARN = 0.1
 
 
 def is_sensor_topic(name: str) -> bool:
@@ -142,12 +160,19 @@ class BagReplayNode(Node):
         self._done = threading.Event()
         self._stop = threading.Event()
         self.published = 0
+        self.strokes_published = 0
+        self.passes = 0
+        self.behind = 0.0
+        self.max_behind = 0.0
         try:
             self._declare()
             self._open()
         except Exception:
             self.destroy_node()
             raise
+        self.diagnostics_publisher = self.create_publisher(DiagnosticArray, DIAGNOSTICS_TOPIC,
+                                                           output_qos(10))
+        self.create_timer(1.0, self.publish_diagnostics)
         self._thread = threading.Thread(target=self._run, name="bag_replay", daemon=True)
         if autostart:
             self.start()
@@ -250,6 +275,9 @@ class BagReplayNode(Node):
                 self.get_logger().info("starting playback")
             while not self._stop.is_set():
                 self._play_once()
+                if self._stop.is_set():
+                    break
+                self.passes += 1
                 if not self.loop:
                     break
             if not self._stop.is_set():
@@ -292,6 +320,8 @@ class BagReplayNode(Node):
         origin_ns = None
         origin_wall = 0.0
         publishers = self.publishers_by_topic
+        strokes = {name for name in publishers if name.lstrip("/").endswith("strokes")
+                   and not is_truth_topic(name)}
         for message in iter_raw(self.bag_path, list(publishers), start_ns=self.start_ns):
             if self._stop.is_set():
                 return
@@ -300,10 +330,41 @@ class BagReplayNode(Node):
                 origin_wall = time.monotonic()
             due = origin_wall + (message.timestamp_ns - origin_ns) * 1e-9 / self.rate
             delay = due - time.monotonic()
-            if delay > 0.0 and self._stop.wait(delay):
-                return
+            if delay > 0.0:
+                self.behind = 0.0
+                if self._stop.wait(delay):
+                    return
+            else:
+                self.behind = -delay
+                if -delay > self.max_behind:
+                    self.max_behind = -delay
             publishers[message.topic].publish(message.raw)
             self.published += 1
+            if message.topic in strokes:
+                self.strokes_published += 1
+
+    def publish_diagnostics(self) -> None:
+        """The replay's status (see the module docstring)."""
+        late = self.behind > BEHIND_WARN
+        if self.finished():
+            message = f"done: {self.published} messages published"
+        elif self.published == 0:
+            message = "waiting for subscribers"
+        else:
+            message = (f"{self.behind:.2f} s behind the recorded timing" if late
+                       else "playing on time")
+        values = {"messages published": self.published,
+                  "strokes published": self.strokes_published,
+                  "passes": self.passes,
+                  "behind schedule [s]": self.behind,
+                  "max behind schedule [s]": self.max_behind,
+                  "rate": self.rate, "loop": self.loop, "bag": self.bag_path}
+        array = DiagnosticArray()
+        array.header.stamp = self.get_clock().now().to_msg()
+        array.status = [diagnostic_status(f"{status_prefix(self)}: bag_replay",
+                                          WARN if late else OK, message,
+                                          self.get_fully_qualified_name(), values)]
+        self.diagnostics_publisher.publish(array)
 
 
 def main(args: list[str] | None = None) -> int:
