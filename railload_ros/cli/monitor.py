@@ -13,7 +13,14 @@ sample of the bag has been through the chain, with a final frame and a one-line
 summary (samples, lift-off alarms, min Q per wheel).  Without BAG it works on the live
 topics until Ctrl-C / SIGTERM (or, with ``--until-end``, until the input stops).
 A missing or damaged bag and an invalid parameter file are refused before ROS starts:
-one line on stderr, exit code 2.  SIGINT and SIGTERM end it cleanly (exit code 0).
+one line on stderr, exit code 2; so is a suite already running in the namespace (it
+would publish every output a second time), at the start or as soon as it shows up.
+SIGINT and SIGTERM end it cleanly: the final frame, the summary, exit code 0.
+
+The replay plays only the sensor topics of the bag (``strokes``, ``pressure/*``; a bag
+recorded under a namespace is remapped into the suite's).  ``--wait-for-subscribers``
+holds it back until another process (``railload record``) listens to ``strokes`` and to
+every output, so that a recording started before the monitor gets the whole run.
 """
 
 from __future__ import annotations
@@ -377,10 +384,13 @@ class Suite:
                     cli_args=self._prefix_remaps(), **common))
                 # Play the sensors only: a bag made by 'railload record' also holds the
                 # outputs of an earlier run, which must not mix with this run's.
-                self.replay.publishers_by_topic = {
-                    name: publisher
-                    for name, publisher in self.replay.publishers_by_topic.items()
-                    if is_sensor_topic(name)}
+                playing = {}
+                for name, publisher in self.replay.publishers_by_topic.items():
+                    if is_sensor_topic(name):
+                        playing[name] = publisher
+                    else:
+                        self.replay.destroy_publisher(publisher)
+                self.replay.publishers_by_topic = playing
         except Exception:
             self.close()
             raise

@@ -119,9 +119,9 @@ def run_in_pty(args: list[object], *, stderr_path: Path, timeout: float,
         while True:
             if time.monotonic() > deadline:
                 stop_group(process, signal.SIGKILL)
+                screen = strip_ansi(b"".join(chunks).decode(errors="replace"))
                 raise AssertionError(f"railload {' '.join(map(str, args))} ran longer than "
-                                     f"{timeout} s; its screen:\n"
-                                     f"{strip_ansi(b''.join(chunks).decode(errors='replace'))[-3000:]}")
+                                     f"{timeout} s; its screen:\n{screen[-3000:]}")
             ready, _, _ = select.select([master], [], [], 0.1)
             if ready:
                 try:

@@ -7,8 +7,11 @@ screen must show the four wheels and the lift-off alarm where the offline chain 
 and end with the summary; the recording must hold, for every strokes sample of the bag,
 one output of each kind with the sample's stamp and the values of
 ``Chain.batch(..., causal=True)`` (which test/nodes/test_suite_e2e.py shows the
-separate-process suite publishes), and the alarm must change at the batch's samples.  The same in the namespace /excavator_7.  A tmux
-test (skipped without tmux) checks the view as a terminal emulator shows it, and Ctrl-C.
+separate-process suite publishes), and the alarm must change at the batch's samples.
+The same in the namespace /excavator_7.  Further: the suite on live topics fed by a
+bag_replay process (--until-end), one-line errors, SIGTERM/SIGINT, the refusal of a
+second suite in one namespace, and a tmux test (skipped without tmux) of the view as a
+terminal emulator shows it, and Ctrl-C.
 
 The replays run at twice the recorded speed: the alarm works on header stamps, so its
 timing in samples does not depend on the speed, and the suite (about half a core at
