@@ -61,7 +61,7 @@ END_QUIET = 2.0
 #: After another process subscribed (--wait-for-subscribers): wait this long more [s].
 SETTLE = 0.5
 #: Without BAG: how long to look for a suite already running in the namespace [s].
-PROBE_WAIT = 1.0
+PROBE_WAIT = 1.5
 #: How often the ROS graph is checked for a second suite in the namespace [s].
 GRAPH_CHECK = 1.0
 #: Longest wait for the in-process subscriptions to match the publishers [s].

@@ -335,8 +335,9 @@ def test_on_live_topics_until_the_input_ends(tmp_path, paper_bag, monitor_params
     assert f"railload monitor: {expected} samples" in run.text
 
 
-def test_a_suite_already_running_in_the_namespace_is_refused(railload, tmp_path):
-    """A second ingest/dynamics/wheel_load in one namespace would double every output."""
+def test_a_suite_already_running_in_the_namespace_is_refused(tmp_path):
+    """A second ingest/dynamics/wheel_load in one namespace would double every output:
+    refused at the start, or as soon as discovery shows the other one."""
     pytest.importorskip("rclpy")
     namespace = "/railload_guard_test"
     with open(tmp_path / "node.log", "wb") as log:
@@ -349,11 +350,16 @@ def test_a_suite_already_running_in_the_namespace_is_refused(railload, tmp_path)
         while "ready" not in (tmp_path / "node.log").read_text() and \
                 time.monotonic() < deadline:
             time.sleep(0.1)
-        line = _one_line_error(railload("monitor", "--namespace", namespace, "--no-view",
-                                        timeout=60.0))
+        run = run_in_pty(["monitor", "--namespace", namespace],
+                         stderr_path=tmp_path / "stderr", timeout=60.0)
     finally:
         stop_group(node)
-    assert f"wheel_load_node already runs in {namespace}" in line
+    assert run.returncode == 2, run.text[-2000:]
+    lines = run.stderr.strip().splitlines()
+    assert len(lines) == 1 and "Traceback" not in run.stderr, run.stderr
+    assert lines[0] == (f"railload monitor: error: wheel_load_node already runs in "
+                        f"{namespace}: a second suite there would publish every output "
+                        f"twice (stop it, or use another --namespace)")
 
 
 # ----------------------------------------------------------------------------- (4) errors
