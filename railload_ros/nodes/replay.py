@@ -7,7 +7,8 @@ Parameters:
     ``start_offset`` (double, 0.0 s): skip this much of the beginning of the bag.
     ``wait_for_subscribers`` (double, 5.0 s): before playing, wait up to this long until
         every recorded sensor topic (``strokes``, ``pressure/*``) has ``min_subscribers``
-        subscribers (discovery of a process started at the same time takes seconds);
+        subscribers (discovery of a process started at the same time takes seconds),
+        then :data:`SETTLE` s more for the subscribers' side of the discovery;
         0 = start at once.
     ``min_subscribers`` (int, 1): how many subscribers each sensor topic must have.
     ``play_truth`` (bool, false): also publish the synthesizer's ``truth/...`` topics.
@@ -34,6 +35,7 @@ a message type this installation does not know is skipped with a warning.
 from __future__ import annotations
 
 import importlib
+import sys
 import threading
 import time
 from typing import Any
@@ -72,6 +74,10 @@ from railload_ros.nodes.common import (
 
 #: After the last message, keep the publishers this long so reliable readers get it all.
 LINGER = 0.5
+#: After every sensor topic has its subscribers, wait this long more [s]: the publisher
+#: sees a subscription before the subscriber has matched the publisher, and a best-effort
+#: message sent in between is lost.
+SETTLE = 0.5
 #: Behind the recorded timing by more than this [s], the status is WARN.
 BEHIND_WARN = 0.1
 
@@ -263,10 +269,20 @@ class BagReplayNode(Node):
         return self._done.is_set()
 
     def close(self) -> None:
-        """Stop playing and wait for the thread."""
+        """Stop playing and wait for the thread; if that interrupted the playback, say
+        what was published (one line)."""
+        interrupted = self._thread.is_alive() and not self._done.is_set()
         self._stop.set()
         if self._thread.is_alive():
             self._thread.join(timeout=5.0)
+        if interrupted:
+            summary = (f"stopped: {self.published} messages published, "
+                       f"{self.strokes_published} of them strokes, {self.passes} full "
+                       "passes")
+            if self.context.ok():
+                self.get_logger().info(summary)
+            else:  # after SIGINT/SIGTERM the logger can no longer reach /rosout
+                print(f"[bag_replay] {summary}", file=sys.stderr, flush=True)
 
     def _run(self) -> None:
         try:
@@ -307,6 +323,7 @@ class BagReplayNode(Node):
             missing = [p.topic_name for p in self.sensor_publishers
                        if p.get_subscription_count() < self.min_subscribers]
             if not missing:
+                self._stop.wait(SETTLE)
                 return
             if time.monotonic() >= deadline:
                 self.get_logger().warn(
