@@ -1,0 +1,454 @@
+#!/usr/bin/env python3
+"""Soak test of the live suite: hours-long behaviour in minutes, at the machine's rate.
+
+    python tools/soak.py [--duration 600] [--rate 1000] [--cycles 4] [--json OUT]
+
+What it does:
+
+1. synthesizes a bag of the paper's task (``railload_ros.synth.synthesize`` +
+   ``write_bag``: ``--cycles`` back-to-back cycles of 25 s at ``--rate`` Hz, MCAP);
+2. starts ingest_node, dynamics_node and wheel_load_node as separate processes from the
+   colcon install space (``--install``, default ``install/railload_ros``), each in a
+   process group of its own, and bag_replay with ``loop:=true`` feeding them for
+   ``--duration`` seconds (the bag loops when the duration is longer: each loop sends
+   the stamps back to the start, which restarts the rate filters, case 7 of
+   docs/what_happens_when.md, and the offline analysis below accounts for it);
+3. watches ``/diagnostics`` only (1 Hz statuses, plus the statuses wheel_load_node
+   publishes at once on every alarm change, stamped with the sample that changed it),
+   so that the watcher itself costs next to nothing;
+4. prints (and writes as JSON with ``--json``):
+
+   * messages in / out: strokes published by bag_replay, received and published by
+     ingest_node, processed by dynamics_node and by wheel_load_node (no loss: all equal);
+   * how far bag_replay fell behind the recorded timing (it offers the rate only if it
+     keeps up);
+   * the alarm transitions against the offline analysis: ``Chain.batch(causal=True)``
+     on the offline-joined recording (core.join.join_nearest), the same for every pass
+     over the bag (each pass starts unprimed, alarm raised), compared transition by
+     transition (value and sample stamp);
+   * resident memory (VmRSS) of each node after a warm-up and at the end (growth < 5 MB);
+   * CPU per node (utime + stime over the measured interval, % of one core).
+
+Exit code 0 when there is no loss, every node's RSS grew less than 5 MB and the
+transitions match; 1 otherwise; 2 on a setup error.  Not run in CI by default; a 20 s
+version runs in ``make test`` (test/failsafe/test_soak.py, marked slow).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+NODES = ("ingest_node", "dynamics_node", "wheel_load_node")
+#: Largest allowed growth of a node's resident memory [bytes].
+RSS_LIMIT = 5 * 2**20
+PAGE = os.sysconf("SC_PAGE_SIZE")
+TICKS = os.sysconf("SC_CLK_TCK")
+
+
+# ----------------------------------------------------------------------------- /proc
+def rss_bytes(pid: int) -> int:
+    """Resident set size of a process [bytes]."""
+    for line in Path(f"/proc/{pid}/status").read_text().splitlines():
+        if line.startswith("VmRSS:"):
+            return int(line.split()[1]) * 1024
+    return -1
+
+
+def cpu_seconds(pid: int) -> float:
+    """utime + stime of a process [s]."""
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / TICKS
+
+
+# ----------------------------------------------------------------------------- processes
+def install_env(install: Path) -> dict[str, str]:
+    """The environment of an installed executable (as test/conftest.py's install_env)."""
+    env = dict(os.environ)
+    site = install / "lib" / f"python{sys.version_info.major}.{sys.version_info.minor}" / \
+        "site-packages"
+
+    def prepend(name: str, entry: str) -> None:
+        parts = [p for p in env.get(name, "").split(os.pathsep) if p and p != entry]
+        env[name] = os.pathsep.join([entry, *parts])
+
+    prepend("AMENT_PREFIX_PATH", str(install))
+    prepend("PYTHONPATH", str(site))
+    prepend("PATH", str(Path(sys.executable).parent))
+    return env
+
+
+class Started:
+    """The processes of the soak, in process groups of their own, stopped by group."""
+
+    def __init__(self, install: Path, env: dict[str, str], logs: Path):
+        self.bin = install / "lib" / "railload_ros"
+        self.env = env
+        self.logs = logs
+        self.processes: dict[str, subprocess.Popen] = {}
+
+    def start(self, name: str, *args: str) -> subprocess.Popen:
+        log = (self.logs / f"{name}.log").open("wb")
+        process = subprocess.Popen([str(self.bin / name), *args], env=self.env,
+                                   stdin=subprocess.DEVNULL, stdout=log,
+                                   stderr=subprocess.STDOUT, start_new_session=True)
+        log.close()
+        self.processes[name] = process
+        return process
+
+    def log(self, name: str) -> str:
+        return (self.logs / f"{name}.log").read_text(errors="replace")
+
+    def stop(self, name: str, timeout: float = 10.0) -> int | None:
+        process = self.processes[name]
+        if process.poll() is None:
+            try:
+                os.killpg(process.pid, signal.SIGTERM)
+                process.wait(timeout=timeout)
+            except subprocess.TimeoutExpired:
+                os.killpg(process.pid, signal.SIGKILL)
+                process.wait()
+            except ProcessLookupError:
+                pass
+        return process.returncode
+
+    def stop_all(self) -> dict[str, int | None]:
+        return {name: self.stop(name) for name in list(self.processes)}
+
+
+# ----------------------------------------------------------------------------- watching
+class Watcher:
+    """The latest status of every node, and wheel_load_node's alarm changes."""
+
+    def __init__(self):
+        import rclpy
+        from diagnostic_msgs.msg import DiagnosticArray
+
+        from railload_ros.nodes.common import output_qos
+
+        self.rclpy = rclpy
+        rclpy.init()
+        self.node = rclpy.create_node("railload_soak")
+        self.latest: dict[str, dict[str, str]] = {}
+        self.levels: dict[str, int] = {}
+        #: wheel_load_node's alarm changes: (value, sample stamp [s], reason, arrival).
+        self.alarm: list[tuple[bool, float, str, float]] = []
+        self.node.create_subscription(DiagnosticArray, "/diagnostics", self._on_array,
+                                      output_qos(1000))
+
+    def _on_array(self, array) -> None:
+        for status in array.status:
+            name = status.name.split(": ", 1)[-1]
+            if name in (*NODES, "bag_replay"):
+                values = {kv.key: kv.value for kv in status.values}
+                self.latest[name] = values
+                self.levels[name] = status.level[0] if isinstance(status.level, bytes) \
+                    else int(status.level)
+                if name == "wheel_load_node":
+                    value = values.get("alarm") == "true"
+                    # The alarm starts raised: only changes from that are listed.
+                    if value != (self.alarm[-1][0] if self.alarm else True):
+                        stamp = array.header.stamp
+                        self.alarm.append((value, stamp.sec + stamp.nanosec * 1e-9,
+                                           values.get("reason", ""), time.monotonic()))
+
+    def spin(self, seconds: float, until=None) -> bool:
+        deadline = time.monotonic() + seconds
+        while time.monotonic() < deadline:
+            if until is not None and until():
+                return True
+            self.rclpy.spin_once(self.node, timeout_sec=0.05)
+        return until() if until is not None else True
+
+    def count(self, node: str, key: str) -> int:
+        try:
+            return int(float(self.latest[node][key]))
+        except (KeyError, ValueError):
+            return -1
+
+    def close(self) -> None:
+        self.node.destroy_node()
+        self.rclpy.try_shutdown()
+
+
+# ----------------------------------------------------------------------------- offline
+def expected_transitions(bag: Path, params, played: int) -> list[tuple]:
+    """The alarm changes the offline chain makes over the first ``played`` strokes
+    samples of the bag played over and over: (value, sample stamp [s])."""
+    import numpy as np
+
+    from railload_ros.bagio.reader import read_sensor_recording
+    from railload_ros.core.chain import Chain
+    from railload_ros.core.join import join_nearest
+    from railload_ros.core.names import PRESSURE_LINES
+
+    recording = read_sensor_recording(bag)
+    stamps = recording.stroke_stamp
+    pressures = np.stack([join_nearest(stamps, recording.pressures[line].stamp,
+                                       recording.pressures[line].value,
+                                       params.max_pressure_age)
+                          for line in PRESSURE_LINES], axis=1)
+    batch = Chain(params).batch(stamps, recording.strokes, pressures, causal=True)
+    count = len(stamps)
+    out: list[tuple] = []
+    state = True                         # the alarm starts raised
+    for index in range(played):
+        i = index % count
+        value = bool(batch.lift_off[i])
+        if value != state:
+            out.append((value, round(float(stamps[i]), 6)))
+            state = value
+    return out
+
+
+# ----------------------------------------------------------------------------- main
+def parse(argv: list[str] | None) -> argparse.Namespace:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0],
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--duration", type=float, default=600.0,
+                        help="seconds of playback (default 600)")
+    parser.add_argument("--rate", type=float, default=1000.0,
+                        help="sampling rate of the synthesized bag [Hz] (default 1000)")
+    parser.add_argument("--cycles", type=int, default=4,
+                        help="cycles of 25 s in the bag (default 4; it loops if shorter "
+                             "than --duration)")
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--install", type=Path, default=REPO / "install" / "railload_ros",
+                        help="the colcon install prefix of railload_ros")
+    parser.add_argument("--params", type=Path, default=None,
+                        help="parameter file (default: the bundled one)")
+    parser.add_argument("--warmup", type=float, default=5.0,
+                        help="seconds of playback before the first RSS/CPU reading")
+    parser.add_argument("--work", type=Path, default=None,
+                        help="folder for the bag and the logs (default: a temporary one)")
+    parser.add_argument("--json", type=Path, default=None, help="write the figures here")
+    parser.add_argument("--profile", type=Path, default=None, metavar="DIR",
+                        help="sample each node with py-spy (on PATH, or --py-spy) over the "
+                             "measured interval; collapsed stacks in DIR/<node>.txt and the "
+                             "functions taking the most time in the report")
+    parser.add_argument("--py-spy", default="py-spy", help="the py-spy executable")
+    return parser.parse_args(argv)
+
+
+def run(args: argparse.Namespace) -> dict:
+    from railload_ros.core.params import default_params_path, load_params
+    from railload_ros.synth import synthesize, write_bag
+
+    params_path = args.params or default_params_path()
+    params = load_params(params_path)
+    work = args.work or Path(tempfile.mkdtemp(prefix="railload_soak_"))
+    work.mkdir(parents=True, exist_ok=True)
+    bag = work / "bag"
+    if not (bag / "metadata.yaml").is_file():
+        synthesis = synthesize(params, scenario="paper", rate=args.rate, cycles=args.cycles,
+                               seed=args.seed)
+        write_bag(synthesis, bag)
+    if not (args.install / "lib" / "railload_ros" / "ingest_node").is_file():
+        raise SystemExit(f"soak: no install space at {args.install} (run make build)")
+    started = Started(args.install, install_env(args.install), work)
+    ros = ["--ros-args", "--params-file", str(params_path)]
+    watcher = Watcher()
+    report: dict = {"rate": args.rate, "duration": args.duration, "bag": str(bag),
+                    "cycles": args.cycles, "work": str(work),
+                    "load average at start": os.getloadavg()[0]}
+    try:
+        for node in NODES:
+            started.start(node, *ros)
+        if not watcher.spin(60.0, lambda: all(n in watcher.latest for n in NODES)):
+            raise SystemExit("soak: the nodes did not report within 60 s:\n"
+                             + "\n".join(started.log(n)[-2000:] for n in NODES))
+        player = started.start("bag_replay", *ros, "-p", f"bag_path:={bag}",
+                               "-p", "loop:=true", "-p", "wait_for_subscribers:=30.0")
+        if not watcher.spin(60.0, lambda: watcher.count("bag_replay",
+                                                        "messages published") > 0):
+            raise SystemExit("soak: bag_replay did not start:\n" + started.log("bag_replay"))
+        began = time.monotonic()
+        watcher.spin(min(args.warmup, args.duration / 4))
+        pids = {node: started.processes[node].pid for node in (*NODES, "bag_replay")}
+        first = {node: (rss_bytes(pid), cpu_seconds(pid)) for node, pid in pids.items()}
+        first_at = time.monotonic()
+        spies = start_profilers(args, pids, args.duration - (first_at - began))
+        watcher.spin(max(0.0, args.duration - (first_at - began)))
+        last = {node: (rss_bytes(pid), cpu_seconds(pid)) for node, pid in pids.items()}
+        last_at = time.monotonic()
+        report["load average at end"] = os.getloadavg()[0]
+        for spy in spies:
+            spy.wait(timeout=60)
+        replay_status = dict(watcher.latest.get("bag_replay", {}))
+        started.stop("bag_replay")
+        # The last samples through the chain, then one more 1 Hz status of each node.
+        mark = time.monotonic()
+        watcher.spin(3.0)
+        for node in NODES:
+            if started.processes[node].poll() is not None:
+                report.setdefault("died", []).append(node)
+        report["exit codes"] = started.stop_all()
+        replay_log = started.log("bag_replay")
+        del player
+    finally:
+        started.stop_all()
+        watcher_alarm = list(watcher.alarm)
+        latest = {node: dict(values) for node, values in watcher.latest.items()}
+        watcher.close()
+
+    # What bag_replay published in all: its last line (it was stopped mid-pass).
+    summary = [line for line in replay_log.splitlines() if "stopped: " in line]
+    if not summary:
+        raise SystemExit("soak: bag_replay did not say what it published:\n" + replay_log)
+    strokes_out = int(summary[-1].split(" of them strokes")[0].rsplit(", ", 1)[1])
+    report["passes"] = int(summary[-1].split(" full passes")[0].rsplit(" ", 1)[1])
+    counts = {
+        "bag_replay strokes published": strokes_out,
+        "ingest_node strokes received": int(float(latest["ingest_node"]["strokes received"])),
+        "ingest_node samples published": int(float(
+            latest["ingest_node"]["samples published"])),
+        "dynamics_node samples": int(float(latest["dynamics_node"]["samples"])),
+        "wheel_load_node samples": int(float(latest["wheel_load_node"]["samples"])),
+    }
+    report["messages"] = counts
+    report["lost"] = {name: strokes_out - value for name, value in counts.items()}
+    report["no loss"] = len(set(counts.values())) == 1
+    report["replay behind [s]"] = {
+        "at the end": float(replay_status.get("behind schedule [s]", "nan")),
+        "worst": float(replay_status.get("max behind schedule [s]", "nan"))}
+    interval = last_at - first_at
+    report["nodes"] = {
+        node: {"rss start [MiB]": first[node][0] / 2**20,
+               "rss end [MiB]": last[node][0] / 2**20,
+               "rss growth [MiB]": (last[node][0] - first[node][0]) / 2**20,
+               "cpu [% of a core]": 100.0 * (last[node][1] - first[node][1]) / interval}
+        for node in (*NODES, "bag_replay")}
+    report["rss ok"] = all(last[n][0] - first[n][0] < RSS_LIMIT for n in NODES)
+    report["ingest invalid samples"] = int(float(latest["ingest_node"].get(
+        "invalid samples", -1)))
+    report["ingest time resets"] = int(float(latest["ingest_node"].get("time resets", -1)))
+    # Alarm transitions: the live ones (stamped) against the offline chain's; not the
+    # watchdog's once the replay was stopped (no input, as it should).
+    live = [(value, round(stamp, 6)) for value, stamp, reason, at in watcher_alarm
+            if not (at > mark and "no input" in reason)]
+    expected = expected_transitions(bag, params, strokes_out)
+    report["transitions"] = {"live": len(live), "offline": len(expected),
+                             "first difference": first_difference(live, expected)}
+    report["transitions match"] = live == expected
+    report["ok"] = report["no loss"] and report["rss ok"] and report["transitions match"]
+    if args.profile:
+        report["profile"] = {node: top_functions(args.profile / f"{node}.txt")
+                             for node in NODES}
+    return report
+
+
+def start_profilers(args: argparse.Namespace, pids: dict[str, int],
+                    seconds: float) -> list[subprocess.Popen]:
+    """py-spy record of every node over ``seconds`` (none without --profile)."""
+    if not args.profile:
+        return []
+    args.profile.mkdir(parents=True, exist_ok=True)
+    return [subprocess.Popen([args.py_spy, "record", "--pid", str(pids[node]), "--rate",
+                              "250", "--format", "raw", "--duration", str(int(seconds)),
+                              "--nonblocking", "-o", str(args.profile / f"{node}.txt")],
+                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+            for node in NODES]
+
+
+def top_functions(path: Path, count: int = 12) -> dict:
+    """From py-spy's collapsed stacks: the share of samples in which each function is on
+    the stack (inclusive) and on top (self), the largest first."""
+    inclusive: dict[str, int] = {}
+    own: dict[str, int] = {}
+    total = 0
+    if not path.is_file():
+        return {}
+    for line in path.read_text().splitlines():
+        stack, _, weight = line.rpartition(" ")
+        if not stack:
+            continue
+        samples = int(weight)
+        total += samples
+        frames = [frame.split(" (")[0] + " " + frame.rsplit("/", 1)[-1].rstrip(")")
+                  .split(":")[0] for frame in stack.split(";")]
+        for frame in set(frames):
+            inclusive[frame] = inclusive.get(frame, 0) + samples
+        own[frames[-1]] = own.get(frames[-1], 0) + samples
+    if not total:
+        return {}
+    top = sorted(inclusive, key=inclusive.get, reverse=True)[:count]
+    return {"samples": total,
+            "inclusive [%]": {f: round(100 * inclusive[f] / total, 1) for f in top},
+            "self [%]": {f: round(100 * own[f] / total, 1)
+                         for f in sorted(own, key=own.get, reverse=True)[:count]}}
+
+
+def first_difference(live: list, expected: list) -> dict | None:
+    for index, (a, b) in enumerate(zip(live, expected)):
+        if a != b:
+            return {"index": index, "live": a, "offline": b}
+    if len(live) != len(expected):
+        index = min(len(live), len(expected))
+        return {"index": index, "live": live[index] if index < len(live) else None,
+                "offline": expected[index] if index < len(expected) else None}
+    return None
+
+
+def format_report(report: dict) -> str:
+    lines = [f"soak: {report['duration']:g} s at {report['rate']:g} Hz, "
+             f"{report['passes']} full passes over a {report['cycles']}-cycle bag; load "
+             f"average of the machine {report['load average at start']:.2f} at the start, "
+             f"{report['load average at end']:.2f} at the end ({os.cpu_count()} cores)"]
+    lines.append("messages (strokes samples):")
+    for name, value in report["messages"].items():
+        lines.append(f"  {name:32s} {value:9d}   lost {report['lost'][name]}")
+    behind = report["replay behind [s]"]
+    lines.append(f"bag_replay behind the recorded timing: {behind['at the end']:.3f} s at "
+                 f"the end, {behind['worst']:.3f} s at worst")
+    lines.append(f"ingest_node: {report['ingest invalid samples']} invalid samples, "
+                 f"{report['ingest time resets']} time resets (loops)")
+    lines.append("node               RSS start   RSS end   growth    CPU")
+    for node, figures in report["nodes"].items():
+        lines.append(f"  {node:16s} {figures['rss start [MiB]']:7.1f} MiB "
+                     f"{figures['rss end [MiB]']:7.1f} MiB {figures['rss growth [MiB]']:+6.2f}"
+                     f" MiB {figures['cpu [% of a core]']:5.1f} %")
+    t = report["transitions"]
+    lines.append(f"alarm transitions: live {t['live']}, offline {t['offline']}"
+                 + ("" if t["first difference"] is None
+                    else f", first difference {t['first difference']}"))
+    for node, profile in report.get("profile", {}).items():
+        if profile:
+            lines.append(f"profile of {node} ({profile['samples']} samples), self time:")
+            for frame, share in list(profile["self [%]"].items())[:8]:
+                lines.append(f"  {share:5.1f} %  {frame}")
+    lines.append(f"no loss: {report['no loss']}; RSS growth < 5 MiB: {report['rss ok']}; "
+                 f"transitions match: {report['transitions match']}"
+                 + (f"; DIED: {report['died']}" if report.get("died") else ""))
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = parse(argv)
+    try:
+        report = run(args)
+    except SystemExit as error:
+        print(error, file=sys.stderr)
+        return 2
+    print(format_report(report))
+    if args.json:
+        args.json.write_text(json.dumps(report, indent=2, default=_jsonable))
+    return 0 if report["ok"] else 1
+
+
+def _jsonable(value):
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return str(value)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
