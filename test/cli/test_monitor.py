@@ -119,7 +119,7 @@ def monitor_run(base: Path, bag: Path, params_file: Path, namespace: str = ""):
     finally:
         code = recorder.stop()
     assert code == 0, recorder.output()
-    assert run.returncode == 0, f"{run.text[-3000:]}\n{run.stderr}"
+    assert run.returncode == 0, f"{run.stderr.strip()}\n{run.text[-3000:]}"
     return run, out
 
 
@@ -328,7 +328,7 @@ def test_on_live_topics_until_the_input_ends(tmp_path, paper_bag, monitor_params
         assert player.wait(timeout=30.0) == 0, (tmp_path / "replay.log").read_text()
     finally:
         stop_group(player)
-    assert run.returncode == 0, run.text[-2000:] + run.stderr
+    assert run.returncode == 0, run.stderr.strip() + "\n" + run.text[-2000:]
     final = run.frames()[-1]
     assert final[0].startswith(f"railload monitor  [live topics {namespace}]")
     assert "input ended" in final
@@ -403,7 +403,7 @@ def test_a_signal_ends_the_live_monitor_cleanly(tmp_path, sig):
     run = run_in_pty(["monitor", "--namespace", "/railload_signal_test"],
                      stderr_path=tmp_path / "stderr", timeout=60.0, on_output=stop_once_drawn)
     assert sent, run.text
-    assert run.returncode == 0, run.text[-2000:] + run.stderr
+    assert run.returncode == 0, run.stderr.strip() + "\n" + run.text[-2000:]
     assert "Traceback" not in run.stderr and not run.stderr.strip(), run.stderr
     frames = run.frames()
     assert frames[-1][1].startswith("LIFT-OFF ALARM: waiting for /railload_signal_test/strokes")
