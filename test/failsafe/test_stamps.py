@@ -8,7 +8,7 @@ rates.max_gap), so no rate is differenced across the discontinuity: the inertial
 until the filter is primed again (a window of rates.causal_window).  ingest_node keeps
 joining pressures after stamps went back (a new epoch of its join).
 
-Case 8: pressures arriving late (up to two samples after their strokes) or early and
+Case 8: pressures arriving late (up to three samples after their strokes) or early and
 in any order among the lines: every sample is joined as the offline join
 (core.join.join_nearest) joins it, no sample is lost, and the loads and the alarm are
 those of Chain.batch(causal=True) on the offline-joined recording.
@@ -23,7 +23,7 @@ pytest.importorskip("rclpy")
 
 from diagnostic_msgs.msg import DiagnosticStatus  # noqa: E402
 
-from failsafe_rig import RATE, Suite  # noqa: E402
+from failsafe_rig import FAST_CLEAR_DELAY, Suite, flat_with  # noqa: E402
 from railload_ros.core.chain import Chain  # noqa: E402
 from railload_ros.core.join import join_nearest  # noqa: E402
 from railload_ros.core.names import PRESSURE_LINES  # noqa: E402
@@ -106,20 +106,23 @@ def test_case7_a_looping_bag_twice_through_the_whole_suite(suite, params):
     assert compared > 150
 
 
-def test_case8_late_and_out_of_order_pressures_join_as_offline(harness):
-    suite = Suite(harness)
+def test_case8_late_and_out_of_order_pressures_join_as_offline(harness, flat_params):
+    # ingest.max_pressure_age 0.2 s instead of 0.05 s: the join rule is the same, but its
+    # wall-time limit (a sample waits for its pressures at most that long) then leaves
+    # room for a stall of this busy test process on a loaded machine.
+    suite = Suite(harness, flat_with(flat_params, alarm__clear_delay=FAST_CLEAR_DELAY,
+                                     ingest__max_pressure_age=0.2))
     rng = np.random.default_rng(8)
     count = 150
     offsets = np.array([0.0, 0.001, -0.002, 0.0, 0.003, -0.001, 0.002, -0.003])
     stamps = suite.stamps[:count]
     strokes = suite.stroke_values[:count]
     readings = suite.pressure_values[:count]
-    # Slots: strokes k in slot k; its pressure of each line from one slot early to two
-    # late, in random order within a slot; each line in its own order (one transducer,
-    # one writer: DDS delivers a writer's samples in order).  A slot takes ~11 ms here
-    # (everything in one thread), so two slots late stay within the wall-time limit of
-    # the wait (ingest.max_pressure_age).
-    delay = rng.integers(-1, 3, size=(count, len(PRESSURE_LINES)))
+    # Slots: strokes k in slot k; its pressure of each line from one slot early to
+    # three late, in random order within a slot; each line in its own order (one
+    # transducer, one writer: DDS delivers a writer's samples in order).  A slot takes
+    # ~11 ms here (everything in one thread).
+    delay = rng.integers(-1, 4, size=(count, len(PRESSURE_LINES)))
     events: dict[int, list] = {}
     line_slot = [0] * len(PRESSURE_LINES)
     for k in range(count):
