@@ -70,6 +70,36 @@ def cpu_seconds(pid: int) -> float:
     return (int(fields[11]) + int(fields[12])) / TICKS
 
 
+class SchedulingProbe:
+    """How late a thread that sleeps 1 ms at a time wakes up on this machine: the stalls a
+    node's process suffers too, to set against its queue (50 samples = 50 ms at 1 kHz)."""
+
+    def __init__(self):
+        import threading
+
+        self.lateness: list[float] = []
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._run, daemon=True)
+        self._thread.start()
+
+    def _run(self) -> None:
+        while not self._stop.is_set():
+            before = time.monotonic()
+            time.sleep(0.001)
+            self.lateness.append(time.monotonic() - before - 0.001)
+
+    def stop(self) -> dict:
+        self._stop.set()
+        self._thread.join()
+        late = sorted(self.lateness)
+        if not late:
+            return {}
+        pick = lambda q: late[min(len(late) - 1, int(q * len(late)))]  # noqa: E731
+        return {"wake-ups": len(late), "p99 [ms]": 1e3 * pick(0.99),
+                "p99.9 [ms]": 1e3 * pick(0.999), "max [ms]": 1e3 * late[-1],
+                "over 50 ms": sum(1 for x in late if x > 0.05)}
+
+
 # ----------------------------------------------------------------------------- processes
 def install_env(install: Path) -> dict[str, str]:
     """The environment of an installed executable (as test/conftest.py's install_env)."""
@@ -276,11 +306,13 @@ def run(args: argparse.Namespace) -> dict:
         pids = {node: started.processes[node].pid for node in (*NODES, "bag_replay")}
         first = {node: (rss_bytes(pid), cpu_seconds(pid)) for node, pid in pids.items()}
         first_at = time.monotonic()
+        probe = SchedulingProbe()
         spies = start_profilers(args, pids, args.duration - (first_at - began))
         watcher.spin(max(0.0, args.duration - (first_at - began)))
         last = {node: (rss_bytes(pid), cpu_seconds(pid)) for node, pid in pids.items()}
         last_at = time.monotonic()
         report["load average at end"] = os.getloadavg()[0]
+        report["scheduling delay"] = probe.stop()
         for spy in spies:
             spy.wait(timeout=60)
         replay_status = dict(watcher.latest.get("bag_replay", {}))
@@ -416,6 +448,11 @@ def format_report(report: dict) -> str:
         lines.append(f"  {node:16s} {figures['rss start [MiB]']:7.1f} MiB "
                      f"{figures['rss end [MiB]']:7.1f} MiB {figures['rss growth [MiB]']:+6.2f}"
                      f" MiB {figures['cpu [% of a core]']:5.1f} %")
+    delay = report.get("scheduling delay") or {}
+    if delay:
+        lines.append(f"scheduling delay of a 1 ms sleep meanwhile: p99 {delay['p99 [ms]']:.1f} "
+                     f"ms, p99.9 {delay['p99.9 [ms]']:.1f} ms, max {delay['max [ms]']:.0f} ms, "
+                     f"{delay['over 50 ms']} wake-ups over 50 ms late")
     t = report["transitions"]
     lines.append(f"alarm transitions: live {t['live']}, offline {t['offline']}"
                  + ("" if t["first difference"] is None
