@@ -497,6 +497,21 @@ def return_large_blocks() -> bool:
         return False
 
 
+def freeze_startup_objects() -> None:
+    """Move every object alive now (the imports, rclpy, numpy, scipy, the node) out of the
+    garbage collector's reach (``gc.freeze``).
+
+    A full collection would otherwise scan them all, some 80 000 objects, ~30 ms on an idle
+    core and several times that on a busy machine: at 1 kHz a stall longer than a
+    subscription's queue (50 samples on the sensor topics) loses input.  Afterwards a
+    collection scans only what was made since, which the nodes keep small.
+    """
+    import gc
+
+    gc.collect()
+    gc.freeze()
+
+
 def run_node(node_factory: Callable[..., Node], args: list[str] | None = None) -> int:
     """The body of a node's ``main``: init, construct, spin, clean up; the exit code.
 
@@ -524,6 +539,7 @@ def run_node(node_factory: Callable[..., Node], args: list[str] | None = None) -
         node = node_factory()
         executor = make_executor(node.context)
         executor.add_node(node)
+        freeze_startup_objects()
         finished = getattr(node, "finished", None)
         spin(executor, node.context, until=finished)
         code = int(getattr(node, "exit_code", 0) or 0)
