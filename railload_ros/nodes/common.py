@@ -547,11 +547,16 @@ def run_node(node_factory: Callable[..., Node], args: list[str] | None = None) -
         code = int(getattr(node, "exit_code", 0) or 0) if node is not None else 0
     except Exception as error:  # noqa: BLE001 - one line instead of a traceback
         from railload_ros.bagio.errors import BagError
-        if not isinstance(error, (ParameterError, BagError, NodeStartupError)):
+        if node is not None and not node.context.ok():
+            # SIGINT/SIGTERM shut the context down while a callback was publishing
+            # ("publisher's context is invalid"): that is the shutdown, not a failure.
+            code = int(getattr(node, "exit_code", 0) or 0)
+        elif isinstance(error, (ParameterError, BagError, NodeStartupError)):
+            if not getattr(error, "railload_logged", False):
+                rclpy.logging.get_logger("railload").fatal(str(error))
+            code = EXIT_STARTUP
+        else:
             raise
-        if not getattr(error, "railload_logged", False):
-            rclpy.logging.get_logger("railload").fatal(str(error))
-        code = EXIT_STARTUP
     finally:
         if node is not None:
             close = getattr(node, "close", None)

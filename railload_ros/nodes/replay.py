@@ -168,6 +168,7 @@ class BagReplayNode(Node):
         self.published = 0
         self.strokes_published = 0
         self.passes = 0
+        self._interrupted = False     # the playback ended by a stop or a shutdown
         self.behind = 0.0
         self.max_behind = 0.0
         try:
@@ -271,11 +272,10 @@ class BagReplayNode(Node):
     def close(self) -> None:
         """Stop playing and wait for the thread; if that interrupted the playback, say
         what was published (one line)."""
-        interrupted = self._thread.is_alive() and not self._done.is_set()
         self._stop.set()
         if self._thread.is_alive():
             self._thread.join(timeout=5.0)
-        if interrupted:
+        if self._interrupted:
             summary = (f"stopped: {self.published} messages published, "
                        f"{self.strokes_published} of them strokes, {self.passes} full "
                        "passes")
@@ -292,6 +292,7 @@ class BagReplayNode(Node):
             while not self._stop.is_set():
                 self._play_once()
                 if self._stop.is_set():
+                    self._interrupted = self.published > 0
                     break
                 self.passes += 1
                 if not self.loop:
@@ -303,7 +304,9 @@ class BagReplayNode(Node):
             self.get_logger().error(str(error))
             self.exit_code = EXIT_STARTUP
         except Exception as error:  # noqa: BLE001 - the node must end, with a reason
-            if not self._stop.is_set():
+            if self._stop.is_set() or not self.context.ok():
+                self._interrupted = self.published > 0   # stopped while publishing
+            else:
                 self.get_logger().error(f"replay failed: {type(error).__name__}: {error}")
                 self.exit_code = 1
         finally:
@@ -362,6 +365,8 @@ class BagReplayNode(Node):
 
     def publish_diagnostics(self) -> None:
         """The replay's status (see the module docstring)."""
+        if not self.context.ok():
+            return
         late = self.behind > BEHIND_WARN
         if self.finished():
             message = f"done: {self.published} messages published"
