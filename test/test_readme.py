@@ -66,6 +66,12 @@ def _readme_topics() -> set[str]:
     return {name.lstrip("/") if name != "/diagnostics" else name for name in names}
 
 
+def test_the_what_happens_when_table_is_the_fail_safe_document():
+    assert readme_tables.failsafe_block() in README, (
+        "README's 'What happens when' section is stale: run PYTHONPATH=. python "
+        "tools/readme_tables.py --write")
+
+
 def test_the_parameter_table_is_generated_from_the_yaml():
     assert readme_tables.block() in README, (
         "README's parameter table is stale: run PYTHONPATH=. python tools/readme_tables.py "
