@@ -160,8 +160,11 @@ class Watcher:
     """The latest status of every node, and wheel_load_node's alarm changes."""
 
     def __init__(self):
+        import struct
+
         import rclpy
         from diagnostic_msgs.msg import DiagnosticArray
+        from geometry_msgs.msg import WrenchStamped
 
         from railload_ros.nodes.common import output_qos
 
@@ -174,6 +177,14 @@ class Watcher:
         self.alarm: list[tuple[bool, float, str, float]] = []
         self.node.create_subscription(DiagnosticArray, "/diagnostics", self._on_array,
                                       output_qos(1000))
+        #: Header stamps of every wheel/a/load received (the samples through the suite),
+        #: read from the raw bytes (sec, nanosec after the 4-byte CDR header).
+        self.out_stamps: list[tuple[int, int]] = []
+        unpack = struct.Struct("<iI").unpack_from
+        append = self.out_stamps.append
+        self.node.create_subscription(WrenchStamped, "wheel/a/load",
+                                      lambda raw: append(unpack(raw, 4)), output_qos(1000),
+                                      raw=True)
 
     def _on_array(self, array) -> None:
         for status in array.status:
@@ -211,9 +222,9 @@ class Watcher:
 
 
 # ----------------------------------------------------------------------------- offline
-def expected_transitions(bag: Path, params, played: int) -> list[tuple]:
-    """The alarm changes the offline chain makes over the first ``played`` strokes
-    samples of the bag played over and over: (value, sample stamp [s])."""
+def offline_chain(bag: Path, params):
+    """(stamps, lift_off) of the bag by the offline chain (Chain.batch causal on the
+    offline join), from its first sample and from ``start`` on (see below)."""
     import numpy as np
 
     from railload_ros.bagio.reader import read_sensor_recording
@@ -227,13 +238,65 @@ def expected_transitions(bag: Path, params, played: int) -> list[tuple]:
                                        recording.pressures[line].value,
                                        params.max_pressure_age)
                           for line in PRESSURE_LINES], axis=1)
-    batch = Chain(params).batch(stamps, recording.strokes, pressures, causal=True)
+    chain = Chain(params)
+
+    def lift_off(start: int = 0):
+        return chain.batch(stamps[start:], recording.strokes[start:], pressures[start:],
+                           causal=True).lift_off
+
+    return stamps, lift_off
+
+
+def through(out_stamps: list[tuple[int, int]], stamps) -> dict:
+    """Which samples came through the suite: passes over the bag, the first and the last
+    sample seen, the ones missing in between."""
+    index = {round(float(t), 6): i for i, t in enumerate(stamps)}
+    seen = []           # (pass, index) in arrival order
+    current = 0
+    previous = -1
+    for sec, nanosec in out_stamps:
+        i = index.get(round(sec + nanosec * 1e-9, 6))
+        if i is None:
+            continue
+        if i <= previous:
+            current += 1
+        seen.append((current, i))
+        previous = i
+    if not seen:
+        return {"seen": 0}
     count = len(stamps)
+    (first_pass, first), (last_pass, last) = seen[0], seen[-1]
+    expected = (last_pass - first_pass) * count + last - first + 1
+    missing = expected - len(set(seen))
+    # Runs of missing samples: a few long ones are stalls, many short ones throughput.
+    gaps = []
+    for (pass_a, a), (pass_b, b) in zip(seen[:-1], seen[1:]):
+        step = (pass_b - pass_a) * count + b - a
+        if step > 1:
+            gaps.append(step - 1)
+    return {"seen": len(seen), "first index": first, "last index": last,
+            "passes seen": last_pass - first_pass, "expected": expected,
+            "missing": missing, "duplicates": len(seen) - len(set(seen)),
+            "gaps": len(gaps), "longest gap": max(gaps, default=0),
+            "gaps of 1-9, 10-99, 100+ samples": [sum(1 for g in gaps if g < 10),
+                                                  sum(1 for g in gaps if 10 <= g < 100),
+                                                  sum(1 for g in gaps if g >= 100)],
+            "pairs": seen}
+
+
+def expected_transitions(stamps, lift_off, first: int, played: int) -> list[tuple]:
+    """The alarm changes the offline chain makes over ``played`` samples of the bag played
+    over and over, the first pass from index ``first`` (where the suite began to hear):
+    (value, sample stamp [s]).  Every pass starts unprimed (alarm raised)."""
+    count = len(stamps)
+    first_pass = lift_off(first)
+    full = lift_off(0) if played > count - first else None
     out: list[tuple] = []
     state = True                         # the alarm starts raised
-    for index in range(played):
-        i = index % count
-        value = bool(batch.lift_off[i])
+    for k in range(played):
+        position = first + k
+        i = position % count
+        value = bool(first_pass[i - first] if position < count else full[i])
         if value != state:
             out.append((value, round(float(stamps[i]), 6)))
             state = value
@@ -329,6 +392,7 @@ def run(args: argparse.Namespace) -> dict:
     finally:
         started.stop_all()
         watcher_alarm = list(watcher.alarm)
+        watcher_out = list(watcher.out_stamps)
         latest = {node: dict(values) for node, values in watcher.latest.items()}
         watcher.close()
 
@@ -337,6 +401,7 @@ def run(args: argparse.Namespace) -> dict:
     if not summary:
         raise SystemExit("soak: bag_replay did not say what it published:\n" + replay_log)
     strokes_out = int(summary[-1].split(" of them strokes")[0].rsplit(", ", 1)[1])
+    report["strokes published"] = strokes_out
     report["passes"] = int(summary[-1].split(" full passes")[0].rsplit(" ", 1)[1])
     counts = {
         "bag_replay strokes published": strokes_out,
@@ -348,7 +413,16 @@ def run(args: argparse.Namespace) -> dict:
     }
     report["messages"] = counts
     report["lost"] = {name: strokes_out - value for name, value in counts.items()}
-    report["no loss"] = len(set(counts.values())) == 1
+    stamps, lift_off = offline_chain(bag, params)
+    came = through(watcher_out, stamps)
+    pairs = came.pop("pairs", [])
+    # The samples bag_replay sent before the suite heard it (discovery of a new process)
+    # are not the suite's loss: counted apart; every sample after the first seen is.
+    came["before the suite listened"] = came.get("first index", 0)
+    came["sent after the last seen"] = strokes_out - came.get("first index", 0) - \
+        came.get("expected", 0)
+    report["through the suite"] = came
+    report["no loss"] = came.get("missing", 1) == 0 and came.get("duplicates", 1) == 0
     report["replay behind [s]"] = {
         "at the end": float(replay_status.get("behind schedule [s]", "nan")),
         "worst": float(replay_status.get("max behind schedule [s]", "nan"))}
@@ -367,7 +441,8 @@ def run(args: argparse.Namespace) -> dict:
     # watchdog's once the replay was stopped (no input, as it should).
     live = [(value, round(stamp, 6)) for value, stamp, reason, at in watcher_alarm
             if not (at > mark and "no input" in reason)]
-    expected = expected_transitions(bag, params, strokes_out)
+    expected = expected_transitions(stamps, lift_off, came.get("first index", 0),
+                                    came.get("expected", 0)) if pairs else []
     report["transitions"] = {"live": len(live), "offline": len(expected),
                              "first difference": first_difference(live, expected)}
     report["transitions match"] = live == expected
@@ -435,9 +510,20 @@ def format_report(report: dict) -> str:
              f"{report['passes']} full passes over a {report['cycles']}-cycle bag; load "
              f"average of the machine {report['load average at start']:.2f} at the start, "
              f"{report['load average at end']:.2f} at the end ({os.cpu_count()} cores)"]
-    lines.append("messages (strokes samples):")
+    lines.append("messages (strokes samples), as the nodes count them:")
     for name, value in report["messages"].items():
-        lines.append(f"  {name:32s} {value:9d}   lost {report['lost'][name]}")
+        lines.append(f"  {name:32s} {value:9d}   short of bag_replay's by "
+                     f"{report['lost'][name]}")
+    came = report["through the suite"]
+    lines.append(f"through the suite (wheel/a/load stamps): {came.get('seen', 0)} samples; "
+                 f"{came.get('before the suite listened', 0)} sent before it listened "
+                 f"(discovery); {came.get('missing', '?')} missing after the first one seen; "
+                 f"{came.get('duplicates', '?')} duplicated; "
+                 f"{came.get('sent after the last seen', '?')} on their way at the stop")
+    if came.get("gaps"):
+        lines.append(f"  the missing ones in {came['gaps']} gaps, the longest "
+                     f"{came['longest gap']} samples; gaps of 1-9, 10-99, 100+ samples: "
+                     f"{came['gaps of 1-9, 10-99, 100+ samples']}")
     behind = report["replay behind [s]"]
     lines.append(f"bag_replay behind the recorded timing: {behind['at the end']:.3f} s at "
                  f"the end, {behind['worst']:.3f} s at worst")
