@@ -78,6 +78,13 @@ def _qos_of(topic: str) -> tuple[QoSProfile, str]:
         return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
                           reliability=ReliabilityPolicy.RELIABLE,
                           durability=DurabilityPolicy.TRANSIENT_LOCAL), "latched"
+    if topic == ROSOUT_TOPIC:
+        # Transient local, as rclpy's /rosout publishers are (they keep their last 1000
+        # lines for 10 s): a line logged before this subscription matched its publisher
+        # (discovery of a process takes seconds on a busy machine) still gets recorded.
+        return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=RECORD_DEPTH,
+                          reliability=ReliabilityPolicy.RELIABLE,
+                          durability=DurabilityPolicy.TRANSIENT_LOCAL), "reliable"
     if key in INPUT_TOPICS or topic not in KNOWN_TOPICS:
         # Best effort matches every publisher (sensor drivers, bag_replay).
         return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=RECORD_DEPTH,
