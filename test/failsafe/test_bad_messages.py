@@ -165,12 +165,21 @@ def test_case9_many_huge_messages_do_not_grow_the_node(processes, install_env, t
         return int(done.stdout.split()[-1])
 
     # The first messages may go before the node has discovered the publisher.
+    def settled_rss():
+        # The least of a few readings over a second: a message still in flight is not
+        # growth (on a busy machine the node may take the last ones late).
+        readings = []
+        for _ in range(5):
+            time.sleep(0.25)
+            readings.append(rss_bytes(node.pid))
+        return min(readings)
+
     warm = publish(10, 1000.0)
     assert warm >= 5, processes.summary()
-    before = rss_bytes(node.pid)
+    before = settled_rss()
     count = 50
     assert publish(count, 2000.0) == warm + count, processes.summary()
-    after = rss_bytes(node.pid)
+    after = settled_rss()
     assert node.poll() is None, processes.summary()
     growth = after - before
     size = len(joint_state_cdr(0.0, 10**6, 10**6))
