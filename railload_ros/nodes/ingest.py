@@ -73,7 +73,11 @@ from railload_ros.nodes.common import (
     stamp_seconds,
     status_prefix,
 )
-from railload_ros.nodes.wire import JointStatePacker, fluid_pressure_from_cdr
+from railload_ros.nodes.wire import (
+    JointStatePacker,
+    fluid_pressure_from_cdr,
+    joint_state_from_cdr,
+)
 
 _STROKE_INDEX = {name: index for index, name in enumerate(STROKE_NAMES)}
 
@@ -141,7 +145,8 @@ def strokes_from_cdr(raw: bytes) -> tuple[Time | None, str, tuple[float, ...] | 
     """(stamp, frame_id, strokes, reason) of a serialized strokes message.
 
     A message above :data:`MAX_STROKES_BYTES` is refused from its length (and, for the
-    reason, the O(1) count of its names); only smaller ones are deserialized.
+    reason, the O(1) count of its names); only smaller ones are read (with struct,
+    ``nodes.wire``; rclpy's deserialization only for what that cannot read).
     """
     size = len(raw)
     if size > MAX_STROKES_BYTES:
@@ -150,12 +155,28 @@ def strokes_from_cdr(raw: bytes) -> tuple[Time | None, str, tuple[float, ...] | 
         return (peek_stamp(raw), "", None,
                 f"strokes: message of {size} bytes{names} rejected unread (a strokes "
                 f"message has {len(STROKE_NAMES)} joints; limit {MAX_STROKES_BYTES} bytes)")
+    fields = joint_state_from_cdr(raw, max_names=MAX_STROKES_BYTES)
+    if fields is not None:
+        strokes, reason = strokes_from_message(_JointStateView(fields))
+        return Time(sec=fields.sec, nanosec=fields.nanosec), fields.frame_id, strokes, reason
     try:
         msg = deserialize_message(raw, JointState)
     except Exception as error:  # noqa: BLE001 - whatever rmw makes of broken bytes
         return peek_stamp(raw), "", None, f"strokes: undecodable message ({error})"
     strokes, reason = strokes_from_message(msg)
     return msg.header.stamp, msg.header.frame_id, strokes, reason
+
+
+class _JointStateView:
+    """What :func:`strokes_from_message` reads of a JointState, from ``wire`` fields."""
+
+    __slots__ = ("name", "position", "velocity", "effort")
+
+    def __init__(self, fields):
+        self.name = fields.names
+        self.position = fields.position
+        self.velocity = range(fields.velocity_count)   # only its length is read
+        self.effort = fields.effort
 
 
 class EpochJoin(PressureJoin):
