@@ -77,7 +77,6 @@ from rclpy.qos import (
     ReliabilityPolicy,
     qos_profile_sensor_data,
 )
-from rclpy.task import Future
 
 from railload_ros.core.params import (
     SCHEMA,
@@ -397,21 +396,16 @@ def spin(executor: Any, context: Any, *, until: Callable[[], bool] | None = None
          period: float = 0.1) -> None:
     """Spin ``executor`` until the context shuts down or ``until()`` is True.
 
-    rclpy 7.1's ``EventsExecutor.spin()`` busy-waits and does not return on SIGTERM.
-    ``spin_until_future_complete`` with a future that never completes does neither: it
-    runs the events in C++ for ``period`` seconds, and raises ExternalShutdownException
-    at once on SIGINT/SIGTERM.  (``spin_once`` returns after every event: a trip to
-    Python per message, ~6 us of CPU each, ~5 % of a core for ingest_node at 1 kHz.)
-    ``until()`` is checked every ``period`` seconds.
+    rclpy 7.1's ``EventsExecutor.spin()`` busy-waits and does not return on SIGTERM;
+    ``spin_once`` with a timeout does neither, so this loops over it.
 
     Raises:
         ExternalShutdownException: the context was shut down (SIGINT, SIGTERM).
     """
-    never = Future()
     while context.ok():
         if until is not None and until():
             return
-        executor.spin_until_future_complete(never, timeout_sec=period)
+        executor.spin_once(timeout_sec=period)
     raise ExternalShutdownException()
 
 
