@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import importlib.util
 import math
+import os
 import sys
 import time
 from pathlib import Path
@@ -80,6 +81,19 @@ from synthetic import motion  # noqa: E402  (test/nodes/synthetic.py, on sys.pat
 FAST_CLEAR_DELAY = 0.1
 #: Sampling rate of the synthetic motion [Hz].
 RATE = 100.0
+_NAMESPACES = iter(range(1, 1_000_000))
+
+
+def unique_namespace() -> str:
+    """A namespace of this process alone, e.g. ``/failsafe_4711_3``: the machine may run
+    other suites (CI, other developers) whose topics must not meet this one's, should
+    they share the ROS domain."""
+    return f"/failsafe_{os.getpid()}_{next(_NAMESPACES)}"
+
+
+def status_prefix(namespace: str) -> str:
+    """The ``railload /ns:`` that the statuses of a suite in ``namespace`` begin with."""
+    return f"railload {namespace}: "
 
 
 def rss_bytes(pid: int | str = "self") -> int:
@@ -125,10 +139,11 @@ class Suite:
         flat: machine parameters (flat mapping); default the bundled file with
             ``alarm.clear_delay`` = :data:`FAST_CLEAR_DELAY`.
         lift_force: the upward digging force of the synthetic motion [N] (0: safe).
+        namespace: of the three nodes and their topics (default: a unique one).
     """
 
     def __init__(self, harness, flat: dict | None = None, *, lift_force: float = 0.0,
-                 duration: float = 60.0):
+                 duration: float = 60.0, namespace: str | None = None):
         from diagnostic_msgs.msg import DiagnosticArray
         from geometry_msgs.msg import WrenchStamped
         from rcl_interfaces.msg import Log
@@ -151,7 +166,9 @@ class Suite:
         self.flat = flat
         self.params = params_from_flat(flat)
         self.harness = harness
-        kwargs = {"context": harness.context,
+        self.namespace = namespace or unique_namespace()
+        self.prefix = status_prefix(self.namespace)
+        kwargs = {"context": harness.context, "namespace": self.namespace,
                   "parameter_overrides": machine_parameter_overrides(flat)}
         self.ingest = harness.add(IngestNode(**kwargs))
         self.dynamics = harness.add(DynamicsNode(**kwargs))
@@ -162,7 +179,8 @@ class Suite:
         driver = harness.driver
         self.lift_off: list[tuple[float, bool]] = []
         driver.create_subscription(
-            Bool, "lift_off", lambda m: self.lift_off.append((time.monotonic(), m.data)),
+            Bool, self.topic("lift_off"),
+            lambda m: self.lift_off.append((time.monotonic(), m.data)),
             latched_qos())
         self.diagnostics = harness.collect(DiagnosticArray, "/diagnostics")
         self.logs: list = []
@@ -170,12 +188,13 @@ class Suite:
             Log, "/rosout", self.logs.append,
             QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE,
                        durability=DurabilityPolicy.VOLATILE))
-        self.joint_states = harness.collect(JointState, "joint_states")
-        self.total = harness.collect(WrenchStamped, "load/total")
-        self.static = harness.collect(WrenchStamped, "load/static")
-        self.wheel_d = harness.collect(WrenchStamped, "wheel/d/load")
-        self.strokes = harness.publisher(JointState, "strokes", sensor_qos())
-        self.lines = [harness.publisher(FluidPressure, pressure_topic(line), sensor_qos())
+        self.joint_states = harness.collect(JointState, self.topic("joint_states"))
+        self.total = harness.collect(WrenchStamped, self.topic("load/total"))
+        self.static = harness.collect(WrenchStamped, self.topic("load/static"))
+        self.wheel_d = harness.collect(WrenchStamped, self.topic("wheel/d/load"))
+        self.strokes = harness.publisher(JointState, self.topic("strokes"), sensor_qos())
+        self.lines = [harness.publisher(FluidPressure, self.topic(pressure_topic(line)),
+                                        sensor_qos())
                       for line in PRESSURE_LINES]
         self.line_names = PRESSURE_LINES
         assert harness.spin_until(lambda: (
@@ -196,6 +215,10 @@ class Suite:
         self.offset = 0.0           # added to the motion's stamps
         self.sent = 0               # strokes messages published
         self.sent_stamps: list[float] = []
+
+    def topic(self, name: str) -> str:
+        """The absolute name of one of the suite's (relative) topics."""
+        return f"{self.namespace}/{name}"
 
     # ------------------------------------------------------------------ sending
     def strokes_msg(self, stamp: float, strokes, names=None):
@@ -281,7 +304,7 @@ class Suite:
     def statuses(self, node: str) -> list:
         """Every DiagnosticStatus received whose name ends with ``: <node>``."""
         return [status for array in self.diagnostics for status in array.status
-                if status.name.endswith(f": {node}")]
+                if status.name == self.prefix + node]
 
     def wait_status(self, node: str, predicate: Callable, timeout: float = 2.0,
                     since: int = 0):
@@ -292,7 +315,7 @@ class Suite:
         def look():
             for array in self.diagnostics[since:]:
                 for status in array.status:
-                    if status.name.endswith(f": {node}") and predicate(status):
+                    if status.name == self.prefix + node and predicate(status):
                         found.append(status)
                         return True
             return False
@@ -304,7 +327,9 @@ class Suite:
 
     def log_lines(self, node: str | None = None) -> list[str]:
         """The /rosout messages received (of the logger ``node`` if given)."""
-        return [log.msg for log in self.logs if node is None or log.name.endswith(node)]
+        ours = self.namespace.strip("/") + "."
+        return [log.msg for log in self.logs if log.name.startswith(ours)
+                and (node is None or log.name.endswith(node))]
 
     def inertial_force(self, rows=None) -> np.ndarray:
         """|F_I - F_Is| of every load/total received [N] (NaN where unknown)."""

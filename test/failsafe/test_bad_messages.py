@@ -127,7 +127,7 @@ def test_case9_a_huge_message_is_rejected_from_its_length(names, positions):
 
 def test_case9_a_huge_message_through_the_suite(suite, harness):
     """In the running suite: one unknown sample, named, then business as usual."""
-    huge = harness.publisher(JointState, "strokes", sensor_qos(depth=1))
+    huge = harness.publisher(JointState, suite.topic("strokes"), sensor_qos(depth=1))
 
     def inject(suite):
         stamp, strokes, pressures = suite.next_sample()

@@ -51,7 +51,7 @@ def test_a_wheel_below_the_warn_fraction_is_warned_before_the_alarm(harness):
     # stamped with the sample that crossed), with Q between the two levels.
     warned = [(stamp_seconds(array.header.stamp), status) for array in suite.diagnostics
               for status in array.status
-              if " wheel " in status.name and status.level == WARN]
+              if status.name.startswith(suite.prefix + "wheel ") and status.level == WARN]
     assert warned, "no WARN status of a wheel"
     first_warn, status = warned[0]
     assert first_warn < raised_at

@@ -107,7 +107,7 @@ def test_case11_read_only_parameters_are_refused_at_run_time(suite, harness):
     suite.until_clear()
     q_before = suite.samples[-1].wheels.q
     for node in (suite.ingest, suite.dynamics, suite.wheels):
-        client = AsyncParameterClient(harness.driver, node.get_name())
+        client = AsyncParameterClient(harness.driver, node.get_fully_qualified_name())
         assert harness.spin_until(lambda: client.services_are_ready(), timeout=5.0)
         for name, value in READ_ONLY:
             before = node.get_parameter(name).value
