@@ -159,7 +159,7 @@ class Started:
 class Watcher:
     """The latest status of every node, and wheel_load_node's alarm changes."""
 
-    def __init__(self):
+    def __init__(self, namespace: str):
         import struct
 
         import rclpy
@@ -169,6 +169,7 @@ class Watcher:
         from railload_ros.nodes.common import output_qos
 
         self.rclpy = rclpy
+        self.prefix = f"railload {namespace}: "
         rclpy.init()
         self.node = rclpy.create_node("railload_soak")
         self.latest: dict[str, dict[str, str]] = {}
@@ -182,13 +183,15 @@ class Watcher:
         self.out_stamps: list[tuple[int, int]] = []
         unpack = struct.Struct("<iI").unpack_from
         append = self.out_stamps.append
-        self.node.create_subscription(WrenchStamped, "wheel/a/load",
+        self.node.create_subscription(WrenchStamped, f"{namespace}/wheel/a/load",
                                       lambda raw: append(unpack(raw, 4)), output_qos(1000),
                                       raw=True)
 
     def _on_array(self, array) -> None:
         for status in array.status:
-            name = status.name.split(": ", 1)[-1]
+            if not status.name.startswith(self.prefix):
+                continue   # another suite on the machine
+            name = status.name[len(self.prefix):]
             if name in (*NODES, "bag_replay"):
                 values = {kv.key: kv.value for kv in status.values}
                 self.latest[name] = values
@@ -329,6 +332,9 @@ def parse(argv: list[str] | None) -> argparse.Namespace:
                              "measured interval; collapsed stacks in DIR/<node>.txt and the "
                              "functions taking the most time in the report")
     parser.add_argument("--py-spy", default="py-spy", help="the py-spy executable")
+    parser.add_argument("--namespace", default=f"/soak_{os.getpid()}",
+                        help="namespace of the suite's topics (default: one of this run "
+                             "alone, since other suites on the machine may share the domain)")
     return parser.parse_args(argv)
 
 
@@ -348,8 +354,8 @@ def run(args: argparse.Namespace) -> dict:
     if not (args.install / "lib" / "railload_ros" / "ingest_node").is_file():
         raise SystemExit(f"soak: no install space at {args.install} (run make build)")
     started = Started(args.install, install_env(args.install), work)
-    ros = ["--ros-args", "--params-file", str(params_path)]
-    watcher = Watcher()
+    ros = ["--ros-args", "--params-file", str(params_path), "-r", f"__ns:={args.namespace}"]
+    watcher = Watcher(args.namespace)
     report: dict = {"rate": args.rate, "duration": args.duration, "bag": str(bag),
                     "cycles": args.cycles, "work": str(work),
                     "load average at start": os.getloadavg()[0]}

@@ -1,10 +1,11 @@
 """Helper process of test_bad_messages: publishes huge strokes messages.
 
-    python huge_publisher.py COUNT START   (with FASTRTPS_DEFAULT_PROFILES_FILE=BIG_SHM)
+    python huge_publisher.py COUNT START NAMESPACE
 
-Publishes COUNT strokes messages of 10^6 names and 10^6 positions (16 MB, stamped
-START, START + 1, ...), each followed by three normal ones, 0.1 s apart, then prints
-``rejected N``: the "rejected strokes messages" of ingest_node's latest status.
+With FASTRTPS_DEFAULT_PROFILES_FILE naming a file of :data:`BIG_SHM_PROFILE`, publishes
+on NAMESPACE/strokes COUNT strokes messages of 10^6 names and 10^6 positions (16 MB,
+stamped START, START + 1, ...), each followed by three normal ones, 0.1 s apart, then
+prints ``rejected N``: the "rejected strokes messages" of ingest_node's latest status.
 
 A message of 16 MB reaches another process over Fast DDS' shared memory only if the
 publisher's segment holds it (the default of 512 kB does not: best effort drops every
@@ -52,18 +53,18 @@ BIG_SHM_PROFILE = """\
 def main(argv: list[str]) -> int:
     from test_bad_messages import joint_state_cdr
 
-    count, start = int(argv[1]), float(argv[2])
+    count, start, namespace = int(argv[1]), float(argv[2]), argv[3]
     rclpy.init()
     node = rclpy.create_node("huge_publisher")
     latest: dict[str, str] = {}
 
     def on_diagnostics(array):
         for status in array.status:
-            if status.name.endswith(": ingest_node"):
+            if status.name == f"railload {namespace}: ingest_node":
                 latest.update({kv.key: kv.value for kv in status.values})
 
     node.create_subscription(DiagnosticArray, "/diagnostics", on_diagnostics, output_qos(10))
-    huge = node.create_publisher(JointState, "strokes", sensor_qos(1))
+    huge = node.create_publisher(JointState, f"{namespace}/strokes", sensor_qos(1))
 
     def spin(seconds):
         deadline = time.monotonic() + seconds

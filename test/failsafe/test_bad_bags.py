@@ -78,9 +78,11 @@ def output_lines(output: str, code: int) -> list[str]:
 @pytest.mark.slow
 @pytest.mark.parametrize("kind", list(EXPECTED))
 def test_case12_bag_replay(processes, bad_bags, kind):
+    from failsafe_rig import unique_namespace
+
     process = processes.start("bag_replay", "--ros-args", "-p",
                               f"bag_path:={bad_bags[kind]}", "-p", "wait_for_subscribers:=0.0",
-                              "-p", "rate:=20.0")
+                              "-p", "rate:=20.0", "-r", f"__ns:={unique_namespace()}")
     try:
         process.wait(timeout=60)
     except subprocess.TimeoutExpired:
@@ -103,8 +105,10 @@ def test_case12_bag_replay(processes, bad_bags, kind):
 @pytest.mark.parametrize("kind", ["wrong_type", "damaged_inside"])
 @pytest.mark.parametrize("command", ["analyze", "plot", "monitor"])
 def test_case12_railload_commands(railload, bad_bags, tmp_path, command, kind):
+    from failsafe_rig import unique_namespace
+
     args = {"analyze": [], "plot": ["--out", tmp_path / "figures"],
-            "monitor": ["--no-view"]}[command]
+            "monitor": ["--no-view", "--namespace", unique_namespace()]}[command]
     done = railload(command, bad_bags[kind], *args, timeout=120)
     lines = output_lines(done.stderr, done.returncode)
     assert len(lines) == 1, done.stderr

@@ -22,6 +22,7 @@ pytest.importorskip("rclpy")
 from diagnostic_msgs.msg import DiagnosticStatus  # noqa: E402
 
 from failsafe_rig import Suite, bundled_bag, flat_with, params_file  # noqa: E402
+from failsafe_rig import unique_namespace  # noqa: E402
 from railload_ros.nodes.common import stamp_seconds  # noqa: E402
 
 pytestmark = pytest.mark.ros
@@ -91,11 +92,13 @@ def test_a_recording_of_paper_cycle_holds_the_alarm_events(processes, tmp_path,
     bag = bundled_bag("paper_cycle")
     flat = flat_with(flat_params, ingest__input_timeout=1.0)   # as test_suite_e2e
     path = params_file(tmp_path / "params.yaml", flat)
-    ros = ["--ros-args", "--params-file", str(path)]
+    namespace = unique_namespace()   # other suites on the machine may share the domain
+    ros = ["--ros-args", "--params-file", str(path), "-r", f"__ns:={namespace}"]
     nodes = [processes.start(name, *ros)
              for name in ("ingest_node", "dynamics_node", "wheel_load_node")]
     out = tmp_path / "recorded"
-    recorder = processes.start("railload", "record", str(out), label="record")
+    recorder = processes.start("railload", "record", str(out), "--namespace", namespace,
+                               label="record")
     assert processes.wait_for_line("record", "every output topic has a publisher",
                                    timeout=60.0), processes.summary()
     player = processes.start("bag_replay", *ros, "-p", f"bag_path:={bag}",
@@ -109,7 +112,8 @@ def test_a_recording_of_paper_cycle_holds_the_alarm_events(processes, tmp_path,
     store = typestore()
     logs = [store.deserialize_cdr(m.raw, "rcl_interfaces/msg/Log")
             for m in iter_raw(out, ["/rosout"])]
-    events = [log.msg for log in logs if log.name == "wheel_load_node"
+    events = [log.msg for log in logs
+              if log.name == f"{namespace.strip('/')}.wheel_load_node"
               and log.msg.startswith(("LIFT-OFF ALARM raised at", "lift-off alarm cleared"))]
     live = [(msg.startswith("LIFT-OFF"), float(msg.split(" at t = ")[1].split(" s")[0]))
             for msg in events]

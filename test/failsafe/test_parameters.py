@@ -23,7 +23,8 @@ pytest.importorskip("rclpy")
 from rclpy.node import Node  # noqa: E402
 from rclpy.parameter import Parameter  # noqa: E402
 
-from failsafe_rig import flat_with, params_file  # noqa: E402
+from failsafe_rig import flat_with, params_file, status_prefix  # noqa: E402
+from failsafe_rig import unique_namespace  # noqa: E402
 from railload_ros.core.params import ParameterError  # noqa: E402
 from railload_ros.nodes.common import machine_parameter_overrides  # noqa: E402
 from railload_ros.nodes.dynamics import DynamicsNode  # noqa: E402
@@ -82,11 +83,18 @@ def test_case11_the_executable_exits_2_with_one_line(processes, harness, tmp_pat
     from railload_ros.nodes.common import latched_qos
 
     node_name = list(NODES)[[p[0] for p in PROBLEMS].index(problem) % len(NODES)]
-    heard = harness.collect(DiagnosticArray, "/diagnostics")
+    namespace = unique_namespace()
+    heard = []
+    harness.driver.create_subscription(
+        DiagnosticArray, "/diagnostics",
+        lambda a: heard.extend(s for s in a.status
+                               if s.name.startswith(status_prefix(namespace))), 10)
     alarms = []
-    harness.driver.create_subscription(Bool, "lift_off", alarms.append, latched_qos())
+    harness.driver.create_subscription(Bool, f"{namespace}/lift_off", alarms.append,
+                                       latched_qos())
     path = params_file(tmp_path / f"{problem}.yaml", flat_with(flat_params, **changes))
-    process = processes.start(node_name, "--ros-args", "--params-file", str(path))
+    process = processes.start(node_name, "--ros-args", "--params-file", str(path),
+                              "-r", f"__ns:={namespace}")
     deadline_ok = harness.spin_until(lambda: process.poll() is not None, timeout=30.0)
     assert deadline_ok, processes.summary()
     harness.spin_for(0.5)

@@ -38,7 +38,7 @@ from geometry_msgs.msg import WrenchStamped  # noqa: E402
 from sensor_msgs.msg import JointState  # noqa: E402
 from std_msgs.msg import Bool  # noqa: E402
 
-from failsafe_rig import bundled_bag, flat_with, params_file  # noqa: E402
+from failsafe_rig import bundled_bag, flat_with, params_file, unique_namespace  # noqa: E402
 from railload_ros.nodes.common import latched_qos, output_qos  # noqa: E402
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
@@ -59,22 +59,23 @@ OUTPUTS = {
 class Watch:
     """Timestamped lift_off values and node outputs, received in the test process."""
 
-    def __init__(self, harness):
+    def __init__(self, harness, namespace: str):
         self.harness = harness
+        self.namespace = namespace
         self.alarm: list[tuple[float, bool]] = []
         self.lift_off_subscriber(self.alarm)
         self.outputs = {}
         for node, (kind, topic, _) in OUTPUTS.items():
             received: list = []
             harness.driver.create_subscription(
-                kind, topic, lambda m, r=received: r.append((time.monotonic(), m)),
-                output_qos(1000))
+                kind, f"{namespace}/{topic}",
+                lambda m, r=received: r.append((time.monotonic(), m)), output_qos(1000))
             self.outputs[node] = received
 
     def lift_off_subscriber(self, into: list):
         return self.harness.driver.create_subscription(
-            Bool, "lift_off", lambda m: into.append((time.monotonic(), m.data)),
-            latched_qos())
+            Bool, f"{self.namespace}/lift_off",
+            lambda m: into.append((time.monotonic(), m.data)), latched_qos())
 
     def alarm_after(self, t: float) -> list[bool]:
         return [value for at, value in self.alarm if at > t]
@@ -89,9 +90,10 @@ def test_case10_a_node_killed_and_restarted_mid_cycle(processes, harness, tmp_pa
     bag = bundled_bag("safe_cycle")
     path = params_file(tmp_path / "params.yaml", flat_with(flat_params,
                                                            ingest__input_timeout=1.0))
-    ros = ["--ros-args", "--params-file", str(path)]
+    namespace = unique_namespace()   # other suites on the machine may share the domain
+    ros = ["--ros-args", "--params-file", str(path), "-r", f"__ns:={namespace}"]
     running = {node: processes.start(node, *ros) for node in NODES}
-    watch = Watch(harness)
+    watch = Watch(harness, namespace)
     processes.start("bag_replay", *ros, "-p", f"bag_path:={bag}", "-p", "loop:=true",
                     "-p", "wait_for_subscribers:=30.0")
     watch.wait(lambda: watch.alarm[-1:] and watch.alarm[-1][1] is False, 60.0,
