@@ -107,13 +107,15 @@ def test_case7_a_looping_bag_twice_through_the_whole_suite(suite, params):
 
 
 def test_case8_late_and_out_of_order_pressures_join_as_offline(harness, flat_params):
-    # ingest.max_pressure_age 0.2 s instead of 0.05 s and ingest.input_timeout 2 s: the
-    # join rule is the same, but its wall-time limit (a sample waits for its pressures at
-    # most that long) and the watchdog then leave room for a stall of this busy test
-    # process on a loaded machine (both wall-time limits have tests of their own).
+    # ingest.max_pressure_age 1 s instead of 0.05 s and ingest.input_timeout 3 s: the
+    # join picks the same readings (the offsets are milliseconds, the nearest stays the
+    # nearest), but its wall-time limit (a sample waits for its pressures at most that
+    # long) and the watchdog then leave room for a stall of this busy test process on a
+    # loaded machine (CI once saw one sample of 150 go out after 0.2 s of waiting with
+    # the reading before its late pressure).  Both wall-time limits have tests of their own.
     suite = Suite(harness, flat_with(flat_params, alarm__clear_delay=FAST_CLEAR_DELAY,
-                                     ingest__max_pressure_age=0.2,
-                                     ingest__input_timeout=2.0))
+                                     ingest__max_pressure_age=1.0,
+                                     ingest__input_timeout=3.0))
     rng = np.random.default_rng(8)
     count = 150
     offsets = np.array([0.0, 0.001, -0.002, 0.0, 0.003, -0.001, 0.002, -0.003])
