@@ -8,6 +8,7 @@ config/excavator_17t.yaml, and the README's example commands must work as writte
 
 from __future__ import annotations
 
+import gc
 import os
 import re
 import shlex
@@ -104,6 +105,8 @@ def suite_nodes():
         for node in nodes:
             node.destroy_node()
         rclpy.try_shutdown(context=context)
+        del nodes
+        gc.collect()  # frees the DDS participant now (see test/nodes/conftest.py)
 
 
 @pytest.mark.ros

@@ -14,6 +14,7 @@ Bags: ``synthetic_bag`` is a small Chain-consistent recording (test/nodes/synthe
 
 from __future__ import annotations
 
+import gc
 import os
 import signal
 import subprocess
@@ -114,7 +115,18 @@ class Harness:
         for node in reversed(self.nodes):
             self.executor.remove_node(node)
             node.destroy_node()
+        self.executor.shutdown()
         self.rclpy.try_shutdown(context=self.context)
+        self.nodes.clear()
+        self.executor = self.driver = None
+        # rmw_fastrtps deletes a context's DDS participant with its last node, and the
+        # nodes sit in reference cycles (callbacks that hold their node) that only a
+        # full collection frees, which a long pytest session seldom makes.  Without
+        # this the participants of ended tests pile up in this process; past 32 on the
+        # domain, the processes started later get participant ids beyond the localhost
+        # discovery range of rmw_fastrtps (maxInitialPeersRange 32) and two such
+        # processes never discover each other.
+        gc.collect()
 
 
 @pytest.fixture

@@ -160,3 +160,39 @@ def test_qos_profiles():
     latched = latched_qos()
     assert (latched.reliability, latched.durability, latched.depth) == (
         ReliabilityPolicy.RELIABLE, DurabilityPolicy.TRANSIENT_LOCAL, 1)
+
+
+def _udp_sockets() -> int:
+    """UDP sockets this process holds (a Fast DDS participant opens several)."""
+    import os
+    inodes = set()
+    for name in os.listdir("/proc/self/fd"):
+        try:
+            target = os.readlink(f"/proc/self/fd/{name}")
+        except OSError:
+            continue
+        if target.startswith("socket:["):
+            inodes.add(target[8:-1])
+    udp = set()
+    for table in ("/proc/net/udp", "/proc/net/udp6"):
+        try:
+            with open(table) as handle:
+                udp |= {line.split()[9] for line in handle.readlines()[1:]}
+        except OSError:
+            continue
+    return len(inodes & udp)
+
+
+def test_an_ended_in_process_test_leaves_no_dds_participant_behind(harness):
+    """The harness frees its context's participant when it closes: the in-process tests
+    of a whole session must not pile participants up in the pytest process (beyond 32
+    on the domain, processes started later stop discovering each other)."""
+    Harness = type(harness)
+    before = _udp_sockets()
+    for _ in range(3):
+        world = Harness()
+        world.add(IngestNode(context=world.context))
+        world.spin_for(0.05)
+        assert _udp_sockets() > before      # the participant is there while it runs
+        world.close()
+        assert _udp_sockets() == before
