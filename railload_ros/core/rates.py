@@ -22,6 +22,7 @@ the same arithmetic, so ``railload analyze --causal`` reproduces the nodes.
 from __future__ import annotations
 
 import statistics
+from collections import deque
 
 import numpy as np
 from numpy.lib.stride_tricks import sliding_window_view
@@ -142,7 +143,20 @@ def causal_derivatives(stamps: np.ndarray, values: np.ndarray, *, window: float,
 
 
 class CausalDerivatives:
-    """Live quadratic-fit rates and accelerations of k signals (module docstring)."""
+    """Live quadratic-fit rates and accelerations of k signals (module docstring).
+
+    The same least-squares fit as :func:`causal_derivatives`, kept as running sums so
+    that a sample costs the same at 1 kHz (a 90-sample window) as at 100 Hz: the sums
+    of u^m (m = 0..4) and of u^m z_j (m = 0..2) over the window, with u = t - t_ref and
+    z = value - value_ref measured from a reference sample, are updated by the sample
+    that enters and the one that leaves; the moments about the newest stamp follow by
+    the binomial theorem (tau = u - c: sum tau^m = sum_i C(m, i) (-c)^(m-i) sum u^i).
+    Every ``samples`` updates the reference moves to the oldest sample in the window
+    and the sums are recomputed, so rounding cannot accumulate and u stays below two
+    windows (the binomial shift then loses less than two digits).  The fit does not
+    depend on the references: subtracting a constant from a signal changes only the
+    fit's constant term.
+    """
 
     def __init__(self, size: int, *, window: float, max_gap: float):
         self.size = size
@@ -152,14 +166,42 @@ class CausalDerivatives:
 
     def reset(self) -> None:
         """Forget the history (a restart: not primed until the window is full again)."""
-        self._stamps: list[float] = []
-        self._values: list[tuple[float, ...]] = []
+        self._stamps: deque[float] = deque()
+        self._values: deque[tuple[float, ...]] = deque()
         self.samples: int | None = None     # window length in samples, once known
+        self._sums: list[float] | None = None   # sum u^0..u^4, then u^0..u^2 z_j per j
+        self._since_rebase = 0
 
     @property
     def primed(self) -> bool:
         """Whether the window is full."""
         return self.samples is not None and len(self._stamps) == self.samples
+
+    def _rebase(self) -> None:
+        """Move the reference to the oldest sample and recompute the sums."""
+        self._t_ref = t_ref = self._stamps[0]
+        self._y_ref = y_ref = self._values[0]
+        sums = [0.0] * (5 + 3 * self.size)
+        for stamp, values in zip(self._stamps, self._values):
+            self._add(sums, stamp - t_ref, values, y_ref, 1.0)
+        self._sums = sums
+        self._since_rebase = 0
+
+    def _add(self, sums: list[float], u: float, values, y_ref, sign: float) -> None:
+        """Add (sign 1) or remove (sign -1) one sample's terms."""
+        u2 = u * u
+        sums[0] += sign
+        sums[1] += sign * u
+        sums[2] += sign * u2
+        sums[3] += sign * u2 * u
+        sums[4] += sign * u2 * u2
+        k = 5
+        for value, ref in zip(values, y_ref):
+            z = sign * (value - ref)
+            sums[k] += z
+            sums[k + 1] += z * u
+            sums[k + 2] += z * u2
+            k += 3
 
     def update(self, stamp: float, values) -> tuple[tuple[float, ...], tuple[float, ...], bool]:
         """Add one sample; return (rates, accelerations, primed).
@@ -167,43 +209,51 @@ class CausalDerivatives:
         A stamp that does not increase, or a gap above ``max_gap``, restarts the fit
         with this sample (no rate is differenced across a jump).
         """
-        if self._stamps:
-            step = stamp - self._stamps[-1]
+        stamps = self._stamps
+        if stamps:
+            step = stamp - stamps[-1]
             if not step > 0.0 or step > self.max_gap:
                 self.reset()
-        self._stamps.append(stamp)
-        self._values.append(tuple(values))
-        if self.samples is None and len(self._stamps) == PERIOD_SAMPLES:
-            self.samples = window_samples(self._stamps, self.window)
+                stamps = self._stamps
+        values = tuple(values)
+        stamps.append(stamp)
+        self._values.append(values)
         count = self.samples
-        if count is not None and len(self._stamps) > count:
-            del self._stamps[0]
-            del self._values[0]
-        if count is None or len(self._stamps) < count:
+        if count is None and len(stamps) == PERIOD_SAMPLES:
+            count = self.samples = window_samples(stamps, self.window)
+        if count is None or len(stamps) < count:
             zeros = (0.0,) * self.size
             return zeros, zeros, False
-        offsets = [t - stamp for t in self._stamps]
-        s1 = s2 = s3 = s4 = 0.0
-        for tau in offsets:
-            s1 += tau
-            tau2 = tau * tau
-            s2 += tau2
-            s3 += tau2 * tau
-            s4 += tau2 * tau2
+        sums = self._sums
+        if len(stamps) > count:
+            old_stamp = stamps.popleft()
+            old_values = self._values.popleft()
+        else:
+            old_stamp = None
+        self._since_rebase += 1
+        if sums is None or self._since_rebase >= count:
+            self._rebase()
+            sums = self._sums
+        else:
+            if old_stamp is not None:
+                self._add(sums, old_stamp - self._t_ref, old_values, self._y_ref, -1.0)
+            self._add(sums, stamp - self._t_ref, values, self._y_ref, 1.0)
+        # Moments about the newest stamp (tau = u - c).
+        c = stamp - self._t_ref
+        p0, p1, p2, p3, p4 = sums[0:5]
+        c2 = c * c
+        s1 = p1 - c * p0
+        s2 = p2 - 2.0 * c * p1 + c2 * p0
+        s3 = p3 - 3.0 * c * p2 + 3.0 * c2 * p1 - c2 * c * p0
+        s4 = p4 - 4.0 * c * p3 + 6.0 * c2 * p2 - 4.0 * c2 * c * p1 + c2 * c2 * p0
         a10, a11, a12, a20, a21, a22, det = _adjugate(float(count), s1, s2, s3, s4)
         inv = 1.0 / det
-        weights = [((a10 + a11 * tau + a12 * tau * tau) * inv,
-                    2.0 * (a20 + a21 * tau + a22 * tau * tau) * inv) for tau in offsets]
-        newest = self._values[-1]
         rates = []
         accels = []
-        for j in range(self.size):
-            latest = newest[j]
-            rate = accel = 0.0
-            for (w1, w2), sample in zip(weights, self._values):
-                delta = sample[j] - latest
-                rate += w1 * delta
-                accel += w2 * delta
-            rates.append(rate)
-            accels.append(accel)
+        for k in range(5, 5 + 3 * self.size, 3):
+            q0, q1, q2 = sums[k], sums[k + 1], sums[k + 2]
+            n1 = q1 - c * q0
+            n2 = q2 - 2.0 * c * q1 + c2 * q0
+            rates.append((a10 * q0 + a11 * n1 + a12 * n2) * inv)
+            accels.append(2.0 * (a20 * q0 + a21 * n1 + a22 * n2) * inv)
         return tuple(rates), tuple(accels), True
