@@ -80,3 +80,18 @@ def test_the_window_is_the_same_in_time_at_any_sample_rate():
                                                    max_gap=0.05)
         assert np.flatnonzero(primed)[0] == samples - 1
         assert np.allclose(accels[primed], 2.0, atol=1e-6)
+
+
+def test_live_filter_keeps_agreeing_with_the_batch_over_a_long_1khz_run():
+    """The live filter keeps running sums (rebased every window): over 20 s at 1 kHz
+    (90-sample windows) at epoch stamps, no rounding piles up."""
+    rng = np.random.default_rng(5)
+    stamps = 1.7e9 + np.cumsum(rng.uniform(0.0008, 0.0012, 20_000))
+    values = (np.sin(np.outer(stamps - stamps[0], [1.0, 2.0, 3.0, 0.5])) + 0.3
+              + rng.normal(0, 1e-4, (20_000, 4)))
+    batch = causal_derivatives(stamps, values, window=WINDOW, max_gap=0.05)
+    live = _live(stamps, values)
+    assert window_samples(stamps[:5], WINDOW) == 90
+    assert np.array_equal(batch[2], live[2]) and batch[2][-1]
+    assert np.allclose(batch[0], live[0], rtol=1e-9, atol=1e-9)
+    assert np.allclose(batch[1], live[1], rtol=1e-9, atol=1e-7)
