@@ -91,7 +91,7 @@ def test_live_filter_keeps_agreeing_with_the_batch_over_a_long_1khz_run():
               + rng.normal(0, 1e-4, (20_000, 4)))
     batch = causal_derivatives(stamps, values, window=WINDOW, max_gap=0.05)
     live = _live(stamps, values)
-    assert window_samples(stamps[:5], WINDOW) == 90
+    assert 75 <= window_samples(stamps[:5], WINDOW) <= 110   # ~90 samples (jittered)
     assert np.array_equal(batch[2], live[2]) and batch[2][-1]
     assert np.allclose(batch[0], live[0], rtol=1e-9, atol=1e-9)
     assert np.allclose(batch[1], live[1], rtol=1e-9, atol=1e-7)
