@@ -8,7 +8,7 @@ Started as ``python -m railload_ros.bench_relay <role> ... [--ros-args ...]``:
     subscribes ``strokes`` and the eight ``pressure/<line>`` (sensor-data QoS, as
     ingest_node does; a pressure only updates a slot) and republishes each strokes
     message on ``relay/stage_1``; relay 2 relays that to ``relay/stage_2``, relay 3 to
-    ``relay/out`` (reliable, keep last 100, as the suite's internal topics).
+    ``relay/out`` (reliable, keep last ``OUTPUT_DEPTH``, as the suite's internal topics).
 
 ``counter TOPIC TYPE OUT``
     The counting subscriber at the end of a chain: a raw (undeserialized) reliable

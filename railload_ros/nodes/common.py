@@ -16,7 +16,8 @@ node runs; every change is validated again with ``params_from_flat`` and refused
 the reason when invalid.  Setting a read-only (geometry) parameter is refused by rclpy.
 
 QoS.  Sensor inputs: ``qos_profile_sensor_data`` (best effort, volatile) with a deeper
-queue; outputs: reliable, volatile, keep last 100; ``lift_off``: reliable,
+queue (:data:`SENSOR_DEPTH`); outputs: reliable, volatile, keep last
+:data:`OUTPUT_DEPTH`; ``lift_off``: reliable,
 transient local, keep last 1.
 
 Stamps.  Outputs carry the very ``builtin_interfaces/Time`` object of the input sample
@@ -90,11 +91,15 @@ from railload_ros.core.params import (
 )
 
 # ----------------------------------------------------------------------------- QoS
-#: Keep-last depth of the sensor subscriptions: a burst of 100 Hz samples from nine
-#: topics must not overflow the best-effort reader's queue.
-SENSOR_DEPTH = 50
-#: Keep-last depth of the reliable outputs (1 s of samples at 100 Hz).
-OUTPUT_DEPTH = 100
+#: Keep-last depth of the sensor subscriptions: 0.5 s of samples at 1 kHz, so that a
+#: stall of the node's process (a busy two-core machine stalls one for tens of ms) or a
+#: burst of a replay catching up does not overflow the best-effort reader's queue.  The
+#: subscriptions allocate a payload only while it is queued (FASTDDS_PROFILE), so the
+#: depth costs memory only when it is used.
+SENSOR_DEPTH = 500
+#: Keep-last depth of the reliable outputs and internal topics: 1 s of samples at 1 kHz
+#: (a reader that lags by more than the writer's history loses the samples between).
+OUTPUT_DEPTH = 1000
 
 
 def sensor_qos(depth: int = SENSOR_DEPTH) -> QoSProfile:
@@ -503,7 +508,7 @@ def freeze_startup_objects() -> None:
 
     A full collection would otherwise scan them all, some 80 000 objects, ~30 ms on an idle
     core and several times that on a busy machine: at 1 kHz a stall longer than a
-    subscription's queue (50 samples on the sensor topics) loses input.  Afterwards a
+    subscription's queue (:data:`SENSOR_DEPTH` samples on the sensor topics) loses input.  Afterwards a
     collection scans only what was made since, which the nodes keep small.
     """
     import gc
