@@ -415,8 +415,14 @@ def run(args: argparse.Namespace) -> dict:
         "ingest_node samples published": int(float(
             latest["ingest_node"]["samples published"])),
         "dynamics_node samples": int(float(latest["dynamics_node"]["samples"])),
+        "wheel_load_node load/total received": int(float(
+            latest["wheel_load_node"]["load/total received"])),
+        "wheel_load_node load/static received": int(float(
+            latest["wheel_load_node"]["load/static received"])),
         "wheel_load_node samples": int(float(latest["wheel_load_node"]["samples"])),
     }
+    report["unpaired inputs dropped"] = int(float(
+        latest["wheel_load_node"]["unpaired inputs dropped"]))
     report["messages"] = counts
     report["lost"] = {name: strokes_out - value for name, value in counts.items()}
     stamps, lift_off = offline_chain(bag, params)
@@ -518,8 +524,9 @@ def format_report(report: dict) -> str:
              f"{report['load average at end']:.2f} at the end ({os.cpu_count()} cores)"]
     lines.append("messages (strokes samples), as the nodes count them:")
     for name, value in report["messages"].items():
-        lines.append(f"  {name:32s} {value:9d}   short of bag_replay's by "
+        lines.append(f"  {name:38s} {value:9d}   short of bag_replay's by "
                      f"{report['lost'][name]}")
+    lines.append(f"  wheel_load_node unpaired inputs dropped {report['unpaired inputs dropped']:7d}")
     came = report["through the suite"]
     lines.append(f"through the suite (wheel/a/load stamps): {came.get('seen', 0)} samples; "
                  f"{came.get('before the suite listened', 0)} sent before it listened "

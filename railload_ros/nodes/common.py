@@ -37,7 +37,12 @@ to depth x their size, for good.  ``run_node`` therefore gives Fast DDS, before
 publishers keep rmw_fastrtps' defaults (synchronous, preallocated with realloc;
 rmw_fastrtps publishes synchronously since ros2/rmw_fastrtps#571: an asynchronous
 publisher hands every message to a thread of its own, a context switch per message
-that costs a relay ~60 us of CPU per message on a 2-core machine).  And ``run_node``
+that costs a relay ~60 us of CPU per message on a 2-core machine) but send a heartbeat
+every 0.1 s instead of Fast DDS' 3 s: a reliable reader asks again for a sample lost
+on the way (a full shared-memory port while the reader's process stalled) when it
+hears one, and at 1 kHz that must happen well within the writer's history of
+:data:`OUTPUT_DEPTH` samples (a 10 min soak at 1 kHz had lost 512 samples in one piece
+between dynamics_node and wheel_load_node with the 3 s period).  And ``run_node``
 fixes glibc's mmap threshold at its initial 128 kB (:func:`return_large_blocks`): freed
 blocks above it go back to the system at once, where glibc would otherwise raise the
 threshold to the size of the first large block freed and keep later ones in its heaps
@@ -439,7 +444,10 @@ def params_file_problem(argv: Sequence[str]) -> str:
 FASTDDS_PROFILE = """\
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- railload_ros: subscriptions free each payload once taken; publishers as rmw_fastrtps
-     makes them by default.  Written by railload_ros.nodes.common.use_fastdds_profile. -->
+     makes them by default, but with a heartbeat every 0.1 s instead of 3 s (a reliable
+     reader asks for what it missed when it hears one: at 1 kHz the repair must come well
+     within the writer's history of 1 s).  Written by
+     railload_ros.nodes.common.use_fastdds_profile. -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
     <subscriber profile_name="railload subscriber" is_default_profile="true">
@@ -447,6 +455,9 @@ FASTDDS_PROFILE = """\
     </subscriber>
     <publisher profile_name="railload publisher" is_default_profile="true">
       <qos><publishMode><kind>SYNCHRONOUS</kind></publishMode></qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </publisher>
   </profiles>

@@ -16,7 +16,8 @@ Parameters:
 Status: ``/diagnostics`` at 1 Hz, ``railload: bag_replay``: messages and strokes
 published, passes over the bag done, how far behind the recorded timing the replay is
 now and was at worst (OK on time, WARN more than :data:`BEHIND_WARN` s behind: the
-replay cannot keep up with the bag's rate).
+replay cannot keep up with the bag's rate).  Behind its schedule (after a stall of its
+process) the replay catches up at most :data:`CATCH_UP` times faster than recorded.
 
 Every other recorded topic is published as the bytes recorded (the header stamps as
 recorded) with the recorded timing (receive times, divided by ``rate``) and the recorded
@@ -80,6 +81,12 @@ LINGER = 0.5
 SETTLE = 0.5
 #: Behind the recorded timing by more than this [s], the status is WARN.
 BEHIND_WARN = 0.1
+#: Behind the recorded timing, the replay catches up at most this many times faster than
+#: recorded (strokes messages no closer than their recorded spacing over this): after a
+#: stall of this process a whole backlog published at once arrives as a burst that no
+#: sensor makes, and on a busy two-core machine overflows the subscribers' transport
+#: (a 10 min soak at 1 kHz lost 28 samples after the replay had fallen 0.33 s behind).
+CATCH_UP = 2.0
 
 
 def is_sensor_topic(name: str) -> bool:
@@ -342,6 +349,7 @@ class BagReplayNode(Node):
         publishers = self.publishers_by_topic
         strokes = {name for name in publishers if name.lstrip("/").endswith("strokes")
                    and not is_truth_topic(name)}
+        last_strokes_due = last_strokes_wall = None
         for message in iter_raw(self.bag_path, list(publishers), start_ns=self.start_ns):
             if self._stop.is_set():
                 return
@@ -349,7 +357,9 @@ class BagReplayNode(Node):
                 origin_ns = message.timestamp_ns
                 origin_wall = time.monotonic()
             due = origin_wall + (message.timestamp_ns - origin_ns) * 1e-9 / self.rate
-            delay = due - time.monotonic()
+            is_strokes = message.topic in strokes
+            now = time.monotonic()
+            delay = due - now
             if delay > 0.0:
                 self.behind = 0.0
                 if self._stop.wait(delay):
@@ -358,9 +368,16 @@ class BagReplayNode(Node):
                 self.behind = -delay
                 if -delay > self.max_behind:
                     self.max_behind = -delay
+                if is_strokes and last_strokes_due is not None:
+                    # Catching up: no faster than CATCH_UP times the recorded pace.
+                    pause = (last_strokes_wall + (due - last_strokes_due) / CATCH_UP) - now
+                    if pause > 0.0 and self._stop.wait(pause):
+                        return
+            if is_strokes:
+                last_strokes_due, last_strokes_wall = due, time.monotonic()
             publishers[message.topic].publish(message.raw)
             self.published += 1
-            if message.topic in strokes:
+            if is_strokes:
                 self.strokes_published += 1
 
     def publish_diagnostics(self) -> None:

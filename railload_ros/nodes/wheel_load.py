@@ -51,6 +51,7 @@ from railload_ros.nodes.common import (
     ERROR,
     NAN3,
     OK,
+    OUTPUT_DEPTH,
     STALE,
     WARN,
     MachineParameters,
@@ -67,8 +68,10 @@ from railload_ros.nodes.wire import WrenchPacker, wrench_from_cdr
 
 #: Why the load is unknown when the loads arrive as NaN.
 UNKNOWN_INPUT = "invalid input or rate filter not primed"
-#: Largest number of unpaired stamps kept per topic.
-_MAX_UNPAIRED = 200
+#: Largest number of unpaired stamps kept per topic: twice the writers' history, since a
+#: reliable stream may run up to a whole history ahead of the other while the DDS repairs
+#: a loss on one of them.
+_MAX_UNPAIRED = 2 * OUTPUT_DEPTH
 
 
 def _take(store: dict, key: tuple[int, int]):
@@ -119,6 +122,8 @@ class WheelLoadNode(Node):
         # Waiting inputs by stamp: (sec, nanosec, force, torque) of wire.wrench_from_cdr.
         self._totals: dict[tuple[int, int], list[tuple]] = {}
         self._statics: dict[tuple[int, int], list[tuple]] = {}
+        self.received = {"load/total": 0, "load/static": 0}
+        self.unpaired_dropped = 0
         self._wheel_wrenches = [WrenchPacker(wheel_frame(wheel)) for wheel in WHEELS]
         self.meter = RateMeter()
         self.sample_count = 0
@@ -177,6 +182,7 @@ class WheelLoadNode(Node):
         msg = wrench_from_cdr(raw)
         if msg is None:
             return  # undecodable: dropped, as a typed subscription drops it
+        self.received["load/total"] += 1
         key = (msg[0], msg[1])
         static = _take(self._statics, key)
         if static is None:
@@ -188,6 +194,7 @@ class WheelLoadNode(Node):
         msg = wrench_from_cdr(raw)
         if msg is None:
             return
+        self.received["load/static"] += 1
         key = (msg[0], msg[1])
         total = _take(self._totals, key)
         if total is None:
@@ -195,15 +202,14 @@ class WheelLoadNode(Node):
         else:
             self._process(total, msg)
 
-    @staticmethod
-    def _keep(store: dict, key: tuple[int, int], msg: tuple) -> None:
+    def _keep(self, store: dict, key: tuple[int, int], msg: tuple) -> None:
         waiting = store.get(key)
         if waiting is None:
             store[key] = [msg]
         else:
             waiting.append(msg)
         while len(store) > _MAX_UNPAIRED:
-            del store[next(iter(store))]
+            self.unpaired_dropped += len(store.pop(next(iter(store))))
 
     # ------------------------------------------------------------------ one sample
     def _process(self, total: tuple, static: tuple) -> None:
@@ -346,6 +352,9 @@ class WheelLoadNode(Node):
             "reason": self.alarm_reason,
             "min Q [N]": (sample.wheels.min_q if known else "nan"),
             "samples": self.sample_count,
+            "load/total received": self.received["load/total"],
+            "load/static received": self.received["load/static"],
+            "unpaired inputs dropped": self.unpaired_dropped,
             "unknown samples": self.unknown_count,
             "pre-warnings": self.warning_count,
         }
