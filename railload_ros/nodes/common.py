@@ -216,6 +216,28 @@ def _shown(value: Any) -> str:
     return str(value)
 
 
+class Throttle:
+    """Lets an action through at most once per ``period`` seconds (wall time).
+
+    rclpy's ``throttle_duration_sec`` decides only after it has located the caller
+    (``inspect`` and ``os.path.realpath`` on every call): ~0.2 ms a suppressed message on
+    this machine, a fifth of a core at 1 kHz for a node that meets a run of bad input.
+    Deciding first keeps bad input as cheap as good input.
+    """
+
+    def __init__(self, period: float):
+        self.period = period
+        self._next = -math.inf
+
+    def ready(self, now: float | None = None) -> bool:
+        """Whether the action may happen now (and if so, the period starts again)."""
+        now = time.monotonic() if now is None else now
+        if now < self._next:
+            return False
+        self._next = now + self.period
+        return True
+
+
 class RateMeter:
     """Message rate over a sliding wall-clock window, and the age of the newest message."""
 

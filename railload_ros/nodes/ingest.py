@@ -66,6 +66,7 @@ from railload_ros.nodes.common import (
     STALE,
     MachineParameters,
     RateMeter,
+    Throttle,
     diagnostic_status,
     output_qos,
     run_node,
@@ -89,6 +90,8 @@ MAX_STROKES_BYTES = 16 * 1024
 MAX_PENDING = 2000
 #: Fewest seconds between two diagnostics published at once on a change of state.
 CHANGE_PERIOD = 0.1
+#: Of a run of invalid samples the first is logged, then one every this many seconds.
+WARN_PERIOD = 2.0
 
 
 def strokes_from_message(msg: JointState) -> tuple[tuple[float, ...] | None, str]:
@@ -264,6 +267,7 @@ class IngestNode(Node):
         self._published_state: tuple[bytes, str] = (OK, "")
         self._published_at = -math.inf
         self.strokes_meter = RateMeter()
+        self._warn_throttle = Throttle(WARN_PERIOD)
         self.pressure_meters = [RateMeter() for _ in PRESSURE_LINES]
 
         self.joint_publisher = self.create_publisher(JointState, "joint_states", output_qos())
@@ -430,10 +434,9 @@ class IngestNode(Node):
         else:
             self.invalid_count += 1
             text = f"invalid sample at t = {stamp_seconds(stamp):.3f} s: {reason}"
-            if not self.last_reason:  # the first of a run of invalid samples
+            first = not self.last_reason  # the first of a run of invalid samples
+            if self._warn_throttle.ready() or first:
                 self.get_logger().warn(text)
-            else:
-                self.get_logger().warn(text, throttle_duration_sec=2.0)
         self.last_reason = reason
         self.last_level = level
         self.last_stamp = stamp

@@ -196,3 +196,10 @@ def test_an_ended_in_process_test_leaves_no_dds_participant_behind(harness):
         assert _udp_sockets() > before      # the participant is there while it runs
         world.close()
         assert _udp_sockets() == before
+
+
+def test_throttle_lets_one_action_through_per_period():
+    from railload_ros.nodes.common import Throttle
+    throttle = Throttle(2.0)
+    passed = [t for t in np.arange(0.0, 10.0, 0.001) if throttle.ready(float(t))]
+    assert passed == pytest.approx([0.0, 2.0, 4.0, 6.0, 8.0], abs=2e-3)
