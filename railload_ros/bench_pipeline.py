@@ -13,10 +13,12 @@
     a replay that cannot keep up does not offer the rate).  The rates come from
     :data:`RATES`: upwards from 1 kHz in doubling steps while the trials pass (down
     while they fail), then by bisection between the highest pass and the lowest
-    failure (:class:`RateSearch`); a failing trial is run once more (the machine is
-    shared), the rate passes if either run does.  The note gives the CPU time per
-    sample of the node processes and of the relays at 1 kHz (less sensitive to the
-    load of the machine than the rates) and the CPU the rest of the machine used
+    failure (:class:`RateSearch`); a trial that fails narrowly (at most
+    :data:`MARGINAL_LOSS` of the samples lost, the replay on schedule) is run once more
+    (the machine is shared), the rate passes if either run does.  The note gives the
+    CPU time per sample of the node processes and of the relays at 1 kHz (less
+    sensitive to the load of the machine than the rates) and the CPU the rest of the
+    machine used
     meanwhile.
 ``baseline_relay_max_lossless_rate`` [Hz]
     The same search for three bare rclpy relays (``bench_relay relay 1|2|3``) with the
@@ -75,6 +77,8 @@ START_RATE = 1000
 CPU_RATE = 100
 #: How far behind its schedule the replay may end, as a fraction of the run.
 REPLAY_SLACK = 0.05
+#: A failing trial that lost at most this fraction of its samples is run once more.
+MARGINAL_LOSS = 0.01
 PACKAGE = "railload_ros"
 NODES = ("ingest_node", "dynamics_node", "wheel_load_node")
 
@@ -288,6 +292,13 @@ class Trial:
         return (not self.error and self.sent > 0 and self.lost == 0
                 and self.behind <= REPLAY_SLACK * max(self.span, 1.0))
 
+    @property
+    def marginal(self) -> bool:
+        """A failure a stall of the shared machine may explain (worth a second run): at
+        most :data:`MARGINAL_LOSS` of the samples lost and the replay on schedule."""
+        return (not self.error and self.sent > 0 and self.lost <= MARGINAL_LOSS * self.sent
+                and self.behind <= REPLAY_SLACK * max(self.span, 1.0))
+
     def summary(self) -> str:
         """One line for the log."""
         if self.error:
@@ -482,8 +493,8 @@ class Bench:
             result = run_trial(chain, self.bag(rate), rate, self.processes, self.work)
             self.trials.append(result)
             self.log(result.summary())
-            if result.lossless:
-                break
+            if result.lossless or not (result.marginal or result.error):
+                break   # a clear failure (much lost, the replay behind) is not run again
         return result
 
     def max_lossless_rates(self, chains: Sequence[Chain], rates: Sequence[float] = RATES,

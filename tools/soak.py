@@ -273,10 +273,14 @@ def through(out_stamps: list[tuple[int, int]], stamps) -> dict:
     missing = expected - len(set(seen))
     # Runs of missing samples: a few long ones are stalls, many short ones throughput.
     gaps = []
+    where = []          # (pass, first missing index, its time into the bag [s])
     for (pass_a, a), (pass_b, b) in zip(seen[:-1], seen[1:]):
         step = (pass_b - pass_a) * count + b - a
         if step > 1:
             gaps.append(step - 1)
+            after = (a + 1) % count
+            where.append((pass_a + (a + 1) // count, after,
+                          round(float(stamps[after] - stamps[0]), 3)))
     return {"seen": len(seen), "first index": first, "last index": last,
             "passes seen": last_pass - first_pass, "expected": expected,
             "missing": missing, "duplicates": len(seen) - len(set(seen)),
@@ -284,6 +288,7 @@ def through(out_stamps: list[tuple[int, int]], stamps) -> dict:
             "gaps of 1-9, 10-99, 100+ samples": [sum(1 for g in gaps if g < 10),
                                                   sum(1 for g in gaps if 10 <= g < 100),
                                                   sum(1 for g in gaps if g >= 100)],
+            "gaps at (pass, index, s into the bag)": where[:20],
             "pairs": seen}
 
 
@@ -537,6 +542,10 @@ def format_report(report: dict) -> str:
         lines.append(f"  the missing ones in {came['gaps']} gaps, the longest "
                      f"{came['longest gap']} samples; gaps of 1-9, 10-99, 100+ samples: "
                      f"{came['gaps of 1-9, 10-99, 100+ samples']}")
+    places = came.get("gaps at (pass, index, s into the bag)")
+    if places:
+        lines.append("  where (pass, sample, s into the bag): "
+                     + ", ".join(f"({p}, {i}, {t:g})" for p, i, t in places))
     behind = report["replay behind [s]"]
     lines.append(f"bag_replay behind the recorded timing: {behind['at the end']:.3f} s at "
                  f"the end, {behind['worst']:.3f} s at worst")
