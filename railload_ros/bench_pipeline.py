@@ -18,8 +18,7 @@
     (the machine is shared), the rate passes if either run does.  The note gives the
     CPU time per sample of the node processes and of the relays at 1 kHz (less
     sensitive to the load of the machine than the rates) and the CPU the rest of the
-    machine used
-    meanwhile.
+    machine used meanwhile.
 ``baseline_relay_max_lossless_rate`` [Hz]
     The same search for three bare rclpy relays (``bench_relay relay 1|2|3``) with the
     same executor (EventsExecutor through ``nodes.common.run_node``), the same QoS and
