@@ -22,13 +22,12 @@ pytestmark = [pytest.mark.ros, pytest.mark.slow]
 
 REPO = Path(__file__).resolve().parents[2]
 #: The rate of the CI version [Hz]: 200 Hz, not the soak's 1 kHz.  At 1 kHz the three
-#: nodes and bag_replay need about 1.2 of the 2 cores of the machine this runs on, which
-#: is shared with other developers' work: at a load average of 3.5-5 ingest_node gets
-#: less CPU than it needs, its best-effort sensor queue stays full and drops single
-#: samples (3-12 % lost, in many gaps of 1-9 samples), and at 500 Hz stalls of the
-#: process (up to 170 ms measured) overflow the 50-sample queue (~1 % lost, gaps of up
-#: to 26 samples).  At 200 Hz the queue holds 250 ms.  RAILLOAD_SOAK_RATE=1000 runs the
-#: full rate (on a machine of its own).
+#: nodes and bag_replay need 1.3 of the 2 cores of the machine this runs on; a stall of
+#: a node's process longer than Fast DDS' shared-memory port holds (512 messages, 57 ms
+#: at 1 kHz) loses samples, and the project's machine stalls processes for up to 0.2 s
+#: (600 s at 1 kHz lost 22-28 of ~601,000 samples there, in one gap a run;
+#: docs/what_happens_when.md).  At 200 Hz the port holds 0.28 s.
+#: RAILLOAD_SOAK_RATE=1000 runs the full rate (on a machine of its own).
 SOAK_RATE = float(os.environ.get("RAILLOAD_SOAK_RATE", "200"))
 DURATION = 20.0
 
