@@ -89,6 +89,15 @@ BEHIND_WARN = 0.1
 CATCH_UP = 2.0
 
 
+def catch_up_pause(now: float, due: float, last_due: float, last_wall: float,
+                   factor: float = CATCH_UP) -> float:
+    """How long to wait before a strokes message that is already late (``due`` < ``now``,
+    monotonic seconds), so that it follows the previous one (due ``last_due``, published
+    at ``last_wall``) no sooner than their recorded spacing over ``factor``; 0 if at once.
+    """
+    return max(0.0, last_wall + (due - last_due) / factor - now)
+
+
 def is_sensor_topic(name: str) -> bool:
     """``strokes`` and ``pressure/<line>`` (under any namespace prefix)."""
     key = name.lstrip("/")
@@ -369,8 +378,7 @@ class BagReplayNode(Node):
                 if -delay > self.max_behind:
                     self.max_behind = -delay
                 if is_strokes and last_strokes_due is not None:
-                    # Catching up: no faster than CATCH_UP times the recorded pace.
-                    pause = (last_strokes_wall + (due - last_strokes_due) / CATCH_UP) - now
+                    pause = catch_up_pause(now, due, last_strokes_due, last_strokes_wall)
                     if pause > 0.0 and self._stop.wait(pause):
                         return
             if is_strokes:

@@ -147,3 +147,30 @@ def test_loop_plays_the_bag_again_until_stopped(harness, short_bag):
     assert node.finished() and node.exit_code == 0
     got = [raw for _, raw in strokes]
     assert got[:2 * len(recorded)] == recorded + recorded
+
+
+def test_a_late_replay_catches_up_at_most_twice_as_fast_as_recorded():
+    """Behind its schedule, strokes messages follow each other no sooner than half their
+    recorded spacing: 0.5 s behind at 1 kHz, the replay is back on schedule after 1 s of
+    the recording (0.5 s of it sent at twice the pace) instead of sending the backlog at
+    once (a burst the subscribers' transport may not hold)."""
+    from railload_ros.nodes.replay import CATCH_UP, catch_up_pause
+    assert CATCH_UP == 2.0
+    period = 0.001
+    dues = 100.0 + period * np.arange(2000)     # the recorded schedule
+    now = dues[0] + 0.5                          # the replay starts 0.5 s late
+    last_due = last_wall = None
+    published = []
+    for due in dues:
+        if due < now and last_due is not None:
+            now += catch_up_pause(now, due, last_due, last_wall)
+        now = max(now, due)
+        published.append(now)
+        last_due, last_wall = due, now
+        now += 1e-5                              # the publish itself
+    gaps = np.diff(published)
+    assert gaps.min() >= period / CATCH_UP - 1e-12
+    behind = np.array(published) - dues
+    caught_up = int(np.argmax(behind <= 1e-4))
+    assert 0.95 < dues[caught_up] - dues[0] < 1.05
+    assert behind[caught_up:].max() < 1e-4
