@@ -154,9 +154,10 @@ def test_stamps_are_converted_as_bagio_converts_them():
 def test_qos_profiles():
     assert sensor_qos().reliability == ReliabilityPolicy.BEST_EFFORT
     assert sensor_qos().durability == DurabilityPolicy.VOLATILE
+    assert sensor_qos().depth == 500          # 0.5 s of samples at 1 kHz
     out = output_qos()
     assert (out.reliability, out.durability, out.depth) == (
-        ReliabilityPolicy.RELIABLE, DurabilityPolicy.VOLATILE, 100)
+        ReliabilityPolicy.RELIABLE, DurabilityPolicy.VOLATILE, 1000)   # 1 s at 1 kHz
     latched = latched_qos()
     assert (latched.reliability, latched.durability, latched.depth) == (
         ReliabilityPolicy.RELIABLE, DurabilityPolicy.TRANSIENT_LOCAL, 1)
