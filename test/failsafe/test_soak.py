@@ -22,11 +22,10 @@ pytestmark = [pytest.mark.ros, pytest.mark.slow]
 
 REPO = Path(__file__).resolve().parents[2]
 #: The rate of the CI version [Hz]: 200 Hz, not the soak's 1 kHz.  At 1 kHz the three
-#: nodes and bag_replay need 1.3 of the 2 cores of the machine this runs on; a stall of
-#: a node's process longer than Fast DDS' shared-memory port holds (512 messages, 57 ms
-#: at 1 kHz) loses samples, and the project's machine stalls processes for up to 0.2 s
-#: (600 s at 1 kHz lost 22-28 of ~601,000 samples there, in one gap a run;
-#: docs/what_happens_when.md).  At 200 Hz the port holds 0.28 s.
+#: nodes and bag_replay need 1.3 of the 2 cores of the machine this runs on, and a long
+#: stall of the machine (the project's: 120-200 ms now and then) loses samples: of four
+#: 600 s runs at 1 kHz one lost none, two lost 22 and 28 of ~601,000 in one gap each
+#: (docs/what_happens_when.md).  At 200 Hz every queue holds five times as long.
 #: RAILLOAD_SOAK_RATE=1000 runs the full rate (on a machine of its own).
 SOAK_RATE = float(os.environ.get("RAILLOAD_SOAK_RATE", "200"))
 DURATION = 20.0
