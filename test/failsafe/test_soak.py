@@ -23,9 +23,10 @@ pytestmark = [pytest.mark.ros, pytest.mark.slow]
 REPO = Path(__file__).resolve().parents[2]
 #: The rate of the CI version [Hz]: 200 Hz, not the soak's 1 kHz.  At 1 kHz the three
 #: nodes and bag_replay need 1.3 of the 2 cores of the machine this runs on, and a long
-#: stall of the machine (the project's: 120-200 ms now and then) loses samples: of four
-#: 600 s runs at 1 kHz one lost none, two lost 22 and 28 of ~601,000 in one gap each
-#: (docs/what_happens_when.md).  At 200 Hz every queue holds five times as long.
+#: stall of the machine (the project's: up to 200 ms now and then) can lose samples: of
+#: the last four 600 s runs at 1 kHz two lost none, two lost 22 and 28 of ~601,000 in
+#: one gap each (docs/what_happens_when.md).  At 200 Hz every queue holds five times as
+#: long.
 #: RAILLOAD_SOAK_RATE=1000 runs the full rate (on a machine of its own).
 SOAK_RATE = float(os.environ.get("RAILLOAD_SOAK_RATE", "200"))
 DURATION = 20.0
