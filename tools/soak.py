@@ -228,23 +228,15 @@ class Watcher:
 def offline_chain(bag: Path, params):
     """(stamps, lift_off) of the bag by the offline chain (Chain.batch causal on the
     offline join), from its first sample and from ``start`` on (see below)."""
-    import numpy as np
-
+    from railload_ros.analysis.recording import arrays_from_recording
     from railload_ros.bagio.reader import read_sensor_recording
     from railload_ros.core.chain import Chain
-    from railload_ros.core.join import join_nearest
-    from railload_ros.core.names import PRESSURE_LINES
 
-    recording = read_sensor_recording(bag)
-    stamps = recording.stroke_stamp
-    pressures = np.stack([join_nearest(stamps, recording.pressures[line].stamp,
-                                       recording.pressures[line].value,
-                                       params.max_pressure_age)
-                          for line in PRESSURE_LINES], axis=1)
+    stamps, strokes, pressures = arrays_from_recording(read_sensor_recording(bag), params)
     chain = Chain(params)
 
     def lift_off(start: int = 0):
-        return chain.batch(stamps[start:], recording.strokes[start:], pressures[start:],
+        return chain.batch(stamps[start:], strokes[start:], pressures[start:],
                            causal=True).lift_off
 
     return stamps, lift_off
