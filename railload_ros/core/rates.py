@@ -16,7 +16,8 @@ by more than ``rates.max_gap``; until n samples are in, the filter is not primed
 reports zeros (the alarm treats that as unknown).
 
 The batch form :func:`causal_derivatives` and the live :class:`CausalDerivatives` are
-the same arithmetic, so ``railload analyze --causal`` reproduces the nodes.
+the same fit (the live one through running sums) and agree to rounding (1e-11), so
+``railload analyze --causal`` reproduces the nodes.
 """
 
 from __future__ import annotations
