@@ -8,6 +8,11 @@ as soon as the ROS graph tells their type.  ``close()`` (called on SIGINT, SIGTE
 end of ``--duration``) closes the bag, which writes its metadata: the bag is readable
 and holds every message received up to the stop.
 
+Ready: once every output topic has a publisher and the latched ``lift_off`` state has
+arrived, it logs "recording: every output topic has a publisher, the latched state is
+in" (what a script waits for before it starts the input).  A latched state that Fast
+DDS did not deliver is fetched by subscribing again (``_await_latched_states``).
+
 ``/rosout`` is recorded by default: the nodes log every alarm event there (raised,
 cleared, why, the smallest wheel load), every pre-warning and the first of every run of
 invalid input samples with its reason, so a recording tells what happened and why.
@@ -64,6 +69,9 @@ KNOWN_TOPICS: dict[str, str] = {**INPUT_TOPICS, **OUTPUT_TOPICS, **TRUTH_TOPICS}
 
 #: Subscription queue depth: bursts of 100 Hz samples on twenty topics.
 RECORD_DEPTH = 1000
+#: Seconds a latched topic may have a publisher and no state before it is subscribed
+#: again (RecorderNode._await_latched_states).
+LATCHED_WAIT = 2.0
 
 
 def default_topics() -> list[str]:
@@ -116,7 +124,10 @@ class RecorderNode(Node):
         self.requested = list(topics) if topics else default_topics()
         self.counts: dict[str, int] = {}
         self._subscriptions_by_topic: dict[str, Any] = {}
-        self._announced = False
+        self.ready = False  #: see ``_on_timer``
+        #: latched topic -> monotonic time its publisher was seen without a state yet
+        self._latched: dict[str, float | None] = {}
+        self._types: dict[str, str] = {}
         self._closed = False
         try:
             self.writer = BagWriter(out, storage=storage)
@@ -140,6 +151,12 @@ class RecorderNode(Node):
         name = self.resolve_topic_name(topic)
         self.writer.add_topic(name, msgtype, kind)
         self.counts[name] = 0
+        if kind == "latched":
+            self._latched[topic] = None
+        self._create_subscription(topic, msgtype, qos, name)
+
+    def _create_subscription(self, topic: str, msgtype: str, qos: QoSProfile,
+                             name: str) -> None:
         write = self.writer.write_raw
         counts = self.counts
 
@@ -151,6 +168,37 @@ class RecorderNode(Node):
 
         self._subscriptions_by_topic[topic] = self.create_subscription(
             message_class(msgtype), topic, record, qos, raw=True)
+        self._types[topic] = msgtype
+
+    def _await_latched_states(self) -> None:
+        """Subscribe again to a latched topic whose state has not come.
+
+        Fast DDS now and then fails to deliver a transient-local writer's history to a
+        reader that matches it (eProsima/Fast-DDS#3822).  Starting the suite and this
+        recorder 40 times here, 6 times lift_off's state had not come 2 s after its
+        publisher appeared; in an earlier 30 starts it once did not come in 20 s, and
+        a recording then began with the first change instead of the True at start.
+        Live samples still flow to such a reader; a new reader got the history at once
+        all six times.  After :data:`LATCHED_WAIT` s with a publisher and
+        no state, the subscription is made anew.
+        """
+        now = time.monotonic()
+        for topic, seen in self._latched.items():
+            subscription = self._subscriptions_by_topic[topic]
+            name = self.resolve_topic_name(topic)
+            if self.counts[name] or not subscription.get_publisher_count():
+                self._latched[topic] = None
+                continue
+            if seen is None:
+                self._latched[topic] = now
+            elif now - seen >= LATCHED_WAIT:
+                self.get_logger().info(
+                    f"{name}: no latched state {now - seen:.1f} s after its publisher "
+                    "appeared (a history lost in discovery): subscribing again")
+                self.destroy_subscription(subscription)
+                self._create_subscription(topic, self._types[topic], _qos_of(topic)[0],
+                                          name)
+                self._latched[topic] = None
 
     def _discover(self) -> None:
         """Subscribe to requested topics of unknown type once the graph shows them."""
@@ -169,12 +217,22 @@ class RecorderNode(Node):
 
     def _on_timer(self) -> None:
         self._discover()
-        if not self._announced and len(self._subscriptions_by_topic) == len(self.requested):
+        self._await_latched_states()
+        if not self.ready and len(self._subscriptions_by_topic) == len(self.requested):
             outputs = [s for t, s in self._subscriptions_by_topic.items()
                        if t.lstrip("/") not in INPUT_TOPICS]
-            if all(s.get_publisher_count() > 0 for s in outputs):
-                self._announced = True
-                self.get_logger().info("recording: every output topic has a publisher")
+            # A subscription counts a publisher once *it* has matched the publisher; the
+            # publisher may match the subscription seconds later (discovery on a busy
+            # machine), and a latched topic then delivers only its newest state: a
+            # recording started then would miss lift_off's True at start.  The latched
+            # state having arrived is proof that its publisher has matched us.
+            if (all(s.get_publisher_count() > 0 for s in outputs)
+                    and all(self.counts[self.resolve_topic_name(topic)]
+                            for topic in self._latched)):
+                self.ready = True
+                self.get_logger().info("recording: every output topic has a publisher"
+                                       + (", the latched state is in" if self._latched
+                                          else ""))
 
     # ------------------------------------------------------------------ running
     def finished(self) -> bool:

@@ -84,3 +84,74 @@ def test_an_existing_output_is_refused_in_one_line(processes, tmp_path):
     assert process.returncode == 2
     lines = processes.log("record").strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("railload record: error:"), lines
+
+
+def test_ready_waits_for_the_latched_state_not_only_for_a_publisher(harness, tmp_path):
+    """A publisher seen is not a publisher that has matched the recorder: ready (the
+    line the suite tests wait for) only once lift_off's latched state has arrived."""
+    from geometry_msgs.msg import WrenchStamped
+    from std_msgs.msg import Bool
+
+    from railload_ros.bagio.messages import typestore
+    from railload_ros.nodes.common import latched_qos
+    from railload_ros.nodes.record import RecorderNode
+
+    out = tmp_path / "ready"
+    recorder = harness.add(RecorderNode(str(out), ["load/total", "lift_off"],
+                                        context=harness.context))
+    total = harness.publisher(WrenchStamped, "load/total")
+    # lift_off has a publisher, but it has not published its state yet.
+    lift_off = harness.driver.create_publisher(Bool, "lift_off", latched_qos())
+    assert harness.spin_until(
+        lambda: all(s.get_publisher_count() for s in recorder.subscriptions))
+    harness.spin_for(1.2)  # two of the recorder's readiness checks
+    assert not recorder.ready
+    assert total.get_subscription_count() == 1
+    lift_off.publish(Bool(data=True))
+    assert harness.spin_until(lambda: recorder.ready, timeout=5.0)
+    recorder.close()
+    store = typestore()
+    states = [store.deserialize_cdr(m.raw, "std_msgs/msg/Bool").data
+              for m in iter_raw(out, ["lift_off"])]
+    assert states == [True]
+
+
+def test_a_latched_state_lost_in_discovery_is_fetched_by_subscribing_again(
+        harness, tmp_path, monkeypatch):
+    """Fast DDS sometimes matches a reader without handing it the writer's history (the
+    reason of RecorderNode._await_latched_states).  Here a volatile first subscription
+    plays that reader: matched, live samples would come, the history does not."""
+    from rclpy.qos import DurabilityPolicy
+    from std_msgs.msg import Bool
+
+    from railload_ros.bagio.messages import typestore
+    from railload_ros.nodes import record
+    from railload_ros.nodes.common import latched_qos
+
+    lift_off = harness.driver.create_publisher(Bool, "lift_off", latched_qos())
+    lift_off.publish(Bool(data=True))  # before the recorder exists
+    original = record._qos_of
+    calls = []
+
+    def first_loses_the_history(topic):
+        qos, kind = original(topic)
+        calls.append(topic)
+        if len(calls) == 1:
+            qos.durability = DurabilityPolicy.VOLATILE
+        return qos, kind
+
+    monkeypatch.setattr(record, "_qos_of", first_loses_the_history)
+    out = tmp_path / "lost"
+    recorder = harness.add(record.RecorderNode(str(out), ["lift_off"],
+                                               context=harness.context))
+    first = recorder._subscriptions_by_topic["lift_off"]
+    assert harness.spin_until(lambda: first.get_publisher_count() == 1)
+    harness.spin_for(1.0)
+    assert not recorder.ready and recorder.counts["/lift_off"] == 0
+    assert harness.spin_until(lambda: recorder.ready, timeout=record.LATCHED_WAIT + 3.0)
+    assert recorder._subscriptions_by_topic["lift_off"] is not first
+    recorder.close()
+    store = typestore()
+    states = [store.deserialize_cdr(m.raw, "std_msgs/msg/Bool").data
+              for m in iter_raw(out, ["lift_off"])]
+    assert states == [True]
