@@ -486,13 +486,23 @@ FASTDDS_PROFILE = """\
 </dds>
 """
 
+#: The profile of a process that reads latched topics (``railload record``): none, the
+#: rmw_fastrtps defaults.  Under an XML profile (RMW_FASTRTPS_USE_QOS_FROM_XML=1), a
+#: reader of lift_off often did not get the writer's history when it matched: over
+#: 40-start runs of the suite and the recorder here, lift_off's state had not come 2 s
+#: after its publisher appeared in 14 of 160 starts with the recorder under a profile
+#: (FASTDDS_PROFILE, or it without the subscriber or the heartbeat part), in none of 119
+#: without (whatever the nodes used).  The recorder stores every message anyway, so
+#: the bounded memory of DYNAMIC readers buys it nothing.
+LATCHED_READER_PROFILE: str | None = None
+
 #: Environment variables by which a user chooses Fast DDS profiles (then left alone).
 _PROFILE_VARIABLES = ("FASTRTPS_DEFAULT_PROFILES_FILE", "FASTDDS_DEFAULT_PROFILES_FILE",
                       "RMW_FASTRTPS_USE_QOS_FROM_XML")
 
 
-def use_fastdds_profile(environ: dict | None = None) -> str:
-    """Point Fast DDS at :data:`FASTDDS_PROFILE` (call before ``rclpy.init``).
+def use_fastdds_profile(environ: dict | None = None, profile: str = FASTDDS_PROFILE) -> str:
+    """Point Fast DDS at ``profile`` (call before ``rclpy.init``).
 
     Nothing happens when another RMW is chosen or the environment names a Fast DDS
     profile already.  Returns the profile file used ('' if none).
@@ -503,13 +513,13 @@ def use_fastdds_profile(environ: dict | None = None) -> str:
         return ""
     if any(env.get(name) for name in _PROFILE_VARIABLES):
         return ""
-    digest = hashlib.sha1(FASTDDS_PROFILE.encode()).hexdigest()[:12]
+    digest = hashlib.sha1(profile.encode()).hexdigest()[:12]
     path = os.path.join(tempfile.gettempdir(), f"railload_fastdds_{os.getuid()}_{digest}.xml")
     try:
         if not os.path.isfile(path):
             scratch = f"{path}.{os.getpid()}"
             with open(scratch, "w") as handle:
-                handle.write(FASTDDS_PROFILE)
+                handle.write(profile)
             os.replace(scratch, path)
     except OSError:
         return ""  # no writable temp folder: rmw_fastrtps' defaults
@@ -550,8 +560,12 @@ def freeze_startup_objects() -> None:
     gc.freeze()
 
 
-def run_node(node_factory: Callable[..., Node], args: list[str] | None = None) -> int:
+def run_node(node_factory: Callable[..., Node], args: list[str] | None = None, *,
+             fastdds_profile: str | None = FASTDDS_PROFILE) -> int:
     """The body of a node's ``main``: init, construct, spin, clean up; the exit code.
+
+    ``fastdds_profile``: the Fast DDS XML profile of the process (None: rmw_fastrtps'
+    defaults, for a process that reads latched topics: :data:`LATCHED_READER_PROFILE`).
 
     The node may define ``finished()`` (True when it is done, e.g. a replay at the end
     of its bag) and ``exit_code`` (returned then).  SIGINT and SIGTERM end the spin
@@ -562,7 +576,8 @@ def run_node(node_factory: Callable[..., Node], args: list[str] | None = None) -
     if problem:
         print(f"[FATAL] {problem}", file=sys.stderr)
         return EXIT_STARTUP
-    use_fastdds_profile()
+    if fastdds_profile is not None:
+        use_fastdds_profile(profile=fastdds_profile)
     return_large_blocks()
     try:
         rclpy.init(args=args)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import argparse
 import math
 
 import numpy as np
@@ -162,6 +163,45 @@ def test_qos_profiles():
     assert (latched.reliability, latched.durability, latched.depth) == (
         ReliabilityPolicy.RELIABLE, DurabilityPolicy.TRANSIENT_LOCAL, 1)
 
+
+
+def _memory_policies(xml: str) -> dict[str, str]:
+    """{'subscriber' | 'publisher': historyMemoryPolicy} of a profile's default profiles."""
+    import xml.etree.ElementTree as ElementTree
+    namespace = "{http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles}"
+    profiles = ElementTree.fromstring(xml).find(f"{namespace}profiles")
+    return {element.tag.removeprefix(namespace):
+            element.find(f"{namespace}historyMemoryPolicy").text
+            for element in profiles if element.get("is_default_profile") == "true"}
+
+
+def test_the_nodes_run_under_the_profile_and_the_recorder_under_rmw_defaults(
+        tmp_path, monkeypatch):
+    """Nodes: FASTDDS_PROFILE (DYNAMIC readers: bounded memory under oversized
+    messages; a 0.1 s heartbeat).  railload record: no profile, with which its reader
+    of lift_off gets the latched state at matching (common.LATCHED_READER_PROFILE)."""
+    from railload_ros.cli import record as record_cli
+    from railload_ros.nodes import common
+
+    assert _memory_policies(common.FASTDDS_PROFILE) == {
+        "subscriber": "DYNAMIC", "publisher": "PREALLOCATED_WITH_REALLOC"}
+    monkeypatch.setattr("tempfile.tempdir", str(tmp_path))
+    environ: dict = {}
+    path = common.use_fastdds_profile(environ)
+    assert environ["FASTRTPS_DEFAULT_PROFILES_FILE"] == path
+    assert environ["RMW_FASTRTPS_USE_QOS_FROM_XML"] == "1"
+    assert open(path).read() == common.FASTDDS_PROFILE
+    assert common.use_fastdds_profile(environ) == ""   # the environment's choice stays
+    other: dict = {}
+    assert open(common.use_fastdds_profile(other, profile="<dds/>")).read() == "<dds/>"
+
+    chosen = {}
+    monkeypatch.setattr(common, "run_node",
+                        lambda factory, args=None, **kw: chosen.update(kw) or 0)
+    args = argparse.Namespace(out=str(tmp_path / "bag"), topics=None, storage="mcap",
+                              duration=None, namespace=None)
+    assert record_cli.run(args) == 0
+    assert chosen["fastdds_profile"] is common.LATCHED_READER_PROFILE is None
 
 def _udp_sockets() -> int:
     """UDP sockets this process holds (a Fast DDS participant opens several)."""

@@ -104,6 +104,7 @@ class Recorded:
 
     stroke_stamp: np.ndarray
     stroke_recv: np.ndarray
+    load_recv: np.ndarray      # receive times of wheel/a/load, one per sample
     joints: object
     wrenches: dict[str, object]
     lift_off: list[tuple[float, bool]]
@@ -123,14 +124,15 @@ def read_outputs(out: Path, prefix: str) -> Recorded:
                      *[f"wheel/{w}/load" for w in WHEELS],
                      *[f"wheel/{w}/static_load" for w in WHEELS]]
     wrenches = {topic: decode_wrenches(payloads(topic)[0]) for topic in wrench_topics}
+    load_recv = payloads("wheel/a/load")[1]
     raw, recv = payloads("lift_off")
     store = typestore()
     lift_off = [(float(t), bool(store.deserialize_cdr(r, "std_msgs/msg/Bool").data))
                 for r, t in zip(raw, recv)]
     diagnostics = [store.deserialize_cdr(m.raw, "diagnostic_msgs/msg/DiagnosticArray")
                    for m in iter_raw(out, ["/diagnostics"])]
-    return Recorded(inputs.stroke_stamp, inputs.stroke_recv, joints, wrenches, lift_off,
-                    diagnostics)
+    return Recorded(inputs.stroke_stamp, inputs.stroke_recv, load_recv, joints, wrenches,
+                    lift_off, diagnostics)
 
 
 def batch_of(bag: Path, params: MachineParams) -> BatchResult:
@@ -224,16 +226,23 @@ def check_run(bag: Path, out: Path, params: MachineParams, namespace: str | None
         assert np.isnan(live.wrenches[f"wheel/{w}/load"].force[~known]).all()
 
     # lift_off: latched True at the start, then the batch's changes within two samples.
+    # The sample a change belongs to is counted in wheel_load_node's own output stream
+    # (it publishes the sample's wheel loads, then the change), so a stall of the busy
+    # test machine upstream does not move it; the end-to-end delay has a bound of its
+    # own (the latency figures are benchmarks: make bench).
     assert live.lift_off[0][1] is True
-    last_input = live.stroke_recv[-1]
+    last_output = live.load_recv[-1]
+    # The watchdog raises the alarm input_timeout (1 s) after the last sample.
     changes = [(t, value) for t, value in live.lift_off[1:]
-               if t <= last_input + 0.05 or not value]
+               if t <= last_output + 0.5 or not value]
     batch_changes = [(i, bool(batch.lift_off[i])) for i in range(1, count)
                      if batch.lift_off[i] != batch.lift_off[i - 1]]
     assert [value for _, value in changes] == [value for _, value in batch_changes]
     for (t, value), (i, _) in zip(changes, batch_changes):
-        index = int(np.searchsorted(live.stroke_recv, t, side="right")) - 1
+        index = int(np.searchsorted(live.load_recv, t, side="right")) - 1
         assert abs(index - i) <= 2, f"lift_off -> {value} at sample {index}, batch {i}"
+        delay = t - live.stroke_recv[i]
+        assert delay < 1.0, f"lift_off -> {value} {delay:.3f} s after sample {i}"
     # After the end of the input the watchdog raises the alarm (load unknown).
     assert live.lift_off[-1][1] is True
 
