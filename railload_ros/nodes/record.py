@@ -175,14 +175,15 @@ class RecorderNode(Node):
 
         Fast DDS now and then matches a reader without handing it a transient-local
         writer's history (cf. eProsima/Fast-DDS#3822).  Starting the suite and this
-        recorder here, with the recorder under an XML profile, lift_off's state had not
-        come 2 s after its publisher appeared in 14 of 160 starts (once not in 20 s,
-        and the recording then began with the first change, not the True at start).
-        ``railload record`` therefore runs with rmw_fastrtps' defaults
-        (common.LATCHED_READER_PROFILE; 0 of 119 starts).  Should it still happen, live
-        samples flow to such a reader, and a new reader had the history within 1 s each
-        time (13 of the 14 timed): after :data:`LATCHED_WAIT` s with a publisher and no state, the
-        subscription is made anew.
+        recorder here (tools/latched_state_starts.sh) with the recorder under an XML
+        profile, lift_off's state had not come 2 s after its publisher appeared in 14
+        of 160 starts (once not in 20 s; the recording then began with the first
+        change, not the True at start).  ``railload record`` therefore runs with
+        rmw_fastrtps' defaults (common.LATCHED_READER_PROFILE; 0 of 119 starts).
+        Should it still happen, live samples flow to such a reader, and a new reader
+        had the history within 1 s each time (13 of the 14 timed): after
+        :data:`LATCHED_WAIT` s with a publisher and no state, the subscription is made
+        anew.
         """
         now = time.monotonic()
         for topic, seen in self._latched.items():
