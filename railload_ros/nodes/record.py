@@ -224,11 +224,10 @@ class RecorderNode(Node):
         if not self.ready and len(self._subscriptions_by_topic) == len(self.requested):
             outputs = [s for t, s in self._subscriptions_by_topic.items()
                        if t.lstrip("/") not in INPUT_TOPICS]
-            # A subscription counts a publisher once *it* has matched the publisher; the
-            # publisher may match the subscription seconds later (discovery on a busy
-            # machine), and a latched topic then delivers only its newest state: a
-            # recording started then would miss lift_off's True at start.  The latched
-            # state having arrived is proof that its publisher has matched us.
+            # A publisher counted is not a state received: Fast DDS may match without
+            # handing over the latched history (_await_latched_states), and a recording
+            # whose input started then would lack lift_off's True at start.  So ready
+            # waits for the state itself.
             if (all(s.get_publisher_count() > 0 for s in outputs)
                     and all(self.counts[self.resolve_topic_name(topic)]
                             for topic in self._latched)):
