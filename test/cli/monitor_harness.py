@@ -170,6 +170,7 @@ class Outputs:
 
     stroke_stamp: np.ndarray
     stroke_recv: np.ndarray
+    load_recv: np.ndarray      # receive times of wheel/a/load, one per sample
     joints: object
     wrenches: dict[str, object]
     lift_off: list[tuple[float, bool]]
@@ -199,4 +200,5 @@ def read_outputs(out: Path, prefix: str, wrench_topics: list[str]) -> Outputs:
                 for r, t in zip(raw_alarm, recv_alarm)]
     diagnostics = [store.deserialize_cdr(m.raw, "diagnostic_msgs/msg/DiagnosticArray")
                    for m in iter_raw(out, ["/diagnostics"])]
-    return Outputs(strokes.stamp, recv, joints, wrenches, lift_off, diagnostics)
+    load_recv = payloads("wheel/a/load")[1]
+    return Outputs(strokes.stamp, recv, load_recv, joints, wrenches, lift_off, diagnostics)

@@ -56,8 +56,10 @@ WRENCH_TOPICS = ["load/total", "load/static", "digging_force",
                  *[f"wheel/{w}/static_load" for w in "abcd"]]
 RECORDED = ["strokes", "joint_states", *WRENCH_TOPICS, "lift_off", "/diagnostics"]
 #: Longest time from a sample to its alarm change on lift_off, through the chain and to
-#: the recorder, on a loaded machine [s].
-LATENCY = 0.2
+#: the recorder, on a loaded machine [s]: the watchdog of monitor_params (a stall of the
+#: monitor's process beyond it would make the load unknown anyway).  The latency itself
+#: is a benchmark figure (make bench); the sample of a change is checked to two samples.
+LATENCY = 1.0
 BAD_BAGS = ("missing", "truncated", "corrupt", "not_a_bag", "missing_topics", "unknown_type")
 RED = "\x1b[1;37;41m"
 
@@ -274,13 +276,17 @@ def check_outputs(bag: Path, out: Path, machine, batch, namespace: str) -> None:
     raise_at, _ = first_alarm(batch)
     assert alarm_at.get(raise_at) is True
 
-    # lift_off: latched True at the start, then the batch's changes, each delivered
-    # soon after the strokes message of its sample.
+    # lift_off: latched True at the start, then the batch's changes within two samples,
+    # counted in the monitor's own output stream (it publishes a sample's wheel loads,
+    # then the change: a stall of the monitor's process does not move it), each soon
+    # after the strokes message of its sample.
     assert live.lift_off and live.lift_off[0][1] is True
-    last_input = live.stroke_recv[-1]
-    changes = [(t, value) for t, value in live.lift_off[1:] if t <= last_input + 0.05]
+    # The watchdog (1 s here) raises the alarm after the last sample.
+    changes = [(t, value) for t, value in live.lift_off[1:] if t <= live.load_recv[-1] + 0.5]
     assert [value for _, value in changes] == [value for _, value in expected], changes
     for (t, value), (i, _) in zip(changes, expected):
+        index = int(np.searchsorted(live.load_recv, t, side="right")) - 1
+        assert abs(index - i) <= 2, f"lift_off -> {value} at sample {index}, batch {i}"
         delay = t - live.stroke_recv[i]
         assert -0.02 < delay < LATENCY, f"lift_off -> {value} {delay:.3f} s after sample {i}"
 
