@@ -14,6 +14,8 @@ Fixtures:
         inherited from this process).
     console_scripts: the executable names declared in setup.py.
     stale_install_files: files of install_space that are missing or differ from the sources.
+    params_file_with: a factory, ``params_file_with(ingest__input_timeout=1.0)``: the
+        bundled parameter file with those values changed, written to a temporary file.
 
 Markers: ``ros`` (needs rclpy) and ``slow`` (deselect with ``-m "not slow"``).
 
@@ -209,3 +211,29 @@ def console_scripts(repo_root: Path) -> list[str]:
 def stale_install_files(repo_root: Path, install_space: Path) -> list[str]:
     """Files of install_space that are missing or differ from their sources (empty: fresh)."""
     return installed_files_out_of_date(install_space, repo_root)
+
+
+@pytest.fixture(scope='session')
+def params_file_with(tmp_path_factory: pytest.TempPathFactory):
+    """``make(**changes) -> Path``: the bundled parameter file (ROS 2 format) with
+    ``changes`` applied, ``__`` separating the levels (``ingest__input_timeout=1.0`` is
+    ``ingest.input_timeout``, as failsafe_rig.flat_with spells them)."""
+    import yaml
+
+    from railload_ros.core.params import default_params_path
+
+    def make(**changes) -> Path:
+        document = yaml.safe_load(default_params_path().read_text())
+        for key, value in changes.items():
+            *branches, leaf = key.split('__')
+            node = document['/**']['ros__parameters']
+            for branch in branches:
+                node = node[branch]
+            if leaf not in node:
+                raise KeyError(f'no parameter {key.replace("__", ".")}')
+            node[leaf] = value
+        path = tmp_path_factory.mktemp('params') / 'excavator_17t.yaml'
+        path.write_text(yaml.safe_dump(document))
+        return path
+
+    return make

@@ -73,22 +73,14 @@ def _e2e():
 
 # ----------------------------------------------------------------------------- fixtures
 @pytest.fixture(scope="module")
-def monitor_params(tmp_path_factory) -> Path:
+def monitor_params(params_file_with) -> Path:
     """The bundled parameter file with a watchdog of 1 s instead of 0.2 s.
 
     As in test_suite_e2e: on a loaded two-core machine a process can stall for more than
     0.2 s, the watchdog then (rightly) makes the load unknown, and the live alarm parts
     from the batch.  The watchdog itself is tested in test/nodes/test_wheel_load_node.py.
     """
-    import yaml
-
-    from railload_ros.core.params import default_params_path
-
-    document = yaml.safe_load(default_params_path().read_text())
-    document["/**"]["ros__parameters"]["ingest"]["input_timeout"] = 1.0
-    path = tmp_path_factory.mktemp("params") / "excavator_17t_monitor.yaml"
-    path.write_text(yaml.safe_dump(document))
-    return path
+    return params_file_with(ingest__input_timeout=1.0)
 
 
 @pytest.fixture(scope="module")

@@ -32,37 +32,21 @@ SOAK_RATE = float(os.environ.get("RAILLOAD_SOAK_RATE", "200"))
 DURATION = 20.0
 
 
-def stall_tolerant_params(folder: Path) -> Path:
-    """The bundled parameter file with the two wall-time limits of ingest at 1 s.
-
-    The watchdog (ingest.input_timeout, 0.2 s) rightly makes the load unknown when the
-    input stops for longer; on this shared two-core machine bag_replay itself was once
-    held up 0.33 s, and the alarm rose and cleared where the offline chain (which sees
-    only stamps) does not (CI: 5 transitions against 3).  The watchdog and the join's
-    wait have tests of their own (test_silence, test_stamps).  The pressure join picks
-    the same readings with 1 s: the synthesized bag stamps each pressure with the stamp
-    of its strokes sample.
-    """
-    import yaml
-
-    from railload_ros.core.params import default_params_path
-
-    document = yaml.safe_load(default_params_path().read_text())
-    ingest = document["/**"]["ros__parameters"]["ingest"]
-    ingest["input_timeout"] = 1.0
-    ingest["max_pressure_age"] = 1.0
-    path = folder / "excavator_17t_soak.yaml"
-    path.write_text(yaml.safe_dump(document))
-    return path
-
-
-def test_soak_20_s(install_space, install_env, tmp_path):
+def test_soak_20_s(install_space, install_env, tmp_path, params_file_with):
+    # Ingest's two wall-time limits at 1 s: the watchdog (ingest.input_timeout, 0.2 s)
+    # rightly makes the load unknown when the input stops for longer; on this shared
+    # two-core machine bag_replay itself was once held up 0.33 s, and the alarm rose and
+    # cleared where the offline chain (which sees only stamps) does not (CI: 5
+    # transitions against 3).  The watchdog and the join's wait have tests of their own
+    # (test_silence, test_stamps).  The pressure join picks the same readings with 1 s:
+    # the synthesized bag stamps each pressure with the stamp of its strokes sample.
+    params = params_file_with(ingest__input_timeout=1.0, ingest__max_pressure_age=1.0)
     out = tmp_path / "soak.json"
     done = subprocess.run(
         [sys.executable, str(REPO / "tools" / "soak.py"), "--duration", str(DURATION),
          "--rate", str(SOAK_RATE), "--cycles", "1", "--warmup", "3", "--install",
          str(install_space), "--work", str(tmp_path / "work"), "--json", str(out),
-         "--params", str(stall_tolerant_params(tmp_path))],
+         "--params", str(params)],
         env=install_env, capture_output=True, text=True, timeout=300)
     print(done.stdout)
     assert done.returncode in (0, 1), done.stderr[-3000:]

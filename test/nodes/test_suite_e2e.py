@@ -49,22 +49,14 @@ def required_bag(name: str) -> Path:
 
 # ----------------------------------------------------------------------------- running
 @pytest.fixture(scope="module")
-def suite_params(tmp_path_factory) -> Path:
+def suite_params(params_file_with) -> Path:
     """The bundled parameter file with a watchdog of 1 s instead of 0.2 s.
 
     On a loaded two-core test machine a process can stall for more than 0.2 s; the
     watchdog would then (rightly) make the load unknown, and the live alarm would part
     from the batch.  The watchdog itself is tested in-process (test_wheel_load_node).
     """
-    import yaml
-
-    from railload_ros.core.params import default_params_path
-
-    document = yaml.safe_load(default_params_path().read_text())
-    document["/**"]["ros__parameters"]["ingest"]["input_timeout"] = 1.0
-    path = tmp_path_factory.mktemp("params") / "excavator_17t_e2e.yaml"
-    path.write_text(yaml.safe_dump(document))
-    return path
+    return params_file_with(ingest__input_timeout=1.0)
 
 
 @pytest.fixture(scope="module")
