@@ -17,6 +17,8 @@
 # d to the right and z up (about n = d x z).
 /**:
   ros__parameters:
+    machine_id: "excavator_17t"  # [-] chosen: names this machine in every diagnostic status
+                                #     (hardware_id); one id per machine of a fleet
     support:
       wheelbase: 4.610          # L [m], paper Table 1: distance between the two rail axles
       gauge: 1.435              # H [m], paper Table 1: standard gauge, contact-point spacing
@@ -123,6 +125,17 @@
                                 #     wheel load (a quarter of the machine's weight)
       split: "rigid"            # "rigid" (three-point after lift-off) or "paper" (eq. 13-14
                                 #     clipped): which wheel-load model feeds the alarm
+      heartbeat_rate: 10.0      # [Hz] chosen: lift_off and motion_permit go out with every
+                                #     sample and at least this often; QoS deadline 2 periods
+      liveliness_lease: 0.3     # [s] chosen: QoS liveliness lease (<= 0.5 s, the time a
+                                #     relay may keep a dead suite's last "safe")
+      trend_window: 0.5         # [s] chosen: least-squares window of the lift-off margin's
+                                #     trend (longer: steadier, later forecast)
+      forecast_horizon: 1.0     # [s] chosen: a lift-off predicted within this raises the
+                                #     forecast WARN (the crew's reaction time and more)
+    diagnostics:
+      period: 1.0               # [s] chosen: /diagnostics of every node (diagnostic_updater's
+                                #     default period)
     ingest:
       max_pressure_age: 0.05    # [s] chosen: a strokes sample joins pressures stamped no
                                 #     further from it than this

@@ -15,6 +15,7 @@ states for a whole recording at once.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from enum import IntEnum
 
 import numpy as np
 
@@ -24,6 +25,38 @@ REASON_OK = "all wheels loaded"
 REASON_UNKNOWN = "load unknown"
 REASON_TIPPING = "centre of pressure outside the support rectangle"
 REASON_RECOVERING = "recovering: waiting for the clear delay"
+
+
+class Reason(IntEnum):
+    """Why the alarm is in its state, as a number (the ``reason`` of ``alarm/state``).
+
+    Ordered by severity: every code above :attr:`RECOVERING` raises the alarm at once.
+    """
+
+    CLEAR = 0        #: every wheel above the limit, alarm clear
+    RECOVERING = 1   #: above the limit again, waiting for ``alarm.clear_delay``
+    LIFT_OFF = 2     #: a wheel at or below ``alarm.min_wheel_load``
+    TIPPING = 3      #: centre of pressure outside the support rectangle
+    UNKNOWN = 4      #: invalid input or a filter not primed
+    NO_INPUT = 5     #: no input for ``ingest.input_timeout`` (the watchdog)
+
+
+def reason_code(limits: AlarmLimits, known: bool, q, tipping: bool, raised: bool) -> Reason:
+    """The :class:`Reason` of one live sample.
+
+    Args:
+        known: the sample's load is known (valid, primed, finite).
+        q: its four wheel loads [N] (ignored while unknown).
+        tipping: centre of pressure outside the rectangle.
+        raised: the alarm after the sample.
+    """
+    if not known:
+        return Reason.UNKNOWN
+    if tipping:
+        return Reason.TIPPING
+    if any(not value > limits.min_wheel_load for value in q):
+        return Reason.LIFT_OFF
+    return Reason.RECOVERING if raised else Reason.CLEAR
 
 
 @dataclass(frozen=True)

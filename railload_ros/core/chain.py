@@ -403,15 +403,16 @@ class LiveChain:
 def alarm_reason_of(limits, reason: str, known: bool, wheels: WheelResult | None,
                     raised: bool) -> str:
     """Why the alarm is in its state, for /diagnostics and the terminal view."""
-    if reason:
-        return f"{alarm_rule.REASON_UNKNOWN}: {reason}"
-    if not known:
-        return f"{alarm_rule.REASON_UNKNOWN}: rate filter not primed"
-    if wheels.tipping:
+    code = alarm_rule.reason_code(limits, known and not reason,
+                                  wheels.q if wheels is not None else (),
+                                  wheels is not None and bool(wheels.tipping), raised)
+    if code is alarm_rule.Reason.UNKNOWN:
+        return f"{alarm_rule.REASON_UNKNOWN}: {reason or 'rate filter not primed'}"
+    if code is alarm_rule.Reason.TIPPING:
         return alarm_rule.REASON_TIPPING
-    low = [name for name, q in zip("ABCD", wheels.q) if not q > limits.min_wheel_load]
-    if low:
+    if code is alarm_rule.Reason.LIFT_OFF:
+        low = [name for name, q in zip("ABCD", wheels.q) if not q > limits.min_wheel_load]
         return "lift-off: wheel " + ", ".join(low) + " at or below the limit"
-    if raised:
+    if code is alarm_rule.Reason.RECOVERING:
         return alarm_rule.REASON_RECOVERING
     return alarm_rule.REASON_OK

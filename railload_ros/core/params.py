@@ -159,6 +159,20 @@ SCHEMA: tuple[ParamSpec, ...] = tuple([
               "older than this", read_only=False, positive=True),
     ParamSpec("ingest.input_timeout", "float", "s", "no valid strokes for this long makes the "
               "load state unknown", read_only=False, positive=True),
+    ParamSpec("alarm.heartbeat_rate", "float", "Hz", "lift_off and motion_permit are sent "
+              "with every sample and at least this often; their QoS deadline is two periods",
+              low=4.0, high=1000.0),
+    ParamSpec("alarm.liveliness_lease", "float", "s", "QoS liveliness lease of lift_off and "
+              "motion_permit (automatic liveliness)", low=0.01, high=0.5),
+    ParamSpec("alarm.trend_window", "float", "s", "window of the fit of the lift-off margin's "
+              "trend", read_only=False, low=0.02, high=5.0),
+    ParamSpec("alarm.forecast_horizon", "float", "s", "time to lift-off predicted within this "
+              "raises the forecast WARN; beyond it none is reported", read_only=False,
+              low=0.0, high=10.0),
+    ParamSpec("diagnostics.period", "float", "s", "period of every node's /diagnostics",
+              low=0.05, high=60.0),
+    ParamSpec("machine_id", "str", "-", "the machine's identity: the hardware_id of every "
+              "diagnostic status"),
 ])
 
 SPECS: dict[str, ParamSpec] = {spec.name: spec for spec in SCHEMA}
@@ -264,6 +278,12 @@ class MachineParams:
     split: str
     max_pressure_age: float
     input_timeout: float
+    heartbeat_rate: float
+    liveliness_lease: float
+    trend_window: float
+    forecast_horizon: float
+    diagnostics_period: float
+    machine_id: str
     flat: Mapping[str, Any]
 
     @property
@@ -283,6 +303,11 @@ class MachineParams:
     def nominal_wheel_load(self) -> float:
         """A quarter of the machine's weight [N]: the scale of a wheel load."""
         return self.total_mass * G / 4.0
+
+    @property
+    def deadline(self) -> float:
+        """QoS deadline of lift_off and motion_permit: two heartbeat periods [s]."""
+        return 2.0 / self.heartbeat_rate
 
     @property
     def payload_capacity(self) -> float:
@@ -437,6 +462,12 @@ def params_from_flat(flat: Mapping[str, Any]) -> MachineParams:
     if v["alarm.split"] not in ("rigid", "paper"):
         raise ParameterError(f"parameter 'alarm.split' = {v['alarm.split']!r}: must be "
                              "'rigid' or 'paper'")
+    if not v["machine_id"].strip():
+        raise ParameterError("parameter 'machine_id' = '': must name the machine")
+    if v["alarm.liveliness_lease"] < 1.0 / v["alarm.heartbeat_rate"]:
+        raise ParameterError(f"parameter 'alarm.liveliness_lease' = "
+                             f"{v['alarm.liveliness_lease']!r}: must be at least one period "
+                             f"of alarm.heartbeat_rate = {v['alarm.heartbeat_rate']!r}")
     if v["bucket_linkage.assembly"] not in (-1, 1):
         raise ParameterError("parameter 'bucket_linkage.assembly' = "
                              f"{v['bucket_linkage.assembly']!r}: must be +1 or -1")
@@ -468,6 +499,9 @@ def params_from_flat(flat: Mapping[str, Any]) -> MachineParams:
         clear_delay=v["alarm.clear_delay"], warn_fraction=v["alarm.warn_fraction"],
         split=v["alarm.split"],
         max_pressure_age=v["ingest.max_pressure_age"], input_timeout=v["ingest.input_timeout"],
+        heartbeat_rate=v["alarm.heartbeat_rate"], liveliness_lease=v["alarm.liveliness_lease"],
+        trend_window=v["alarm.trend_window"], forecast_horizon=v["alarm.forecast_horizon"],
+        diagnostics_period=v["diagnostics.period"], machine_id=v["machine_id"],
         flat=dict(v),
     )
     _check_pins(params)
