@@ -7,7 +7,7 @@ Published (reliable), one of each per joint_states message, with its header stam
     about O, with the inertial terms (paper eq. 4-8);
     ``load/static``: the same without the inertial terms (F_Is, M_Is);
     ``digging_force``: W at the cutting edge in track_center axes (torque zero).
-    ``/diagnostics``: the node's status at 1 Hz, and at once when the loads turn unknown
+    ``/diagnostics``: the node's status every ``diagnostics.period``, and at once when the loads turn unknown
     or known again (at most ten times a second).
 
 Rates and accelerations come from the causal quadratic fit over ``rates.causal_window`` seconds
@@ -127,7 +127,7 @@ class DynamicsNode(Node):
         # cost more than the load model.
         self.create_subscription(JointState, "joint_states", self._on_joint_states, qos,
                                  raw=True)
-        self.create_timer(1.0, self.publish_diagnostics)
+        self.create_timer(self.params.diagnostics_period, self.publish_diagnostics)
         self.get_logger().info("dynamics_node ready: joint_states -> load/total, "
                                "load/static, digging_force")
 
@@ -214,7 +214,7 @@ class DynamicsNode(Node):
         array.header.stamp = (self.last_stamp if self.last_stamp is not None
                               else self.get_clock().now().to_msg())
         array.status = [diagnostic_status(f"{status_prefix(self)}: dynamics_node", level,
-                                          message, self.get_fully_qualified_name(), values)]
+                                          message, self.params.machine_id, values)]
         self._published_unknown = bool(self.last_reason)
         self._published_at = now
         self.diagnostics_publisher.publish(array)

@@ -11,7 +11,7 @@ Published (reliable):
     header of the strokes message.  Exactly one per strokes message: an invalid sample
     (bad message shape, stale or implausible pressure, stroke out of range) gives NaN
     and its reason is logged and shown in ``/diagnostics``.
-    ``/diagnostics``: the node's status at 1 Hz, and at once when the input turns bad,
+    ``/diagnostics``: the node's status every ``diagnostics.period``, and at once when the input turns bad,
     good again or silent (at most ten times a second).
 
 Fail-safe input handling:
@@ -283,7 +283,7 @@ class IngestNode(Node):
                 raw=True)  # read with struct (nodes.wire): 8 messages a sample
         self._wait_timer = None
         self._start_wait_timer()
-        self.create_timer(1.0, self.publish_diagnostics)
+        self.create_timer(self.params.diagnostics_period, self.publish_diagnostics)
         self.get_logger().info("ingest_node ready: strokes + pressure/* -> joint_states")
 
     # ------------------------------------------------------------------ parameters
@@ -488,7 +488,7 @@ class IngestNode(Node):
         array.header.stamp = (self.last_stamp if self.last_stamp is not None
                               else self.get_clock().now().to_msg())
         array.status = [diagnostic_status(f"{status_prefix(self)}: ingest_node", level,
-                                          message, self.get_fully_qualified_name(),
+                                          message, self.params.machine_id,
                                           values)]
         self.diagnostics_publisher.publish(array)
         self._published_state = (self.last_level, self.last_reason)

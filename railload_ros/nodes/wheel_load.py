@@ -7,22 +7,20 @@ Published, per pair, with its stamp:
     force the wheel exerts on its rail (fx, fy, -Q) from the total load;
     ``wheel/<x>/static_load``: the same from the static load.
     NaN while the load is unknown.
-``lift_off`` (std_msgs/Bool, reliable, transient local): True at start, then on every
-change of the fail-safe alarm (core.alarm): raised while a wheel is at or below
-``alarm.min_wheel_load``, while tipping, and while the load is unknown (invalid input,
-filters not primed, or no input for ``ingest.input_timeout``: the watchdog); cleared
-after ``alarm.clear_delay`` s above the limit + ``alarm.hysteresis``.
-``/diagnostics`` (diagnostic_msgs/DiagnosticArray) at 1 Hz and at once on every alarm
-change and every pre-warning (a wheel falling below ``alarm.warn_fraction`` of the
-nominal wheel load, before it reaches the alarm limit): one status per wheel
-(``railload: wheel A`` ...; Q, Y, Y/Q, dQ/Q, margin; OK, WARN below
-``alarm.warn_fraction`` of the nominal wheel load, ERROR at or below the limit or
-tipping, STALE while unknown) and one for this node (input age, message rate, alarm
-state and reason).  Its header stamp is the stamp of the latest sample.
-
-Events: every change of the alarm (raised, cleared, with the reason and the smallest
-wheel load) and every pre-warning is logged through the ROS logger, so it lands on
-``/rosout``, which ``railload record`` records by default.
+``lift_off`` (std_msgs/Bool; reliable, transient local, QoS deadline and liveliness:
+nodes.heartbeat): True at start, then with every sample and, while none comes, at
+``alarm.heartbeat_rate``: the fail-safe alarm of core.alarm (raised at or below
+``alarm.min_wheel_load``, tipping, or load unknown: invalid input, filters not primed,
+no input for ``ingest.input_timeout``).
+``alarm/state`` (sensor_msgs/JointState as a named vector, nodes.alarm_state): per
+sample, the numbers behind the alarm, with the time-to-lift-off forecast (core.risk).
+``/diagnostics`` every ``diagnostics.period`` and at once on every alarm change, forecast
+and pre-warning (a wheel below ``alarm.warn_fraction`` of the nominal wheel load): a
+status per wheel (Q, Y, Y/Q, dQ/Q, margin, utilisation; OK, WARN low, ERROR at the limit
+or tipping, STALE unknown) and one for this node (input age, rate, alarm and reason,
+time to lift-off; WARN while a lift-off is forecast), hardware_id ``machine_id``,
+stamped with the latest sample's stamp.  Every alarm change, forecast and pre-warning
+is logged (``/rosout``, which ``railload record`` records).
 
 Pairing: load/total and load/static of one sample carry the same stamp; two samples
 with the same stamp (a duplicated stamp) are paired in order of arrival.
@@ -38,14 +36,16 @@ from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import WrenchStamped
 from rclpy.node import Node
-from std_msgs.msg import Bool
 
 from railload_ros.core import alarm as alarm_rule
-from railload_ros.core.alarm import AlarmLimits, AlarmState
+from railload_ros.core.alarm import AlarmLimits, AlarmState, Reason
 from railload_ros.core.chain import WheelModel, WheelResult, alarm_reason_of
 from railload_ros.core.names import WHEELS, wheel_frame
 from railload_ros.core.params import MachineParams
+from railload_ros.core.risk import UNKNOWN as FORECAST_UNKNOWN
+from railload_ros.core.risk import Forecast, LiftOffForecast, utilisation
 from railload_ros.core.xp import SCALAR
+from railload_ros.nodes.alarm_state import AlarmStatePublisher, state_values
 from railload_ros.nodes.common import (
     DIAGNOSTICS_TOPIC,
     ERROR,
@@ -57,13 +57,14 @@ from railload_ros.nodes.common import (
     MachineParameters,
     RateMeter,
     all_finite,
+    NAN4,
     diagnostic_status,
-    latched_qos,
     output_qos,
     run_node,
     stamp_seconds,
     status_prefix,
 )
+from railload_ros.nodes.heartbeat import HeartbeatPublisher
 from railload_ros.nodes.wire import WrenchPacker, wrench_from_cdr
 
 #: Why the load is unknown when the loads arrive as NaN.
@@ -94,6 +95,7 @@ class Sample:
     wheels: WheelResult | None  #: the wheel model's result (None while unknown)
     reason: str            #: why the alarm is in its state
     lift_off: bool = True  #: the alarm after this sample
+    forecast: Forecast = FORECAST_UNKNOWN  #: the time-to-lift-off forecast after it
 
 
 def wheel_level(params: MachineParams, q: float, tipping: bool) -> tuple[bytes, str]:
@@ -118,6 +120,7 @@ class WheelLoadNode(Node):
             self.destroy_node()
             raise
         self.alarm = AlarmState(AlarmLimits.from_params(self.params))
+        self.forecast = LiftOffForecast(self.params)
         self._configure(self.params)
         # Waiting inputs by stamp: (sec, nanosec, force, torque) of wire.wrench_from_cdr.
         self._totals: dict[tuple[int, int], list[tuple]] = {}
@@ -135,6 +138,8 @@ class WheelLoadNode(Node):
         #: Wheels (A..D) in pre-warning: below ``warn_load`` (left above + hysteresis).
         self.low_wheels = (False,) * 4
         self.warning_count = 0
+        self.forecast_warning = False
+        self.forecast_count = 0
         #: Called with each processed :class:`Sample` (for an in-process monitor).
         self.sample_listeners: list[Callable[[Sample], None]] = []
 
@@ -144,17 +149,19 @@ class WheelLoadNode(Node):
         self.static_publishers = [
             self.create_publisher(WrenchStamped, f"wheel/{wheel}/static_load", qos)
             for wheel in WHEELS]
-        self.lift_off_publisher = self.create_publisher(Bool, "lift_off", latched_qos())
+        self.lift_off = HeartbeatPublisher(self, "lift_off", self.params, True)
+        self.lift_off_publisher = self.lift_off.publisher
+        self.published_alarm = True
+        self.state_publisher = AlarmStatePublisher(self)
         self.diagnostics_publisher = self.create_publisher(DiagnosticArray, DIAGNOSTICS_TOPIC,
                                                            output_qos(10))
         # Taken raw and published as bytes (nodes.wire): rclpy's message conversion of
         # two inputs and eight outputs cost more than the wheel model.
         self.create_subscription(WrenchStamped, "load/total", self._on_total, qos, raw=True)
         self.create_subscription(WrenchStamped, "load/static", self._on_static, qos, raw=True)
-        self._publish_alarm()
         self.watchdog = None
         self._start_watchdog()
-        self.create_timer(1.0, self.publish_diagnostics)
+        self.create_timer(self.params.diagnostics_period, self.publish_diagnostics)
         self.get_logger().info("wheel_load_node ready: load/total + load/static -> "
                                "wheel/*/load, lift_off (raised until the load is known)")
 
@@ -169,6 +176,7 @@ class WheelLoadNode(Node):
         self.alarm.limits = self.model.limits
         #: Pre-warning: a wheel below this [N] (enter), above it + hysteresis (leave).
         self.warn_load = params.warn_fraction * params.nominal_wheel_load
+        self.forecast.configure(params)
         if getattr(self, "watchdog", None) is not None:
             self._start_watchdog()
 
@@ -235,7 +243,9 @@ class WheelLoadNode(Node):
                                  wheels, raised)
         self.alarm_reason = reason
         self.stale = False
-        self.latest = Sample(stamp, known, wheels, reason, raised)
+        q = wheels.q if known else NAN4
+        forecast = self.forecast.update(stamp_seconds(stamp), q)
+        self.latest = Sample(stamp, known, wheels, reason, raised, forecast)
 
         for k, packer in enumerate(self._wheel_wrenches):
             if known:
@@ -245,12 +255,16 @@ class WheelLoadNode(Node):
             else:
                 self.load_publishers[k].publish(packer.pack(sec, nanosec, NAN3))
                 self.static_publishers[k].publish(packer.pack(sec, nanosec, NAN3))
+        code = alarm_rule.reason_code(self.alarm.limits, known, q, tipping, raised)
+        self.state_publisher.publish(stamp, state_values(
+            self.params, code, q, wheels.margin if known else math.nan, forecast, raised))
         warned = self._update_warning(wheels if known else None, stamp)
-        if raised != was_raised or raised != self.published_alarm:
+        warned = self._update_forecast(forecast, raised, stamp) or warned
+        changed = raised != was_raised or raised != self.published_alarm
+        if changed:
             self._log_alarm(raised, stamp_seconds(stamp), reason, wheels if known else None)
-            self._publish_alarm()
-            self.publish_diagnostics()
-        elif warned:
+        self._publish_alarm()
+        if changed or warned:
             self.publish_diagnostics()
         for listener in self.sample_listeners:
             listener(self.latest)
@@ -282,6 +296,20 @@ class WheelLoadNode(Node):
             f"({self.warn_load / 1e3:.2f} kN; alarm at {p.min_wheel_load / 1e3:.2f} kN)")
         return True
 
+    def _update_forecast(self, forecast: Forecast, raised: bool, stamp) -> bool:
+        """Log a lift-off forecast within the horizon while the alarm is clear; True when
+        one begins (the diagnostics then go out at once)."""
+        warning = forecast.warn and not raised
+        began = warning and not self.forecast_warning
+        self.forecast_warning = warning
+        if began:
+            self.forecast_count += 1
+            self.get_logger().warn(
+                f"lift-off forecast at t = {stamp_seconds(stamp):.3f} s: a wheel reaches "
+                f"the limit in {forecast.time_to_lift_off:.2f} s if its trend holds "
+                f"(alarm.forecast_horizon {self.params.forecast_horizon:g} s)")
+        return began
+
     def _log_alarm(self, raised: bool, stamp: float, reason: str,
                    wheels: WheelResult | None) -> None:
         shown = _min_q_text(wheels)
@@ -294,7 +322,7 @@ class WheelLoadNode(Node):
 
     def _publish_alarm(self) -> None:
         self.published_alarm = self.alarm.raised
-        self.lift_off_publisher.publish(Bool(data=self.alarm.raised))
+        self.lift_off.publish(self.alarm.raised)
 
     # ------------------------------------------------------------------ watchdog
     def _on_watchdog(self) -> None:
@@ -303,7 +331,14 @@ class WheelLoadNode(Node):
             return
         self.stale = True
         self.alarm.reset()
+        self.forecast.reset()
+        self.forecast_warning = False
         self.alarm_reason = f"{alarm_rule.REASON_UNKNOWN}: no input for {age:.2f} s"
+        if self.latest is not None:
+            # The reason in the numbers too, at the stamp of the last sample (which the
+            # stamp does not advance past: a consumer sees the input has stopped).
+            self.state_publisher.publish(self.latest.stamp, state_values(
+                self.params, Reason.NO_INPUT, NAN4, math.nan, FORECAST_UNKNOWN, True))
         if self.published_alarm is not True:
             self.get_logger().warn(f"LIFT-OFF ALARM raised: {self.alarm_reason} "
                                    "(min Q = unknown)")
@@ -317,10 +352,11 @@ class WheelLoadNode(Node):
         """The statuses of the four wheels and of this node, as published."""
         p = self.params
         prefix = status_prefix(self)
-        hardware = self.get_fully_qualified_name()
+        hardware = p.machine_id
         sample = self.latest
         known = sample is not None and sample.known and not self.stale
         statuses = []
+        shares = utilisation(p, sample.wheels.q) if known else NAN4
         for k, wheel in enumerate(WHEELS):
             name = f"{prefix}: wheel {wheel.upper()}"
             if known:
@@ -328,7 +364,7 @@ class WheelLoadNode(Node):
                 level, message = wheel_level(p, w.q[k], w.tipping)
                 values = {"Q [N]": w.q[k], "Y [N]": w.y[k], "Y/Q": w.y_over_q[k],
                           "dQ/Q": w.unloading[k], "static Q [N]": w.static_q[k],
-                          "stability margin [m]": w.margin,
+                          "stability margin [m]": w.margin, "utilisation": shares[k],
                           "Nadal limit Y/Q": self.model.nadal}
             else:
                 level, message = STALE, "load unknown"
@@ -339,18 +375,24 @@ class WheelLoadNode(Node):
         if not known:
             level = STALE
         elif not self.alarm.raised:
-            level = OK
+            level = WARN if self.forecast_warning else OK
         elif self.alarm_reason == alarm_rule.REASON_RECOVERING:
             level = WARN
         else:
             level = ERROR
         state = "LIFT-OFF ALARM" if self.alarm.raised else "clear"
+        forecast = sample.forecast if known else FORECAST_UNKNOWN
+        if self.forecast_warning and not self.alarm.raised:
+            state = f"lift-off forecast in {forecast.time_to_lift_off:.2f} s"
         values = {
             "input age [s]": age if math.isfinite(age) else "inf",
             "message rate [Hz]": self.meter.rate(),
             "alarm": self.alarm.raised,
             "reason": self.alarm_reason,
             "min Q [N]": (sample.wheels.min_q if known else "nan"),
+            "time to lift-off [s]": forecast.time_to_lift_off,
+            "utilisation": max(utilisation(p, sample.wheels.q)) if known else "nan",
+            "forecast warnings": self.forecast_count,
             "samples": self.sample_count,
             "load/total received": self.received["load/total"],
             "load/static received": self.received["load/static"],

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import time
 
 import numpy as np
 import pytest
@@ -46,11 +47,19 @@ class Rig:
             p.get_subscription_count() > 0 for p in self.node.load_publishers))
         self.t = 100.0
 
-    def lift_off_listener(self):
-        """A late-joining latched subscriber: the list of lift_off values it gets."""
+    def lift_off_listener(self, every: list | None = None):
+        """A late-joining latched subscriber: the list of the lift_off values it gets, each
+        change once (the node repeats the value with every sample and at the heartbeat
+        rate); ``every`` gets (monotonic time, value) of every message."""
         values = []
-        self.harness.driver.create_subscription(Bool, "lift_off",
-                                                lambda m: values.append(m.data), latched_qos())
+
+        def on_lift_off(msg):
+            if every is not None:
+                every.append((time.monotonic(), msg.data))
+            if not values or values[-1] != msg.data:
+                values.append(msg.data)
+
+        self.harness.driver.create_subscription(Bool, "lift_off", on_lift_off, latched_qos())
         return values
 
     def send(self, force, moment, static=None, *, dt=DT, static_first=False):
