@@ -1,0 +1,170 @@
+"""permit_node: the reference consumer of ``lift_off``; publishes ``motion_permit``.
+
+Subscribed: ``lift_off`` (std_msgs/Bool) with the QoS its publisher offers
+(nodes.heartbeat: reliable, transient local, deadline, liveliness) and the DDS events
+"requested deadline missed", "liveliness changed" and "matched"; ``alarm/state``
+(sensor_msgs/JointState, reliable) for the stamp of the latest sample.
+Published: ``motion_permit`` (std_msgs/Bool, the same heartbeat QoS): True only while
+core.permit's rule holds (a fresh ``lift_off`` = False from wheel_load_node, alive,
+within the deadline, with an advancing stamp), False from the start and on every
+fault; sent on every change, on every lift_off sample and at ``alarm.heartbeat_rate``.
+The rule is evaluated on every event and every tenth of the deadline (20 ms at 10 Hz).
+``/diagnostics`` every ``diagnostics.period`` and at once on every change of the
+permit: ``railload: permit_node`` (OK permitted, WARN not permitted, STALE while no
+lift_off arrives within the deadline; the reason, lift_off's publishers and their
+liveliness, the missed deadlines), hardware_id ``machine_id``.
+
+A relay board or PLC bridge mirrors it: subscribe ``motion_permit`` with the same QoS,
+energise the permit relay only while the latest value is True and younger than the
+deadline, and de-energise on a missed deadline or lost liveliness (docs/permit.md).
+"""
+
+from __future__ import annotations
+
+import time
+
+from diagnostic_msgs.msg import DiagnosticArray
+from rclpy.event_handler import SubscriptionEventCallbacks
+from rclpy.node import Node
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Bool
+
+from railload_ros.core.params import MachineParams
+from railload_ros.core.permit import SOURCE_NODE, Permit
+from railload_ros.nodes.alarm_state import STATE_TOPIC
+from railload_ros.nodes.common import (
+    DIAGNOSTICS_TOPIC,
+    OK,
+    STALE,
+    WARN,
+    MachineParameters,
+    diagnostic_status,
+    output_qos,
+    run_node,
+    stamp_seconds,
+    status_prefix,
+)
+from railload_ros.nodes.heartbeat import HeartbeatPublisher, heartbeat_qos
+
+
+def qualified_name(namespace: str, name: str) -> str:
+    """``/excavator_7/wheel_load_node`` (``/wheel_load_node`` in the root namespace)."""
+    return f"{namespace.rstrip('/')}/{name}"
+
+
+class PermitNode(Node):
+    """motion_permit from lift_off; see the module docstring."""
+
+    def __init__(self, node_name: str = "permit_node", **kwargs):
+        super().__init__(node_name, **kwargs)
+        try:
+            self.machine = MachineParameters(self)
+        except Exception:
+            self.destroy_node()
+            raise
+        p = self.params
+        self.rule = Permit(qualified_name(self.get_namespace(), SOURCE_NODE), p.deadline,
+                           p.input_timeout)
+        self.reason = "starting"
+        self.deadlines_missed = 0
+        self.liveliness_lost = 0
+        self.changes = 0
+        self.permit = HeartbeatPublisher(self, "motion_permit", p, False)
+        events = SubscriptionEventCallbacks(deadline=self._on_deadline,
+                                            liveliness=self._on_liveliness,
+                                            matched=lambda _: self._refresh_publishers())
+        self.lift_off_subscription = self.create_subscription(
+            Bool, "lift_off", self._on_lift_off, heartbeat_qos(p), event_callbacks=events)
+        self.create_subscription(JointState, STATE_TOPIC, self._on_state, output_qos(10))
+        self.diagnostics_publisher = self.create_publisher(DiagnosticArray, DIAGNOSTICS_TOPIC,
+                                                           output_qos(10))
+        self.create_timer(p.deadline / 10.0, self._evaluate)
+        self.create_timer(1.0 / p.heartbeat_rate, self._refresh_publishers)
+        self.create_timer(p.diagnostics_period, self.publish_diagnostics)
+        self.get_logger().info(f"permit_node ready: lift_off of {self.rule.source} -> "
+                               "motion_permit (false until a fresh lift_off = false)")
+
+    @property
+    def params(self) -> MachineParams:
+        """The current machine parameters."""
+        return self.machine.params
+
+    # ------------------------------------------------------------------ events
+    def _on_lift_off(self, msg: Bool) -> None:
+        self.rule.on_lift_off(msg.data, time.monotonic())
+        self._evaluate(resend=True)
+
+    def _on_state(self, msg: JointState) -> None:
+        self.rule.on_state(stamp_seconds(msg.header.stamp), time.monotonic())
+
+    def _on_deadline(self, status) -> None:
+        self.deadlines_missed += 1
+        self.rule.on_deadline_missed(time.monotonic())
+        self._evaluate()
+
+    def _on_liveliness(self, status) -> None:
+        if status.alive_count_change < 0 and status.alive_count == 0:
+            self.liveliness_lost += 1
+        self.rule.on_liveliness(status.alive_count)
+        self._evaluate()
+
+    def _refresh_publishers(self) -> None:
+        infos = self.get_publishers_info_by_topic(self.lift_off_subscription.topic_name)
+        self.rule.on_publishers(sorted(qualified_name(info.node_namespace, info.node_name)
+                                       for info in infos))
+        self._evaluate()
+
+    # ------------------------------------------------------------------ the permit
+    def _evaluate(self, resend: bool = False) -> None:
+        """Decide; publish on a change (and with every lift_off sample: ``resend``)."""
+        permitted, reason = self.rule.decide(time.monotonic())
+        self.reason = reason
+        if permitted != self.permit.value:
+            self.changes += 1
+            if permitted:  # one severity per call site (rclpy's logger insists)
+                self.get_logger().info(f"motion permit GIVEN: {reason}")
+            else:
+                self.get_logger().warn(f"motion permit WITHDRAWN: {reason}")
+            self.permit.publish(permitted)
+            self.publish_diagnostics()
+        elif resend:
+            self.permit.publish(permitted)
+
+    # ------------------------------------------------------------------ diagnostics
+    def publish_diagnostics(self) -> None:
+        """The node's status (module docstring)."""
+        seen = self.rule.seen
+        age = time.monotonic() - seen.lift_off_at
+        if age > self.rule.deadline:
+            level = STALE
+        else:
+            level = OK if self.permit.value else WARN
+        state = "permitted" if self.permit.value else "NOT PERMITTED"
+        values = {
+            "motion_permit": self.permit.value,
+            "reason": self.reason,
+            "lift_off": "none yet" if seen.lift_off is None else seen.lift_off,
+            "lift_off age [s]": age if age < 1e9 else "inf",
+            "lift_off publishers": ", ".join(seen.publishers) or "-",
+            "live publishers": seen.alive,
+            "deadlines missed": self.deadlines_missed,
+            "liveliness lost": self.liveliness_lost,
+            "permit changes": self.changes,
+            "deadline [s]": self.rule.deadline,
+        }
+        array = DiagnosticArray()
+        array.header.stamp = self.get_clock().now().to_msg()
+        array.status = [diagnostic_status(f"{status_prefix(self)}: permit_node", level,
+                                          f"{state}: {self.reason}", self.params.machine_id,
+                                          values)]
+        self.diagnostics_publisher.publish(array)
+
+
+def main(args: list[str] | None = None) -> int:
+    """Entry point of ``ros2 run railload_ros permit_node``."""
+    return run_node(PermitNode, args)
+
+
+if __name__ == "__main__":
+    import sys
+    sys.exit(main())
