@@ -1,7 +1,7 @@
 """Launch the railload_ros suite for one machine.
 
-Starts ingest_node, dynamics_node and wheel_load_node with one parameter file, all in
-the machine's namespace; optionally bag_replay (a recorded cycle as the sensor input)
+Starts ingest_node, dynamics_node, wheel_load_node and permit_node with one parameter
+file, all in the machine's namespace; optionally bag_replay (a recorded cycle as the sensor input)
 and robot_state_publisher (TF of the machine from its URDF and ``joint_states``).
 
     ros2 launch railload_ros railload.launch.py
@@ -62,7 +62,7 @@ def generate_launch_description() -> LaunchDescription:
     suite = [
         Node(package=PACKAGE, executable=executable, namespace=namespace,
              parameters=[params_file], output='screen')
-        for executable in ('ingest_node', 'dynamics_node', 'wheel_load_node')
+        for executable in ('ingest_node', 'dynamics_node', 'wheel_load_node', 'permit_node')
     ]
 
     replay = Node(

@@ -81,12 +81,13 @@ def test_the_parameter_table_is_generated_from_the_yaml():
 
 @pytest.fixture(scope="module")
 def suite_nodes():
-    """The four nodes, in-process in a private context (bag_replay not started)."""
+    """The five nodes, in-process in a private context (bag_replay not started)."""
     rclpy = pytest.importorskip("rclpy")
     from rclpy.context import Context
 
     from railload_ros.nodes.dynamics import DynamicsNode
     from railload_ros.nodes.ingest import IngestNode
+    from railload_ros.nodes.permit import PermitNode
     from railload_ros.nodes.replay import BagReplayNode
     from railload_ros.nodes.wheel_load import WheelLoadNode
 
@@ -95,7 +96,7 @@ def suite_nodes():
     nodes = []
     try:
         nodes = [IngestNode(context=context), DynamicsNode(context=context),
-                 WheelLoadNode(context=context),
+                 WheelLoadNode(context=context), PermitNode(context=context),
                  BagReplayNode(context=context, autostart=False, parameter_overrides=[
                      rclpy.parameter.Parameter("bag_path", value=str(REPO / "bags" /
                                                                      "paper_cycle")),

@@ -10,8 +10,10 @@ by another library (rosbags' read speed, rclpy's message handling):
     pipeline_max_lossless_rate  three node processes fed by bag_replay
     baseline_relay_max_lossless_rate   three bare rclpy relays, same messages
     pipeline_p50/p99_latency_1khz, cpu_per_node_100hz
+    permit_drop_after_kill_ms_p50/p99   SIGKILL of a node -> motion_permit False
 
-The node figures come from :mod:`railload_ros.bench_pipeline`.
+The node figures come from :mod:`railload_ros.bench_pipeline`, the permit's from
+:mod:`railload_ros.bench_permit`.
 """
 
 from __future__ import annotations
@@ -35,7 +37,8 @@ EXAMPLES = """examples:
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Options of ``railload bench``."""
-    parser.add_argument("--only", choices=("core", "analyze", "pipeline"), default=None,
+    parser.add_argument("--only", choices=("core", "analyze", "pipeline", "permit"),
+                        default=None,
                         help="measure one group of figures")
     parser.add_argument("--samples", type=int, default=1_000_000,
                         help="samples of the batch throughput run (default 1,000,000)")
@@ -109,6 +112,10 @@ def run(args: argparse.Namespace) -> int:
             print(f"# pipeline figures not measured: {error}", file=sys.stderr)
             return 1
         for name, value, unit, note in bench_pipeline.figures(params):
+            _line(name, value, unit, note)
+    if args.only in (None, "permit"):
+        from railload_ros import bench_permit
+        for name, value, unit, note in bench_permit.figures(params):
             _line(name, value, unit, note)
     return 0
 

@@ -196,8 +196,11 @@ def read_outputs(out: Path, prefix: str, wrench_topics: list[str]) -> Outputs:
     wrenches = {topic: decode_wrenches(payloads(topic)[0]) for topic in wrench_topics}
     store = typestore()
     raw_alarm, recv_alarm = payloads("lift_off")
-    lift_off = [(float(t), bool(store.deserialize_cdr(r, "std_msgs/msg/Bool").data))
-                for r, t in zip(raw_alarm, recv_alarm)]
+    values = [(float(t), bool(store.deserialize_cdr(r, "std_msgs/msg/Bool").data))
+              for r, t in zip(raw_alarm, recv_alarm)]
+    # Each change once: lift_off repeats its value with every sample and at the
+    # heartbeat rate (nodes.heartbeat).
+    lift_off = [item for k, item in enumerate(values) if k == 0 or item[1] != values[k - 1][1]]
     diagnostics = [store.deserialize_cdr(m.raw, "diagnostic_msgs/msg/DiagnosticArray")
                    for m in iter_raw(out, ["/diagnostics"])]
     load_recv = payloads("wheel/a/load")[1]

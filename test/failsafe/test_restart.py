@@ -7,9 +7,8 @@ and started again.  Then:
 
 * the alarm is raised while it is gone (ingest_node, dynamics_node: wheel_load_node's
   watchdog, no input; wheel_load_node: its successor starts raised; while it is gone
-  there is no publisher of lift_off at all, and a subscriber keeps the last value it
-  got: a consumer must watch wheel_load_node's 1 Hz /diagnostics status, or the
-  publisher count of lift_off, to notice, see docs/what_happens_when.md);
+  no lift_off comes, which a subscriber with the heartbeat QoS notices by a missed
+  deadline: test_permit.py, docs/permit.md);
 * its outputs resume and the alarm clears again; downstream of a restarted ingest_node the loads
   resume unknown (NaN) until dynamics_node's filter, restarted by the gap in the
   stamps, is primed (what a restarted node publishes in its first few samples may not
@@ -78,7 +77,13 @@ class Watch:
             lambda m: into.append((time.monotonic(), m.data)), latched_qos())
 
     def alarm_after(self, t: float) -> list[bool]:
-        return [value for at, value in self.alarm if at > t]
+        """The values received after ``t``, each change once (lift_off repeats its value
+        with every sample and at the heartbeat rate)."""
+        changes: list[bool] = []
+        for at, value in self.alarm:
+            if at > t and (not changes or changes[-1] != value):
+                changes.append(value)
+        return changes
 
     def wait(self, predicate, timeout: float, what: str, processes) -> None:
         assert self.harness.spin_until(predicate, timeout=timeout), \
@@ -141,7 +146,7 @@ def test_case10_a_node_killed_and_restarted_mid_cycle(processes, harness, tmp_pa
             # latest value only), so its own log tells: it cleared a raised alarm.
             assert "lift-off alarm cleared" in processes.log(label), processes.summary()
         else:
-            assert changes[0] is True, changes
+            assert True in changes, changes
         if node == "ingest_node":
             # Downstream, where no subscription had to match anew: dynamics_node's
             # filter restarted on the gap in the stamps, so the loads resume unknown

@@ -29,6 +29,7 @@ from railload_ros.core.chain import BatchResult, Chain  # noqa: E402
 from railload_ros.core.join import join_nearest  # noqa: E402
 from railload_ros.core.names import JOINT_NAMES, PRESSURE_LINES, WHEELS  # noqa: E402
 from railload_ros.core.params import MachineParams  # noqa: E402
+from railload_ros.core.risk import LiftOffForecast  # noqa: E402
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
 
@@ -119,8 +120,11 @@ def read_outputs(out: Path, prefix: str) -> Recorded:
     load_recv = payloads("wheel/a/load")[1]
     raw, recv = payloads("lift_off")
     store = typestore()
-    lift_off = [(float(t), bool(store.deserialize_cdr(r, "std_msgs/msg/Bool").data))
-                for r, t in zip(raw, recv)]
+    values = [(float(t), bool(store.deserialize_cdr(r, "std_msgs/msg/Bool").data))
+              for r, t in zip(raw, recv)]
+    # Each change once: lift_off repeats its value with every sample and at the
+    # heartbeat rate (nodes.heartbeat).
+    lift_off = [item for k, item in enumerate(values) if k == 0 or item[1] != values[k - 1][1]]
     diagnostics = [store.deserialize_cdr(m.raw, "diagnostic_msgs/msg/DiagnosticArray")
                    for m in iter_raw(out, ["/diagnostics"])]
     return Recorded(inputs.stroke_stamp, inputs.stroke_recv, load_recv, joints, wrenches,
@@ -149,8 +153,18 @@ def assert_rows_close(live: np.ndarray, batch: np.ndarray, rows: np.ndarray, wha
         f"{what}: row {np.flatnonzero(rows)[worst]} live {live[worst]} batch {batch[worst]}")
 
 
-def expected_levels(params: MachineParams, batch: BatchResult, i: int, known: np.ndarray):
-    """Wheel levels and the node level that the batch implies at sample i."""
+def forecast_warnings(params: MachineParams, batch: BatchResult, known: np.ndarray):
+    """Per sample, whether core.risk forecasts a lift-off within the horizon (fed as
+    wheel_load_node feeds it)."""
+    forecast = LiftOffForecast(params)
+    return [forecast.update(float(t), tuple(q) if ok else (np.nan,) * 4).warn
+            for t, q, ok in zip(batch.stamps, batch.q.tolist(), known)]
+
+
+def expected_levels(params: MachineParams, batch: BatchResult, i: int, known: np.ndarray,
+                    warned: list[bool]):
+    """Wheel levels and the node level that the batch implies at sample i (the node
+    WARN while a lift-off is forecast and the alarm is clear)."""
     if not known[i]:
         return [STALE] * 4, STALE
     levels = []
@@ -163,7 +177,7 @@ def expected_levels(params: MachineParams, batch: BatchResult, i: int, known: np
         else:
             levels.append(OK)
     if not batch.lift_off[i]:
-        return levels, OK
+        return levels, WARN if warned[i] else OK
     recovering = bool(np.all(batch.q[i] > params.min_wheel_load) and not batch.tipping[i])
     return levels, WARN if recovering else ERROR
 
@@ -241,6 +255,7 @@ def check_run(bag: Path, out: Path, params: MachineParams, namespace: str | None
     # /diagnostics: the levels the batch implies, at the stamp each array carries.
     name = f"railload {namespace}" if namespace else "railload"
     index_of = {float(s): i for i, s in enumerate(source.stroke_stamp)}
+    warned = forecast_warnings(params, batch, known & np.isfinite(batch.q).all(axis=1))
     checked = 0
     for array in live.diagnostics:
         statuses = {s.name: s for s in array.status}
@@ -252,7 +267,7 @@ def check_run(bag: Path, out: Path, params: MachineParams, namespace: str | None
         if stamp not in index_of or "no input" in values["reason"]:
             continue  # before the first sample, or after the last (watchdog)
         i = index_of[stamp]
-        wheel_levels, node_level = expected_levels(params, batch, i, known)
+        wheel_levels, node_level = expected_levels(params, batch, i, known, warned)
         got = [statuses[f"{name}: wheel {w.upper()}"].level for w in WHEELS]
         assert got == wheel_levels, f"sample {i}: wheel levels {got}, batch {wheel_levels}"
         assert node.level == node_level, f"sample {i}: node level {node.level!r}"

@@ -75,7 +75,9 @@ class Rig:
         return stamp
 
     def wait(self, count):
-        assert self.harness.spin_until(lambda: len(self.loads[3]) >= count)
+        """Until ``count`` samples are in on every wheel topic (each is its own stream)."""
+        assert self.harness.spin_until(lambda: all(
+            len(received) >= count for received in (*self.loads, *self.statics)))
 
 
 def test_the_wheel_forces_are_statically_equivalent_to_the_load(harness, params):
@@ -211,3 +213,64 @@ def test_statuses_name_the_namespace(harness):
     assert node.load_publishers[0].topic_name == "/excavator_7/wheel/a/load"
     assert node.lift_off_publisher.topic_name == "/excavator_7/lift_off"
     assert node.diagnostics_publisher.topic_name == "/diagnostics"
+
+
+def test_lift_off_comes_with_every_sample_and_at_the_heartbeat_rate(harness, params):
+    rig = Rig(harness)
+    every: list = []
+    rig.lift_off_listener(every)
+    assert harness.spin_until(lambda: every)
+    steady = load_at(params, 1.0, 0.0, 0.0)
+    before = rig.node.lift_off.count
+    for _ in range(30):
+        rig.send(*steady)
+    rig.wait(30)
+    # One per sample at least (the heartbeat may add some while the test paused).
+    assert rig.node.lift_off.count - before >= 30
+    # Input stops: the value still comes, at least once per heartbeat period.
+    harness.spin_for(0.1)
+    start = len(every)
+    harness.spin_for(1.0)
+    beats = [t for t, _ in every[start:]]
+    period = 1.0 / params.heartbeat_rate
+    assert len(beats) >= 5, beats
+    assert max(np.diff(beats)) <= params.deadline, np.diff(beats)
+    assert period / 2 <= float(np.median(np.diff(beats))) <= 1.5 * period
+
+
+def test_alarm_state_holds_the_numbers_behind_the_alarm(harness, params):
+    from sensor_msgs.msg import JointState
+
+    from railload_ros.core.alarm import Reason
+    from railload_ros.nodes.alarm_state import INDEX, STATE_NAMES
+
+    rig = Rig(harness)
+    states = harness.collect(JointState, "alarm/state")
+    half_l, half_h = params.wheelbase / 2.0, params.gauge / 2.0
+    stamps = [rig.send(*load_at(params, 1.0, 0.0, 0.0))]
+    # Centre of pressure to the front left, inside the diamond: all four wheels down,
+    # Q_k = Q/4 (1 + xi_k xi + eta_k eta) (paper eq. 13-14), wheel B the least loaded.
+    xi, eta = 0.3, 0.4
+    stamps.append(rig.send(*load_at(params, 1.0, xi * half_l, eta * half_h)))
+    assert harness.spin_until(lambda: len(states) >= 2)
+    first, second = states[-2], states[-1]
+    assert list(second.name) == list(STATE_NAMES)
+    assert second.header.stamp == stamps[1] and second.header.frame_id == TRACK_FRAME
+    value = dict(zip(second.name, second.position))
+    quarter = params.total_mass * G / 4.0
+    q = [quarter * (1 + sx * xi + sy * eta) for sx, sy in
+         ((-1, 1), (-1, -1), (1, 1), (1, -1))]
+    assert value["wheel_at_risk"] == 1.0 and value["min_q"] == pytest.approx(q[1], rel=1e-9)
+    span = params.nominal_wheel_load - params.min_wheel_load
+    for k, wheel in enumerate(WHEELS):
+        expected = max(0.0, (params.nominal_wheel_load - q[k]) / span)
+        assert value[f"utilisation_{wheel}"] == pytest.approx(expected, abs=1e-9)
+    assert value["utilisation"] == pytest.approx(max(
+        value[f"utilisation_{w}"] for w in WHEELS))
+    # The centre of pressure (0.3 L/2, 0.4 H/2): nearest edge the left rail.
+    assert value["stability_margin"] == pytest.approx(
+        min(half_l * (1 - xi), half_h * (1 - eta)), rel=1e-9)
+    # Raised at start (clear delay not yet over): recovering, not clear.
+    assert value["reason"] == float(Reason.RECOVERING) and value["lift_off"] == 1.0
+    assert math.isnan(value["time_to_lift_off"])           # the trend window not full
+    assert first.position[INDEX["utilisation"]] == pytest.approx(0.0, abs=1e-9)
