@@ -87,7 +87,7 @@ class Permit:
 
     def on_liveliness(self, alive_count: int) -> None:
         """The DDS reported a liveliness change; ``alive_count`` live publishers."""
-        self.seen.alive = alive_count
+        self.seen.alive = max(0, alive_count)  # Fast DDS was seen to report -1
 
     def on_publishers(self, names) -> None:
         """The publishers of lift_off now (fully qualified node names)."""

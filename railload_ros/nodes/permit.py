@@ -34,6 +34,7 @@ from railload_ros.core.permit import SOURCE_NODE, Permit
 from railload_ros.nodes.alarm_state import STATE_TOPIC
 from railload_ros.nodes.common import (
     DIAGNOSTICS_TOPIC,
+    LATCHED_READER_PROFILE,
     OK,
     STALE,
     WARN,
@@ -162,7 +163,10 @@ class PermitNode(Node):
 
 def main(args: list[str] | None = None) -> int:
     """Entry point of ``ros2 run railload_ros permit_node``."""
-    return run_node(PermitNode, args)
+    # rmw_fastrtps' defaults, not the suite's XML profile: under it a reader of a
+    # transient-local topic (lift_off) at times never got a restarted writer's samples
+    # (nodes.common.LATCHED_READER_PROFILE).
+    return run_node(PermitNode, args, fastdds_profile=LATCHED_READER_PROFILE)
 
 
 if __name__ == "__main__":
