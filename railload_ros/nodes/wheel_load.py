@@ -43,28 +43,23 @@ from railload_ros.core.chain import WheelModel, WheelResult, alarm_reason_of
 from railload_ros.core.names import WHEELS, wheel_frame
 from railload_ros.core.params import MachineParams
 from railload_ros.core.risk import UNKNOWN as FORECAST_UNKNOWN
-from railload_ros.core.risk import Forecast, LiftOffForecast, utilisation
+from railload_ros.core.risk import Forecast, LiftOffForecast
 from railload_ros.core.xp import SCALAR
 from railload_ros.nodes.alarm_state import AlarmStatePublisher, state_values
 from railload_ros.nodes.common import (
     DIAGNOSTICS_TOPIC,
-    ERROR,
     NAN3,
-    OK,
+    NAN4,
     OUTPUT_DEPTH,
-    STALE,
-    WARN,
     MachineParameters,
     RateMeter,
     all_finite,
-    NAN4,
-    diagnostic_status,
     output_qos,
     run_node,
     stamp_seconds,
-    status_prefix,
 )
 from railload_ros.nodes.heartbeat import HeartbeatPublisher
+from railload_ros.nodes.wheel_load_status import wheel_load_diagnostics
 from railload_ros.nodes.wire import WrenchPacker, wrench_from_cdr
 
 #: Why the load is unknown when the loads arrive as NaN.
@@ -96,17 +91,6 @@ class Sample:
     reason: str            #: why the alarm is in its state
     lift_off: bool = True  #: the alarm after this sample
     forecast: Forecast = FORECAST_UNKNOWN  #: the time-to-lift-off forecast after it
-
-
-def wheel_level(params: MachineParams, q: float, tipping: bool) -> tuple[bytes, str]:
-    """Diagnostic level and message of one wheel with vertical load ``q`` [N]."""
-    if not q > params.min_wheel_load:
-        return ERROR, f"lift-off: Q = {q / 1e3:.2f} kN at or below the limit"
-    if tipping:
-        return ERROR, "tipping: centre of pressure outside the support rectangle"
-    if q < params.warn_fraction * params.nominal_wheel_load:
-        return WARN, f"low: Q = {q / 1e3:.2f} kN"
-    return OK, f"Q = {q / 1e3:.2f} kN"
 
 
 class WheelLoadNode(Node):
@@ -350,63 +334,7 @@ class WheelLoadNode(Node):
     # ------------------------------------------------------------------ diagnostics
     def diagnostic_array(self) -> DiagnosticArray:
         """The statuses of the four wheels and of this node, as published."""
-        p = self.params
-        prefix = status_prefix(self)
-        hardware = p.machine_id
-        sample = self.latest
-        known = sample is not None and sample.known and not self.stale
-        statuses = []
-        shares = utilisation(p, sample.wheels.q) if known else NAN4
-        for k, wheel in enumerate(WHEELS):
-            name = f"{prefix}: wheel {wheel.upper()}"
-            if known:
-                w = sample.wheels
-                level, message = wheel_level(p, w.q[k], w.tipping)
-                values = {"Q [N]": w.q[k], "Y [N]": w.y[k], "Y/Q": w.y_over_q[k],
-                          "dQ/Q": w.unloading[k], "static Q [N]": w.static_q[k],
-                          "stability margin [m]": w.margin, "utilisation": shares[k],
-                          "Nadal limit Y/Q": self.model.nadal}
-            else:
-                level, message = STALE, "load unknown"
-                values = {"Q [N]": "nan", "Y [N]": "nan", "Y/Q": "nan", "dQ/Q": "nan",
-                          "stability margin [m]": "nan"}
-            statuses.append(diagnostic_status(name, level, message, hardware, values))
-        age = self.meter.age()
-        if not known:
-            level = STALE
-        elif not self.alarm.raised:
-            level = WARN if self.forecast_warning else OK
-        elif self.alarm_reason == alarm_rule.REASON_RECOVERING:
-            level = WARN
-        else:
-            level = ERROR
-        state = "LIFT-OFF ALARM" if self.alarm.raised else "clear"
-        forecast = sample.forecast if known else FORECAST_UNKNOWN
-        if self.forecast_warning and not self.alarm.raised:
-            state = f"lift-off forecast in {forecast.time_to_lift_off:.2f} s"
-        values = {
-            "input age [s]": age if math.isfinite(age) else "inf",
-            "message rate [Hz]": self.meter.rate(),
-            "alarm": self.alarm.raised,
-            "reason": self.alarm_reason,
-            "min Q [N]": (sample.wheels.min_q if known else "nan"),
-            "time to lift-off [s]": forecast.time_to_lift_off,
-            "utilisation": max(utilisation(p, sample.wheels.q)) if known else "nan",
-            "forecast warnings": self.forecast_count,
-            "samples": self.sample_count,
-            "load/total received": self.received["load/total"],
-            "load/static received": self.received["load/static"],
-            "unpaired inputs dropped": self.unpaired_dropped,
-            "unknown samples": self.unknown_count,
-            "pre-warnings": self.warning_count,
-        }
-        statuses.append(diagnostic_status(f"{prefix}: wheel_load_node", level,
-                                          f"{state}: {self.alarm_reason}", hardware, values))
-        array = DiagnosticArray()
-        array.header.stamp = (sample.stamp if sample is not None
-                              else self.get_clock().now().to_msg())
-        array.status = statuses
-        return array
+        return wheel_load_diagnostics(self)
 
     def publish_diagnostics(self) -> None:
         """Publish :meth:`diagnostic_array`."""

@@ -166,7 +166,9 @@ def test_unknown_load_raises_the_alarm_and_the_watchdog_when_input_stops(harness
     # A NaN load (invalid input, filter not primed) is unknown: alarm, NaN wheel loads.
     rig.send((math.nan,) * 3, (math.nan,) * 3)
     assert harness.spin_until(lambda: states[-1:] == [True])
-    assert all(math.isnan(rig.loads[k][-1].wrench.force.z) for k in range(4))
+    # Each wheel topic is its own stream: wait for the sample on every one.
+    assert harness.spin_until(lambda: all(math.isnan(rig.loads[k][-1].wrench.force.z)
+                                          for k in range(4)))
     assert rig.node.alarm_reason.startswith("load unknown")
     for _ in range(math.ceil(params.clear_delay / DT) + 2):
         rig.send(*steady)
