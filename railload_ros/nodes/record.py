@@ -54,6 +54,7 @@ OUTPUT_TOPICS: dict[str, str] = {
     **{f"wheel/{wheel}/load": WRENCH_STAMPED for wheel in WHEELS},
     **{f"wheel/{wheel}/static_load": WRENCH_STAMPED for wheel in WHEELS},
     "lift_off": BOOL,
+    "alarm/state": JOINT_STATE,
     DIAGNOSTICS_TOPIC: DIAGNOSTIC_ARRAY,
     ROSOUT_TOPIC: LOG,
 }

@@ -30,6 +30,7 @@ from railload_ros.core.join import join_nearest  # noqa: E402
 from railload_ros.core.names import JOINT_NAMES, PRESSURE_LINES, WHEELS  # noqa: E402
 from railload_ros.core.params import MachineParams  # noqa: E402
 from railload_ros.core.risk import LiftOffForecast  # noqa: E402
+from railload_ros.nodes.alarm_state import INDEX, STATE_NAMES  # noqa: E402
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
 
@@ -102,6 +103,7 @@ class Recorded:
     wrenches: dict[str, object]
     lift_off: list[tuple[float, bool]]
     diagnostics: list[object]
+    state: object              # alarm/state (decode_joint_states by STATE_NAMES)
 
 
 def read_outputs(out: Path, prefix: str) -> Recorded:
@@ -127,8 +129,9 @@ def read_outputs(out: Path, prefix: str) -> Recorded:
     lift_off = [item for k, item in enumerate(values) if k == 0 or item[1] != values[k - 1][1]]
     diagnostics = [store.deserialize_cdr(m.raw, "diagnostic_msgs/msg/DiagnosticArray")
                    for m in iter_raw(out, ["/diagnostics"])]
+    state = decode_joint_states(payloads("alarm/state")[0], STATE_NAMES)
     return Recorded(inputs.stroke_stamp, inputs.stroke_recv, load_recv, joints, wrenches,
-                    lift_off, diagnostics)
+                    lift_off, diagnostics, state)
 
 
 def batch_of(bag: Path, params: MachineParams) -> BatchResult:
@@ -153,11 +156,10 @@ def assert_rows_close(live: np.ndarray, batch: np.ndarray, rows: np.ndarray, wha
         f"{what}: row {np.flatnonzero(rows)[worst]} live {live[worst]} batch {batch[worst]}")
 
 
-def forecast_warnings(params: MachineParams, batch: BatchResult, known: np.ndarray):
-    """Per sample, whether core.risk forecasts a lift-off within the horizon (fed as
-    wheel_load_node feeds it)."""
+def forecasts_of(params: MachineParams, batch: BatchResult, known: np.ndarray):
+    """Per sample, core.risk's forecast, fed as wheel_load_node feeds it."""
     forecast = LiftOffForecast(params)
-    return [forecast.update(float(t), tuple(q) if ok else (np.nan,) * 4).warn
+    return [forecast.update(float(t), tuple(q) if ok else (np.nan,) * 4)
             for t, q, ok in zip(batch.stamps, batch.q.tolist(), known)]
 
 
@@ -252,10 +254,24 @@ def check_run(bag: Path, out: Path, params: MachineParams, namespace: str | None
     # After the end of the input the watchdog raises the alarm (load unknown).
     assert live.lift_off[-1][1] is True
 
+    # alarm/state: one per sample with its stamp (then the watchdog's "no input"), the
+    # batch's alarm at every sample, the smallest Q and the forecast where known.
+    state = live.state.position
+    np.testing.assert_array_equal(live.state.stamp[:count], source.stroke_stamp)
+    assert np.array_equal(state[:count, INDEX["lift_off"]] == 1.0, batch.lift_off)
+    assert_rows_close(state[:count, INDEX["min_q"]], batch.q.min(axis=1), known, "min_q")
+    forecasts = forecasts_of(params, batch, known & np.isfinite(batch.q).all(axis=1))
+    warned = [f.warn for f in forecasts]
+    live_warn = state[:count, INDEX["time_to_lift_off"]] <= params.forecast_horizon
+    # The same forecast, but for a sample whose batch time to lift-off lies within
+    # rounding of the horizon (the live loads equal the batch's to 1e-6).
+    differ = [i for i in np.flatnonzero(live_warn != np.array(warned))
+              if not abs(forecasts[i].time_to_lift_off - params.forecast_horizon) < 1e-3]
+    assert differ == [], f"forecast WARN differs at samples {differ[:10]}"
+
     # /diagnostics: the levels the batch implies, at the stamp each array carries.
     name = f"railload {namespace}" if namespace else "railload"
     index_of = {float(s): i for i, s in enumerate(source.stroke_stamp)}
-    warned = forecast_warnings(params, batch, known & np.isfinite(batch.q).all(axis=1))
     checked = 0
     for array in live.diagnostics:
         statuses = {s.name: s for s in array.status}
