@@ -7,8 +7,9 @@ Published (reliable), one of each per joint_states message, with its header stam
     about O, with the inertial terms (paper eq. 4-8);
     ``load/static``: the same without the inertial terms (F_Is, M_Is);
     ``digging_force``: W at the cutting edge in track_center axes (torque zero).
-    ``/diagnostics``: the node's status every ``diagnostics.period``, and at once when the loads turn unknown
-    or known again (at most ten times a second).
+    ``/diagnostics``: the node's status every ``diagnostics.period`` (hardware_id
+    ``machine_id``), and at once when the loads turn unknown or known again (at most
+    ten times a second).
 
 Rates and accelerations come from the causal quadratic fit over ``rates.causal_window`` seconds
 samples (core.rates.CausalDerivatives) on the positions; until it is primed, and for an

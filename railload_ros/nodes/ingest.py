@@ -11,8 +11,9 @@ Published (reliable):
     header of the strokes message.  Exactly one per strokes message: an invalid sample
     (bad message shape, stale or implausible pressure, stroke out of range) gives NaN
     and its reason is logged and shown in ``/diagnostics``.
-    ``/diagnostics``: the node's status every ``diagnostics.period``, and at once when the input turns bad,
-    good again or silent (at most ten times a second).
+    ``/diagnostics``: the node's status every ``diagnostics.period`` (hardware_id
+    ``machine_id``), and at once when the input turns bad, good again or silent (at
+    most ten times a second).
 
 Fail-safe input handling:
 
