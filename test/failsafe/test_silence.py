@@ -93,6 +93,11 @@ def test_case6_silent_strokes_a_watchdog_raises_the_alarm(suite, params):
     ingest = suite.wait_status("ingest_node", lambda s: s.level == STALE, since=since,
                                timeout=0.5)
     assert ingest.message.startswith("no strokes for")
+    dynamics = suite.wait_status("dynamics_node", lambda s: s.level == STALE, since=since,
+                                 timeout=1.5)
+    assert dynamics.message.startswith("no joint_states for")
+    # As diagnostic_updater names the device: every status by the machine's id.
+    assert {s.hardware_id for s in (alarm, ingest, dynamics)} == {params.machine_id}
     assert suite.harness.spin_until(lambda: any(
         "LIFT-OFF ALARM raised: load unknown: no input for" in text
         for text in suite.log_lines("wheel_load_node")))
