@@ -31,6 +31,7 @@ from railload_ros.core.names import TRACK_FRAME, WHEELS
 from railload_ros.core.params import MachineParams
 from railload_ros.core.risk import Forecast, utilisation, wheel_at_risk
 from railload_ros.nodes.common import output_qos
+from railload_ros.nodes.wire import JointStatePacker
 
 STATE_TOPIC = "alarm/state"
 STATE_NAMES: tuple[str, ...] = (
@@ -53,17 +54,14 @@ def state_values(params: MachineParams, reason: Reason, q, margin: float,
 
 
 class AlarmStatePublisher:
-    """Publishes ``alarm/state`` (reliable, like the other outputs)."""
+    """Publishes ``alarm/state`` (reliable, like the other outputs), packed as bytes
+    (nodes.wire: a quarter of the cost of rclpy's message conversion)."""
 
     def __init__(self, node: Node):
         self.publisher = node.create_publisher(JointState, STATE_TOPIC, output_qos())
-        self._msg = JointState()
-        self._msg.header.frame_id = TRACK_FRAME
-        self._msg.name = list(STATE_NAMES)
+        self._packer = JointStatePacker(STATE_NAMES, position_only=True)
 
     def publish(self, stamp, values: list[float]) -> None:
         """Send ``values`` (:func:`state_values`) with the sample's ``stamp``."""
-        msg = self._msg
-        msg.header.stamp = stamp
-        msg.position = values
-        self.publisher.publish(msg)
+        self.publisher.publish(self._packer.pack(stamp.sec, stamp.nanosec, TRACK_FRAME,
+                                                 values, (), ()))

@@ -118,7 +118,8 @@ def fluid_pressure_from_cdr(raw: bytes) -> tuple[int, int, float] | None:
 # ----------------------------------------------------------------------------- joint state
 class JointStatePacker:
     """Serialized ``sensor_msgs/JointState`` with fixed ``names`` and one value per
-    name in position, velocity and effort.
+    name in position, velocity and effort (``position_only``: velocity and effort empty,
+    ``pack(..., position, (), ())``).
 
     ``pack(sec, nanosec, frame_id, position, velocity, effort)``; the layout of each
     ``frame_id`` is compiled once (a few distinct frames are kept).
@@ -126,8 +127,9 @@ class JointStatePacker:
 
     MAX_FRAMES = 8
 
-    def __init__(self, names: Sequence[str]):
+    def __init__(self, names: Sequence[str], *, position_only: bool = False):
         self.names = tuple(names)
+        self.position_only = position_only
         self._structs: dict[str, tuple[struct.Struct, bytes]] = {}
 
     def _compile(self, frame_id: str) -> tuple[struct.Struct, tuple[Any, ...]]:
@@ -143,8 +145,8 @@ class JointStatePacker:
         parts.append(f"I{len(names)}s")
         fixed += [len(self.names), names]
         offset += 4 + len(names)
-        count = len(self.names)
-        for _ in range(3):    # position, velocity, effort: count, then the doubles
+        counts = [len(self.names)] + [0 if self.position_only else len(self.names)] * 2
+        for count in counts:  # position, velocity, effort: count, then the doubles
             pad = _pad(offset, 4)
             parts.append(f"{pad}xI")
             offset += pad + 4
@@ -165,6 +167,9 @@ class JointStatePacker:
                 self._structs[frame_id] = entry
         compiled, (frame_length, frame, name_count, names) = entry
         count = len(self.names)
+        if self.position_only:
+            return compiled.pack(CDR_LE, sec, nanosec, frame_length, frame, name_count,
+                                 names, count, *position, 0, 0)
         return compiled.pack(CDR_LE, sec, nanosec, frame_length, frame, name_count, names,
                              count, *position, count, *velocity, count, *effort)
 
