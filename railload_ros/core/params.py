@@ -505,6 +505,10 @@ def params_from_flat(flat: Mapping[str, Any]) -> MachineParams:
         flat=dict(v),
     )
     _check_pins(params)
+    if not params.min_wheel_load < params.nominal_wheel_load:
+        raise ParameterError(f"parameter 'alarm.min_wheel_load' = {params.min_wheel_load!r}: "
+                             f"must be below the nominal wheel load "
+                             f"{params.nominal_wheel_load:.0f} N (a quarter of the weight)")
     return params
 
 

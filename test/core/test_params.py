@@ -82,3 +82,15 @@ def test_unreadable_files_are_parameter_errors(tmp_path):
     empty.write_text("a: 1\n")
     with pytest.raises(ParameterError, match="ros__parameters"):
         read_yaml_parameters(empty)
+
+
+def test_the_heartbeat_and_the_alarm_limits_must_make_sense():
+    flat = read_yaml_parameters(default_params_path())
+    for name, value, words in (("alarm.liveliness_lease", 0.05, "one period"),
+                               ("alarm.liveliness_lease", 0.6, "<= 0.5"),
+                               ("alarm.min_wheel_load", 5e4, "nominal wheel load"),
+                               ("machine_id", " ", "name the machine")):
+        with pytest.raises(ParameterError, match=name.replace(".", r"\.")) as error:
+            params_from_flat({**flat, name: value})
+        assert words in str(error.value)
+    assert params_from_flat(flat).deadline == pytest.approx(2.0 / flat["alarm.heartbeat_rate"])
