@@ -59,7 +59,7 @@ class PermitNode(Node):
     def __init__(self, node_name: str = "permit_node", **kwargs):
         super().__init__(node_name, **kwargs)
         try:
-            self.machine = MachineParameters(self)
+            self.machine = MachineParameters(self, on_change=self._configure)
         except Exception:
             self.destroy_node()
             raise
@@ -89,6 +89,10 @@ class PermitNode(Node):
     def params(self) -> MachineParams:
         """The current machine parameters."""
         return self.machine.params
+
+    def _configure(self, params: MachineParams) -> None:
+        # ingest.input_timeout is tunable; the heartbeat's QoS is fixed at start.
+        self.rule.stamp_timeout = params.input_timeout
 
     # ------------------------------------------------------------------ events
     def _on_lift_off(self, msg: Bool) -> None:
