@@ -46,8 +46,14 @@ between dynamics_node and wheel_load_node with the 3 s period).  And ``run_node`
 fixes glibc's mmap threshold at its initial 128 kB (:func:`return_large_blocks`): freed
 blocks above it go back to the system at once, where glibc would otherwise raise the
 threshold to the size of the first large block freed and keep later ones in its heaps
-(one per thread).  Together: a node's memory after any number of oversized messages is
-what it was before them (test/failsafe/test_bad_messages.py).
+(one per thread).  Together: a node's own memory (RssAnon) after any number of
+oversized messages is what it was before them (test/failsafe/test_bad_messages.py);
+while it lags it holds the messages queued for it, at most :data:`SENSOR_DEPTH` per
+sensor topic, each freed when taken.  Its VmRSS also counts the pages of a publisher's
+shared-memory segment that a message touched (RssShmem, at most that segment's size,
+512 kB by Fast DDS' default): the publisher's memory, mapped in, and unmapped a few
+seconds after the publisher has gone (measured: 15 MiB after 16 MB messages through a
+128 MB segment, gone 1.5-5 s after the publisher exited).
 """
 
 from __future__ import annotations

@@ -96,12 +96,15 @@ def status_prefix(namespace: str) -> str:
     return f"railload {namespace}: "
 
 
-def rss_bytes(pid: int | str = "self") -> int:
-    """Resident set size of a process [bytes] (/proc/<pid>/status VmRSS)."""
+def rss_bytes(pid: int | str = "self", part: str = "VmRSS") -> int:
+    """Resident memory of a process [bytes] from /proc/<pid>/status: ``VmRSS`` (all of
+    it) or one of its parts, ``RssAnon`` (the process's own heap and anonymous maps),
+    ``RssFile`` (mapped files), ``RssShmem`` (shared memory mapped in, e.g. another
+    process's Fast DDS segment)."""
     for line in Path(f"/proc/{pid}/status").read_text().splitlines():
-        if line.startswith("VmRSS:"):
+        if line.startswith(f"{part}:"):
             return int(line.split()[1]) * 1024
-    raise RuntimeError(f"no VmRSS for {pid}")
+    raise RuntimeError(f"no {part} for {pid}")
 
 
 def flat_with(flat: dict, **changes) -> dict:

@@ -4,8 +4,13 @@
 
 With FASTRTPS_DEFAULT_PROFILES_FILE naming a file of :data:`BIG_SHM_PROFILE`, publishes
 on NAMESPACE/strokes COUNT strokes messages of 10^6 names and 10^6 positions (16 MB,
-stamped START, START + 1, ...), each followed by three normal ones, 0.1 s apart, then
-prints ``rejected N``: the "rejected strokes messages" of ingest_node's latest status.
+stamped START, START + 1, ...), each followed by three normal ones, 0.1 s apart; then
+normal messages stamped START + COUNT (a marker, repeated: best effort may drop one)
+until ingest_node's status carries a stamp of the marker or later, and prints
+``rejected N``: the "rejected strokes messages" of that status.  The node takes the
+strokes topic in order, so when it has processed the marker it has taken (and let go
+of) every huge message before it: the caller measures the node after that, however
+late a busy machine lets it catch up.
 
 A message of 16 MB reaches another process over Fast DDS' shared memory only if the
 publisher's segment holds it (the default of 512 kB does not: best effort drops every
@@ -57,11 +62,16 @@ def main(argv: list[str]) -> int:
     rclpy.init()
     node = rclpy.create_node("huge_publisher")
     latest: dict[str, str] = {}
+    marker = start + count
+    caught_up = []
 
     def on_diagnostics(array):
         for status in array.status:
             if status.name == f"railload {namespace}: ingest_node":
                 latest.update({kv.key: kv.value for kv in status.values})
+                stamp = array.header.stamp
+                if stamp.sec + stamp.nanosec * 1e-9 >= marker:
+                    caught_up.append(True)
 
     node.create_subscription(DiagnosticArray, "/diagnostics", on_diagnostics, output_qos(10))
     huge = node.create_publisher(JointState, f"{namespace}/strokes", sensor_qos(1))
@@ -82,7 +92,15 @@ def main(argv: list[str]) -> int:
             msg.header.stamp = seconds_stamp(start + k + 0.1 * (j + 1))
             huge.publish(msg)
         spin(0.1)
-    spin(1.5)  # one status of ingest_node after the last message
+    deadline = time.monotonic() + 120.0
+    while not caught_up and time.monotonic() < deadline:
+        msg = JointState(name=list(STROKE_NAMES), position=[0.0, 2.0, 2.0, 1.8])
+        msg.header.stamp = seconds_stamp(marker)
+        huge.publish(msg)
+        spin(0.2)
+    if not caught_up:
+        print("ingest_node never reported the marker", file=sys.stderr)
+        return 1
     print(f"rejected {latest.get('rejected strokes messages', -1)}", flush=True)
     node.destroy_node()
     rclpy.try_shutdown()

@@ -142,12 +142,22 @@ def test_case9_a_huge_message_through_the_suite(suite, harness):
 
 @pytest.mark.slow
 def test_case9_many_huge_messages_do_not_grow_the_node(processes, install_env, tmp_path):
-    """ingest_node as a process of its own (its memory alone): after ten huge messages
-    (the allocator settles), fifty more do not make it grow.  Without the Fast DDS
-    profile of nodes/common.py the subscription's history would keep a buffer as large
-    as the largest message per slot (up to 50 x 16 MB)."""
+    """ingest_node as a process of its own: after ten huge messages (the allocator
+    settles), fifty more leave its own memory (RssAnon: heap and anonymous maps) where it
+    was.  Without the Fast DDS profile of nodes/common.py the subscription's history
+    would keep a buffer as large as the largest message per slot (up to 50 x 16 MB).
+
+    The bound: once the node has taken a message, nothing of it stays; while it lags, it
+    holds the messages queued for it (at most ``SENSOR_DEPTH`` of them, each freed when
+    taken).  The measurement is made after the node has reported processing a marker
+    sent after the last huge message (huge_publisher.py), so it does not depend on how
+    fast a busy machine lets the node catch up.  VmRSS is not the measure: it also counts
+    the publisher's shared-memory segment while it is mapped into the node (the pages a
+    16 MB message touched there, RssShmem), which Fast DDS unmaps a few seconds after the
+    publisher has gone; that memory is the publisher's, shared, and printed here."""
     import subprocess
     import sys
+    import threading
 
     from huge_publisher import BIG_SHM_PROFILE
 
@@ -163,30 +173,40 @@ def test_case9_many_huge_messages_do_not_grow_the_node(processes, install_env, t
     def publish(count, start):
         done = subprocess.run([sys.executable, str(HERE / "huge_publisher.py"), str(count),
                                str(start), namespace], env=env, capture_output=True,
-                              text=True, timeout=120)
-        assert done.returncode == 0, done.stderr[-2000:]
+                              text=True, timeout=300)
+        assert done.returncode == 0, done.stderr[-2000:] + processes.summary()
         return int(done.stdout.split()[-1])
 
-    # The first messages may go before the node has discovered the publisher.
-    def settled_rss():
-        # The least of a few readings over a second: a message still in flight is not
-        # growth (on a busy machine the node may take the last ones late).
-        readings = []
-        for _ in range(5):
-            time.sleep(0.25)
-            readings.append(rss_bytes(node.pid))
-        return min(readings)
+    def own_memory():
+        return rss_bytes(node.pid, "RssAnon")
 
+    # The first messages may go before the node has discovered the publisher.
     warm = publish(10, 1000.0)
     assert warm >= 5, processes.summary()
-    before = settled_rss()
+    before = own_memory()
+    peak = [before]
+    publishing = threading.Event()
+
+    def watch():   # what the node holds while messages are queued for it (printed)
+        while not publishing.wait(0.02):
+            peak[0] = max(peak[0], own_memory())
+
+    watcher = threading.Thread(target=watch, daemon=True)
+    watcher.start()
     count = 50
-    # Best effort: on a busy machine a few of them may not arrive; most must.
-    assert publish(count, 2000.0) >= warm + 0.8 * count, processes.summary()
-    after = settled_rss()
+    try:
+        rejected = publish(count, 2000.0)
+    finally:
+        publishing.set()
+        watcher.join()
+    after = own_memory()
     assert node.poll() is None, processes.summary()
+    # Best effort: on a busy machine a few of them may not arrive; most must.
+    assert rejected >= warm + 0.8 * count, processes.summary()
     growth = after - before
     size = len(joint_state_cdr(0.0, 10**6, 10**6))
-    print(f"ingest_node RSS {before / 2**20:.1f} MiB -> {after / 2**20:.1f} MiB after "
-          f"{count} more messages of {size / 2**20:.1f} MiB")
+    print(f"ingest_node RssAnon {before / 2**20:.1f} MiB -> {after / 2**20:.1f} MiB after "
+          f"{rejected - warm} more messages of {size / 2**20:.1f} MiB (peak while they came "
+          f"{peak[0] / 2**20:.1f} MiB; VmRSS {rss_bytes(node.pid) / 2**20:.1f} MiB, of it "
+          f"shared memory {rss_bytes(node.pid, 'RssShmem') / 2**20:.1f} MiB)")
     assert growth < 5 * 2**20, f"ingest_node grew by {growth / 2**20:.1f} MiB"
