@@ -3,7 +3,6 @@ with the contract's topics, types and QoS; and the ``railload synth`` command.""
 
 from __future__ import annotations
 
-import hashlib
 import subprocess
 import sys
 from pathlib import Path
@@ -19,19 +18,9 @@ from railload_ros.cli.main import main as railload
 from railload_ros.core.names import JOINT_NAMES, PRESSURE_LINES, pressure_topic
 from railload_ros.synth import message_count, TOPICS, write_bag
 
+from .same_bag import bag_differences, decode_bag, unquantised_readings
+
 REPO = Path(__file__).resolve().parents[2]
-
-
-def payload_digest(path: Path) -> tuple[int, str]:
-    """Number of messages and a SHA-256 over every (topic, bag time, CDR payload)."""
-    digest = hashlib.sha256()
-    count = 0
-    for message in iter_raw(path):
-        digest.update(message.topic.encode())
-        digest.update(int(message.timestamp_ns).to_bytes(8, 'little'))
-        digest.update(message.raw)
-        count += 1
-    return count, digest.hexdigest()
 
 
 @pytest.mark.parametrize('storage', ['mcap', 'sqlite3'])
@@ -164,8 +153,10 @@ def test_cli_writes_and_refuses_to_overwrite(tmp_path, capsys):
     assert 'rate' in capsys.readouterr().err
     assert not (tmp_path / 'x').exists()
     same = tmp_path / 'same'
-    railload(['synth', '--out', str(same), '--scenario', 'safe', '--seed', '4'])
-    assert payload_digest(same) == payload_digest(out)
+    words = ['synth', '--out', str(same), '--scenario', 'safe', '--seed', '4']
+    railload(words)
+    assert bag_differences(decode_bag(same), decode_bag(out),
+                           lambda: unquantised_readings(words)) == []
 
 
 def test_cli_reports_progress_of_big_bags(tmp_path):
