@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import os
 import struct
-import time
 from pathlib import Path
 
 import numpy as np
@@ -112,17 +111,24 @@ def test_the_test_message_builder_is_valid_cdr():
 @pytest.mark.parametrize("names, positions", [(10**6, 10**6), (4, 10**6), (10**6, 4)],
                          ids=["names+positions", "positions", "names"])
 def test_case9_a_huge_message_is_rejected_from_its_length(names, positions):
+    import tracemalloc
+
     raw = joint_state_cdr(1000.0, names, positions)
     assert len(raw) > MAX_STROKES_BYTES
-    start = time.perf_counter()
-    stamp, _, strokes, reason = strokes_from_cdr(raw)
-    spent = time.perf_counter() - start
+    tracemalloc.start()
+    try:
+        stamp, _, strokes, reason = strokes_from_cdr(raw)
+        _, peak = tracemalloc.get_traced_memory()
+    finally:
+        tracemalloc.stop()
     assert strokes is None
     assert reason.startswith(f"strokes: message of {len(raw)} bytes, {names} names "
                              "rejected unread")
     assert (stamp.sec, stamp.nanosec) == (1000, 0)
-    # No per-element work: microseconds, where deserializing it would take ~0.1 s.
-    assert spent < 1e-3, spent
+    # No per-element work: what it allocates does not grow with the message (reading
+    # its 10^6 names or positions would make 10^6 objects, tens of MB; the figure
+    # counts allocations, not time, so it holds on a busy machine too).
+    assert peak < 64 * 1024, peak
 
 
 def test_case9_a_huge_message_through_the_suite(suite, harness):
