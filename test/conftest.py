@@ -237,3 +237,4 @@ def params_file_with(tmp_path_factory: pytest.TempPathFactory):
         return path
 
     return make
+

@@ -6,6 +6,7 @@ import numpy as np
 
 from railload_ros.analysis import analyze, load_recording
 from railload_ros.core.chain import Chain
+from alarm_margins import assert_decisions_clear
 
 
 def test_causal_equals_chain_batch_causal(demo_bag, params):
@@ -24,6 +25,7 @@ def test_causal_equals_the_live_chain_sample_by_sample(demo_bag, params):
     analysis = analyze(demo_bag, params, causal=True)
     inputs = analysis.inputs
     live = Chain(params).live()
+    assert_decisions_clear(analysis.result, live.alarm.limits)
     rows = range(0, 900)
     for row in rows:
         sample = live.step(float(inputs.stamps[row]), tuple(inputs.strokes[row]),

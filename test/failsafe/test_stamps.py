@@ -23,6 +23,7 @@ pytest.importorskip("rclpy")
 
 from diagnostic_msgs.msg import DiagnosticStatus  # noqa: E402
 
+from alarm_margins import assert_decisions_clear  # noqa: E402
 from failsafe_rig import FAST_CLEAR_DELAY, Suite, flat_with  # noqa: E402
 from railload_ros.core.chain import Chain  # noqa: E402
 from railload_ros.core.join import join_nearest  # noqa: E402
@@ -170,5 +171,6 @@ def test_case8_late_and_out_of_order_pressures_join_as_offline(harness, flat_par
     q = np.array([s.wheels.q if s.known else (np.nan,) * 4 for s in suite.samples])
     np.testing.assert_allclose(q[known], batch.q[known], rtol=1e-6)
     lift_off = np.array([s.lift_off for s in suite.samples])
+    assert_decisions_clear(batch, Chain(suite.params).wheel_model.limits)
     np.testing.assert_array_equal(lift_off, batch.lift_off)
     assert not lift_off[-1]

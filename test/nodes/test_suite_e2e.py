@@ -22,6 +22,7 @@ import pytest
 
 pytest.importorskip("rclpy")
 
+from alarm_margins import assert_decisions_clear  # noqa: E402
 from railload_ros.bagio.cdr import decode_joint_states, decode_wrenches  # noqa: E402
 from railload_ros.bagio.messages import ns_seconds, typestore  # noqa: E402
 from railload_ros.bagio.reader import iter_raw, read_sensor_recording  # noqa: E402
@@ -135,7 +136,10 @@ def batch_of(bag: Path, params: MachineParams) -> BatchResult:
                                        recording.pressures[line].value,
                                        params.max_pressure_age)
                           for line in PRESSURE_LINES], axis=1)
-    return Chain(params).batch(stamps, recording.strokes, pressures, causal=True)
+    chain = Chain(params)
+    batch = chain.batch(stamps, recording.strokes, pressures, causal=True)
+    assert_decisions_clear(batch, chain.wheel_model.limits)   # lift_off is compared exactly
+    return batch
 
 
 def assert_rows_close(live: np.ndarray, batch: np.ndarray, rows: np.ndarray, what: str):
