@@ -557,8 +557,8 @@ def freeze_startup_objects() -> None:
 
     A full collection would otherwise scan them all, some 80 000 objects, ~30 ms on an idle
     core and several times that on a busy machine: at 1 kHz a stall longer than a
-    subscription's queue (:data:`SENSOR_DEPTH` samples on the sensor topics) loses input.  Afterwards a
-    collection scans only what was made since, which the nodes keep small.
+    subscription's queue (:data:`SENSOR_DEPTH` samples on the sensor topics) loses input.
+    Afterwards a collection scans only what was made since, which the nodes keep small.
     """
     import gc
 
