@@ -165,8 +165,12 @@ def test_unknown_load_raises_the_alarm_and_the_watchdog_when_input_stops(harness
     assert harness.spin_until(lambda: states[-1:] == [True],
                               timeout=params.input_timeout + 1.0)
     assert "no input" in rig.node.alarm_reason
-    assert harness.spin_until(lambda: len(rig.diagnostics) > count)
-    assert {s.level for s in rig.diagnostics[-1].status} == {DiagnosticStatus.STALE}
+    # The next statuses are STALE (one published before the watchdog fired may still
+    # arrive after it on a busy machine: the check waits for the STALE one).
+    assert harness.spin_until(
+        lambda: len(rig.diagnostics) > count
+        and {s.level for s in rig.diagnostics[-1].status} == {DiagnosticStatus.STALE}), [
+            {s.level for s in array.status} for array in rig.diagnostics[count:]]
 
 
 def test_diagnostics_levels_follow_the_wheel_loads(harness, params):
