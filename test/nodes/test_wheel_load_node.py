@@ -42,8 +42,12 @@ class Rig:
         self.diagnostics = harness.collect(DiagnosticArray, "/diagnostics")
         self.total = harness.publisher(WrenchStamped, "load/total")
         self.static = harness.publisher(WrenchStamped, "load/static")
+        # Every output matched before the first message (a busy machine takes its time to
+        # discover; the static loads are read too).
         assert harness.spin_until(lambda: all(
-            p.get_subscription_count() > 0 for p in self.node.load_publishers))
+            p.get_subscription_count() > 0
+            for p in (*self.node.load_publishers, *self.node.static_publishers)),
+            timeout=30.0)
         self.t = 100.0
 
     def lift_off_listener(self):
@@ -66,7 +70,9 @@ class Rig:
         return stamp
 
     def wait(self, count):
-        assert self.harness.spin_until(lambda: len(self.loads[3]) >= count)
+        """Until every wheel's load and static load topic has ``count`` messages."""
+        assert self.harness.spin_until(lambda: all(
+            len(received) >= count for received in (*self.loads, *self.statics)))
 
 
 def test_the_wheel_forces_are_statically_equivalent_to_the_load(harness, params):
