@@ -36,6 +36,7 @@ import pytest
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "nodes"))
 
+from process_idle import wait_until_idle  # noqa: E402
 from monitor_harness import (  # noqa: E402
     Recorder,
     frame_time,
@@ -109,7 +110,8 @@ def monitor_run(base: Path, bag: Path, params_file: Path, namespace: str = ""):
                 "--wait-for-subscribers", 60]
         args += ["--namespace", namespace] if namespace else []
         run = run_in_pty(args, stderr_path=base / "monitor.stderr", timeout=150.0)
-        time.sleep(0.5)  # the last messages on their way to the recorder
+        # The recorder takes what it has not yet (seconds of it on a loaded machine).
+        assert wait_until_idle(recorder.process.pid), recorder.output()
     finally:
         code = recorder.stop()
     assert code == 0, recorder.output()

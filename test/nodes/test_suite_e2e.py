@@ -23,6 +23,7 @@ import pytest
 pytest.importorskip("rclpy")
 
 from alarm_margins import assert_decisions_clear  # noqa: E402
+from process_idle import wait_until_idle  # noqa: E402
 from railload_ros.bagio.cdr import decode_joint_states, decode_wrenches  # noqa: E402
 from railload_ros.bagio.messages import ns_seconds, typestore  # noqa: E402
 from railload_ros.bagio.reader import iter_raw, read_sensor_recording  # noqa: E402
@@ -86,6 +87,8 @@ def run_suite(processes, bag: Path, out: Path, params_file: Path, *,
     assert "fewer than" not in processes.log("bag_replay"), processes.summary()
     # The last samples through the chain, then the watchdog (input_timeout) fires.
     assert processes.wait_for_line("wheel_load_node", "no input for", timeout=10.0)
+    # The recorder takes what it has not yet (seconds of it on a loaded machine).
+    assert wait_until_idle(recorder.pid), processes.summary()
     for process in [*nodes, recorder]:
         assert processes.stop(process) == 0, processes.summary()  # SIGTERM: a clean exit
 

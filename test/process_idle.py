@@ -1,0 +1,38 @@
+"""Waiting for a process to have worked through what was sent to it.
+
+A recorder stopped "a moment" after its input ended loses what it has not taken yet: on
+a loaded machine it can be seconds behind (a monitor run lost 249 of 2501 strokes
+messages stopped 0.5 s after the end).  Instead of a fixed sleep, wait until the
+process is idle: its CPU time (all threads) has hardly grown over a quiet window, which
+a process still taking a backlog does not do, however slowly the machine lets it run.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+from pathlib import Path
+
+_TICK = 1.0 / os.sysconf("SC_CLK_TCK")
+
+
+def cpu_seconds(pid: int) -> float:
+    """User plus system CPU time of a process so far [s] (/proc/<pid>/stat)."""
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) * _TICK
+
+
+def wait_until_idle(pid: int, *, quiet: float = 1.0, busy_share: float = 0.03,
+                    timeout: float = 60.0) -> bool:
+    """Until process ``pid`` used less than ``busy_share`` of a core over ``quiet``
+    seconds (True), or ``timeout`` passed or it ended (False)."""
+    deadline = time.monotonic() + timeout
+    try:
+        while time.monotonic() < deadline:
+            start = cpu_seconds(pid)
+            time.sleep(quiet)
+            if cpu_seconds(pid) - start < busy_share * quiet:
+                return True
+    except (FileNotFoundError, ProcessLookupError):
+        pass
+    return False
