@@ -3,7 +3,7 @@
 #   ros2 run railload_ros wheel_load_node --ros-args --params-file config/excavator_17t.yaml
 # SI units throughout (m, rad, kg, kg*m^2, Pa, N, s).
 #
-# Frames (shared/INTERFACES.md): track_center has its origin O on the top-of-rail plane
+# Frames (docs/interfaces.md): track_center has its origin O on the top-of-rail plane
 # at the centre of the four wheel contacts, x along the track to the front axle, y left,
 # z up.  The manipulator works in a vertical plane through the swing axis that points
 # along d = (cos psi, sin psi, 0), psi = swing.zero_yaw + theta2.  Planar points are

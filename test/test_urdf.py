@@ -30,7 +30,7 @@ PARAMS = load_params()
 GEOMETRY = Geometry(PARAMS)
 ROOT = ET.fromstring(urdf_from_params(PARAMS))
 
-#: Contract table of shared/INTERFACES.md: wheel -> (sign of x in L/2, sign of y in H/2).
+#: Contract table of docs/interfaces.md: wheel -> (sign of x in L/2, sign of y in H/2).
 WHEEL_SIGNS = {"a": (-1, +1), "b": (-1, -1), "c": (+1, +1), "d": (+1, -1)}
 #: Links that are frames only (no mass).
 FRAMES = {TRACK_FRAME, "cutting_edge", *(wheel_frame(w) for w in WHEELS)}

@@ -277,7 +277,7 @@ def main(argv: list[str] | None = None) -> int:
                                          gridspec_kw={"width_ratios": [1.0, 1.05]})
     top_view(left, params)
     side_view(right, params)
-    figure.suptitle("railload_ros frames and signs (shared/INTERFACES.md)", fontsize=14,
+    figure.suptitle("railload_ros frames and signs (docs/interfaces.md)", fontsize=14,
                     fontweight="bold")
     figure.tight_layout()
     figure.savefig(args.out, dpi=110)

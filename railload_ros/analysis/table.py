@@ -1,6 +1,6 @@
 """The CSV of ``railload analyze --csv``: one row per ``strokes`` sample.
 
-The leading columns are the contract's (shared/INTERFACES.md), in its order:
+The leading columns are the contract's (docs/interfaces.md), in its order:
 :data:`CONTRACT_COLUMNS`.  :data:`EXTRA_COLUMNS` follow:
 
 * ``Q_paper_a..d`` the paper's split (eq. 13-14, clipped at 0), ``Q_rigid_a..d`` the

@@ -1,4 +1,4 @@
-"""The fail-safe lift-off alarm of shared/INTERFACES.md.
+"""The fail-safe lift-off alarm of docs/interfaces.md.
 
 ``lift_off`` is false only while fresh, valid input shows every wheel's Q above
 ``alarm.min_wheel_load``.  It is raised at once by a wheel at or below the limit, by the

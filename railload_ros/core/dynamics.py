@@ -1,6 +1,6 @@
 """Newton-Euler loads of the excavator on the track, and the digging resistance W.
 
-Paper eq. 4-6 with correction 1 of shared/INTERFACES.md (d'Alembert force -m*u):
+Paper eq. 4-6 with correction 1 of docs/interfaces.md (d'Alembert force -m*u):
 
     F_I = W + sum_i m_i (g - u_i) + sum_c m_c g
     M_I = r_w x W + sum_i r_i x m_i (g - u_i) - sum_i (J_i eps_i + w_i x J_i w_i)

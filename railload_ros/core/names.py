@@ -1,4 +1,4 @@
-"""Names shared by the core, the nodes, the bags and the CSV (see shared/INTERFACES.md)."""
+"""Names shared by the core, the nodes, the bags and the CSV (see docs/interfaces.md)."""
 
 from __future__ import annotations
 

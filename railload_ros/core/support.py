@@ -1,6 +1,6 @@
 """The load on the track split onto the four rail wheels A-D, and stability.
 
-Axes and wheels per shared/INTERFACES.md: A (-L/2, +H/2), B (-L/2, -H/2),
+Axes and wheels per docs/interfaces.md: A (-L/2, +H/2), B (-L/2, -H/2),
 C (+L/2, +H/2), D (+L/2, -H/2) in track_center; Q = -force.z of a wheel (> 0 pressing).
 
 Vertical loads.  With Q = -F_z and the centre of pressure (x_p, y_p) = (M_y/Q, -M_x/Q),

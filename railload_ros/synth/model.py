@@ -6,7 +6,7 @@ For every sample time t (the jittered stamps of the sensors):
    (piecewise quintic profiles through the task's key poses, :mod:`.trajectory`);
 2. the external force on the bucket at the cutting edge, in track_center,
    W = W_soil + m(t) (g - u_edge): the soil's resistance while digging plus the weight
-   and d'Alembert force of the carried material (shared/INTERFACES.md);
+   and d'Alembert force of the carried material (docs/interfaces.md);
 3. inverse dynamics ``Dynamics.actuator_torques`` -> tau2..tau5 and the load on the
    track (F_I, M_I, the ground truth);
 4. the hydraulics: cylinder force = tau / (dc/dtheta), line pressures with a slowly

@@ -6,7 +6,7 @@ import numpy as np
 
 from railload_ros.analysis import COLUMNS, CONTRACT_COLUMNS, write_csv
 
-#: shared/INTERFACES.md, `railload analyze BAG [--csv FILE]`, written out.
+#: docs/interfaces.md, `railload analyze BAG [--csv FILE]`, written out.
 CONTRACT = (
     't theta2 theta3 theta4 theta5 dtheta2 dtheta3 dtheta4 dtheta5 ddtheta2 ddtheta3 '
     'ddtheta4 ddtheta5 tip_x tip_y tip_z W_x W_y W_z F_x F_y F_z M_x M_y M_z '
