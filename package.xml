@@ -11,14 +11,27 @@
   <maintainer email="railload@example.com">railload_ros developers</maintainer>
   <license>Apache-2.0</license>
 
-  <exec_depend>rclpy</exec_depend>
+  <!-- ROS: the nodes (rclpy >= 7.1.4 for its EventsExecutor) and the messages they use -->
+  <exec_depend version_gte="7.1.4">rclpy</exec_depend>
+  <exec_depend>builtin_interfaces</exec_depend>
+  <exec_depend>rcl_interfaces</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>diagnostic_msgs</exec_depend>
+  <exec_depend>visualization_msgs</exec_depend>
+  <exec_depend>ament_index_python</exec_depend>
+  <!-- launch/railload.launch.py and what it starts; diagnostic_aggregator reads
+       config/diagnostic_aggregator.yaml, rviz2 rviz/railload.rviz (both optional) -->
+  <exec_depend>launch</exec_depend>
+  <exec_depend>launch_ros</exec_depend>
+  <exec_depend>robot_state_publisher</exec_depend>
+  <!-- Python libraries: Debian packages, enough for the three compute nodes -->
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
+  <!-- the offline tools: railload plot (matplotlib); bag_replay, railload analyze/synth/
+       record (rosbags, a pip rule: see docs/install.md for Ubuntu 24.04) -->
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-rosbags-pip</exec_depend>
 
