@@ -24,9 +24,31 @@ WHEELS: tuple[str, ...] = ("a", "b", "c", "d")
 TRACK_FRAME = "track_center"
 
 
-def wheel_frame(wheel: str) -> str:
-    """Frame id of one wheel's contact point, e.g. ``wheel_a``."""
-    return f"wheel_{wheel}"
+def wheel_frame(wheel: str, prefix: str = "") -> str:
+    """Frame id of one wheel's contact point, e.g. ``wheel_a`` (``excavator_7/wheel_a``
+    with the prefix ``excavator_7/``)."""
+    return f"{prefix}wheel_{wheel}"
+
+
+#: Characters of a frame prefix (a TF frame id without a leading slash).
+_PREFIX_CHARACTERS = frozenset("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                               "0123456789_/")
+
+
+def frame_prefix_problem(prefix: str) -> str:
+    """Why ``prefix`` cannot start the suite's frame ids ('' if it can).
+
+    The prefix is put in front of every frame id as it is (as robot_state_publisher does
+    with its parameter of the same name), so ``excavator_7/`` gives
+    ``excavator_7/track_center``; tf2 refuses frame ids that start with a slash.
+    """
+    if prefix.startswith("/"):
+        return f"frame_prefix '{prefix}' starts with '/': tf2 frame ids do not"
+    wrong = sorted(set(prefix) - _PREFIX_CHARACTERS)
+    if wrong:
+        return (f"frame_prefix '{prefix}' has the character(s) {''.join(wrong)!r}: use "
+                "letters, digits, '_' and '/'")
+    return ""
 
 
 def pressure_topic(line: str) -> str:

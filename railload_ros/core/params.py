@@ -163,6 +163,13 @@ SCHEMA: tuple[ParamSpec, ...] = tuple([
 
 SPECS: dict[str, ParamSpec] = {spec.name: spec for spec in SCHEMA}
 
+#: Parameters that several nodes use (ingest, dynamics and wheel_load_node all time out
+#: on ``ingest.input_timeout``; ingest and dynamics both filter with ``rates.*``): read
+#: from the parameter file at start and read-only at run time, so that no node's copy
+#: can drift from the others'.
+SUITE_WIDE: frozenset[str] = frozenset({"ingest.input_timeout", "rates.causal_window",
+                                        "rates.max_gap"})
+
 
 # ----------------------------------------------------------------------------- records
 Point2 = tuple[float, float]

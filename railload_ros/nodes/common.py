@@ -7,13 +7,24 @@ built-in defaults:
 
 * a node that got no machine parameter at all (no ``--params-file``, no overrides) takes
   the bundled ``config/excavator_17t.yaml`` and says so in its log;
-* a node that got some machine parameters needs all of them, valid: otherwise it logs one
-  line naming the parameter (the :class:`~railload_ros.core.params.ParameterError`
-  message), publishes nothing and its ``main`` exits with code 2.
+* a node whose machine parameters all come from ``-p name:=value`` on its command line
+  takes those and the rest from the bundled file (and logs which it set);
+* a node that got machine parameters from a parameter file (or as overrides in-process)
+  needs all of them, valid, since a file for another machine that forgets one must not
+  silently take the 17 t machine's value: otherwise it logs one line naming the
+  parameter (the :class:`~railload_ros.core.params.ParameterError` message), publishes
+  nothing and its ``main`` exits with code 2.
 
-The tunable parameters (``alarm.*``, ``ingest.*``, ``rates.*``, ...) may be set while the
-node runs; every change is validated again with ``params_from_flat`` and refused with
-the reason when invalid.  Setting a read-only (geometry) parameter is refused by rclpy.
+The tunable parameters (``alarm.*``, ``ingest.max_pressure_age``, ...) may be set while
+the node runs; every change is validated again with ``params_from_flat`` and refused
+with the reason when invalid.  Setting a read-only (geometry) parameter is refused by
+rclpy, and so is setting a suite-wide one (``core.params.SUITE_WIDE``: used by several
+nodes, whose copies would drift apart after one ``ros2 param set``): the parameter file
+is their one source.
+
+``frame_prefix`` (string, read-only, default '') is put in front of every frame id the
+node publishes (``excavator_7/`` gives ``excavator_7/track_center``), so that several
+machines share one TF tree.
 
 QoS.  Sensor inputs: ``qos_profile_sensor_data`` (best effort, volatile) with a deeper
 queue (:data:`SENSOR_DEPTH`); outputs: reliable, volatile, keep last
@@ -32,8 +43,8 @@ DDS memory.  With rmw_fastrtps' defaults a subscription keeps a payload buffer p
 history slot, each grown to the largest message it ever held and never shrunk: a few
 oversized messages (a faulty driver sending 10^6-element arrays) make a node grow by up
 to depth x their size, for good.  ``run_node`` therefore gives Fast DDS, before
-``rclpy.init`` and unless the environment chooses a Fast DDS profile itself, the profile
-:data:`FASTDDS_PROFILE`: subscriptions free a payload once it is taken (``DYNAMIC``),
+``rclpy.init`` and unless the environment chooses a Fast DDS profile itself or turns it
+off (``RAILLOAD_FASTDDS_PROFILE=0``), the profile :data:`FASTDDS_PROFILE`: subscriptions free a payload once it is taken (``DYNAMIC``),
 publishers keep rmw_fastrtps' defaults (synchronous, preallocated with realloc;
 rmw_fastrtps publishes synchronously since ros2/rmw_fastrtps#571: an asynchronous
 publisher hands every message to a thread of its own, a context switch per message
@@ -84,9 +95,11 @@ from rclpy.qos import (
     qos_profile_sensor_data,
 )
 
+from railload_ros.core.names import frame_prefix_problem
 from railload_ros.core.params import (
     SCHEMA,
     SPECS,
+    SUITE_WIDE,
     MachineParams,
     ParamSpec,
     ParameterError,
@@ -280,7 +293,8 @@ _ROS_TYPES = {
 
 
 def parameter_descriptor(spec: ParamSpec) -> ParameterDescriptor:
-    """The ROS descriptor of one schema parameter (description with unit, ranges)."""
+    """The ROS descriptor of one schema parameter (description with unit, ranges);
+    read-only for the geometry and the suite-wide parameters."""
     kind = _ROS_TYPES.get(spec.kind, ParameterType.PARAMETER_DOUBLE_ARRAY)
     bounds = []
     if spec.positive:
@@ -292,8 +306,10 @@ def parameter_descriptor(spec: ParamSpec) -> ParameterDescriptor:
     text = f"{spec.description} [{spec.unit}]{shape}"
     if bounds:
         text += "; " + ", ".join(bounds)
+    if spec.name in SUITE_WIDE:
+        text += "; suite-wide: set it in the parameter file, read-only at run time"
     descriptor = ParameterDescriptor(name=spec.name, type=kind, description=text,
-                                     read_only=spec.read_only)
+                                     read_only=spec.read_only or spec.name in SUITE_WIDE)
     if spec.kind == "float" and (spec.low is not None or spec.high is not None):
         descriptor.floating_point_range = [FloatingPointRange(
             from_value=-sys.float_info.max if spec.low is None else float(spec.low),
@@ -327,6 +343,20 @@ def machine_overrides_given(node: Node) -> dict[str, Any]:
     overrides = getattr(node, "_parameter_overrides", {}) or {}
     return {name: _plain(parameter.value) for name, parameter in overrides.items()
             if name in SPECS}
+
+
+def command_line_parameters(argv: Sequence[str]) -> set[str]:
+    """Names set with ``-p name:=value`` / ``--param`` in ``argv`` (``-p node:name:=v``
+    counts for every node)."""
+    names = set()
+    for flag, word in zip(argv, argv[1:]):
+        if flag in ("-p", "--param") and ":=" in word:
+            names.add(word.split(":=", 1)[0].rsplit(":", 1)[-1])
+    return names
+
+
+#: The command line of this process as ``run_node`` handed it to ``rclpy.init``.
+_command_line: list[str] = []
 
 
 def machine_parameter_overrides(source: str | Mapping[str, Any] | None = None
@@ -363,15 +393,17 @@ class MachineParameters:
         self.on_change = on_change
         self._pending: tuple[MachineParams, dict[str, Any]] | None = None
         given = machine_overrides_given(node)
+        from_command_line = set(given) <= command_line_parameters(_command_line or sys.argv)
         try:
-            if given:
+            if given and not from_command_line:
                 flat = given
                 self.source = "parameter overrides"
             else:
                 path = default_params_path()
-                flat = read_yaml_parameters(path)
+                flat = {**read_yaml_parameters(path), **given}
                 self.source = str(path)
             self.params = params_from_flat(flat)
+            self.frame_prefix = self._declare_frame_prefix(node)
         except ParameterError as error:
             node.get_logger().fatal(str(error))
             error.railload_logged = True
@@ -379,6 +411,9 @@ class MachineParameters:
         if not given:
             node.get_logger().info(f"no machine parameters given: using the bundled "
                                    f"{self.source}")
+        elif from_command_line:
+            node.get_logger().info(f"{', '.join(sorted(given))} from the command line, the "
+                                   f"other parameters from the bundled {self.source}")
         self.flat = {spec.name: _ros_value(spec, self.params.flat[spec.name])
                      for spec in SCHEMA}
         node.declare_parameters("", [(spec.name, self.flat[spec.name],
@@ -386,6 +421,18 @@ class MachineParameters:
                                 ignore_override=True)
         node.add_on_set_parameters_callback(self._validate)
         node.add_post_set_parameters_callback(self._apply)
+
+    @staticmethod
+    def _declare_frame_prefix(node: Node) -> str:
+        descriptor = ParameterDescriptor(
+            name="frame_prefix", type=ParameterType.PARAMETER_STRING, read_only=True,
+            description="put in front of every published frame id, e.g. excavator_7/ "
+                        "(several machines on one TF tree) [-]")
+        prefix = node.declare_parameter("frame_prefix", "", descriptor).value
+        problem = frame_prefix_problem(prefix)
+        if problem:
+            raise ParameterError(f"parameter {problem}")
+        return prefix
 
     def _validate(self, parameters: list[Parameter]) -> SetParametersResult:
         changed = {p.name: _plain(p.value) for p in parameters if p.name in SPECS}
@@ -501,13 +548,22 @@ _PROFILE_VARIABLES = ("FASTRTPS_DEFAULT_PROFILES_FILE", "FASTDDS_DEFAULT_PROFILE
                       "RMW_FASTRTPS_USE_QOS_FROM_XML")
 
 
+#: Environment variable that turns :data:`FASTDDS_PROFILE` off (``0``, ``false``, ``off``).
+PROFILE_SWITCH = "RAILLOAD_FASTDDS_PROFILE"
+
+
 def use_fastdds_profile(environ: dict | None = None, profile: str = FASTDDS_PROFILE) -> str:
     """Point Fast DDS at ``profile`` (call before ``rclpy.init``).
 
-    Nothing happens when another RMW is chosen or the environment names a Fast DDS
-    profile already.  Returns the profile file used ('' if none).
+    Writes it to ``<tempdir>/railload_fastdds_<uid>_<hash>.xml`` and sets
+    ``FASTRTPS_DEFAULT_PROFILES_FILE`` and ``RMW_FASTRTPS_USE_QOS_FROM_XML=1`` in this
+    process.  Nothing happens when another RMW is chosen, when the environment names a
+    Fast DDS profile already, or when :data:`PROFILE_SWITCH` turns it off.  Returns the
+    profile file used ('' if none).
     """
     env = os.environ if environ is None else environ
+    if env.get(PROFILE_SWITCH, "").strip().lower() in ("0", "false", "off", "no"):
+        return ""
     if env.get("RMW_IMPLEMENTATION", "rmw_fastrtps_cpp") not in ("rmw_fastrtps_cpp",
                                                                   "rmw_fastrtps_dynamic_cpp"):
         return ""
@@ -572,7 +628,8 @@ def run_node(node_factory: Callable[..., Node], args: list[str] | None = None, *
     through rclpy's signal handlers (ExternalShutdownException): exit code 0.
     Parameter and bag errors raised by the constructor give exit code 2.
     """
-    problem = params_file_problem(sys.argv if args is None else args)
+    _command_line[:] = sys.argv if args is None else args
+    problem = params_file_problem(_command_line)
     if problem:
         print(f"[FATAL] {problem}", file=sys.stderr)
         return EXIT_STARTUP

@@ -12,7 +12,8 @@ Published (reliable), one of each per joint_states message, with its header stam
 
 Rates and accelerations come from the causal quadratic fit over ``rates.causal_window`` seconds
 samples (core.rates.CausalDerivatives) on the positions; until it is primed, and for an
-invalid (NaN) sample, the loads are NaN ("unknown").  The filter restarts by itself
+invalid sample (NaN, or without efforts: unknown at ingest_node), the loads are NaN
+("unknown").  The filter restarts by itself
 when the stamps jump by more than ``rates.max_gap`` or do not increase.
 """
 
@@ -54,11 +55,16 @@ from railload_ros.nodes.wire import WrenchPacker, joint_state_from_cdr
 CHANGE_PERIOD = 0.1
 
 _JOINT_INDEX = {name: index for index, name in enumerate(JOINT_NAMES)}
+#: Why a joint_states sample without efforts is unknown (ingest_node leaves out what it
+#: does not know instead of sending NaN).
+UNKNOWN_JOINTS = "joint state unknown (ingest_node: invalid or stale input)"
 
 
 def joints_from_message(msg: JointState) -> tuple[tuple, tuple, str]:
     """(theta, effort, reason) in JOINT_NAMES order; NaN and a reason for a bad message."""
     names = list(msg.name)
+    if not msg.effort:
+        return NAN4, NAN4, UNKNOWN_JOINTS
     if (sorted(names) != sorted(JOINT_NAMES) or len(msg.position) != len(names)
             or len(msg.effort) != len(names)):
         return NAN4, NAN4, "joint_states: unexpected names or array lengths"
@@ -76,6 +82,8 @@ def joints_from_message(msg: JointState) -> tuple[tuple, tuple, str]:
 def joints_from_fields(fields) -> tuple[tuple, tuple, str]:
     """:func:`joints_from_message` of a JointState read by ``wire.joint_state_from_cdr``."""
     names = fields.names
+    if not fields.effort:
+        return NAN4, NAN4, UNKNOWN_JOINTS
     if (len(names) != len(JOINT_NAMES) or sorted(names) != _SORTED_NAMES
             or len(fields.position) != len(names) or len(fields.effort) != len(names)):
         return NAN4, NAN4, "joint_states: unexpected names or array lengths"
@@ -115,7 +123,7 @@ class DynamicsNode(Node):
         self._published_unknown = True
         self._published_at = -math.inf
         self._last_stamp: tuple[int, int] | None = None
-        self._track_wrench = WrenchPacker(TRACK_FRAME)
+        self._track_wrench = WrenchPacker(self.machine.frame_prefix + TRACK_FRAME)
 
         qos = output_qos()
         self.total_publisher = self.create_publisher(WrenchStamped, "load/total", qos)

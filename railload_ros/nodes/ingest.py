@@ -6,11 +6,15 @@ Subscribed (sensor-data QoS):
     ``pressure/<line>`` (sensor_msgs/FluidPressure).
 Published (reliable):
     ``joint_states`` (sensor_msgs/JointState): ``swing_joint`` ... ``bucket_joint``,
-    position theta2..theta5 [rad], velocity their causal rates [rad/s] (NaN until the
-    filter is primed), effort the actuator torques from the pressures [N*m]; with the
-    header of the strokes message.  Exactly one per strokes message: an invalid sample
-    (bad message shape, stale or implausible pressure, stroke out of range) gives NaN
-    and its reason is logged and shown in ``/diagnostics``.
+    position theta2..theta5 [rad], velocity their causal rates [rad/s], effort the
+    actuator torques from the pressures [N*m]; with the header of the strokes message.
+    Exactly one per strokes message, and never a NaN in it (robot_state_publisher
+    turns NaN positions into TF errors): what is not known is left out.  An invalid
+    sample (bad message shape, stale or implausible pressure, stroke out of range) has
+    an empty ``effort`` (dynamics_node takes that as "unknown") and, as ``position``,
+    the latest valid angles (held) or, before any, no joints at all; its reason is
+    logged and shown in ``/diagnostics``.  ``velocity`` is empty until the rate filter
+    is primed.
     ``/diagnostics``: the node's status at 1 Hz, and at once when the input turns bad,
     good again or silent (at most ten times a second).
 
@@ -67,6 +71,7 @@ from railload_ros.nodes.common import (
     MachineParameters,
     RateMeter,
     Throttle,
+    all_finite,
     diagnostic_status,
     output_qos,
     run_node,
@@ -272,6 +277,8 @@ class IngestNode(Node):
 
         self.joint_publisher = self.create_publisher(JointState, "joint_states", output_qos())
         self._joint_state = JointStatePacker(JOINT_NAMES)
+        #: The latest valid joint angles, sent (held) while a sample is unknown.
+        self.held_theta: tuple[float, ...] | None = None
         self.diagnostics_publisher = self.create_publisher(DiagnosticArray, DIAGNOSTICS_TOPIC,
                                                            output_qos(10))
         self.create_subscription(JointState, "strokes", self._on_strokes, sensor_qos(),
@@ -440,12 +447,34 @@ class IngestNode(Node):
         self.last_reason = reason
         self.last_level = level
         self.last_stamp = stamp
-        # Packed bytes (nodes.wire), the JointState rclpy would make of these values.
-        self.joint_publisher.publish(self._joint_state.pack(
-            stamp.sec, stamp.nanosec, sample.frame_id, theta, rate, torque))
+        if all_finite(theta, rate, torque):
+            # Packed bytes (nodes.wire), the JointState rclpy would make of these values.
+            self.held_theta = theta
+            self.joint_publisher.publish(self._joint_state.pack(
+                stamp.sec, stamp.nanosec, sample.frame_id, theta, rate, torque))
+        else:
+            self.joint_publisher.publish(self._partial_joint_state(
+                stamp, sample.frame_id, theta, rate, torque))
         self.output_count += 1
         if (level, reason) != self._published_state:
             self._state_changed(level)
+
+    def _partial_joint_state(self, stamp: Time, frame_id: str, theta, rate,
+                             torque) -> JointState:
+        """The JointState of a sample not fully known: no NaN, the unknown left out."""
+        msg = JointState()
+        msg.header.stamp = stamp
+        msg.header.frame_id = frame_id
+        if all_finite(theta):
+            self.held_theta = theta
+            if all_finite(torque):
+                msg.effort = list(torque)
+        if self.held_theta is not None:
+            msg.name = list(JOINT_NAMES)
+            msg.position = list(self.held_theta)
+            if msg.effort and all_finite(rate):
+                msg.velocity = list(rate)
+        return msg
 
     def _state_changed(self, level: bytes) -> None:
         """Publish the status at once when it changes (a new level always, a new reason at

@@ -124,7 +124,8 @@ class WheelLoadNode(Node):
         self._statics: dict[tuple[int, int], list[tuple]] = {}
         self.received = {"load/total": 0, "load/static": 0}
         self.unpaired_dropped = 0
-        self._wheel_wrenches = [WrenchPacker(wheel_frame(wheel)) for wheel in WHEELS]
+        self._wheel_wrenches = [WrenchPacker(wheel_frame(wheel, self.machine.frame_prefix))
+                                for wheel in WHEELS]
         self.meter = RateMeter()
         self.sample_count = 0
         self.unknown_count = 0

@@ -96,8 +96,8 @@ def test_each_sample_is_joined_and_converted_as_the_core_does(rig, params, sampl
         assert list(msg.effort) == pytest.approx(torque, rel=1e-12, abs=1e-9)
         if primed:
             assert list(msg.velocity) == pytest.approx(rate, rel=1e-9, abs=1e-12)
-        else:
-            assert all(math.isnan(v) for v in msg.velocity)
+        else:  # not primed: left out rather than NaN
+            assert list(msg.velocity) == []
     assert i + 1 >= window_samples(stamps[:5], params.causal_window)
     assert rig.node.invalid_count == 0
 
@@ -123,7 +123,9 @@ def test_without_pressures_the_wait_ends_and_the_sample_is_unknown(rig, params, 
     rig.strokes.publish(strokes_msg(float(stamps[0]), strokes[0]))
     rig.wait(1, timeout=2.0 + params.max_pressure_age)
     (msg,) = rig.out
-    assert all(math.isnan(v) for v in [*msg.position, *msg.velocity, *msg.effort])
+    # Unknown, and no valid sample before it: no joints at all (never NaN).
+    assert (list(msg.name), list(msg.position), list(msg.velocity), list(msg.effort)) == \
+        ([], [], [], [])
     assert "pressure/swing_a" in rig.node.last_reason
 
 
@@ -162,7 +164,7 @@ def test_a_bad_message_gives_one_unknown_output_with_the_reason(rig, samples, na
     rig.wait(1)
     rig.harness.spin_for(0.1)
     assert len(rig.out) == 1
-    assert all(math.isnan(v) for v in rig.out[0].position)
+    assert list(rig.out[0].position) == [] and list(rig.out[0].effort) == []
     assert why in rig.node.last_reason
     assert rig.node.invalid_count == 1
 
@@ -174,5 +176,6 @@ def test_an_implausible_pressure_makes_the_sample_unknown(rig, params, samples):
     rig.strokes.publish(strokes_msg(float(stamps[0]), strokes[0]))
     rig.pressures(float(stamps[0]), bad)
     rig.wait(1)
-    assert all(math.isnan(v) for v in rig.out[0].effort)
+    assert list(rig.out[0].effort) == []  # unknown: left out, never NaN
+    assert not any(math.isnan(v) for v in [*rig.out[0].position, *rig.out[0].velocity])
     assert "pressure/boom_head" in rig.node.last_reason

@@ -14,7 +14,12 @@ from rclpy.parameter import Parameter  # noqa: E402
 from rclpy.qos import DurabilityPolicy, ReliabilityPolicy  # noqa: E402
 
 from railload_ros.bagio.messages import split_stamps, stamp_seconds as bag_stamp_seconds  # noqa
-from railload_ros.core.params import SCHEMA, ParameterError, default_params_path  # noqa: E402
+from railload_ros.core.params import (  # noqa: E402
+    SCHEMA,
+    SUITE_WIDE,
+    ParameterError,
+    default_params_path,
+)
 from railload_ros.nodes.common import (  # noqa: E402
     latched_qos,
     machine_parameter_overrides,
@@ -47,7 +52,7 @@ def overrides(flat, **changes):
 def test_descriptors_state_unit_read_only_and_range():
     for spec in SCHEMA:
         descriptor = parameter_descriptor(spec)
-        assert descriptor.read_only == spec.read_only, spec.name
+        assert descriptor.read_only == (spec.read_only or spec.name in SUITE_WIDE), spec.name
         assert f"[{spec.unit}]" in descriptor.description, spec.name
         if spec.kind == "float" and (spec.low is not None or spec.high is not None):
             (span,) = descriptor.floating_point_range
@@ -127,13 +132,15 @@ def test_tunable_parameters_change_at_run_time_and_are_validated(harness):
     assert node.params.hysteresis == 2000.0
 
 
-def test_rate_filter_and_join_follow_their_parameters(harness):
-    ingest = harness.add(IngestNode(context=harness.context))
-    dynamics = harness.add(DynamicsNode(context=harness.context))
-    for node in (ingest, dynamics):
-        (ok,) = node.set_parameters([Parameter("rates.causal_window", value=0.15)])
-        assert ok.successful
+def test_rate_filter_and_join_follow_their_parameters(harness, flat_params):
+    for node_class in (IngestNode, DynamicsNode):
+        node = harness.add(node_class(context=harness.context, parameter_overrides=overrides(
+            flat_params, rates__causal_window=0.15)))
         assert node.rates.window == 0.15
+        # Suite-wide: the parameter file is its one source, so no node's copy drifts.
+        (refused,) = node.set_parameters([Parameter("rates.causal_window", value=0.1)])
+        assert not refused.successful and node.rates.window == 0.15
+    ingest = harness.add(IngestNode(context=harness.context))
     (ok,) = ingest.set_parameters([Parameter("ingest.max_pressure_age", value=0.02)])
     assert ok.successful and ingest.join.max_age == 0.02
 

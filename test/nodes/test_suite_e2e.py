@@ -187,10 +187,11 @@ def check_run(bag: Path, out: Path, params: MachineParams, namespace: str | None
         assert len(wrench.stamp) == count, topic
         np.testing.assert_array_equal(wrench.stamp, source.stroke_stamp, err_msg=topic)
 
-    # Unknown travels as NaN, exactly where the batch does not know.
+    # Unknown travels as NaN in the loads, exactly where the batch does not know; in
+    # joint_states as left-out efforts (decoded as NaN), never as a NaN sent.
     total = live.wrenches["load/total"]
     assert np.array_equal(np.isfinite(total.force).all(axis=1), known)
-    assert np.array_equal(np.isfinite(live.joints.position).all(axis=1), batch.valid)
+    assert np.array_equal(np.isfinite(live.joints.effort).all(axis=1), batch.valid)
 
     # Equilibrium: the four wheel forces sum to the total load.
     wheel_sum = sum(live.wrenches[f"wheel/{w}/load"].force for w in WHEELS)
