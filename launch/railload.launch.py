@@ -1,21 +1,22 @@
 """Launch the railload_ros suite for one machine.
 
-Starts ingest_node, dynamics_node and wheel_load_node with one parameter file, all in
-the machine's namespace; optionally bag_replay (a recorded cycle as the sensor input)
-and robot_state_publisher (TF of the machine from its URDF and ``joint_states``).
+Starts ingest_node, dynamics_node, wheel_load_node and markers_node with one parameter
+file, all in the machine's namespace and with its frame prefix; optionally bag_replay
+(a recorded cycle as the sensor input) and robot_state_publisher (TF of the machine
+from its URDF and ``joint_states``, under the same frame prefix).
 
-    ros2 launch railload_ros railload.launch.py
-    ros2 launch railload_ros railload.launch.py namespace:=excavator_7
+    ros2 launch railload_ros railload.launch.py --show-args
+    ros2 launch railload_ros railload.launch.py namespace:=excavator_7 \\
+        frame_prefix:=excavator_7/ robot_state_publisher:=true
     ros2 launch railload_ros railload.launch.py \\
         bag:=$(ros2 pkg prefix railload_ros)/share/railload_ros/bags/paper_cycle
-    ros2 launch railload_ros railload.launch.py robot_state_publisher:=true
 
-Arguments: params_file, namespace, bag, rate, loop, robot_state_publisher
-(``ros2 launch railload_ros railload.launch.py --show-args``).
+Arguments: namespace, params_file, bag, frame_prefix, use_sim_time, rate, loop,
+robot_state_publisher, markers, fastdds_profile.
 """
 
 from launch import LaunchDescription
-from launch.actions import DeclareLaunchArgument
+from launch.actions import DeclareLaunchArgument, SetEnvironmentVariable
 from launch.conditions import IfCondition
 from launch.substitutions import (
     Command,
@@ -28,27 +29,38 @@ from launch_ros.parameter_descriptions import ParameterValue
 from launch_ros.substitutions import ExecutableInPackage, FindPackageShare
 
 PACKAGE = 'railload_ros'
+SUITE = ('ingest_node', 'dynamics_node', 'wheel_load_node')
 
 
 def generate_launch_description() -> LaunchDescription:
-    """The suite's nodes, the optional replay and the optional robot_state_publisher."""
+    """The suite's nodes, the markers, the optional replay and robot_state_publisher."""
     params_file = LaunchConfiguration('params_file')
     namespace = LaunchConfiguration('namespace')
     bag = LaunchConfiguration('bag')
+    frame_prefix = ParameterValue(LaunchConfiguration('frame_prefix'), value_type=str)
+    use_sim_time = ParameterValue(LaunchConfiguration('use_sim_time'), value_type=bool)
+    common = {'frame_prefix': frame_prefix, 'use_sim_time': use_sim_time}
 
     arguments = [
+        DeclareLaunchArgument(
+            'namespace', default_value='',
+            description="namespace of this machine's topics, e.g. excavator_7"),
         DeclareLaunchArgument(
             'params_file',
             default_value=PathJoinSubstitution(
                 [FindPackageShare(PACKAGE), 'config', 'excavator_17t.yaml']),
             description='parameter file of the machine (ROS 2 format, /**: ros__parameters)'),
         DeclareLaunchArgument(
-            'namespace', default_value='',
-            description="namespace of this machine's topics, e.g. excavator_7"),
-        DeclareLaunchArgument(
             'bag', default_value='',
             description='rosbag2 folder to replay as the sensor input (empty: none, the '
                         "machine's drivers publish)"),
+        DeclareLaunchArgument(
+            'frame_prefix', default_value='',
+            description='put in front of every frame id (TF and headers), e.g. '
+                        'excavator_7/ for several machines on one TF tree'),
+        DeclareLaunchArgument(
+            'use_sim_time', default_value='false',
+            description='take the time from /clock (ros2 bag play --clock)'),
         DeclareLaunchArgument(
             'rate', default_value='1.0', description='replay speed (1.0 = recorded speed)'),
         DeclareLaunchArgument(
@@ -57,20 +69,36 @@ def generate_launch_description() -> LaunchDescription:
             'robot_state_publisher', default_value='false',
             description='also start robot_state_publisher with the URDF from '
                         "'railload urdf --params <params_file>'"),
+        DeclareLaunchArgument(
+            'markers', default_value='true',
+            description='start markers_node (visualization_msgs/MarkerArray for RViz)'),
+        DeclareLaunchArgument(
+            'fastdds_profile', default_value='true',
+            description="give the suite's processes railload's Fast DDS XML profile "
+                        '(false: the rmw_fastrtps defaults; docs/parameters.md)'),
     ]
+
+    environment = [SetEnvironmentVariable('RAILLOAD_FASTDDS_PROFILE',
+                                          LaunchConfiguration('fastdds_profile'))]
 
     suite = [
         Node(package=PACKAGE, executable=executable, namespace=namespace,
-             parameters=[params_file], output='screen')
-        for executable in ('ingest_node', 'dynamics_node', 'wheel_load_node')
+             parameters=[params_file, common], output='screen')
+        for executable in SUITE
     ]
+
+    markers = Node(
+        package=PACKAGE, executable='markers_node', namespace=namespace,
+        parameters=[params_file, common], output='screen',
+        condition=IfCondition(LaunchConfiguration('markers')))
 
     replay = Node(
         package=PACKAGE, executable='bag_replay', namespace=namespace,
         parameters=[params_file, {
             'bag_path': ParameterValue(bag, value_type=str),
             'rate': ParameterValue(LaunchConfiguration('rate'), value_type=float),
-            'loop': ParameterValue(LaunchConfiguration('loop'), value_type=bool)}],
+            'loop': ParameterValue(LaunchConfiguration('loop'), value_type=bool),
+            'use_sim_time': use_sim_time}],
         output='screen', condition=IfCondition(NotEqualsSubstitution(bag, '')))
 
     robot_description = ParameterValue(
@@ -78,7 +106,9 @@ def generate_launch_description() -> LaunchDescription:
         value_type=str)
     state_publisher = Node(
         package='robot_state_publisher', executable='robot_state_publisher',
-        namespace=namespace, parameters=[{'robot_description': robot_description}],
+        namespace=namespace,
+        parameters=[{'robot_description': robot_description, **common}],
         output='screen', condition=IfCondition(LaunchConfiguration('robot_state_publisher')))
 
-    return LaunchDescription([*arguments, *suite, replay, state_publisher])
+    return LaunchDescription([*arguments, *environment, *suite, markers, replay,
+                              state_publisher])

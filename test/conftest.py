@@ -86,7 +86,7 @@ def expected_install_files(repo_root: Path = REPO_ROOT) -> dict[Path, Path]:
 
     Covers the Python modules of every package (a folder with __init__.py under
     railload_ros/), the ament index marker, package.xml, config/*.yaml,
-    launch/*.launch.py and every file under bags/.  Executables are not listed (their
+    launch/*.launch.py, rviz/*.rviz and every file under bags/.  Executables are not listed (their
     content is generated); see :func:`console_script_names`.
     """
     share = Path('share') / PACKAGE
@@ -95,7 +95,8 @@ def expected_install_files(repo_root: Path = REPO_ROOT) -> dict[Path, Path]:
             repo_root / 'resource' / PACKAGE,
         share / 'package.xml': repo_root / 'package.xml',
     }
-    for pattern, folder in (('config/*.yaml', 'config'), ('launch/*.launch.py', 'launch')):
+    for pattern, folder in (('config/*.yaml', 'config'), ('launch/*.launch.py', 'launch'),
+                            ('rviz/*.rviz', 'rviz')):
         for source in glob(str(repo_root / pattern)):
             files[share / folder / Path(source).name] = Path(source)
     for directory, _subdirs, names in os.walk(repo_root / 'bags'):

@@ -17,7 +17,7 @@ REPO_ROOT = Path(__file__).resolve().parent.parent
 LAUNCH_FILE = REPO_ROOT / "launch" / "railload.launch.py"
 PACKAGE = "railload_ros"
 SUITE = ("ingest_node", "dynamics_node", "wheel_load_node")
-ARGUMENTS = ("params_file", "namespace", "bag")
+ARGUMENTS = ("namespace", "params_file", "bag", "frame_prefix", "use_sim_time")
 
 
 @pytest.fixture(scope="module")
@@ -70,7 +70,7 @@ def _executables(call: ast.Call, tree: ast.Module) -> list[str]:
                 and any(c is call for c in ast.walk(comprehension.elt)):
             for generator in comprehension.generators:
                 if isinstance(generator.target, ast.Name) and generator.target.id == node.id:
-                    return list(ast.literal_eval(generator.iter))
+                    return list(_value(generator.iter, tree))
     raise AssertionError(f"cannot resolve executable {node.id}")
 
 
@@ -151,9 +151,8 @@ def test_replay_runs_only_with_a_bag_and_gets_its_path(tree):
     assert condition is not None
     assert any(_names_launch_configuration(n, "bag", tree) for n in ast.walk(condition))
     assert "bag_path" in ast.unparse(_keyword(replay, "parameters"))
-    for call in _package_nodes(tree).values():
-        if call is not replay:
-            assert _keyword(call, "condition") is None
+    for executable in SUITE:   # the compute nodes always run
+        assert _keyword(_package_nodes(tree)[executable], "condition") is None
 
 
 def test_robot_state_publisher_is_optional_and_gets_the_urdf(tree):
@@ -165,6 +164,42 @@ def test_robot_state_publisher_is_optional_and_gets_the_urdf(tree):
     text = ast.unparse(call) + ast.unparse(tree)
     assert "robot_description" in ast.unparse(_keyword(call, "parameters"))
     assert "'railload'" in text and "urdf --params" in text
+
+
+def _dict_keys(node: ast.AST, tree: ast.Module) -> set[str]:
+    """Keys of a dict literal, or of the dict a local name was assigned (``**`` too)."""
+    if isinstance(node, ast.Name):
+        for assign in ast.walk(tree):
+            if isinstance(assign, ast.Assign) and any(
+                    isinstance(t, ast.Name) and t.id == node.id for t in assign.targets):
+                return _dict_keys(assign.value, tree)
+        return set()
+    if not isinstance(node, ast.Dict):
+        return set()
+    keys = set()
+    for key, value in zip(node.keys, node.values):
+        keys |= _dict_keys(value, tree) if key is None else {_value(key, tree)}
+    return keys
+
+
+def test_every_node_gets_the_frame_prefix_and_use_sim_time(tree):
+    publishers = [call for call in _calls(tree, "Node")
+                  if _value(_keyword(call, "package"), tree) == "robot_state_publisher"]
+    for call in [*_package_nodes(tree).values(), *publishers]:
+        keys = set()
+        for item in _keyword(call, "parameters").elts:
+            keys |= _dict_keys(item, tree)
+        assert "use_sim_time" in keys, ast.unparse(call)[:80]
+        if call is not _package_nodes(tree)["bag_replay"]:
+            assert "frame_prefix" in keys, ast.unparse(call)[:80]
+
+
+def test_the_fastdds_profile_can_be_turned_off_from_the_launch(tree):
+    (call,) = _calls(tree, "SetEnvironmentVariable")
+    assert _value(call.args[0], tree) == "RAILLOAD_FASTDDS_PROFILE"
+    from railload_ros.nodes.common import PROFILE_SWITCH
+    assert PROFILE_SWITCH == "RAILLOAD_FASTDDS_PROFILE"
+    assert _names_launch_configuration(call.args[1], "fastdds_profile", tree)
 
 
 def test_builds_the_launch_description_if_launch_is_installed():
@@ -184,4 +219,4 @@ def test_builds_the_launch_description_if_launch_is_installed():
     declared = {argument.name for argument in description.get_launch_arguments()}
     assert set(ARGUMENTS) <= declared
     nodes = [entity for entity in description.entities if isinstance(entity, Node)]
-    assert len(nodes) == len(SUITE) + 2
+    assert len(nodes) == len(SUITE) + 3   # markers, replay, robot_state_publisher
