@@ -1,0 +1,36 @@
+# diagnostic_aggregator analyzers for railload_ros: /diagnostics -> /diagnostics_agg.
+#
+#   ros2 run diagnostic_aggregator aggregator_node --ros-args --params-file \
+#       $(ros2 pkg prefix railload_ros)/share/railload_ros/config/diagnostic_aggregator.yaml
+#
+# The suite names its statuses "railload: <what>" in the root namespace and
+# "railload /<namespace>: <what>" under one (nodes.common.status_prefix), <what> being
+# "wheel A" ... "wheel D" (wheel_load_node) or the node's name.  The analyzers below group
+# them for every machine at once: Railload/Wheels and Railload/Nodes.  The expected names
+# are those of one machine in the root namespace: a node that is not running then shows
+# as STALE instead of missing silently.  For a machine in a namespace, copy the group,
+# change the path and put "railload /excavator_7: ..." in "expected".
+analyzers:
+  ros__parameters:
+    path: Aggregation
+    railload:
+      type: diagnostic_aggregator/AnalyzerGroup
+      path: Railload
+      analyzers:
+        wheels:
+          type: diagnostic_aggregator/GenericAnalyzer
+          path: Wheels
+          # the four wheel statuses of wheel_load_node: Q, Y, Y/Q, dQ/Q, margin
+          regex: ['^railload( /[^:]+)?: wheel [A-D]$']
+          expected: ['railload: wheel A', 'railload: wheel B', 'railload: wheel C',
+                     'railload: wheel D']
+          # published at 1 Hz: three missed in a row is stale
+          timeout: 3.0
+        nodes:
+          type: diagnostic_aggregator/GenericAnalyzer
+          path: Nodes
+          # ingest_node, dynamics_node, wheel_load_node, bag_replay and any later node
+          regex: ['^railload( /[^:]+)?: [a-z_]+$']
+          expected: ['railload: ingest_node', 'railload: dynamics_node',
+                     'railload: wheel_load_node']
+          timeout: 3.0
