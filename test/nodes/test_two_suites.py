@@ -1,0 +1,103 @@
+"""Two machines side by side: two suites in their own namespaces and frame prefixes,
+each fed by its own bag through bag_replay, all as separate processes on one domain.
+
+Nothing of one may reach the other: each suite's outputs carry its own frame ids only,
+one per input sample of its own bag (a stray input from the other machine would show as
+a stamp twice or a stamp of the other bag), and every status on the shared absolute
+/diagnostics topic names its machine and comes from that machine's node.
+"""
+
+from __future__ import annotations
+
+import os
+from collections import Counter
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytest.importorskip("rclpy")
+
+from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
+from geometry_msgs.msg import WrenchStamped  # noqa: E402
+from visualization_msgs.msg import MarkerArray  # noqa: E402
+
+from railload_ros.bagio.reader import read_sensor_recording  # noqa: E402
+from railload_ros.core.names import WHEELS  # noqa: E402
+from railload_ros.nodes.common import stamp_key  # noqa: E402
+
+pytestmark = [pytest.mark.ros, pytest.mark.slow]
+
+REPO_ROOT = Path(__file__).resolve().parents[2]
+BAGS = Path(os.environ.get("RAILLOAD_TEST_BAGS") or REPO_ROOT / "bags")
+#: Machine -> (namespace, frame prefix, bag).  Different bags, so that the stamps of one
+#: cannot be taken for the other's even where both bags start at the same time.
+MACHINES = {"m1": ("/railload_m1", "m1/", "paper_cycle"),
+            "m2": ("/railload_m2", "m2/", "safe_cycle")}
+#: Seconds of each bag played (from START_OFFSET on): enough samples to show that none
+#: is lost or doubled, short enough for a busy two-core machine.
+START_OFFSET = 21.0
+OUTPUTS = ("load/total", *(f"wheel/{w}/load" for w in WHEELS))
+
+
+def expected_stamps(bag: Path) -> np.ndarray:
+    recording = read_sensor_recording(bag)
+    stamps = recording.stroke_stamp
+    return stamps[stamps >= stamps[0] + START_OFFSET - 1e-6]
+
+
+def test_two_suites_do_not_mix(processes, harness, params_file_with):
+    params_file = params_file_with(ingest__input_timeout=1.0)   # a busy machine stalls
+    received = {m: {topic: [] for topic in OUTPUTS} for m in MACHINES}
+    markers = {m: [] for m in MACHINES}
+    statuses = []
+    harness.driver.create_subscription(
+        DiagnosticArray, "/diagnostics", lambda a: statuses.extend(a.status), 100)
+    for machine, (namespace, prefix, bag) in MACHINES.items():
+        for topic in OUTPUTS:
+            received[machine][topic] = harness.collect(WrenchStamped, f"{namespace}/{topic}")
+        markers[machine] = harness.collect(MarkerArray, f"{namespace}/markers")
+        ros = ["--ros-args", "--params-file", str(params_file), "-r", f"__ns:={namespace}",
+               "-p", f"frame_prefix:={prefix}"]
+        for name in ("ingest_node", "dynamics_node", "wheel_load_node", "markers_node"):
+            processes.start(name, *ros, label=f"{machine}_{name}")
+    players = []
+    for machine, (namespace, _, bag) in MACHINES.items():
+        players.append(processes.start(
+            "bag_replay", "--ros-args", "-r", f"__ns:={namespace}",
+            "-p", f"bag_path:={BAGS / bag}", "-p", f"start_offset:={START_OFFSET}",
+            "-p", "wait_for_subscribers:=30.0", label=f"{machine}_bag_replay"))
+
+    expected = {m: expected_stamps(BAGS / bag) for m, (_, _, bag) in MACHINES.items()}
+    done = lambda: all(len(received[m][t]) >= len(expected[m])  # noqa: E731
+                       for m in MACHINES for t in OUTPUTS)
+    assert harness.spin_until(done, timeout=120.0), processes.summary()
+    harness.spin_for(1.5)   # anything stray would arrive now
+    for player in players:
+        assert player.wait(timeout=30.0) == 0, processes.summary()
+
+    for machine, (namespace, prefix, _) in MACHINES.items():
+        for topic in OUTPUTS:
+            messages = received[machine][topic]
+            frame = prefix + ("track_center" if topic == "load/total"
+                              else f"wheel_{topic.split('/')[1]}")
+            assert {m.header.frame_id for m in messages} == {frame}, (machine, topic)
+            stamps = Counter(stamp_key(m.header.stamp) for m in messages)
+            assert max(stamps.values()) == 1, f"{machine} {topic}: a sample twice"
+            seconds = np.array(sorted(s + n * 1e-9 for s, n in stamps))
+            np.testing.assert_allclose(seconds, expected[machine], rtol=0, atol=1e-9,
+                                       err_msg=f"{machine} {topic}")
+        assert markers[machine]
+        assert {mk.header.frame_id for array in markers[machine]
+                for mk in array.markers} == {prefix + "track_center"}
+
+    for machine, (namespace, _, _) in MACHINES.items():
+        mine = [s for s in statuses if s.name.startswith(f"railload {namespace}: ")]
+        assert {s.name.split(": ", 1)[1] for s in mine} >= {
+            "ingest_node", "dynamics_node", "wheel_load_node", "bag_replay",
+            *(f"wheel {w.upper()}" for w in WHEELS)}
+        # the hardware id names the machine (its namespace), not the other one
+        assert all(namespace.strip("/") in s.hardware_id for s in mine), machine
+    ours = [s for s in statuses if s.name.startswith("railload")]
+    assert all(any(s.name.startswith(f"railload {ns}: ") for ns, _, _ in MACHINES.values())
+               for s in ours), "a status without its machine's namespace"
