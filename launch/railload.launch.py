@@ -98,6 +98,9 @@ def generate_launch_description() -> LaunchDescription:
             'bag_path': ParameterValue(bag, value_type=str),
             'rate': ParameterValue(LaunchConfiguration('rate'), value_type=float),
             'loop': ParameterValue(LaunchConfiguration('loop'), value_type=bool),
+            # The nodes start with it; a busy machine takes them seconds to be
+            # discovered, and the replay starts as soon as they are.
+            'wait_for_subscribers': 30.0,
             'use_sim_time': use_sim_time}],
         output='screen', condition=IfCondition(NotEqualsSubstitution(bag, '')))
 
