@@ -1,9 +1,12 @@
-"""The README against the code: topics, parameters, tables and commands.
+"""The README and the docs against the code: topics, parameters, tables and commands.
 
-Every topic a node publishes or subscribes to, and every parameter it declares, must be
-in the README, and every topic and parameter the README names must exist in the code.
-The machine-parameter table must be exactly what tools/readme_tables.py generates from
-config/excavator_17t.yaml, and the README's example commands must work as written.
+The README is the landing page (at most :data:`README_LIMIT` bytes); the tables it does
+not hold live in docs/ and are checked there.  Every topic a node publishes or
+subscribes to is in the README's topic tables and back; every parameter a node declares
+is in docs/parameters.md and back; the machine-parameter table there is exactly what
+tools/readme_tables.py generates from config/excavator_17t.yaml; every relative link of
+the README and the docs leads to a file; and the example commands of docs/offline.md
+work as written.
 """
 
 from __future__ import annotations
@@ -22,6 +25,11 @@ from railload_ros.core.names import PRESSURE_LINES, WHEELS
 
 REPO = Path(__file__).resolve().parents[1]
 README = (REPO / "README.md").read_text()
+DOCS = REPO / "docs"
+PARAMETERS_DOC = (DOCS / "parameters.md").read_text()
+OFFLINE_DOC = (DOCS / "offline.md").read_text()
+#: The landing page stays short: install, run, topics, links.
+README_LIMIT = 12 * 1024
 sys.path.insert(0, str(REPO / "tools"))
 import readme_tables  # noqa: E402
 
@@ -30,12 +38,13 @@ ROS_OWN_TOPICS = {"/rosout", "/parameter_events"}
 ROS_OWN_PARAMETERS = {"use_sim_time", "start_type_description_service"}
 
 
-def _section(title: str) -> str:
-    """The README text from the heading ``title`` to the next heading of its level."""
-    match = re.search(rf"^(#+) {re.escape(title)}\s*$", README, flags=re.M)
-    assert match, f"README has no section '{title}'"
+def _section(title: str, text: str = README) -> str:
+    """The text (README by default) from the heading ``title`` to the next heading of
+    its level."""
+    match = re.search(rf"^(#+) {re.escape(title)}\s*$", text, flags=re.M)
+    assert match, f"no section '{title}'"
     level = len(match.group(1))
-    rest = README[match.end():]
+    rest = text[match.end():]
     end = re.search(rf"^#{{1,{level}}} ", rest, flags=re.M)
     return rest[:end.start()] if end else rest
 
@@ -67,26 +76,61 @@ def _readme_topics() -> set[str]:
     return {name.lstrip("/") if name != "/diagnostics" else name for name in names}
 
 
-def test_the_what_happens_when_table_is_the_fail_safe_document():
-    assert readme_tables.failsafe_block() in README, (
-        "README's 'What happens when' section is stale: run PYTHONPATH=. python "
-        "tools/readme_tables.py --write")
+def test_the_readme_is_a_landing_page():
+    size = len(README.encode("utf-8"))
+    assert size <= README_LIMIT, f"README.md is {size} bytes, more than {README_LIMIT}"
+    for section in ("Quick start", "Install on a real ROS 2 Jazzy machine", "Run it",
+                    "Topics and frames", "Development and tests"):
+        assert _section(section).strip(), section
+
+
+#: The tables the README does not hold, and where they are (each one checked below or
+#: by its own test).
+MOVED_TABLES = {
+    "docs/parameters.md": ("Parameters of the machine (`config/excavator_17t.yaml`)",
+                           "bag_replay parameters", "Node parameters"),
+    "docs/what_happens_when.md": (),
+    "docs/performance.md": (),
+    "docs/offline.md": ("Offline tools (`railload`)",),
+    "docs/interfaces.md": ("Inputs", "Outputs"),
+}
+
+
+def test_every_table_the_readme_drops_is_reachable_from_it():
+    for doc, sections in MOVED_TABLES.items():
+        assert f"]({doc})" in README, f"README does not link {doc}"
+        text = (REPO / doc).read_text()
+        assert re.search(r"^\|.*\|$", text, flags=re.M), f"{doc} has no table"
+        for title in sections:
+            assert re.search(r"^\| ", _section(title, text), flags=re.M), (doc, title)
+
+
+def _relative_links(text: str) -> list[str]:
+    links = re.findall(r"\]\(([^)#\s]+)(?:#[^)]*)?\)", text)
+    return [link for link in links if not re.match(r"^[a-z]+:", link)]
+
+
+def test_every_relative_link_of_the_readme_and_the_docs_leads_to_a_file():
+    for path in [REPO / "README.md", *sorted(DOCS.glob("*.md"))]:
+        for link in _relative_links(path.read_text()):
+            assert (path.parent / link).exists(), f"{path.relative_to(REPO)}: {link}"
 
 
 def test_the_parameter_table_is_generated_from_the_yaml():
-    assert readme_tables.block() in README, (
-        "README's parameter table is stale: run PYTHONPATH=. python tools/readme_tables.py "
-        "--write")
+    assert readme_tables.block() in PARAMETERS_DOC, (
+        "docs/parameters.md's parameter table is stale: run PYTHONPATH=. python "
+        "tools/readme_tables.py --write")
 
 
 @pytest.fixture(scope="module")
 def suite_nodes():
-    """The four nodes, in-process in a private context (bag_replay not started)."""
+    """The nodes, in-process in a private context (bag_replay not started)."""
     rclpy = pytest.importorskip("rclpy")
     from rclpy.context import Context
 
     from railload_ros.nodes.dynamics import DynamicsNode
     from railload_ros.nodes.ingest import IngestNode
+    from railload_ros.nodes.markers import MarkersNode
     from railload_ros.nodes.replay import BagReplayNode
     from railload_ros.nodes.wheel_load import WheelLoadNode
 
@@ -95,7 +139,7 @@ def suite_nodes():
     nodes = []
     try:
         nodes = [IngestNode(context=context), DynamicsNode(context=context),
-                 WheelLoadNode(context=context),
+                 WheelLoadNode(context=context), MarkersNode(context=context),
                  BagReplayNode(context=context, autostart=False, parameter_overrides=[
                      rclpy.parameter.Parameter("bag_path", value=str(REPO / "bags" /
                                                                      "paper_cycle")),
@@ -123,20 +167,20 @@ def test_every_topic_in_the_code_is_in_the_readme_and_back(suite_nodes):
 
 
 @pytest.mark.ros
-def test_every_parameter_in_the_code_is_in_the_readme_and_back(suite_nodes):
+def test_every_parameter_in_the_code_is_in_the_docs_and_back(suite_nodes):
     in_code = set()
     for node in suite_nodes:
         in_code |= {name for name in node._parameters if name not in ROS_OWN_PARAMETERS}
-    in_readme = (_first_column(_section("Parameters of the machine "
-                                        "(`config/excavator_17t.yaml`)"))
-                 | _first_column(_section("bag_replay parameters")))
-    assert in_code - in_readme == set(), "parameters the README does not describe"
-    assert in_readme - in_code == set(), "parameters the README names but no node has"
+    in_docs = set()
+    for title in MOVED_TABLES["docs/parameters.md"]:
+        in_docs |= _first_column(_section(title, PARAMETERS_DOC))
+    assert in_code - in_docs == set(), "parameters docs/parameters.md does not describe"
+    assert in_docs - in_code == set(), "parameters docs/parameters.md names but no node has"
 
 
 def _example_commands() -> list[str]:
-    """The shell block after 'For example' in the offline-tools section."""
-    text = _section("Offline tools (`railload`)")
+    """The shell block after 'For example' in the offline-tools section of the docs."""
+    text = _section("Offline tools (`railload`)", OFFLINE_DOC)
     block = re.search(r"For example.*?```sh\n(.*?)```", text, flags=re.S)
     assert block, "README has no example block of railload commands"
     return [line for line in block.group(1).splitlines() if line.strip()]
@@ -144,7 +188,7 @@ def _example_commands() -> list[str]:
 
 @pytest.mark.slow
 def test_the_readme_example_commands_work_as_written(tmp_path, install_space, install_env):
-    """Run the README's railload examples in order, as written, in a fresh folder that
+    """Run the documented railload examples in order, as written, in a fresh folder that
     holds the bundled bags (the commands' relative paths)."""
     (tmp_path / "bags").symlink_to(REPO / "bags")
     env = dict(install_env)

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Run the README's commands, in order, on a fresh clone of this repository:
-#   make demo, make test, then the example block of "Offline tools" as written.
+#   make demo, make test, then the example block of docs/offline.md as written.
 # Not part of `make test` (it would run the suite twice); run it before a release:
 #   bash tools/readme_fresh_clone.sh [/tmp/railload-readme]
 set -euo pipefail
@@ -13,10 +13,10 @@ echo "== make demo"; make demo </dev/null
 echo "== make test"; make test </dev/null
 # shellcheck disable=SC1091
 source .ci/env.sh
-echo "== README examples"
+echo "== docs/offline.md examples"
 python - <<'PY' > /tmp/railload-readme-examples.sh
 import re, pathlib
-text = pathlib.Path("README.md").read_text()
+text = pathlib.Path("docs/offline.md").read_text()
 block = re.search(r"For example.*?```sh\n(.*?)```", text, flags=re.S).group(1)
 print("set -euxo pipefail\n" + block)
 PY

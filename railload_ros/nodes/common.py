@@ -44,7 +44,10 @@ history slot, each grown to the largest message it ever held and never shrunk: a
 oversized messages (a faulty driver sending 10^6-element arrays) make a node grow by up
 to depth x their size, for good.  ``run_node`` therefore gives Fast DDS, before
 ``rclpy.init`` and unless the environment chooses a Fast DDS profile itself or turns it
-off (``RAILLOAD_FASTDDS_PROFILE=0``), the profile :data:`FASTDDS_PROFILE`: subscriptions free a payload once it is taken (``DYNAMIC``),
+off (``RAILLOAD_FASTDDS_PROFILE=0``), the profile :data:`FASTDDS_PROFILE` (written to a
+temporary file, named in ``FASTRTPS_DEFAULT_PROFILES_FILE`` with
+``RMW_FASTRTPS_USE_QOS_FROM_XML=1`` in this process; docs/parameters.md):
+subscriptions free a payload once it is taken (``DYNAMIC``),
 publishers keep rmw_fastrtps' defaults (synchronous, preallocated with realloc;
 rmw_fastrtps publishes synchronously since ros2/rmw_fastrtps#571: an asynchronous
 publisher hands every message to a thread of its own, a context switch per message
