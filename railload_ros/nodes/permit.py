@@ -91,7 +91,7 @@ class PermitNode(Node):
         return self.machine.params
 
     def _configure(self, params: MachineParams) -> None:
-        # ingest.input_timeout is tunable; the heartbeat's QoS is fixed at start.
+        # The rule follows the current parameters; the heartbeat QoS is fixed at start.
         self.rule.stamp_timeout = params.input_timeout
 
     # ------------------------------------------------------------------ events
