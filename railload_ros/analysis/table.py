@@ -55,7 +55,8 @@ EXTRA_COLUMNS: tuple[str, ...] = (
 )
 
 COLUMNS: tuple[str, ...] = CONTRACT_COLUMNS + EXTRA_COLUMNS
-_INTEGER_COLUMNS = frozenset({"lift_off", "valid", "primed", "phase"})
+#: Columns that hold whole numbers (0/1 flags and the phase index).
+INTEGER_COLUMNS = frozenset({"lift_off", "valid", "primed", "phase"})
 
 
 def table(analysis: Analysis) -> np.ndarray:
@@ -82,7 +83,7 @@ def row_format() -> str:
     for name in COLUMNS:
         if name == "t":
             parts.append("%.6f")
-        elif name in _INTEGER_COLUMNS:
+        elif name in INTEGER_COLUMNS:
             parts.append("%.0f")
         else:
             parts.append("%.7g")

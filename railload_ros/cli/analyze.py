@@ -1,10 +1,13 @@
-"""``railload analyze``: the summary of a recorded cycle, and its CSV.
+"""``railload analyze``: the summary of a recorded cycle, and its CSV; or of an archive.
 
 Runs the bag through the same core chain as the nodes (railload_ros.analysis) and
 prints the peak wheel loads, the lift-off intervals, the stability margin, Y/Q against
 Nadal's limit, the largest digging resistance, the inertial loads and the payload
 estimate (forces in kN in the report; SI in the CSV and the JSON).  A bag made by the
 synthesizer also gets the accuracy against its ground truth.
+
+With ``--out DIR`` it analyses many bags (folders, trees, globs, list files) on a Dask
+cluster instead (:mod:`railload_ros.fleet`): a Parquet table per bag and a summary table.
 """
 
 from __future__ import annotations
@@ -36,6 +39,14 @@ examples:
   railload analyze bags/paper_cycle --csv /tmp/paper_cycle.csv
   railload analyze bags/paper_cycle --causal --json > summary.json
   railload analyze my_bag --params config/excavator_17t.yaml --namespace excavator_7
+  railload analyze archive/ --out out/fleet            # every bag under archive/, locally
+  railload analyze 'archive/machine_0*/shift_*' bags.txt --out out/fleet \
+      --scheduler tcp://10.0.0.5:8786                  # on a running Dask cluster
+
+With --out: one Parquet table per bag (<out>/<bag's path in the archive>.parquet, every
+sample, the CSV's columns) and <out>/summary.parquet (per bag and per work cycle), also
+printed; a bag already done with the same bytes and parameter file is skipped, a bag
+that cannot be analysed is reported and the others go on (see docs/fleet.md).
 
 The CSV has one row per strokes sample; its leading columns are (SI units)
 """ + textwrap.fill(" ".join(CONTRACT_COLUMNS), width=88, initial_indent="  ",
@@ -46,8 +57,10 @@ followed by further columns (see railload_ros/analysis/table.py).
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """The options of ``railload analyze``."""
-    parser.add_argument("bag", metavar="BAG", help="rosbag2 folder (MCAP or sqlite3) with "
-                        "strokes and pressure/<line> topics")
+    parser.add_argument("bag", metavar="BAG", nargs="+",
+                        help="rosbag2 folder (MCAP or sqlite3) with strokes and "
+                        "pressure/<line> topics; with --out also folder trees, globs and "
+                        "list files of bags")
     parser.add_argument("--csv", metavar="FILE", help="write one row per strokes sample")
     parser.add_argument("--causal", action="store_true",
                         help="rates by the live causal filter, so the result equals what "
@@ -58,6 +71,17 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="namespace of the machine's topics (default: where strokes is)")
     parser.add_argument("--json", action="store_true",
                         help="print the summary as JSON (SI units) instead of the report")
+    fleet = parser.add_argument_group("many bags (on Dask)")
+    fleet.add_argument("--out", metavar="DIR",
+                       help="analyse every bag given into DIR (a Parquet table per bag and "
+                       "summary.parquet)")
+    fleet.add_argument("--scheduler", metavar="ADDRESS",
+                       help="a running Dask scheduler, e.g. tcp://10.0.0.5:8786 (default: a "
+                       "local cluster, a worker per core)")
+    fleet.add_argument("--workers", type=int, metavar="N",
+                       help="worker processes of the local cluster (default: one per core)")
+    fleet.add_argument("--no-progress", action="store_true",
+                       help="no progress bar (it shows only on a terminal anyway)")
 
 
 def _truth_dict(analysis) -> dict | None:
@@ -100,8 +124,35 @@ def _truth_lines(truth: dict) -> list[str]:
     return lines
 
 
+def _run_fleet(args: argparse.Namespace) -> int:
+    from railload_ros.fleet import FleetInputError, format_fleet, run_fleet
+    if args.csv:
+        raise CommandError("--csv is for one bag; with --out every bag gets a Parquet table")
+    if args.workers is not None and (args.workers < 1 or args.scheduler):
+        raise CommandError("--workers needs a positive count and no --scheduler")
+    try:
+        result = run_fleet(args.bag, args.out, params=args.params, causal=args.causal,
+                           namespace=args.namespace, scheduler=args.scheduler,
+                           workers=args.workers, progress=False if args.no_progress else None)
+    except (FleetInputError, OSError) as error:
+        raise CommandError(str(error)) from None
+    if args.json:
+        _emit(json.dumps(_finite({"summary": str(result.summary_path),
+                                  "rows": result.rows}), indent=2))
+    else:
+        _emit(format_fleet(result))
+    return 1 if result.count("failed") else 0
+
+
 def run(args: argparse.Namespace) -> int:
     """Analyse the bag; print the report or JSON; write the CSV if asked."""
+    if args.out is not None:
+        return _run_fleet(args)
+    if args.scheduler or args.workers is not None:
+        raise CommandError("--scheduler and --workers go with --out DIR (many bags)")
+    if len(args.bag) > 1:
+        raise CommandError(f"{len(args.bag)} bags given: several bags need --out DIR")
+    args.bag = args.bag[0]
     params = load_params(args.params)
     try:
         analysis = analyze(args.bag, params, causal=args.causal, namespace=args.namespace)

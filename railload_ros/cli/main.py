@@ -16,6 +16,8 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "analyze": ("railload_ros.cli.analyze", "summarize a recorded cycle (and write a CSV)"),
     "plot": ("railload_ros.cli.plot", "write the paper's figures 6-9 of a recorded cycle"),
     "synth": ("railload_ros.cli.synth", "synthesize a bag of the paper's manipulation task"),
+    "synth-archive": ("railload_ros.cli.synth_archive", "write a test archive: N machines x "
+                      "M shifts of synthesized bags"),
     "monitor": ("railload_ros.cli.monitor", "run the whole suite in one process with a "
                 "terminal view"),
     "record": ("railload_ros.cli.record", "record the suite's topics to a bag"),
