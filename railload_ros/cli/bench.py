@@ -10,8 +10,10 @@ by another library (rosbags' read speed, rclpy's message handling):
     pipeline_max_lossless_rate  three node processes fed by bag_replay
     baseline_relay_max_lossless_rate   three bare rclpy relays, same messages
     pipeline_p50/p99_latency_1khz, cpu_per_node_100hz
+    archive_speedup_2_workers   40 bags on 2 Dask workers against 1     aim >= 1.7
 
-The node figures come from :mod:`railload_ros.bench_pipeline`.
+The node figures come from :mod:`railload_ros.bench_pipeline`, the archive figure from
+:mod:`railload_ros.fleet.bench`.
 """
 
 from __future__ import annotations
@@ -35,7 +37,7 @@ EXAMPLES = """examples:
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Options of ``railload bench``."""
-    parser.add_argument("--only", choices=("core", "analyze", "pipeline"), default=None,
+    parser.add_argument("--only", choices=("core", "analyze", "pipeline", "fleet"), default=None,
                         help="measure one group of figures")
     parser.add_argument("--samples", type=int, default=1_000_000,
                         help="samples of the batch throughput run (default 1,000,000)")
@@ -102,6 +104,12 @@ def run(args: argparse.Namespace) -> int:
         _line("analyze_vs_raw_read", result["ratio"], "",
               f"aim <= 1.5; analyze {result['analyze_s']:.2f} s, rosbags raw "
               f"{result['raw_iteration_s']:.2f} s, {result['messages']} messages")
+    if args.only in (None, "fleet"):
+        from railload_ros.fleet.bench import measure as measure_fleet, SPEEDUP_AIM
+        fleet = measure_fleet()
+        _line("archive_speedup_2_workers", fleet["speedup"], "",
+              f"aim >= {SPEEDUP_AIM}; {fleet['bags']} bags (25 s at 100 Hz): 1 worker "
+              f"{fleet['one_worker_s']:.2f} s, 2 workers {fleet['two_workers_s']:.2f} s")
     if args.only in (None, "pipeline"):
         try:
             from railload_ros import bench_pipeline

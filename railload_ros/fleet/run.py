@@ -25,6 +25,7 @@ import os
 from pathlib import Path
 import sys
 import time
+import uuid
 from typing import Iterable, Iterator
 
 import pyarrow as pa
@@ -60,8 +61,11 @@ class FleetResult:
 
 
 @contextmanager
-def _client(scheduler: str | None, workers: int | None) -> Iterator:
+def _client(scheduler: str | None, workers: int | None, client=None) -> Iterator:
     from distributed import Client, LocalCluster
+    if client is not None:
+        yield client
+        return
     if scheduler:
         with Client(scheduler, timeout='20s') as client:
             yield client
@@ -117,7 +121,7 @@ def _remove_temporaries(out: Path) -> None:
 def run_fleet(sources: Iterable[str], out: str | os.PathLike[str], *,
               params: str | None = None, causal: bool = False, namespace: str | None = None,
               scheduler: str | None = None, workers: int | None = None,
-              progress: bool | None = None) -> FleetResult:
+              progress: bool | None = None, client=None) -> FleetResult:
     """Analyse every bag of an archive into ``out`` (module docstring).
 
     Args:
@@ -129,6 +133,8 @@ def run_fleet(sources: Iterable[str], out: str | os.PathLike[str], *,
         scheduler: address of a running Dask scheduler; None: a local cluster.
         workers: worker processes of the local cluster (default: one per core).
         progress: show a progress bar; None: only on a terminal.
+        client: a ``distributed.Client`` to use (then ``scheduler`` and ``workers`` are
+            not used and the client stays open).
 
     Raises:
         FleetInputError: no bag, a source of an unknown kind, or the folder is in use.
@@ -144,9 +150,10 @@ def run_fleet(sources: Iterable[str], out: str | os.PathLike[str], *,
     outcomes: dict[str, BagOutcome] = {}
     with ExitStack() as stack:
         stack.enter_context(_locked(out))
-        client = stack.enter_context(_client(scheduler, workers))
+        client = stack.enter_context(_client(scheduler, workers, client))
         from distributed import as_completed
-        futures = {client.submit(analyse_bag, job, key=f'railload-bag-{index}-{job.name}',
+        run_id = uuid.uuid4().hex[:8]
+        futures = {client.submit(analyse_bag, job, key=f'railload-bag-{run_id}-{index}',
                                  pure=False): job for index, job in enumerate(jobs)}
         bar = stack.enter_context(_progress(len(jobs), progress))
         for future in as_completed(futures):
