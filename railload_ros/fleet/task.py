@@ -26,6 +26,7 @@ import uuid
 import numpy as np
 import pyarrow as pa
 import pyarrow.parquet as pq
+import yaml
 
 from railload_ros.analysis import analyze, AnalysisError, COLUMNS, table
 from railload_ros.analysis.table import INTEGER_COLUMNS
@@ -42,7 +43,13 @@ METADATA_KEY = b'railload'
 ROW_GROUP = 32_768
 #: Name pattern of the temporary files (``.<name>.<random>.tmp``).
 TEMPORARY_SUFFIX = '.tmp'
+#: Memory one sample takes while its bag is analysed [bytes]: 3.5 kB measured on a
+#: 40,000-sample bag (the raw messages, the decoded arrays, the chain's output, the table).
+BYTES_PER_SAMPLE = 4096
+#: Share of a worker's memory limit that one bag may need; a longer bag is refused.
+MEMORY_SHARE = 0.6
 _ANALYSIS_ERRORS = (BagError, AnalysisError, KinematicsError)
+_YAML_LOADER = getattr(yaml, 'CSafeLoader', yaml.SafeLoader)
 _params_cache: dict[tuple[str, str], MachineParams] = {}
 
 
@@ -126,6 +133,37 @@ def _params(job: BagJob) -> MachineParams:
     return cached
 
 
+def strokes_messages(bag: Path) -> int:
+    """The ``strokes`` messages a bag's ``metadata.yaml`` announces (0 if it cannot say)."""
+    try:
+        info = yaml.load((bag / 'metadata.yaml').read_text(), Loader=_YAML_LOADER)
+        topics = info['rosbag2_bagfile_information']['topics_with_message_count']
+        return max((int(item['message_count']) for item in topics
+                    if item['topic_metadata']['name'].endswith('/strokes')), default=0)
+    except (OSError, yaml.YAMLError, KeyError, TypeError, ValueError):
+        return 0
+
+
+def memory_refusal(job: BagJob) -> str:
+    """Why the bag is too long for this worker's memory limit ('' if it fits).
+
+    The analysis holds a whole bag (the centred rate filter and the phases look at all
+    of it), so a bag that would exceed the worker's limit is reported instead of having
+    Dask kill and restart the worker again and again.
+    """
+    try:
+        from distributed import get_worker
+        limit = get_worker().memory_manager.memory_limit
+    except (ImportError, ValueError, AttributeError):
+        return ''
+    need = strokes_messages(Path(job.bag)) * BYTES_PER_SAMPLE
+    if not limit or need <= MEMORY_SHARE * limit:
+        return ''
+    return (f"bag '{job.bag}' needs about {need / 2**30:.1f} GiB to analyse, more than "
+            f"{MEMORY_SHARE:.0%} of the worker's {limit / 2**30:.1f} GiB; give the workers "
+            "more memory (dask worker --memory-limit) or split the bag")
+
+
 def _failed(job: BagJob, key: str, error: str, began: float) -> BagOutcome:
     row = {'bag': job.name, 'status': 'failed', 'error': error, 'cycle': None}
     return BagOutcome(job.name, 'failed', [row], key=key, error=error,
@@ -149,6 +187,9 @@ def analyse_bag(job: BagJob) -> BagOutcome:
         return BagOutcome(job.name, 'skipped', [{**row, 'status': 'skipped'} for row in rows],
                           key=key, samples=int(rows[0].get('samples') or 0),
                           seconds=time.perf_counter() - began)
+    refusal = memory_refusal(job)
+    if refusal:
+        return _failed(job, key, refusal, began)
     try:
         analysis = analyze(job.bag, _params(job), causal=job.causal, namespace=job.namespace)
     except _ANALYSIS_ERRORS as error:

@@ -137,3 +137,27 @@ def test_one_bag_without_out_is_the_one_bag_command_and_several_need_out(
     several = run_railload('analyze', archive / 'machine_01' / 'shift_01',
                            archive / 'machine_01' / 'shift_02')
     assert several.returncode == 2 and '--out' in several.stderr
+
+
+def test_a_bag_too_long_for_the_workers_memory_is_refused_in_one_line(
+        archive, tmp_path, monkeypatch):
+    import types
+
+    import distributed
+
+    from railload_ros.core.params import default_params_path
+    from railload_ros.fleet import analyse_bag, BagJob
+    from railload_ros.fleet.task import BYTES_PER_SAMPLE, strokes_messages
+
+    bag = archive / 'machine_01' / 'shift_01'
+    samples = strokes_messages(bag)
+    assert samples == 2501                         # 25 s at 100 Hz, from metadata.yaml
+    limit = samples * BYTES_PER_SAMPLE              # the bag needs all of it: too much
+    worker = types.SimpleNamespace(memory_manager=types.SimpleNamespace(memory_limit=limit))
+    monkeypatch.setattr(distributed, 'get_worker', lambda: worker)
+    job = BagJob(str(bag), 'long', str(tmp_path), str(default_params_path()), 'digest')
+    outcome = analyse_bag(job)
+    assert outcome.status == 'failed' and 'split the bag' in outcome.error
+    assert '\n' not in outcome.error and not job.target.exists()
+    worker.memory_manager.memory_limit = 4 * limit
+    assert analyse_bag(job).status == 'analysed' and job.target.exists()
