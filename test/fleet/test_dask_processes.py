@@ -4,15 +4,19 @@ processes (``dask scheduler``, ``dask worker``), and a worker killed in the midd
 
 from __future__ import annotations
 
+from pathlib import Path
 import signal
 import subprocess
+import sys
 import time
 
 import pyarrow.parquet as pq
 
 from railload_ros.fleet.run import SUMMARY_NAME
 
-from conftest import railload_command, source_env, stop_group
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / 'cli'))
+
+from monitor_harness import railload_command, source_env, stop_group  # noqa: E402
 
 
 def _tables(out):

@@ -62,7 +62,7 @@ def _bag_rows(summary: Path) -> dict[str, dict]:
 
 
 def test_tables_equal_the_csv_a_rerun_skips_and_a_corrupt_bag_is_reported(
-        archive, run_railload, tmp_path, params_file_with):
+        archive, run_railload, tmp_path):
     corrupt = tmp_path / 'damaged' / 'shift_99'
     shutil.copytree(archive / 'machine_02' / 'shift_01', corrupt)
     data = next(corrupt.glob('*.mcap'))
@@ -119,13 +119,6 @@ def test_tables_equal_the_csv_a_rerun_skips_and_a_corrupt_bag_is_reported(
                     isinstance(value, float) and math.isnan(value)
                     and math.isnan(again[name][key])), (name, key)
 
-    # Another parameter file: every bag is analysed again.
-    changed = params_file_with(alarm__clear_delay=0.7)
-    third = run_railload('analyze', listing, '--out', out, '--workers', '1', '--params',
-                         changed)
-    assert third.returncode == 1
-    assert {name: row['status'] for name, row in _bag_rows(out / SUMMARY_NAME).items()
-            if name in good} == {name: 'analysed' for name in good}
     assert not list(out.rglob('.*.tmp'))
 
 
@@ -161,3 +154,27 @@ def test_a_bag_too_long_for_the_workers_memory_is_refused_in_one_line(
     assert '\n' not in outcome.error and not job.target.exists()
     worker.memory_manager.memory_limit = 4 * limit
     assert analyse_bag(job).status == 'analysed' and job.target.exists()
+
+
+def test_a_task_reuses_its_table_until_the_bag_or_the_parameter_file_changes(
+        archive, tmp_path, params_file_with):
+    from railload_ros.core.params import default_params_path
+    from railload_ros.fleet import analyse_bag, BagJob
+    from railload_ros.fleet.archive import file_digest
+
+    bag = tmp_path / 'bag'
+    shutil.copytree(archive / 'machine_02' / 'shift_02', bag)
+    bundled = default_params_path()
+    job = BagJob(str(bag), 'bag', str(tmp_path / 'out'), str(bundled), file_digest(bundled))
+    first = analyse_bag(job)
+    assert first.status == 'analysed'
+    written = job.target.stat().st_mtime_ns
+    assert analyse_bag(job).status == 'skipped' and job.target.stat().st_mtime_ns == written
+    changed = params_file_with(alarm__clear_delay=0.7)
+    other = BagJob(str(bag), 'bag', job.out, str(changed), file_digest(changed))
+    again = analyse_bag(other)
+    assert again.status == 'analysed' and again.key != first.key
+    # The longer clear delay keeps the alarm raised longer.
+    assert again.rows[0]['alarm_time'] > first.rows[0]['alarm_time']
+    (bag / 'metadata.yaml').write_text((bag / 'metadata.yaml').read_text() + '\n')
+    assert analyse_bag(other).status == 'analysed'
