@@ -40,6 +40,8 @@ from .task import analyse_bag, BagJob, BagOutcome, TEMPORARY_SUFFIX, write_atomi
 #: The summary table in the output folder.
 SUMMARY_NAME = 'summary.parquet'
 _LOCK_NAME = '.railload-fleet.lock'
+#: Seconds to wait for the first worker of a running cluster.
+WORKER_WAIT = 120.0
 _TEXT_COLUMNS = frozenset({'bag', 'status', 'error'})
 _INT_COLUMNS = frozenset({'cycle', 'samples', 'alarm_count'})
 
@@ -68,6 +70,11 @@ def _client(scheduler: str | None, workers: int | None, client=None) -> Iterator
         return
     if scheduler:
         with Client(scheduler, timeout='20s') as client:
+            try:
+                client.wait_for_workers(1, timeout=WORKER_WAIT)
+            except TimeoutError:
+                raise FleetInputError(f"no Dask worker joined the scheduler at {scheduler} "
+                                      f"within {WORKER_WAIT:g} s") from None
             yield client
         return
     with LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1,
@@ -147,6 +154,10 @@ def run_fleet(sources: Iterable[str], out: str | os.PathLike[str], *,
     out = Path(out).resolve()
     jobs = [BagJob(str(bag.path), bag.name, str(out), params_path, digest, causal, namespace)
             for bag in bags]
+    summary = out / SUMMARY_NAME
+    if any(job.target == summary for job in jobs):
+        raise FleetInputError(f"a bag's table would be the summary table '{summary}'; "
+                              "give the bags' parent folder instead")
     outcomes: dict[str, BagOutcome] = {}
     with ExitStack() as stack:
         stack.enter_context(_locked(out))
@@ -167,7 +178,6 @@ def run_fleet(sources: Iterable[str], out: str | os.PathLike[str], *,
         _remove_temporaries(out)
         ordered = [outcomes[job.name] for job in jobs]
         rows = [row for outcome in ordered for row in outcome.rows]
-        summary = out / SUMMARY_NAME
         write_atomically(summary_table(rows), summary)
     return FleetResult(ordered, summary, rows, time.perf_counter() - began, worker_count)
 
