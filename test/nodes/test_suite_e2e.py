@@ -22,6 +22,8 @@ import pytest
 
 pytest.importorskip("rclpy")
 
+from alarm_margins import assert_decisions_clear  # noqa: E402
+from process_idle import wait_until_idle  # noqa: E402
 from railload_ros.bagio.cdr import decode_joint_states, decode_wrenches  # noqa: E402
 from railload_ros.bagio.messages import ns_seconds, typestore  # noqa: E402
 from railload_ros.bagio.reader import iter_raw, read_sensor_recording  # noqa: E402
@@ -85,6 +87,8 @@ def run_suite(processes, bag: Path, out: Path, params_file: Path, *,
     assert "fewer than" not in processes.log("bag_replay"), processes.summary()
     # The last samples through the chain, then the watchdog (input_timeout) fires.
     assert processes.wait_for_line("wheel_load_node", "no input for", timeout=10.0)
+    # The recorder takes what it has not yet (seconds of it on a loaded machine).
+    assert wait_until_idle(recorder.pid), processes.summary()
     for process in [*nodes, recorder]:
         assert processes.stop(process) == 0, processes.summary()  # SIGTERM: a clean exit
 
@@ -135,7 +139,10 @@ def batch_of(bag: Path, params: MachineParams) -> BatchResult:
                                        recording.pressures[line].value,
                                        params.max_pressure_age)
                           for line in PRESSURE_LINES], axis=1)
-    return Chain(params).batch(stamps, recording.strokes, pressures, causal=True)
+    chain = Chain(params)
+    batch = chain.batch(stamps, recording.strokes, pressures, causal=True)
+    assert_decisions_clear(batch, chain.wheel_model.limits)   # lift_off is compared exactly
+    return batch
 
 
 def assert_rows_close(live: np.ndarray, batch: np.ndarray, rows: np.ndarray, what: str):
@@ -187,10 +194,11 @@ def check_run(bag: Path, out: Path, params: MachineParams, namespace: str | None
         assert len(wrench.stamp) == count, topic
         np.testing.assert_array_equal(wrench.stamp, source.stroke_stamp, err_msg=topic)
 
-    # Unknown travels as NaN, exactly where the batch does not know.
+    # Unknown travels as NaN in the loads, exactly where the batch does not know; in
+    # joint_states as left-out efforts (decoded as NaN), never as a NaN sent.
     total = live.wrenches["load/total"]
     assert np.array_equal(np.isfinite(total.force).all(axis=1), known)
-    assert np.array_equal(np.isfinite(live.joints.position).all(axis=1), batch.valid)
+    assert np.array_equal(np.isfinite(live.joints.effort).all(axis=1), batch.valid)
 
     # Equilibrium: the four wheel forces sum to the total load.
     wheel_sum = sum(live.wrenches[f"wheel/{w}/load"].force for w in WHEELS)
