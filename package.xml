@@ -34,6 +34,7 @@
        record (rosbags, a pip rule: see docs/install.md for Ubuntu 24.04) -->
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-rosbags-pip</exec_depend>
+  <exec_depend>python3-tqdm</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
 

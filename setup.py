@@ -46,6 +46,8 @@ setup(
     license='Apache-2.0',
     extras_require={
         'test': ['pytest'],
+        # the fleet analysis (railload analyze --out): no rosdep key exists for these
+        'fleet': ['dask', 'distributed', 'pyarrow'],
     },
     entry_points={
         'console_scripts': [

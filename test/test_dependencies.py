@@ -41,7 +41,15 @@ MODULE_KEYS = {
     # catch its errors and for typing on Python < 3.11
     "apsw": "python3-rosbags-pip",
     "typing_extensions": "python3-rosbags-pip",
+    "tqdm": "python3-tqdm",
 }
+
+#: Imports that have no rosdep key at all (neither Debian nor rosdistro package them):
+#: the fleet analysis on Dask with its Parquet tables.  They are a pip extra of setup.py
+#: (``pip install .[fleet]``, docs/install.md), allowed only in the package that needs
+#: them, and imported there lazily enough that ``railload analyze BAG`` runs without.
+PIP_EXTRAS = {"distributed": "fleet", "dask": "fleet", "pyarrow": "fleet"}
+EXTRA_PACKAGES = {"fleet": "railload_ros/fleet/"}
 
 #: The compute nodes must run from Debian packages alone (no pip rule, no plotting).
 COMPUTE_NODES = ("railload_ros.nodes.ingest", "railload_ros.nodes.dynamics",
@@ -137,6 +145,9 @@ def test_every_import_maps_to_a_declared_rosdep_key():
     for path in _sources():
         where = path.relative_to(REPO_ROOT)
         for top in sorted(external_tops(imported_modules(path))):
+            extra = PIP_EXTRAS.get(top)
+            if extra is not None and where.as_posix().startswith(EXTRA_PACKAGES[extra]):
+                continue
             key = MODULE_KEYS.get(top)
             if key is None:
                 unmapped.append(f"{where}: {top}")
@@ -184,3 +195,19 @@ def test_bag_replay_and_the_cli_are_where_rosbags_is_used():
     rosbags from bag_replay."""
     _, external = import_closure(("railload_ros.nodes.replay",))
     assert "rosbags" in external
+
+
+def test_the_pip_extras_are_declared_in_setup_py_and_documented():
+    """What rosdep cannot install is named where a user looks for it: setup.py's
+    extras_require (``pip install .[fleet]``) and docs/install.md."""
+    tree = ast.parse((REPO_ROOT / "setup.py").read_text(encoding="utf-8"))
+    extras = {}
+    for node in ast.walk(tree):
+        if isinstance(node, ast.keyword) and node.arg == "extras_require":
+            extras = ast.literal_eval(node.value)
+    install = (REPO_ROOT / "docs" / "install.md").read_text(encoding="utf-8")
+    for top, extra in PIP_EXTRAS.items():
+        wanted = [req for req in extras.get(extra, []) if req.split("[")[0].split("=")[0]
+                  .split(">")[0].strip() == top]
+        assert wanted, f"setup.py extras_require[{extra!r}] lacks {top}"
+        assert top in install, f"docs/install.md does not name {top}"
