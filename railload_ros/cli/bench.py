@@ -10,10 +10,11 @@ by another library (rosbags' read speed, rclpy's message handling):
     pipeline_max_lossless_rate  three node processes fed by bag_replay
     baseline_relay_max_lossless_rate   three bare rclpy relays, same messages
     pipeline_p50/p99_latency_1khz, cpu_per_node_100hz
+    archive_speedup_2_workers   40 bags on 2 Dask workers against 1     aim >= 1.7
     permit_drop_after_kill_ms_p50/p99   SIGKILL of a node -> motion_permit False
 
-The node figures come from :mod:`railload_ros.bench_pipeline`, the permit's from
-:mod:`railload_ros.bench_permit`.
+The node figures come from :mod:`railload_ros.bench_pipeline`, the archive figure from
+:mod:`railload_ros.fleet.bench`, the permit's from :mod:`railload_ros.bench_permit`.
 """
 
 from __future__ import annotations
@@ -37,7 +38,7 @@ EXAMPLES = """examples:
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Options of ``railload bench``."""
-    parser.add_argument("--only", choices=("core", "analyze", "pipeline", "permit"),
+    parser.add_argument("--only", choices=("core", "analyze", "pipeline", "fleet", "permit"),
                         default=None,
                         help="measure one group of figures")
     parser.add_argument("--samples", type=int, default=1_000_000,
@@ -105,6 +106,12 @@ def run(args: argparse.Namespace) -> int:
         _line("analyze_vs_raw_read", result["ratio"], "",
               f"aim <= 1.5; analyze {result['analyze_s']:.2f} s, rosbags raw "
               f"{result['raw_iteration_s']:.2f} s, {result['messages']} messages")
+    if args.only in (None, "fleet"):
+        from railload_ros.fleet.bench import measure as measure_fleet, SPEEDUP_AIM
+        fleet = measure_fleet()
+        _line("archive_speedup_2_workers", fleet["speedup"], "",
+              f"aim >= {SPEEDUP_AIM}; {fleet['bags']} bags (25 s at 100 Hz): 1 worker "
+              f"{fleet['one_worker_s']:.2f} s, 2 workers {fleet['two_workers_s']:.2f} s")
     if args.only in (None, "pipeline"):
         try:
             from railload_ros import bench_pipeline
