@@ -151,7 +151,9 @@ def test_case10_a_node_killed_and_restarted_mid_cycle(processes, harness, tmp_pa
             # Downstream, where no subscription had to match anew: dynamics_node's
             # filter restarted on the gap in the stamps, so the loads resume unknown
             # and stay so until it is primed.
-            loads = [m for at, m in watch.outputs["dynamics_node"] if at > killed]
+            # (Received after the restart: what dynamics_node computed before the kill
+            # has arrived by then, a second after its input stopped.)
+            loads = [m for at, m in watch.outputs["dynamics_node"] if at > restarted]
             known = [OUTPUTS["dynamics_node"][2](m) for m in loads]
             assert known[0] is False, "the loads were known at once after the restart"
             first = known.index(True)
