@@ -3,7 +3,7 @@
 Public API::
 
     synthesize(params=None, *, scenario="paper", rate=100.0, cycles=1, seed=0,
-               noise=True) -> Synthesis        # the recording and its ground truth
+               noise=True, effects=None) -> Synthesis  # the recording and its ground truth
     write_bag(synthesis, path, *, storage="mcap", progress=None, namespace="",
               truth=True) -> int
     SCENARIOS                                  # {"paper": TaskSpec, "safe": TaskSpec}
@@ -11,8 +11,9 @@ Public API::
     Task, Truth, SynthesisError, SensorModel
 
 Modules: :mod:`.trajectory` (C2 quintic profiles), :mod:`.scenario` (the tasks),
-:mod:`.model` (soil and payload -> inverse dynamics -> hydraulics), :mod:`.edge`
-(cutting-edge kinematics), :mod:`.sensors` (noise, quantisation, jitter),
+:mod:`.model` (soil and payload -> inverse dynamics -> hydraulics), :mod:`.truth`
+(the machine's own rigid-body model in Pinocchio, independent of the core's, and the
+effects the core leaves out), :mod:`.sensors` (noise, quantisation, jitter),
 :mod:`.synthesize`, :mod:`.bag`.
 """
 

@@ -7,12 +7,13 @@ For every sample time t (the jittered stamps of the sensors):
 2. the external force on the bucket at the cutting edge, in track_center,
    W = W_soil + m(t) (g - u_edge): the soil's resistance while digging plus the weight
    and d'Alembert force of the carried material (shared/INTERFACES.md);
-3. inverse dynamics ``Dynamics.actuator_torques`` -> tau2..tau5 and the load on the
-   track (F_I, M_I, the ground truth);
-4. the hydraulics: cylinder force = tau / (dc/dtheta), line pressures with a slowly
-   varying back pressure on the unloaded side (``pressures_for_force``,
-   ``swing_pressures_for_torque``), strokes from ``Geometry.strokes_from_angles``
-   (the swing "stroke" is theta2 itself).
+3. the synthesizer's own inverse dynamics (:mod:`.truth`, Pinocchio; no code shared
+   with the core's model): the swing torque and the cylinder forces the oil must give
+   (with friction, if the truth has it) and the load on the track (F_I, M_I, the
+   ground truth);
+4. the hydraulics: line pressures with a slowly varying back pressure on the unloaded
+   side (``pressures_for_force``, ``swing_pressures_for_torque``), strokes as the
+   pin-to-pin distances of the truth model (the swing "stroke" is theta2 itself).
 
 :mod:`.sensors` then adds transducer noise, quantisation and clock jitter.
 """
@@ -24,14 +25,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from railload_ros.core.dynamics import Dynamics
 from railload_ros.core.hydraulics import pressures_for_force, swing_pressures_for_torque
-from railload_ros.core.kinematics import Geometry
 from railload_ros.core.params import MachineParams
 from railload_ros.core.xp import NUMPY
-from railload_ros.synth.edge import edge_motion
 from railload_ros.synth.scenario import TaskSpec
 from railload_ros.synth.trajectory import Knot, Profile, ramp_knots
+from railload_ros.synth.truth import ClosureError, TruthEffects, TruthModel
 
 #: Margin kept from the ends of every cylinder's stroke [m] and every joint range [rad].
 STROKE_MARGIN = 0.010
@@ -55,7 +54,7 @@ class Truth:
     theta: np.ndarray          # (N, 4) theta2..theta5 [rad]
     rate: np.ndarray           # (N, 4) [rad/s]
     accel: np.ndarray          # (N, 4) [rad/s^2]
-    torque: np.ndarray         # (N, 4) actuator torques tau2..tau5 [N*m]
+    torque: np.ndarray         # (N, 4) hydraulic torques tau2..tau5 [N*m] (with friction)
     edge: np.ndarray           # (N, 3) cutting edge in track_center [m]
     edge_accel: np.ndarray     # (N, 3) [m/s^2]
     soil_force: np.ndarray     # (N, 3) the soil's part of W [N]
@@ -67,24 +66,25 @@ class Truth:
     static_moment: np.ndarray  # (N, 3) M_Is
     strokes: np.ndarray        # (N, 4) ideal sensor readings (STROKE_NAMES order)
     pressures: np.ndarray      # (N, 8) ideal line pressures [Pa] (PRESSURE_LINES order)
-    cylinder_force: np.ndarray  # (N, 3) boom, stick, bucket drive forces [N]
+    cylinder_force: np.ndarray  # (N, 3) boom, stick, bucket drive forces [N] (hydraulic)
 
 
 class Task:
     """A task (:class:`TaskSpec`) laid out over ``cycles`` back-to-back cycles.
 
     Builds the joint profiles, the soil and payload profiles, and calibrates the
-    near-tipping soil force of each cycle (``TaskSpec.tip_time``).
+    near-tipping soil force of each cycle (``TaskSpec.tip_time``) on the machine that
+    carries the task out: ``params`` with the truth ``effects``.
     """
 
-    def __init__(self, params: MachineParams, spec: TaskSpec, cycles: int = 1):
+    def __init__(self, params: MachineParams, spec: TaskSpec, cycles: int = 1,
+                 effects: TruthEffects | None = None):
         if cycles < 1:
             raise SynthesisError(f"cycles = {cycles}: at least one cycle")
         self.params = params
         self.spec = spec
         self.cycles = cycles
-        self.geometry = Geometry(params)
-        self.dynamics = Dynamics(params, self.geometry)
+        self.model = TruthModel(params, effects)
         self.duration = cycles * spec.period
         self.payload = params.payload_capacity * spec.fill_fraction
         self._build_motion()
@@ -212,23 +212,21 @@ class Task:
         t = np.array([cycle * spec.period + spec.tip_time])
         theta, rate, accel = self.motion(t)
         mass = self.mass(t)[0]
-        motion = edge_motion(self.geometry, theta, rate, accel)
+        motion = self._kinematics(theta, rate, accel)
         key = next((k for k in spec.soil if _is_tip_key(spec, k.t)), None)
         if key is None:
             raise SynthesisError(f"task '{spec.name}': no soil key at tip_time "
                                  f"{spec.tip_time} s")
         psi = self.params.zero_yaw + theta[0, 0]
         gravity = np.array(self.params.gravity)
-        payload = mass * (gravity - motion.acceleration[0])
+        payload = mass * (gravity - motion.edge_accel[0])
         base = np.array([key.along * math.cos(psi) - key.across * math.sin(psi),
                          key.along * math.sin(psi) + key.across * math.cos(psi), 0.0])
         loads = []
         for up in (0.0, 1.0e4):
             force = base + payload + np.array([0.0, 0.0, up])
-            result = self.dynamics.evaluate(
-                tuple(theta.T), tuple(rate.T), tuple(accel.T), NUMPY,
-                digging_force=tuple(f * np.ones(1) for f in force))
-            loads.append(four_point_loads(self.params, result.force, result.moment))
+            total = self.model.forces(motion, force[None, :]).dynamic
+            loads.append(four_point_loads(self.params, total[:, :3].T, total[:, 3:].T))
         target = spec.tip_fraction * self.params.nominal_wheel_load
         candidates = []
         for wheel in (0, 2):  # A and C, the left wheels
@@ -242,44 +240,43 @@ class Task:
         return float(min(candidates))
 
     # ------------------------------------------------------------------ evaluation
+    def _kinematics(self, theta, rate, accel):
+        try:
+            return self.model.kinematics(theta, rate, accel)
+        except ClosureError as error:
+            raise SynthesisError(str(error)) from None
+
     def evaluate(self, t: np.ndarray) -> Truth:
         """The noiseless machine state at the times ``t`` [s] (array of N)."""
-        p, geometry = self.params, self.geometry
+        p = self.params
         t = np.asarray(t, dtype=float)
         theta, rate, accel = self.motion(t)
+        _check_angles(p, theta)
         mass = self.mass(t)[0]
-        motion = edge_motion(geometry, theta, rate, accel)
+        motion = self._kinematics(theta, rate, accel)
+        strokes = motion.strokes
+        _check_strokes(p, strokes)
         soil = self.soil_force(t, theta[:, 0])
         gravity = np.array(p.gravity)
-        digging = soil + mass[:, None] * (gravity - motion.acceleration)
-        _check_angles(p, theta)
-        torques, loads = self.dynamics.actuator_torques(
-            tuple(theta.T), tuple(rate.T), tuple(accel.T), tuple(digging.T), NUMPY)
-        torque = np.stack(torques, axis=1)
-        c3, c4, c5 = geometry.strokes_from_angles(theta[:, 1], theta[:, 2], theta[:, 3], NUMPY)
-        strokes = np.stack([theta[:, 0], c3, c4, c5], axis=1)
-        _check_strokes(p, strokes)
-        lever3, lever4, lever5, _, _ = geometry.levers(theta[:, 1], theta[:, 2], theta[:, 3],
-                                                       c3, c4, c5, NUMPY)
-        forces = np.stack([torque[:, 1] / lever3, torque[:, 2] / lever4,
-                           torque[:, 3] / lever5], axis=1)
+        digging = soil + mass[:, None] * (gravity - motion.edge_accel)
+        forces = self.model.forces(motion, digging)
         back = back_pressures(t)
-        line_a, line_b = swing_pressures_for_torque(p, torque[:, 0], back[:, 0], NUMPY)
+        line_a, line_b = swing_pressures_for_torque(p, forces.hydraulic[:, 0], back[:, 0],
+                                                    NUMPY)
         columns = [line_a, line_b]
         for index, cylinder in enumerate((p.boom_cylinder, p.stick_cylinder,
                                           p.bucket_cylinder)):
-            columns += pressures_for_force(cylinder, forces[:, index], back[:, index + 1],
-                                           NUMPY)
+            columns += pressures_for_force(cylinder, forces.hydraulic[:, index + 1],
+                                           back[:, index + 1], NUMPY)
         pressures = np.stack(columns, axis=1)
         _check_pressures(p, pressures)
-        stack = lambda parts: np.stack(parts, axis=1)  # noqa: E731
         return Truth(
-            t=t, theta=theta, rate=rate, accel=accel, torque=torque,
-            edge=motion.position, edge_accel=motion.acceleration, soil_force=soil,
-            payload_mass=mass, digging_force=digging,
-            force=stack(loads.force), moment=stack(loads.moment),
-            static_force=stack(loads.static_force), static_moment=stack(loads.static_moment),
-            strokes=strokes, pressures=pressures, cylinder_force=forces)
+            t=t, theta=theta, rate=rate, accel=accel, torque=forces.torque,
+            edge=motion.edge, edge_accel=motion.edge_accel, soil_force=soil,
+            payload_mass=mass, digging_force=digging, force=forces.dynamic[:, :3],
+            moment=forces.dynamic[:, 3:], static_force=forces.static[:, :3],
+            static_moment=forces.static[:, 3:], strokes=strokes, pressures=pressures,
+            cylinder_force=forces.hydraulic[:, 1:])
 
 
 def four_point_loads(params: MachineParams, force, moment) -> tuple:

@@ -22,6 +22,7 @@ from railload_ros.bagio.messages import stamp_ns
 from railload_ros.synth.model import SynthesisError, Task, Truth
 from railload_ros.synth.scenario import SCENARIOS, TaskSpec
 from railload_ros.synth.sensors import SENSORS, SensorModel, measure, receive_delays, sample_times
+from railload_ros.synth.truth import TruthEffects
 
 #: Header stamp of t = 0 [s since the epoch]: 2024-06-01T00:00:00Z (a fixed value, so
 #: that a bag is a pure function of its arguments).
@@ -49,6 +50,7 @@ class Synthesis:
     truth: Truth                  # the noiseless state at the same stamps
     task: Task
     sensors: SensorModel
+    effects: TruthEffects          # what the truth adds to the core's model
 
     @property
     def count(self) -> int:
@@ -63,7 +65,8 @@ class Synthesis:
 
 def synthesize(params: MachineParams | None = None, *, scenario: str | TaskSpec = "paper",
                rate: float = 100.0, cycles: int = 1, seed: int = 0, noise: bool = True,
-               start: float = START_TIME, sensors: SensorModel = SENSORS) -> Synthesis:
+               start: float = START_TIME, sensors: SensorModel = SENSORS,
+               effects: TruthEffects | None = None) -> Synthesis:
     """Synthesize what the sensors of the machine record during a task.
 
     Args:
@@ -76,6 +79,10 @@ def synthesize(params: MachineParams | None = None, *, scenario: str | TaskSpec 
             no transport delay (for checking the chain against the truth).
         start: header stamp of t = 0 [s since the epoch].
         sensors: the transducer model.
+        effects: what the truth adds to the core's model (friction, the cylinders' and
+            the linkage's inertia, transducer offsets and gain errors); default none.
+            The transducer errors are part of the machine: they apply with
+            ``noise=False`` too.
 
     Returns:
         The recording with its ground truth.
@@ -94,17 +101,21 @@ def synthesize(params: MachineParams | None = None, *, scenario: str | TaskSpec 
         raise SynthesisError(f"cycles {cycles!r}: must be a whole number >= 1")
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise SynthesisError(f"seed {seed!r}: must be a whole number >= 0")
-    task = Task(params, spec, cycles)
+    effects = effects or TruthEffects()
+    task = Task(params, spec, cycles, effects)
     count = int(math.floor(task.duration * rate + 1e-9)) + 1
     rng = np.random.default_rng(seed) if noise else None
     relative = sample_times(rng, count, float(rate), sensors)
     stamps = start + relative
     # The truth at the stamps as the messages carry them (t = stamp - start exactly).
     truth = task.evaluate(stamps - start)
+    read_strokes = truth.strokes + np.array(effects.stroke_offset)
+    read_pressures = (truth.pressures * (1.0 + np.array(effects.pressure_gain))
+                      + np.array(effects.pressure_offset))
     if rng is not None:
-        strokes, pressures = measure(rng, truth.strokes, truth.pressures, sensors)
+        strokes, pressures = measure(rng, read_strokes, read_pressures, sensors)
     else:
-        strokes, pressures = truth.strokes.copy(), truth.pressures.copy()
+        strokes, pressures = read_strokes, read_pressures
     stroke_delay, pressure_delay = receive_delays(rng, count, float(rate), sensors)
     header_ns = stamp_ns(stamps)
     return Synthesis(
@@ -112,7 +123,7 @@ def synthesize(params: MachineParams | None = None, *, scenario: str | TaskSpec 
         start=start, stamps=stamps, strokes=strokes, pressures=pressures,
         stroke_recv_ns=header_ns + stroke_delay,
         pressure_recv_ns=header_ns[:, None] + pressure_delay,
-        truth=truth, task=task, sensors=sensors)
+        truth=truth, task=task, sensors=sensors, effects=effects)
 
 
 def _spec(scenario: str | TaskSpec) -> TaskSpec:

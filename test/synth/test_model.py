@@ -17,7 +17,6 @@ from railload_ros.core.hydraulics import swing_torque_per_pascal
 from railload_ros.core.params import G
 from railload_ros.core.xp import NUMPY
 from railload_ros.synth import ArmKey, PAPER, SAFE, SoilKey, Swing, synthesize, SynthesisError
-from railload_ros.synth.edge import edge_motion
 from railload_ros.synth.model import back_pressures, four_point_loads
 
 from .conftest import relative_time
@@ -103,18 +102,19 @@ def test_paper_digging_w_round_trip_within_0_1_percent(paper_ideal, chain):
 
 
 def test_edge_acceleration_is_the_derivative_of_its_position(paper_ideal):
-    """The payload's d'Alembert force uses the exact edge acceleration."""
+    """The payload's d'Alembert force uses the exact edge acceleration (Pinocchio's
+    classical acceleration of the truth model's edge frame)."""
     task = paper_ideal.task
-    t = np.linspace(6.0, 15.0, 90001)
+    t = np.linspace(6.0, 15.0, 9001)
     theta, rate, accel = task.motion(t)
-    motion = edge_motion(task.geometry, theta, rate, accel)
+    motion = task.model.kinematics(theta, rate, accel)
     step = t[1] - t[0]
-    velocity = np.gradient(motion.position, step, axis=0)
-    acceleration = np.gradient(motion.velocity, step, axis=0)
-    assert np.abs(velocity - motion.velocity)[1:-1].max() < 1e-6
+    velocity = np.gradient(motion.edge, step, axis=0)
+    acceleration = np.gradient(motion.edge_velocity, step, axis=0)
+    assert np.abs(velocity - motion.edge_velocity)[1:-1].max() < 1e-4
     # O(step^2) everywhere but at the knots, where the jerk jumps (C2, not C3).
-    difference = np.abs(acceleration - motion.acceleration)[1:-1]
-    assert np.median(difference) < 1e-6 and difference.max() < 5e-3
+    difference = np.abs(acceleration - motion.edge_accel)[1:-1]
+    assert np.median(difference) < 1e-4 and difference.max() < 5e-2
 
 
 def test_w_is_the_soil_plus_the_payloads_weight_and_inertia(paper_ideal, params):

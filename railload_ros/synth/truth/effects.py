@@ -1,0 +1,185 @@
+"""What the truth model adds to the estimating model: the effects the core leaves out.
+
+The core (paper section 2) treats the cylinders as point weights without inertia, lumps
+the bucket linkage's rocker and link into the bucket, and knows neither friction nor
+sensor errors.  Each of these is a parameter of the truth, off by default, so that the
+default truth is the machine exactly as the core assumes it:
+
+* ``cylinder_friction`` / ``swing_friction``: Coulomb + viscous friction of each
+  cylinder (seals, guide bands) and of the swing drive (slewing ring, gear),
+  ``F = coulomb * tanh(v / smoothing) + viscous * v`` against the motion.  The
+  hydraulic force (what the pressures measure) is the force that moves the machine
+  plus this friction.
+* ``cylinder_inertia``: each cylinder is a barrel turning about its base pin and a rod
+  (with the piston) sliding in it, each with its own mass, centre of mass and inertia.
+  Off: the drive's mass is the core's point weight, ``1 - com_fraction`` of it at the
+  base pin and ``com_fraction`` at the rod pin, gravity only.
+* ``linkage_inertia``: the rocker and the link are bodies of their own, their mass
+  taken out of the bucket's.  Off: massless (lumped into the bucket, as in the core).
+* ``pressure_offset`` / ``pressure_gain``: reading = (1 + gain) * true + offset, per line.
+* ``stroke_offset``: reading = true + offset, per stroke sensor (swing in rad).
+
+The values come from the ``truth:`` block of a parameter file (only the synthesizer
+reads it; the core's loader ignores it): see config/excavator_17t_as_built.yaml.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+from typing import Any, Mapping
+
+import numpy as np
+
+from railload_ros.core.names import PRESSURE_LINES, STROKE_NAMES
+from railload_ros.core.params import ParameterError, read_yaml_parameters
+
+#: The drives with cylinders, in the core's order.
+CYLINDER_DRIVES = ("boom_cylinder", "stick_cylinder", "bucket_cylinder")
+#: The effects one can switch on one at a time (:meth:`TruthEffects.only`).
+EFFECTS = ("cylinder_friction", "swing_friction", "cylinder_inertia", "linkage_inertia",
+           "pressure_errors", "stroke_offsets")
+
+
+@dataclass(frozen=True)
+class Friction:
+    """Friction of one drive: Coulomb [N or N*m], viscous [N*s/m or N*m*s/rad], and the
+    velocity [m/s or rad/s] below which the Coulomb part fades out (tanh)."""
+
+    coulomb: float = 0.0
+    viscous: float = 0.0
+    smoothing: float = 0.005
+
+    def force(self, velocity):
+        """Friction force against ``velocity`` (its sign is that of the velocity)."""
+        return self.coulomb * np.tanh(velocity / self.smoothing) + self.viscous * velocity
+
+
+@dataclass(frozen=True)
+class CylinderBodies:
+    """How a drive's mass splits into barrel and rod when ``cylinder_inertia`` is on.
+
+    Attributes:
+        rod_fraction: share of the drive's mass in the rod and piston [-].
+        barrel_com: barrel's centre of mass from the base pin, along the axis [m].
+        rod_com: rod's centre of mass from the rod pin, along the axis [m].
+        barrel_length, rod_length: lengths of the two slender bodies for their
+            transverse inertia m * L^2 / 12 [m].
+    """
+
+    rod_fraction: float = 0.35
+    barrel_com: float = 0.6
+    rod_com: float = 0.6
+    barrel_length: float = 1.4
+    rod_length: float = 1.4
+
+
+@dataclass(frozen=True)
+class TruthEffects:
+    """Every effect of the truth that the estimating model leaves out (module docstring)."""
+
+    cylinder_friction: tuple[Friction, Friction, Friction] = (Friction(),) * 3
+    swing_friction: Friction = Friction(smoothing=0.01)
+    cylinder_inertia: bool = False
+    cylinder_bodies: tuple[CylinderBodies, ...] = (CylinderBodies(),) * 3
+    linkage_inertia: bool = False
+    rocker_mass: float = 0.0
+    link_mass: float = 0.0
+    pressure_offset: tuple[float, ...] = (0.0,) * len(PRESSURE_LINES)
+    pressure_gain: tuple[float, ...] = (0.0,) * len(PRESSURE_LINES)
+    stroke_offset: tuple[float, ...] = (0.0,) * len(STROKE_NAMES)
+    source: str = field(default="", compare=False)
+
+    @property
+    def any(self) -> bool:
+        """True if any effect is on."""
+        return self != TruthEffects()
+
+    def only(self, effect: str) -> TruthEffects:
+        """These magnitudes with every effect but ``effect`` off (one of EFFECTS)."""
+        off = TruthEffects()
+        keep = {"cylinder_friction": ("cylinder_friction",),
+                "swing_friction": ("swing_friction",),
+                "cylinder_inertia": ("cylinder_inertia", "cylinder_bodies"),
+                "linkage_inertia": ("linkage_inertia", "rocker_mass", "link_mass"),
+                "pressure_errors": ("pressure_offset", "pressure_gain"),
+                "stroke_offsets": ("stroke_offset",)}
+        if effect not in keep:
+            raise ValueError(f"unknown truth effect {effect!r}; choose one of "
+                             f"{', '.join(EFFECTS)}")
+        return dataclasses.replace(off, source=self.source,
+                                   **{name: getattr(self, name) for name in keep[effect]})
+
+
+def effects_from_flat(flat: Mapping[str, Any], source: str = "") -> TruthEffects:
+    """The ``truth.*`` parameters of a flattened parameter file (none: every effect off).
+
+    Raises:
+        ParameterError: a ``truth.*`` value of the wrong type or size, or an unknown key.
+    """
+    values = {key[len("truth."):]: value for key, value in flat.items()
+              if key.startswith("truth.")}
+    used: set[str] = set()
+
+    def number(key: str, default: float) -> float:
+        if key not in values:
+            return default
+        used.add(key)
+        value = values[key]
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise ParameterError(f"parameter 'truth.{key}' = {value!r}: expected a number")
+        return float(value)
+
+    def flag(key: str) -> bool:
+        if key not in values:
+            return False
+        used.add(key)
+        if not isinstance(values[key], bool):
+            raise ParameterError(f"parameter 'truth.{key}' = {values[key]!r}: expected "
+                                 "true or false")
+        return values[key]
+
+    def numbers(key: str, size: int) -> tuple[float, ...]:
+        if key not in values:
+            return (0.0,) * size
+        used.add(key)
+        value = values[key]
+        if (not isinstance(value, (list, tuple)) or len(value) != size
+                or any(isinstance(v, bool) or not isinstance(v, (int, float)) for v in value)):
+            raise ParameterError(f"parameter 'truth.{key}' = {value!r}: expected a list of "
+                                 f"{size} numbers")
+        return tuple(float(v) for v in value)
+
+    def friction(prefix: str, smoothing: float) -> Friction:
+        return Friction(number(f"{prefix}.coulomb", 0.0), number(f"{prefix}.viscous", 0.0),
+                        number(f"{prefix}.smoothing", smoothing))
+
+    default = CylinderBodies()
+    bodies = tuple(CylinderBodies(
+        **{name.name: number(f"{drive}.{name.name}", getattr(default, name.name))
+           for name in dataclasses.fields(CylinderBodies)}) for drive in CYLINDER_DRIVES)
+    effects = TruthEffects(
+        cylinder_friction=tuple(friction(drive, 0.005) for drive in CYLINDER_DRIVES),
+        swing_friction=friction("swing", 0.01),
+        cylinder_inertia=flag("cylinder_inertia"), cylinder_bodies=bodies,
+        linkage_inertia=flag("linkage_inertia"),
+        rocker_mass=number("bucket_linkage.rocker_mass", 0.0),
+        link_mass=number("bucket_linkage.link_mass", 0.0),
+        pressure_offset=numbers("pressure_offset", len(PRESSURE_LINES)),
+        pressure_gain=numbers("pressure_gain", len(PRESSURE_LINES)),
+        stroke_offset=numbers("stroke_offset", len(STROKE_NAMES)), source=source)
+    unknown = sorted(set(values) - used)
+    if unknown:
+        names = ", ".join("truth." + key for key in unknown)
+        raise ParameterError(f"unknown truth parameter(s) {names} in "
+                             f"{source or 'the parameter file'}")
+    for index, body in enumerate(bodies):
+        if not 0.0 < body.rod_fraction < 1.0:
+            raise ParameterError(f"parameter 'truth.{CYLINDER_DRIVES[index]}.rod_fraction' = "
+                                 f"{body.rod_fraction}: must be within (0, 1)")
+    return effects
+
+
+def load_effects(path) -> TruthEffects:
+    """The truth effects of a parameter file (its ``truth:`` block)."""
+    return effects_from_flat(read_yaml_parameters(path), source=str(path))
