@@ -4,7 +4,11 @@ The task is synthesized (railload_ros.synth), not measured: a prescribed C2-smoo
 joint motion and a soil-resistance model go through the inverse dynamics and the
 hydraulics to strokes and line pressures, with transducer noise, quantisation and
 clock jitter; the ground truth is recorded next to them (truth/joint_states,
-truth/digging_force, truth/load/total).
+truth/digging_force, truth/load/total).  The synthesizer has its own model of the
+machine (railload_ros/synth/truth, Pinocchio), not the monitor's: ``--truth FILE``
+makes it simulate the machine in FILE, e.g. config/excavator_17t_as_built.yaml, with
+the friction, inertia and transducer errors of FILE's ``truth:`` block, while whoever
+analyses the bag keeps the nominal file.
 """
 
 from __future__ import annotations
@@ -26,6 +30,10 @@ examples:
   railload synth --out /tmp/bench --rate 1000 --cycles 4 --storage sqlite3
       a 100 s, 1 kHz recording for benchmarks
   railload synth --out /tmp/other --params my_machine.yaml --seed 7
+  railload synth --out /tmp/as_built --truth config/excavator_17t_as_built.yaml
+      the paper's task on a machine that is not its nominal file (masses, centres of
+      mass, friction, cylinder and linkage inertia, transducer errors); analyse it
+      with the nominal file to see how wrong the monitor is
 
 scenarios:
   paper  digging 1.5 m below the rail that nearly tips the machine about the right
@@ -57,25 +65,33 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="seed of the sensor noise, jitter and delays (default: 0)")
     parser.add_argument("--storage", default="mcap", choices=("mcap", "sqlite3"),
                         help="rosbag2 storage (default: mcap)")
-    parser.add_argument("--params", default=None, metavar="FILE",
-                        help="machine parameter file (default: config/excavator_17t.yaml)")
+    machine = parser.add_mutually_exclusive_group()
+    machine.add_argument("--params", default=None, metavar="FILE",
+                         help="machine parameter file (default: config/excavator_17t.yaml)")
+    machine.add_argument("--truth", default=None, metavar="FILE",
+                         help="simulate the machine in FILE, with the effects of its "
+                              "truth: block (friction, cylinder and linkage inertia, "
+                              "transducer errors); analyse the bag with the nominal file")
 
 
 def run(args: argparse.Namespace) -> int:
     """Synthesize and write the bag; one line of summary on stdout."""
     from railload_ros.core.params import load_params
     from railload_ros.synth import message_count, synthesize, SynthesisError, write_bag
+    from railload_ros.synth.truth import load_effects, TruthEffects
 
     out = Path(args.out)
     if out.exists() or out.is_symlink():
         raise CommandError(f"'{out}' exists already; not overwriting it")
     if not out.parent.is_dir():
         raise CommandError(f"'{out.parent}' is not a folder")
-    params = load_params(args.params)
+    truth = getattr(args, "truth", None)
+    params = load_params(truth or args.params)
+    effects = load_effects(truth) if truth else TruthEffects()
     began = time.monotonic()
     try:
         synthesis = synthesize(params, scenario=args.scenario, rate=args.rate,
-                               cycles=args.cycles, seed=args.seed)
+                               cycles=args.cycles, seed=args.seed, effects=effects)
     except SynthesisError as error:
         raise CommandError(str(error)) from None
     report = _progress_printer(synthesis.count)
@@ -89,7 +105,8 @@ def run(args: argparse.Namespace) -> int:
     seconds = time.monotonic() - began
     print(f"railload synth: wrote {out} ({args.storage}): scenario {args.scenario}, "
           f"{synthesis.cycles} cycle(s), {synthesis.count} samples at {synthesis.rate:g} Hz, "
-          f"{written} messages, seed {args.seed}, in {seconds:.1f} s")
+          f"{written} messages, seed {args.seed}"
+          + (f", truth {truth}" if truth else "") + f", in {seconds:.1f} s")
     return 0
 
 
