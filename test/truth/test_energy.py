@@ -2,9 +2,9 @@
 the work of the actuators and of the digging force W equals the change of the
 machine's kinetic plus potential energy (Pinocchio's computeKineticEnergy /
 computePotentialEnergy; the core's point weights, which have no inertia, add only
-their potential m*g*h).  The power is integrated by Simpson's rule on a 4 ms grid (the error is ~2e-7 of the change);
-the trajectory is the paper task's lift, swing and unloading (5.5-16.5 s), where
-every joint moves and the arm rises by metres."""
+their potential m*g*h).  The power is integrated by Simpson's rule on a 4 ms grid
+(its error is ~2e-7 of the change); the trajectory is the paper task's lift, swing and
+unloading (5.5-16.5 s), where every joint moves and the arm rises by metres."""
 
 from __future__ import annotations
 
