@@ -7,6 +7,7 @@
 #                 (extra pytest arguments: make test PYTEST_ARGS='-k wheel -x')
 #   make demo     python -m railload_ros.cli.main demo
 #   make bench    python -m railload_ros.cli.main bench
+#   make accuracy python -m railload_ros.cli.main accuracy (the table of docs/accuracy.md)
 #   make clean    remove build/ install/ log/ out/ and caches (keeps .venv)
 #   make distclean  clean, and remove .venv
 
@@ -26,7 +27,7 @@ ENV := source .ci/env.sh
 COLCON_BUILD := start=$$(date +%s) && colcon build --paths . --event-handlers $(COLCON_QUIET) \
 	&& echo "build: colcon build took $$(( $$(date +%s) - start )) s"
 
-.PHONY: venv build test demo bench clean distclean
+.PHONY: venv build test demo bench accuracy clean distclean
 
 venv: $(VENV_STAMP)
 
@@ -85,6 +86,10 @@ demo: build
 
 bench: build
 	@$(ENV) && python -m railload_ros.cli.main bench
+
+# Needs only the venv (no colcon build): the synthesizer and the core chain in Python.
+accuracy: venv
+	@$(ENV) && python -m railload_ros.cli.main accuracy
 
 clean:
 	rm -rf build install log out .pytest_cache

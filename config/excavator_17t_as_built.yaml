@@ -8,8 +8,8 @@
 # with the reasons given.
 #   * Masses +-10..20 %: rolled plate is delivered within +-5..8 % of its nominal
 #     thickness, welds, paint, hoses and pipes, wear plates, a quick coupler or a
-#     heavier rail-gear option add what the drawing does not show; a lighter
-#     counterweight option takes some off.
+#     heavier rail-gear option add what the drawing does not show; a thinner-walled
+#     barrel takes some off.
 #   * Centres of mass moved 5..15 cm: the same attachments sit off the member's axis.
 #   * Inertias +-30 %: they follow the mass and its distribution (~ m L^2), both off.
 #   * Geometry (pins, lengths) as nominal: machined within millimetres.
@@ -42,13 +42,12 @@
       motor_position: [0.40, -0.70, 0.20]  # [m] [rho, lateral, h] on the platform from P_s,
                                 #     assumed: beside the slewing ring, right of the boom
     platform:                   # L2: rotating upper structure with counterweight
-      mass: 6085.0              # [kg] -10 % (was 6765): the lighter counterweight option
-      com: [-0.48, 0.07, 0.60]  # [m] moved 12, 7, 5 cm (was [-0.60, 0, 0.55]): lighter
-                                #     counterweight, cab and tank on the right; was: the
-                                #     counterweight puts
-                                #     the centre of mass behind the swing axis
-      inertia: [3400.0, 5300.0, 7000.0]  # [kg*m^2] -20..-23 % (was [4200, 6600, 9000]),
-                                #     assumed: 3.0 m x 2.5 m x 1.6 m block
+      mass: 7445.0              # [kg] +10 % (was 6765): ballast plate in the counterweight
+                                #     and a heavier cab guard for rail work
+      com: [-0.68, 0.07, 0.60]  # [m] moved 8, 7, 5 cm (was [-0.60, 0, 0.55]): the ballast at
+                                #     the back, cab and tank on the right
+      inertia: [5000.0, 7900.0, 10800.0]  # [kg*m^2] +19..+20 % (was [4200, 6600, 9000]):
+                                #     the added mass at the far end of the block
     boom:                       # L3
       length: 5.0               # s3 [m] paper Table 1: pivot O3 to stick pin O4
       mass: 1425.0              # [kg] +12 % (was 1270): reinforcements, hose and pipe runs

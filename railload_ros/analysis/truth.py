@@ -19,6 +19,7 @@ import numpy as np
 
 from railload_ros.core import alarm as alarm_rule
 from railload_ros.core.join import join_nearest
+from railload_ros.core.params import MachineParams
 from railload_ros.core.support import wheel_loads
 from railload_ros.core.xp import NUMPY
 
@@ -122,25 +123,40 @@ def compare(analysis: Analysis) -> TruthComparison:
         if both.any():
             theta_rms = np.sqrt(np.mean((result.theta[both] - truth_theta[both]) ** 2, axis=0))
 
-    # The truth's own lift-off, by the core's split and alarm rule.
-    own = wheel_loads(params, tuple(load.force.T), tuple(load.torque.T), NUMPY)
-    q_own = np.stack(own.q, axis=1)
-    tipping = np.asarray(own.tipping, dtype=bool)
-    limits = alarm_rule.AlarmLimits.from_params(params)
-    min_q = q_own.min(axis=1)
-    truth_known = np.ones(len(load.stamp), dtype=bool)
-    bad, good = alarm_rule.conditions(limits, min_q, tipping, truth_known)
-    lift_off = alarm_rule.alarm_series(limits, load.stamp, bad, good)
-    with np.errstate(invalid="ignore"):
-        low = ~(q_own > params.min_wheel_load)
-    priming, intervals = alarm_intervals(load.stamp - stamps[0], lift_off, known=truth_known,
-                                         low=low, tipping=tipping, q=q_own)
+    q_own, priming, intervals = truth_alarm(params, load.stamp, load.force, load.torque,
+                                            start=stamps[0])
     return TruthComparison(
         digging_force=_error(result.digging_force, truth_w, known),
         force=_error(result.force, truth_f, known),
         moment=_error(result.moment, truth_m, known),
         theta_rms=theta_rms, truth_priming=priming, truth_lift_off=intervals,
         truth_q=_matched(load_rows, q_own))
+
+
+def truth_alarm(params: MachineParams, stamps: np.ndarray, force: np.ndarray,
+                moment: np.ndarray, *, start: float
+                ) -> tuple[np.ndarray, Interval | None, list[Interval]]:
+    """The truth's own wheel loads and lift-off, by the core's wheel split and alarm rule
+    run on the true load (F_I, M_I about O, (N, 3) each) with the truth always known.
+
+    The split of a given load onto the wheels is statics of the support, not the
+    dynamics under test; the same rule on both sides makes the alarms comparable.
+
+    Returns:
+        (q (N, 4) [N], priming, lift-off intervals with times from ``start`` [s]).
+    """
+    own = wheel_loads(params, tuple(np.asarray(force).T), tuple(np.asarray(moment).T), NUMPY)
+    q_own = np.stack(own.q, axis=1)
+    tipping = np.asarray(own.tipping, dtype=bool)
+    limits = alarm_rule.AlarmLimits.from_params(params)
+    known = np.ones(len(stamps), dtype=bool)
+    bad, good = alarm_rule.conditions(limits, q_own.min(axis=1), tipping, known)
+    lift_off = alarm_rule.alarm_series(limits, stamps, bad, good)
+    with np.errstate(invalid="ignore"):
+        low = ~(q_own > params.min_wheel_load)
+    priming, intervals = alarm_intervals(stamps - start, lift_off, known=known, low=low,
+                                         tipping=tipping, q=q_own)
+    return q_own, priming, intervals
 
 
 def interval_offsets(estimated: list[Interval], truth: list[Interval]

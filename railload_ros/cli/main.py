@@ -22,6 +22,8 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "urdf": ("railload_ros.cli.urdf", "print a URDF of the machine from the parameter file"),
     "demo": ("railload_ros.cli.demo", "the demo: replay the paper cycle, then the figures"),
     "bench": ("railload_ros.cli.bench", "measure the suite against its speed limits"),
+    "accuracy": ("railload_ros.cli.accuracy", "how wrong the monitor is on a real (as-built) "
+                 "machine: the accuracy table"),
 }
 
 

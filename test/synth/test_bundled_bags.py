@@ -1,4 +1,4 @@
-"""bags/paper_cycle and bags/safe_cycle exist, are what their README says, and were made
+"""bags/paper_cycle, bags/safe_cycle and bags/paper_cycle_as_built exist, are what their README says, and were made
 by the command it documents: remade into a temporary folder, every message (topic,
 bag time, payload bytes) is the same."""
 
@@ -34,13 +34,13 @@ def test_readme_documents_both_bags():
     text = README.read_text(encoding='utf-8')
     assert 'synthesized, not measured' in text
     commands = documented_commands()
-    assert set(commands) == {'paper_cycle', 'safe_cycle'}
+    assert set(commands) == {'paper_cycle', 'safe_cycle', 'paper_cycle_as_built'}
     for name, words in commands.items():
         assert '--seed' in words and '--scenario' in words
         assert words[words.index('--scenario') + 1] == name.split('_')[0]
 
 
-@pytest.mark.parametrize('name', ['paper_cycle', 'safe_cycle'])
+@pytest.mark.parametrize('name', ['paper_cycle', 'safe_cycle', 'paper_cycle_as_built'])
 def test_bundled_bag_is_a_small_mcap_bag_at_100_hz(name):
     path = BAGS / name
     assert (path / 'metadata.yaml').is_file(), f'{path} is missing'
@@ -52,7 +52,7 @@ def test_bundled_bag_is_a_small_mcap_bag_at_100_hz(name):
     assert size < 5e6
 
 
-@pytest.mark.parametrize('name', ['paper_cycle', 'safe_cycle'])
+@pytest.mark.parametrize('name', ['paper_cycle', 'safe_cycle', 'paper_cycle_as_built'])
 def test_bundled_bag_was_made_by_the_documented_command(tmp_path, name):
     words = documented_commands()[name]
     words[words.index('--out') + 1] = str(tmp_path / name)

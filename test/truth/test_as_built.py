@@ -76,16 +76,19 @@ def test_truth_block_errors_are_named():
     assert effects_from_flat({'boom.mass': 1.0}) == TruthEffects()
 
 
-def test_synth_truth_simulates_the_as_built_machine(tmp_path):
+def test_synth_truth_simulates_the_as_built_machine(tmp_path, machines):
     nominal_bag, built_bag = tmp_path / 'nominal', tmp_path / 'built'
     common = ['--rate', '10', '--seed', '3']
     assert railload(['synth', '--out', str(nominal_bag), *common]) == 0
     assert railload(['synth', '--out', str(built_bag), '--truth', str(AS_BUILT),
                      *common]) == 0
     nominal, built = read_sensor_recording(nominal_bag), read_sensor_recording(built_bag)
-    # The machine is 3 % heavier: the truth's vertical load says so.
+    # The machine is heavier: the truth's vertical load says so (the payload, the same
+    # on both, makes the ratio a little smaller while the bucket is full).
     ratio = built.truth_load_total.force[:, 2] / nominal.truth_load_total.force[:, 2]
-    assert np.median(ratio) == pytest.approx(17441.0 / 16950.0, rel=0.01)
+    heavier = machines[1].total_mass / machines[0].total_mass
+    assert heavier > 1.05
+    assert np.median(ratio) == pytest.approx(heavier, rel=0.01)
     with pytest.raises(SystemExit):   # one machine: --truth or --params
         railload(['synth', '--out', str(tmp_path / 'both'), '--truth', str(AS_BUILT),
                   '--params', str(AS_BUILT)])
