@@ -72,8 +72,10 @@ class InverseDynamics:
         self.edge_point = model.frames[edge].placement.translation.copy()
         if model.frames[edge].parentJoint != self.bucket:
             raise ValueError("the edge frame must sit on the bucket")
-        if any(np.any(weight.point) for weight in machine.point_weights):
-            raise ValueError("point weights must sit at their joint's origin")
+        joints = [weight.joint for weight in machine.point_weights]
+        if any(np.any(weight.point) for weight in machine.point_weights) or \
+                len(set(joints)) < len(joints) or self.bucket in joints:
+            raise ValueError("point weights must sit at the origins of joints of their own")
         self.selection = np.zeros((model.nv, len(ACTUATED)))
         self.selection[_ACTUATED, range(len(ACTUATED))] = 1.0
         gravity = np.array(machine.params.gravity)
@@ -121,13 +123,16 @@ class InverseDynamics:
         tau = np.empty((count, model.nv))
         dynamic, static = np.empty((count, 6)), np.empty((count, 6))
         zero = np.zeros(model.nv)
+        fext = pin.StdVec_Force()
+        for _ in range(model.njoints):
+            fext.append(pin.Force.Zero())
+        no_moment = np.zeros(3)
         for k in range(count):
-            fext = pin.StdVec_Force()
-            for _ in range(model.njoints):
-                fext.append(pin.Force.Zero())
+            # Every joint carries at most one external force: W on the bucket, a point
+            # weight on a cylinder's barrel or rod (the others stay zero).
             fext[self.bucket] = pin.Force(w_local[k], w_moment[k])
             for index, joint in enumerate(weight_joints):
-                fext[joint] = fext[joint] + pin.Force(weight_forces[k, index], np.zeros(3))
+                fext[joint] = pin.Force(weight_forces[k, index], no_moment)
             tau[k] = pin.rnea(model, data, q[k], v[k], a[k], fext)
             dynamic[k] = data.f[self.swing].vector
             pin.rnea(model, data, q[k], zero, zero, fext)

@@ -55,8 +55,14 @@ LOOPS = (("boom_cylinder_rod_pin", "boom_rod_pin"),
          ("bucket_cylinder_rod_pin", "rocker_k"))
 
 
-def _plane_point(u: float, w: float) -> np.ndarray:
-    return np.array([u, w, 0.0])
+def _plane_point(point: complex) -> np.ndarray:
+    """A member's point u + i*w (the parameter file's convention) in its plane frame."""
+    return np.array([point.real, point.imag, 0.0])
+
+
+def _swing_point(point: complex) -> np.ndarray:
+    """A planar point rho + i*h from P_s in the swing frame (d, e, z)."""
+    return np.array([point.real, 0.0, point.imag])
 
 
 def _inertia(mass: float, com: np.ndarray, principal) -> pin.Inertia:
@@ -99,6 +105,8 @@ class Machine:
         self.model = model
         self.point_weights: list[PointWeight] = []
         self._build()
+        if tuple(model.names)[1:] != COORDINATES:  # q index = joint index - 1, as listed
+            raise AssertionError(f"joint order {tuple(model.names)[1:]} is not COORDINATES")
         self._frames = {frame.name: index for index, frame in enumerate(model.frames)}
 
     def frame(self, name: str) -> int:
@@ -133,32 +141,25 @@ class Machine:
             bucket_mass -= fx.rocker_mass + fx.link_mass
         members = []
         parent, rotation = swing, PLANE
-        origin = np.array([p.boom_pivot.real, 0.0, p.boom_pivot.imag])
+        origin = _swing_point(p.boom_pivot)
         for name, member, mass in (("boom", p.boom, p.boom.mass),
                                    ("stick", p.stick, p.stick.mass),
                                    ("bucket", p.bucket, bucket_mass)):
-            inertia = _inertia(mass, _plane_point(member.com.real, member.com.imag),
-                               member.inertia)
+            inertia = _inertia(mass, _plane_point(member.com), member.inertia)
             parent = self._joint(parent, rz(), origin, rotation, name, inertia)
             members.append(parent)
-            origin, rotation = _plane_point(member.length, 0.0), np.eye(3)
+            origin, rotation = _plane_point(member.length), np.eye(3)
         boom, stick, bucket = members
-        self._point("edge", bucket, _plane_point(p.bucket.length, 0.0))
+        self._point("edge", bucket, _plane_point(p.bucket.length))
         # Cylinders of the boom and the stick: barrel on the inner member, rod pin on
         # the outer one.
         link = p.linkage
-        mounts = ((swing, np.array([p.boom_cylinder.base_pin.real, 0.0,
-                                    p.boom_cylinder.base_pin.imag]), PLANE),
-                  (boom, _plane_point(p.stick_cylinder.base_pin.real,
-                                      p.stick_cylinder.base_pin.imag), np.eye(3)),
-                  (stick, _plane_point(p.bucket_cylinder.base_pin.real,
-                                       p.bucket_cylinder.base_pin.imag), np.eye(3)))
-        self._point("boom_rod_pin", boom, _plane_point(p.boom_cylinder.rod_pin.real,
-                                                       p.boom_cylinder.rod_pin.imag))
-        self._point("stick_rod_pin", stick, _plane_point(p.stick_cylinder.rod_pin.real,
-                                                         p.stick_cylinder.rod_pin.imag))
-        self._point("bucket_link_pin", bucket, _plane_point(link.bucket_pin.real,
-                                                            link.bucket_pin.imag))
+        mounts = ((swing, _swing_point(p.boom_cylinder.base_pin), PLANE),
+                  (boom, _plane_point(p.stick_cylinder.base_pin), np.eye(3)),
+                  (stick, _plane_point(p.bucket_cylinder.base_pin), np.eye(3)))
+        self._point("boom_rod_pin", boom, _plane_point(p.boom_cylinder.rod_pin))
+        self._point("stick_rod_pin", stick, _plane_point(p.stick_cylinder.rod_pin))
+        self._point("bucket_link_pin", bucket, _plane_point(link.bucket_pin))
         cylinders = (p.boom_cylinder, p.stick_cylinder, p.bucket_cylinder)
         for index, (drive, cylinder, (parent, base, rotation)) in enumerate(
                 zip(CYLINDER_DRIVES, cylinders, mounts)):
@@ -185,13 +186,12 @@ class Machine:
             rocker_inertia = _slender(fx.rocker_mass, 0.5 * link.rocker_length,
                                       link.rocker_length)
             link_inertia = _slender(fx.link_mass, 0.5 * link.link_length, link.link_length)
-        rocker = self._joint(stick, pin.JointModelRZ(),
-                             _plane_point(link.rocker_pivot.real, link.rocker_pivot.imag),
+        rocker = self._joint(stick, pin.JointModelRZ(), _plane_point(link.rocker_pivot),
                              np.eye(3), "rocker", rocker_inertia)
-        self._point("rocker_k", rocker, _plane_point(link.rocker_length, 0.0))
-        bar = self._joint(rocker, pin.JointModelRZ(), _plane_point(link.rocker_length, 0.0),
+        self._point("rocker_k", rocker, _plane_point(link.rocker_length))
+        bar = self._joint(rocker, pin.JointModelRZ(), _plane_point(link.rocker_length),
                           np.eye(3), "link", link_inertia)
-        self._point("link_bucket_end", bar, _plane_point(link.link_length, 0.0))
+        self._point("link_bucket_end", bar, _plane_point(link.link_length))
 
     def _cylinder_bodies(self, index: int, mass: float) -> tuple[pin.Inertia, pin.Inertia]:
         """Barrel and rod inertias (massless when the cylinders' inertia is off)."""

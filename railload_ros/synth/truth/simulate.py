@@ -13,6 +13,7 @@ cutting edge's acceleration (the carried material's d'Alembert force):
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -93,8 +94,8 @@ class TruthModel:
             edge_drift[k] = pin.getFrameClassicalAcceleration(model, data, closure.edge,
                                                               _WORLD).linear
             for column, (base, rod) in enumerate(self._pins, start=1):
-                strokes[k, column] = np.linalg.norm(data.oMf[rod].translation
-                                                    - data.oMf[base].translation)
+                span = data.oMf[rod].translation - data.oMf[base].translation
+                strokes[k, column] = math.sqrt(span @ span)
             bucket_rotation[k] = data.oMi[self.inverse.bucket].rotation
             for index, weight in enumerate(weights):
                 weight_rotation[k, index] = data.oMi[weight.joint].rotation
