@@ -318,7 +318,8 @@ class Dynamics:
 
     def actuator_torques(self, theta, rate, accel, digging_force, xp):
         """Torques tau2..tau5 [N*m] the actuators must give for a motion and a known W
-        (the synthesizer's inverse dynamics: tau_j = -(Q_j + dr_w/dtheta_j . W))."""
+        (this model's inverse dynamics, tau_j = -(Q_j + dr_w/dtheta_j . W), for tests that
+        need actuator torques of a known W; the synthesizer has its own model)."""
         loads = self.evaluate(theta, rate, accel, xp, digging_force=digging_force)
         return tuple(-q for q in loads.generalized), loads
 
