@@ -42,8 +42,12 @@ class Rig:
         self.diagnostics = harness.collect(DiagnosticArray, "/diagnostics")
         self.total = harness.publisher(WrenchStamped, "load/total")
         self.static = harness.publisher(WrenchStamped, "load/static")
+        # Every output matched before the first message (a busy machine takes its time to
+        # discover; the static loads are read too).
         assert harness.spin_until(lambda: all(
-            p.get_subscription_count() > 0 for p in self.node.load_publishers))
+            p.get_subscription_count() > 0
+            for p in (*self.node.load_publishers, *self.node.static_publishers)),
+            timeout=30.0)
         self.t = 100.0
 
     def lift_off_listener(self):
@@ -66,7 +70,9 @@ class Rig:
         return stamp
 
     def wait(self, count):
-        assert self.harness.spin_until(lambda: len(self.loads[3]) >= count)
+        """Until every wheel's load and static load topic has ``count`` messages."""
+        assert self.harness.spin_until(lambda: all(
+            len(received) >= count for received in (*self.loads, *self.statics)))
 
 
 def test_the_wheel_forces_are_statically_equivalent_to_the_load(harness, params):
@@ -165,8 +171,12 @@ def test_unknown_load_raises_the_alarm_and_the_watchdog_when_input_stops(harness
     assert harness.spin_until(lambda: states[-1:] == [True],
                               timeout=params.input_timeout + 1.0)
     assert "no input" in rig.node.alarm_reason
-    assert harness.spin_until(lambda: len(rig.diagnostics) > count)
-    assert {s.level for s in rig.diagnostics[-1].status} == {DiagnosticStatus.STALE}
+    # The next statuses are STALE (one published before the watchdog fired may still
+    # arrive after it on a busy machine: the check waits for the STALE one).
+    assert harness.spin_until(
+        lambda: len(rig.diagnostics) > count
+        and {s.level for s in rig.diagnostics[-1].status} == {DiagnosticStatus.STALE}), [
+            {s.level for s in array.status} for array in rig.diagnostics[count:]]
 
 
 def test_diagnostics_levels_follow_the_wheel_loads(harness, params):
