@@ -198,14 +198,16 @@ def unquantised_readings(words: list[str]) -> Underlying:
     from railload_ros.cli.synth import add_arguments
     from railload_ros.core.params import load_params
     from railload_ros.synth import synthesize
+    from railload_ros.synth.truth import load_effects
 
     parser = argparse.ArgumentParser()
     add_arguments(parser)
     args = parser.parse_args(words[1:])
     fine = dataclasses.replace(SENSORS, stroke_step=1e-12, swing_step=1e-12,
                                pressure_step=1e-6)
-    run = synthesize(load_params(args.params), scenario=args.scenario, rate=args.rate,
-                     cycles=args.cycles, seed=args.seed, sensors=fine)
+    run = synthesize(load_params(args.truth or args.params), scenario=args.scenario,
+                     rate=args.rate, cycles=args.cycles, seed=args.seed, sensors=fine,
+                     effects=load_effects(args.truth) if args.truth else None)
     return {('/strokes', 'position'): run.strokes,
             **{('/' + pressure_topic(line), 'fluid_pressure'): run.pressures[:, [column]]
                for column, line in enumerate(PRESSURE_LINES)}}
