@@ -37,6 +37,8 @@
   <exec_depend>python3-tqdm</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
+  <!-- the independent simulator (railload synth, the truth tests); not needed by the nodes -->
+  <test_depend>pinocchio</test_depend>
 
   <export>
     <build_type>ament_python</build_type>

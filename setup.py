@@ -48,6 +48,8 @@ setup(
         'test': ['pytest'],
         # the fleet analysis (railload analyze --out): no rosdep key exists for these
         'fleet': ['dask', 'distributed', 'pyarrow'],
+        # the independent simulator of railload synth / accuracy (or the rosdep key pinocchio)
+        'sim': ['pin'],
     },
     entry_points={
         'console_scripts': [

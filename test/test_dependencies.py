@@ -44,12 +44,15 @@ MODULE_KEYS = {
     "tqdm": "python3-tqdm",
 }
 
-#: Imports that have no rosdep key at all (neither Debian nor rosdistro package them):
-#: the fleet analysis on Dask with its Parquet tables.  They are a pip extra of setup.py
-#: (``pip install .[fleet]``, docs/install.md), allowed only in the package that needs
-#: them, and imported there lazily enough that ``railload analyze BAG`` runs without.
-PIP_EXTRAS = {"distributed": "fleet", "dask": "fleet", "pyarrow": "fleet"}
-EXTRA_PACKAGES = {"fleet": "railload_ros/fleet/"}
+#: Imports of offline tools that a monitor install must not be made to carry: the fleet
+#: analysis on Dask with its Parquet tables (no rosdep key exists for them) and the
+#: independent simulator's Pinocchio (rosdep key ``pinocchio``, a test_depend).  Each is
+#: a pip extra of setup.py (``pip install .[fleet]``, docs/install.md), allowed only in
+#: the package that needs it; the ``railload`` command names what is missing.
+PIP_EXTRAS = {"distributed": "fleet", "dask": "fleet", "pyarrow": "fleet",
+              "pinocchio": "sim"}
+PIP_NAMES = {"pinocchio": "pin"}
+EXTRA_PACKAGES = {"fleet": "railload_ros/fleet/", "sim": "railload_ros/synth/truth/"}
 
 #: The compute nodes must run from Debian packages alone (no pip rule, no plotting).
 COMPUTE_NODES = ("railload_ros.nodes.ingest", "railload_ros.nodes.dynamics",
@@ -207,7 +210,32 @@ def test_the_pip_extras_are_declared_in_setup_py_and_documented():
             extras = ast.literal_eval(node.value)
     install = (REPO_ROOT / "docs" / "install.md").read_text(encoding="utf-8")
     for top, extra in PIP_EXTRAS.items():
+        name = PIP_NAMES.get(top, top)
         wanted = [req for req in extras.get(extra, []) if req.split("[")[0].split("=")[0]
-                  .split(">")[0].strip() == top]
-        assert wanted, f"setup.py extras_require[{extra!r}] lacks {top}"
-        assert top in install, f"docs/install.md does not name {top}"
+                  .split(">")[0].strip() == name]
+        assert wanted, f"setup.py extras_require[{extra!r}] lacks {name}"
+        assert top.lower() in install.lower(), f"docs/install.md does not name {top}"
+
+
+def test_the_railload_command_names_a_missing_extra(monkeypatch, capsys):
+    """Without the extra a command that needs it says what to install, no traceback."""
+    import builtins
+
+    from railload_ros.cli import main as cli
+
+    assert set(PIP_EXTRAS) <= set(cli.OPTIONAL_PACKAGES)
+    real_import = builtins.__import__
+
+    def no_pinocchio(name, *args, **kwargs):
+        if name.split(".")[0] == "pinocchio":
+            raise ModuleNotFoundError(f"No module named {name!r}", name=name)
+        return real_import(name, *args, **kwargs)
+
+    for module in [m for m in sys.modules if m.startswith(("pinocchio", "railload_ros.synth"))]:
+        monkeypatch.delitem(sys.modules, module)
+    monkeypatch.setattr(builtins, "__import__", no_pinocchio)
+    monkeypatch.setattr(sys, "argv", [sys.argv[0]])
+    status = cli.main(["synth", "--out", "/nonexistent/never_written"])
+    assert status == 2
+    err = capsys.readouterr().err
+    assert "needs pinocchio" in err and "pip install pin" in err

@@ -125,12 +125,7 @@ def _truth_lines(truth: dict) -> list[str]:
 
 
 def _run_fleet(args: argparse.Namespace) -> int:
-    try:
-        from railload_ros.fleet import FleetInputError, format_fleet, run_fleet
-    except ModuleNotFoundError as missing:
-        raise CommandError(f"--out needs the fleet extras ({missing.name} is not installed): "
-                           "python3 -m pip install dask distributed pyarrow "
-                           "(docs/install.md)") from None
+    from railload_ros.fleet import FleetInputError, format_fleet, run_fleet
     if args.csv:
         raise CommandError("--csv is for one bag; with --out every bag gets a Parquet table")
     if args.workers is not None and (args.workers < 1 or args.scheduler):

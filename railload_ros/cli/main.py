@@ -70,20 +70,39 @@ def _wants(name: str) -> bool:
     return name in sys.argv[1:2] or (len(sys.argv) > 1 and sys.argv[1] == name)
 
 
+#: Packages that rosdep cannot or need not install for the nodes, the commands that need
+#: them, and how a user gets them (docs/install.md).
+OPTIONAL_PACKAGES = {
+    "pinocchio": "the simulator's Pinocchio: apt install ros-jazzy-pinocchio, or pip install pin",
+    "dask": "the fleet extra: python3 -m pip install dask distributed pyarrow",
+    "distributed": "the fleet extra: python3 -m pip install dask distributed pyarrow",
+    "pyarrow": "the fleet extra: python3 -m pip install dask distributed pyarrow",
+}
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``railload`` console script."""
     if argv is not None:
         sys.argv = [sys.argv[0]] + list(argv)
-    parser = build_parser()
-    args = parser.parse_args(sys.argv[1:])
-    module = importlib.import_module(COMMANDS[args.command][0])
+    command = sys.argv[1] if len(sys.argv) > 1 else "railload"
     try:
+        parser = build_parser()
+        args = parser.parse_args(sys.argv[1:])
+        command = args.command
+        module = importlib.import_module(COMMANDS[args.command][0])
         return int(module.run(args) or 0)
     except KeyboardInterrupt:
         return 130
+    except ModuleNotFoundError as error:
+        top = (error.name or "").split(".")[0]
+        if top not in OPTIONAL_PACKAGES:
+            raise
+        print(f"railload {command}: error: needs {top}, which is not installed "
+              f"({OPTIONAL_PACKAGES[top]}; docs/install.md)", file=sys.stderr)
+        return 2
     except _expected_errors() as error:
         message = str(error).splitlines()[0] if str(error) else type(error).__name__
-        print(f"railload {args.command}: error: {message}", file=sys.stderr)
+        print(f"railload {command}: error: {message}", file=sys.stderr)
         return 2
 
 
