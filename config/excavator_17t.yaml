@@ -39,6 +39,11 @@
       motor_mass: 25.0          # [kg] paper Table 1
       motor_position: [0.40, -0.70, 0.20]  # [m] [rho, lateral, h] on the platform from P_s,
                                 #     assumed: beside the slewing ring, right of the boom
+      friction_coulomb: 0.0     # [N*m] chosen: none until fitted by railload calibrate
+                                #     (docs/calibration.md); taken off the measured torque
+      friction_viscous: 0.0     # [N*m*s/rad] chosen: none until fitted
+      friction_smoothing: 0.02  # [rad/s] chosen: Coulomb term tanh(rate / this), about
+                                #     the swing encoder's resolution differentiated at 100 Hz
     platform:                   # L2: rotating upper structure with counterweight
       mass: 6765.0              # [kg] paper Table 1
       com: [-0.60, 0.0, 0.55]   # [m] [rho, lateral, h] from P_s, assumed: counterweight puts
@@ -79,6 +84,9 @@
       min_length: 1.66          # [m] pin-to-pin fully retracted, assumed (theta3 ~ -34 deg)
       max_length: 2.88          # [m] fully extended, assumed (theta3 ~ +49 deg)
       com_fraction: 0.45        # [-] assumed: centre of mass 45 % of the way base -> rod pin
+      friction_coulomb: 0.0     # [N] chosen: none until fitted by railload calibrate
+                                #     (seals of all cylinders of the drive together)
+      friction_viscous: 0.0     # [N*s/m] chosen: none until fitted
     stick_cylinder:             # C4
       count: 1                  # [-] paper Table 1 "1xC4"
       mass: 280.0               # [kg] paper Table 1
@@ -89,6 +97,9 @@
       min_length: 1.58          # [m] assumed (theta4 ~ -41 deg)
       max_length: 2.47          # [m] assumed (theta4 ~ -149 deg)
       com_fraction: 0.45        # [-] assumed
+      friction_coulomb: 0.0     # [N] chosen: none until fitted by railload calibrate
+                                #     (seals of all cylinders of the drive together)
+      friction_viscous: 0.0     # [N*s/m] chosen: none until fitted
     bucket_cylinder:            # C5, drives the bucket through a four-bar linkage
       count: 1                  # [-] paper Table 1 "1xC5"
       mass: 190.0               # [kg] paper Table 1
@@ -98,6 +109,9 @@
       min_length: 1.38          # [m] assumed (theta5 ~ +34 deg)
       max_length: 2.28          # [m] assumed (theta5 ~ -164 deg)
       com_fraction: 0.45        # [-] assumed
+      friction_coulomb: 0.0     # [N] chosen: none until fitted by railload calibrate
+                                #     (seals of all cylinders of the drive together)
+      friction_viscous: 0.0     # [N*s/m] chosen: none until fitted
     bucket_linkage:             # backhoe four-bar: rocker on the stick, link to the bucket
       rocker_pivot: [1.52, 0.06]  # E [m] [u, w] on the stick from O4, assumed
       rocker_length: 0.50       # |E K| [m] assumed; K = cylinder rod pin
@@ -106,8 +120,15 @@
       assembly: 1               # [-] +1/-1: which of the two closures of the four-bar,
                                 #     assumed (+1: K on the left of E -> F)
     hydraulics:
+      friction_smoothing: 0.005 # [m/s] chosen: a cylinder's Coulomb friction is
+                                #     F_c tanh(stroke speed / this) (5 mm/s: seals stick below)
       max_pressure: 4.0e+07     # [Pa] assumed: above 40 MPa a transducer reading is a fault
                                 #     (relief valves of such machines open at 32-35 MPa)
+    payload:
+      clearance: 0.5            # [m] chosen: the cutting edge this far above the top of rail
+                                #     is out of the soil; the live payload is weighed there
+      window: 1.0               # [s] chosen: the live payload is the mean of the last second
+                                #     out of the soil (held while digging)
     rates:
       causal_window: 0.09       # [s] chosen: live (causal) quadratic fit (9 samples at
                                 #     100 Hz); the acceleration lags by ~ half of it

@@ -22,7 +22,8 @@ import numpy as np
 
 from railload_ros.core import alarm as alarm_rule
 from railload_ros.core.dynamics import Dynamics
-from railload_ros.core.hydraulics import cylinder_force, swing_torque_per_pascal
+from railload_ros.core.hydraulics import (cylinder_force, friction_torques,
+                                         swing_torque_per_pascal)
 from railload_ros.core.kinematics import Geometry, KinematicsError
 from railload_ros.core.names import PRESSURE_LINES, STROKE_NAMES
 from railload_ros.core.params import MachineParams
@@ -115,7 +116,16 @@ class LoadModel:
         self.dynamics = Dynamics(params, self.geometry)
 
     def evaluate(self, theta, rate, accel, torques, xp, linkage=None) -> LoadResult:
-        """Loads for one sample or N samples (NaN rates give NaN loads)."""
+        """Loads for one sample or N samples (NaN rates give NaN loads).
+
+        The drives' friction (params, fitted by ``railload calibrate``) is taken off the
+        measured torques first (:func:`~railload_ros.core.hydraulics.friction_torques`).
+        """
+        if self.params.has_friction:
+            if linkage is None:
+                linkage = self.geometry.linkage_velocity(theta[3], xp)
+            lost = friction_torques(self.params, self.geometry, theta, rate, linkage, xp)
+            torques = tuple(tau - f for tau, f in zip(torques, lost))
         loads = self.dynamics.evaluate(theta, rate, accel, xp, torques=torques,
                                        linkage=linkage)
         return LoadResult(loads.edge, loads.digging_force, loads.w_residual, loads.force,

@@ -12,6 +12,15 @@ p_a > p_b turning the platform to +theta2 (counter-clockwise seen from above):
 
 Assumption: eta applies the same way whichever way the power flows, so the torque is
 an odd function of the pressure difference (documented in config/excavator_17t.yaml).
+
+Friction (fitted by ``railload calibrate``, docs/calibration.md; 0 in the nominal file).
+Seal friction opposes the stroke speed v = dc/dt = (dc/dtheta) theta', so the pressures
+push harder than the linkage is pushed; what the mechanism receives is
+
+    tau_j,mech = tau_j - (dc_j/dtheta_j) * (F_c tanh(v / v_s) + F_v v)
+
+and for the swing drive tau_2,mech = tau_2 - (T_c tanh(theta2' / w_s) + T_v theta2').
+The tanh stands for the sign of v, smoothed over v_s (stick-slip is not modelled).
 """
 
 from __future__ import annotations
@@ -56,3 +65,34 @@ def swing_pressures_for_torque(params: MachineParams, torque, back_pressure, xp)
     line_a = xp.where(positive, back_pressure + difference, back_pressure)
     line_b = xp.where(positive, back_pressure, back_pressure - difference)
     return line_a, line_b
+
+
+def friction(coulomb: float, viscous: float, smoothing: float, speed, xp):
+    """Friction force (or torque) of a drive at ``speed``: F_c tanh(v / v_s) + F_v v."""
+    return coulomb * xp.tanh(speed / smoothing) + viscous * speed
+
+
+def cylinder_levers(geometry, theta, linkage, xp):
+    """dc_j/dtheta_j [m/rad] of the boom, stick and bucket cylinders at the angles
+    ``theta`` (theta2..theta5), with the bucket four-bar's (K, dK/dtheta5)."""
+    _, theta3, theta4, _ = theta
+    boom, stick = geometry.boom, geometry.stick
+    k_point, d_k = linkage
+    arm = k_point - geometry.A5
+    return (boom.lever(theta3, boom.length(theta3, xp), xp),
+            stick.lever(theta4, stick.length(theta4, xp), xp),
+            xp.real(xp.conj(arm) * d_k) / xp.abs(arm))
+
+
+def friction_torques(params: MachineParams, geometry, theta, rate, linkage, xp):
+    """Friction torques (tau2..tau5) [N*m] to take off the measured ones (docstring)."""
+    swing = friction(params.swing_friction_coulomb, params.swing_friction_viscous,
+                     params.swing_friction_smoothing, rate[0], xp)
+    torques = [swing]
+    for cylinder, lever, joint_rate in zip(params.cylinders,
+                                           cylinder_levers(geometry, theta, linkage, xp),
+                                           rate[1:]):
+        force = friction(cylinder.friction_coulomb, cylinder.friction_viscous,
+                         params.friction_smoothing, lever * joint_rate, xp)
+        torques.append(lever * force)
+    return tuple(torques)

@@ -33,6 +33,8 @@ class ParamSpec:
         read_only: machine geometry cannot change while a node runs.
         low, high: allowed closed range of a scalar (None = unbounded).
         positive: must be > 0 (masses, lengths).
+        default: taken when a file does not give the parameter (None: it must); only
+            for parameters whose absence has one meaning, e.g. friction 0 (none fitted).
     """
 
     name: str
@@ -43,6 +45,7 @@ class ParamSpec:
     low: float | None = None
     high: float | None = None
     positive: bool = False
+    default: Any = None
 
 
 def _body(prefix: str, what: str) -> list[ParamSpec]:
@@ -79,6 +82,11 @@ def _cylinder(prefix: str, what: str, pins: str) -> list[ParamSpec]:
                   f"{what}", positive=True),
         ParamSpec(f"{prefix}.com_fraction", "float", "-", f"centre of mass of the {what} as a "
                   "fraction of the way from the base pin to the rod pin", low=0.0, high=1.0),
+        ParamSpec(f"{prefix}.friction_coulomb", "float", "N", f"Coulomb (seal) friction of "
+                  f"all {what}s together, taken off the measured force", low=0.0,
+                  default=0.0),
+        ParamSpec(f"{prefix}.friction_viscous", "float", "N*s/m", f"viscous friction of all "
+                  f"{what}s together per m/s of stroke speed", low=0.0, default=0.0),
     ]
 
 
@@ -110,6 +118,12 @@ SCHEMA: tuple[ParamSpec, ...] = tuple([
     ParamSpec("swing.motor_mass", "float", "kg", "mass of the swing motor", positive=True),
     ParamSpec("swing.motor_position", "float3", "m", "swing motor [rho, lateral, h] on the "
               "platform from P_s"),
+    ParamSpec("swing.friction_coulomb", "float", "N*m", "Coulomb friction of the swing drive "
+              "at the platform, taken off the measured torque", low=0.0, default=0.0),
+    ParamSpec("swing.friction_viscous", "float", "N*m*s/rad", "viscous friction of the swing "
+              "drive per rad/s of swing rate", low=0.0, default=0.0),
+    ParamSpec("swing.friction_smoothing", "float", "rad/s", "swing rate over which the "
+              "Coulomb friction changes sign (tanh)", positive=True, default=0.02),
     *_body("platform", "rotating platform"),
     ParamSpec("platform.com", "float3", "m", "centre of mass [rho, lateral, h] of the "
               "platform from P_s"),
@@ -137,6 +151,13 @@ SCHEMA: tuple[ParamSpec, ...] = tuple([
               "from O5"),
     ParamSpec("bucket_linkage.assembly", "int", "-", "which closure of the four-bar (+1/-1)",
               low=-1, high=1),
+    ParamSpec("hydraulics.friction_smoothing", "float", "m/s", "stroke speed over which a "
+              "cylinder's Coulomb friction changes sign (tanh)", positive=True, default=0.005),
+    ParamSpec("payload.clearance", "float", "m", "the cutting edge this far above the top "
+              "of rail counts as out of the soil (payload weighed)", read_only=False,
+              default=0.5),
+    ParamSpec("payload.window", "float", "s", "the live payload is the mean over this long "
+              "out of the soil", read_only=False, positive=True, default=1.0),
     ParamSpec("hydraulics.max_pressure", "float", "Pa", "highest plausible line pressure; "
               "above it a reading is a fault", read_only=False, positive=True),
     ParamSpec("rates.causal_window", "float", "s", "live (causal) quadratic-fit window for "
@@ -194,6 +215,8 @@ class Cylinder:
     min_length: float
     max_length: float
     com_fraction: float
+    friction_coulomb: float = 0.0   # [N] all cylinders of the drive together
+    friction_viscous: float = 0.0   # [N*s/m]
 
     @property
     def head_area(self) -> float:
@@ -264,6 +287,12 @@ class MachineParams:
     split: str
     max_pressure_age: float
     input_timeout: float
+    swing_friction_coulomb: float
+    swing_friction_viscous: float
+    swing_friction_smoothing: float
+    friction_smoothing: float
+    payload_clearance: float
+    payload_window: float
     flat: Mapping[str, Any]
 
     @property
@@ -283,6 +312,19 @@ class MachineParams:
     def nominal_wheel_load(self) -> float:
         """A quarter of the machine's weight [N]: the scale of a wheel load."""
         return self.total_mass * G / 4.0
+
+    @property
+    def has_friction(self) -> bool:
+        """Whether any drive has friction to take off the measured torques."""
+        return any(value > 0.0 for value in (
+            self.swing_friction_coulomb, self.swing_friction_viscous,
+            *(c.friction_coulomb for c in self.cylinders),
+            *(c.friction_viscous for c in self.cylinders)))
+
+    @property
+    def cylinders(self) -> tuple[Cylinder, Cylinder, Cylinder]:
+        """The boom, stick and bucket drives."""
+        return (self.boom_cylinder, self.stick_cylinder, self.bucket_cylinder)
 
     @property
     def payload_capacity(self) -> float:
@@ -353,6 +395,8 @@ def default_params_path() -> Path:
 
 
 def _checked(flat: Mapping[str, Any], spec: ParamSpec) -> Any:
+    if spec.name not in flat and spec.default is not None:
+        return spec.default
     if spec.name not in flat:
         raise ParameterError(f"parameter '{spec.name}' is missing ({spec.description}, "
                              f"{spec.unit})")
@@ -432,7 +476,9 @@ def params_from_flat(flat: Mapping[str, Any]) -> MachineParams:
                         piston_diameter=piston, rod_diameter=rod,
                         base_pin=_complex(v[f"{prefix}.base_pin"]), rod_pin=_complex(rod_pin),
                         min_length=shortest, max_length=longest,
-                        com_fraction=v[f"{prefix}.com_fraction"])
+                        com_fraction=v[f"{prefix}.com_fraction"],
+                        friction_coulomb=v[f"{prefix}.friction_coulomb"],
+                        friction_viscous=v[f"{prefix}.friction_viscous"])
 
     if v["alarm.split"] not in ("rigid", "paper"):
         raise ParameterError(f"parameter 'alarm.split' = {v['alarm.split']!r}: must be "
@@ -468,6 +514,11 @@ def params_from_flat(flat: Mapping[str, Any]) -> MachineParams:
         clear_delay=v["alarm.clear_delay"], warn_fraction=v["alarm.warn_fraction"],
         split=v["alarm.split"],
         max_pressure_age=v["ingest.max_pressure_age"], input_timeout=v["ingest.input_timeout"],
+        swing_friction_coulomb=v["swing.friction_coulomb"],
+        swing_friction_viscous=v["swing.friction_viscous"],
+        swing_friction_smoothing=v["swing.friction_smoothing"],
+        friction_smoothing=v["hydraulics.friction_smoothing"],
+        payload_clearance=v["payload.clearance"], payload_window=v["payload.window"],
         flat=dict(v),
     )
     _check_pins(params)

@@ -31,7 +31,7 @@ def _asarray(value):
 
 NUMPY = SimpleNamespace(
     name="numpy",
-    sqrt=np.sqrt, sin=np.sin, cos=np.cos, tan=np.tan, arctan2=np.arctan2,
+    sqrt=np.sqrt, tanh=np.tanh, sin=np.sin, cos=np.cos, tan=np.tan, arctan2=np.arctan2,
     arccos=np.arccos, arcsin=np.arcsin, exp=np.exp, abs=np.abs, hypot=np.hypot,
     where=np.where, minimum=np.minimum, maximum=np.maximum, clip=np.clip,
     isfinite=np.isfinite, real=np.real, imag=np.imag, conj=np.conj,
@@ -40,7 +40,7 @@ NUMPY = SimpleNamespace(
 
 SCALAR = SimpleNamespace(
     name="scalar",
-    sqrt=math.sqrt, sin=math.sin, cos=math.cos, tan=math.tan, arctan2=math.atan2,
+    sqrt=math.sqrt, tanh=math.tanh, sin=math.sin, cos=math.cos, tan=math.tan, arctan2=math.atan2,
     arccos=math.acos, arcsin=math.asin, exp=cmath.exp, abs=abs, hypot=math.hypot,
     where=_where, minimum=min, maximum=max, clip=_clip,
     isfinite=math.isfinite, real=lambda z: z.real, imag=lambda z: z.imag,
