@@ -27,6 +27,7 @@ from railload_ros.core.hydraulics import (cylinder_force, friction_torques,
 from railload_ros.core.kinematics import Geometry, KinematicsError
 from railload_ros.core.names import PRESSURE_LINES, STROKE_NAMES
 from railload_ros.core.params import MachineParams
+from railload_ros.core.payload import edge_acceleration, PayloadFilter, payload_series, sample_mass
 from railload_ros.core.rates import CausalDerivatives, causal_derivatives, offline_derivatives
 from railload_ros.core.support import nadal_limit, unloading, wheel_loads, y_over_q
 from railload_ros.core.xp import NUMPY, SCALAR
@@ -105,6 +106,7 @@ class LoadResult:
     moment: tuple
     static_force: tuple
     static_moment: tuple
+    payload_sample: object    # m = W.(g - u_edge) / |g - u_edge|^2 [kg] (core.payload)
 
 
 class LoadModel:
@@ -128,8 +130,10 @@ class LoadModel:
             torques = tuple(tau - f for tau, f in zip(torques, lost))
         loads = self.dynamics.evaluate(theta, rate, accel, xp, torques=torques,
                                        linkage=linkage)
+        mass = sample_mass(self.params.gravity, loads.digging_force,
+                           edge_acceleration(self.geometry, theta, rate, accel, xp))
         return LoadResult(loads.edge, loads.digging_force, loads.w_residual, loads.force,
-                          loads.moment, loads.static_force, loads.static_moment)
+                          loads.moment, loads.static_force, loads.static_moment, mass)
 
 
 # ============================================================================ stage 3
@@ -209,6 +213,8 @@ class BatchResult:
     y_over_q: np.ndarray
     unloading: np.ndarray
     lift_off: np.ndarray
+    payload_sample: np.ndarray     # (N,) one sample's mass in the bucket [kg]
+    payload: np.ndarray            # (N,) the live payload rule (core.payload) [kg]
     extra: dict = field(default_factory=dict)
 
     @classmethod
@@ -234,7 +240,8 @@ class BatchResult:
                    wheel_static_force=nan(4, 3), q=nan(4), q_paper=nan(4), q_rigid=nan(4),
                    y=nan(4), static_q=nan(4), cop=nan(2), margin=nan(),
                    tipping=np.ones(count, dtype=bool), y_over_q=nan(4), unloading=nan(4),
-                   lift_off=np.ones(count, dtype=bool))
+                   lift_off=np.ones(count, dtype=bool), payload_sample=nan(),
+                   payload=np.full(count, np.nan))
 
 
 @dataclass
@@ -253,6 +260,7 @@ class SampleResult:
     wheels: WheelResult | None
     lift_off: bool
     alarm_reason: str
+    payload: float = math.nan   # the live payload (core.payload) [kg]
 
 
 class Chain:
@@ -335,6 +343,7 @@ class Chain:
                          "static_moment"):
                 _put(getattr(out, name), at, None, getattr(loads, name))
             out.w_residual[at] = loads.w_residual
+            out.payload_sample[at] = loads.payload_sample
             for k in range(4):
                 _put(out.wheel_force[:, k], at, None, wheels.force[k])
                 _put(out.wheel_static_force[:, k], at, None, wheels.static_force[k])
@@ -348,6 +357,9 @@ class Chain:
         known = valid & out.primed & np.isfinite(min_q)
         bad, good = alarm_rule.conditions(self.wheel_model.limits, min_q, out.tipping, known)
         out.lift_off[:] = alarm_rule.alarm_series(self.wheel_model.limits, stamps, bad, good)
+        sample = np.where(known, out.payload_sample, np.nan)
+        out.payload[:] = payload_series(stamps, sample, out.edge[:, 2], p.payload_window,
+                                        p.payload_clearance)
         return out
 
 
@@ -370,11 +382,13 @@ class LiveChain:
         self.chain = chain
         self.rates = CausalDerivatives(4, window=p.causal_window, max_gap=p.max_gap)
         self.alarm = alarm_rule.AlarmState(chain.wheel_model.limits)
+        self.payload = PayloadFilter(p.payload_window, p.payload_clearance)
 
     def reset(self) -> None:
         """Restart: the filter refills and the alarm is unknown until primed."""
         self.rates.reset()
         self.alarm.reset()
+        self.payload.reset()
 
     def step(self, stamp: float, strokes, pressures) -> SampleResult:
         """Process one sample: strokes (4 floats), pressures (8 floats, NaN if stale)."""
@@ -405,9 +419,13 @@ class LiveChain:
         tipping = wheels.tipping if wheels is not None else True
         bad, good = alarm_rule.conditions(self.alarm.limits, min_q, tipping, known)
         raised = self.alarm.update(stamp, bad, good)
+        payload = self.payload.value
+        if known:
+            payload = self.payload.update(stamp, loads.payload_sample, loads.edge[2])
         return SampleResult(stamp, not reason, primed, reason, theta, rate, accel, torque,
                             loads, wheels, raised,
-                            alarm_reason_of(self.alarm.limits, reason, known, wheels, raised))
+                            alarm_reason_of(self.alarm.limits, reason, known, wheels, raised),
+                            payload)
 
 
 def alarm_reason_of(limits, reason: str, known: bool, wheels: WheelResult | None,

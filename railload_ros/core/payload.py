@@ -1,0 +1,121 @@
+"""The mass of the material in the bucket, weighed live from W while it is carried.
+
+The core's W (paper eq. 4-6, :mod:`.dynamics`) is everything the bucket feels at the
+cutting edge beyond the members' own weight and inertia: the soil's resistance plus
+the carried material's weight and d'Alembert force, W = W_soil + m (g - u_edge)
+(the material is lumped at the edge, as W is).  Out of the soil W_soil = 0, and the
+least-squares mass of one sample is the projection
+
+    m = W . (g - u_edge) / |g - u_edge|^2
+
+with u_edge the edge's acceleration from the joint states (the acceleration of a
+planar point seen from track_center, :mod:`.dynamics` docstring).  One sample is as
+noisy as the pressures; the published value is the mean over the last
+``payload.window`` seconds the edge spent ``payload.clearance`` above the top of rail
+(out of the soil), restarted each time the bucket leaves the soil, and held while it
+is in the soil.  :class:`PayloadFilter` (live) and :func:`payload_series` (batch) are
+the same rule.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import deque
+
+import numpy as np
+
+from railload_ros.core.xp import expi
+
+
+def edge_acceleration(geometry, theta, rate, accel, xp):
+    """Acceleration of the cutting edge (x, y, z) in track_center [m/s^2]."""
+    p = geometry.params
+    _, theta3, theta4, theta5 = theta
+    w2, a2 = rate[0], accel[0]
+    w3 = rate[1]
+    w4 = w3 + rate[2]
+    w5 = w4 + rate[3]
+    acc3 = accel[1]
+    acc4 = acc3 + accel[2]
+    acc5 = acc4 + accel[3]
+    e3 = expi(theta3, xp)
+    e4 = e3 * expi(theta4, xp)
+    e5 = e4 * expi(theta5, xp)
+    point = geometry.O3 + geometry.s3 * e3 + geometry.s4 * e4 + geometry.s5 * e5
+    velocity = 1j * (geometry.s3 * w3 * e3 + geometry.s4 * w4 * e4 + geometry.s5 * w5 * e5)
+    acceleration = (geometry.s3 * (1j * acc3 - w3 * w3) * e3
+                    + geometry.s4 * (1j * acc4 - w4 * w4) * e4
+                    + geometry.s5 * (1j * acc5 - w5 * w5) * e5)
+    rho = xp.real(point)
+    u_d = xp.real(acceleration) - rho * w2 * w2
+    u_e = 2.0 * xp.real(velocity) * w2 + rho * a2
+    psi = p.zero_yaw + theta[0]
+    cos_psi, sin_psi = xp.cos(psi), xp.sin(psi)
+    return (u_d * cos_psi - u_e * sin_psi, u_d * sin_psi + u_e * cos_psi,
+            xp.imag(acceleration))
+
+
+def sample_mass(gravity, digging_force, edge_accel):
+    """m = W.(g - u) / |g - u|^2 of one sample or N samples [kg] (module docstring)."""
+    down = [g - u for g, u in zip(gravity, edge_accel)]
+    return (sum(w * d for w, d in zip(digging_force, down))
+            / sum(d * d for d in down))
+
+
+class PayloadFilter:
+    """The live payload: a mean over the last ``window`` seconds out of the soil."""
+
+    def __init__(self, window: float, clearance: float):
+        self.window = window
+        self.clearance = clearance
+        self.reset()
+
+    def reset(self) -> None:
+        """Forget everything (nothing weighed yet: NaN)."""
+        self._samples: deque[tuple[float, float]] = deque()
+        self._total = 0.0
+        self.value = math.nan
+
+    def update(self, stamp: float, mass: float, edge_height: float) -> float:
+        """Add one sample (NaN mass or height: unknown, skipped); return the payload."""
+        if not (edge_height == edge_height and mass == mass):
+            return self.value
+        if edge_height <= self.clearance:
+            self._samples.clear()         # in the soil: hold, and start afresh after
+            self._total = 0.0
+            return self.value
+        self._samples.append((stamp, mass))
+        self._total += mass
+        while self._samples and self._samples[0][0] <= stamp - self.window:
+            self._total -= self._samples.popleft()[1]
+        self.value = self._total / len(self._samples)
+        return self.value
+
+
+def payload_series(stamps: np.ndarray, masses: np.ndarray, edge_height: np.ndarray,
+                   window: float, clearance: float) -> np.ndarray:
+    """:class:`PayloadFilter` over a whole recording, vectorised: (N,) payloads [kg]."""
+    stamps = np.asarray(stamps, dtype=float)
+    with np.errstate(invalid="ignore"):
+        known = np.isfinite(masses) & np.isfinite(edge_height)
+        out_of_soil = known & (edge_height > clearance)
+    in_soil = known & ~out_of_soil
+    # Each out-of-soil sample belongs to the stretch since the last in-soil sample.
+    stretch = np.cumsum(in_soil)
+    rows = np.flatnonzero(out_of_soil)
+    values = np.full(len(stamps), np.nan)
+    if rows.size:
+        t, m, s = stamps[rows], masses[rows], stretch[rows]
+        sums = np.concatenate([[0.0], np.cumsum(m)])
+        # First row of the window: after stamp - window and in the same stretch.
+        first = np.searchsorted(t, t - window, side="right")
+        first = np.maximum(first, np.searchsorted(s, s, side="left"))
+        last = np.arange(rows.size) + 1
+        values[rows] = (sums[last] - sums[first]) / (last - first)
+    # Hold: every sample shows the latest value computed at or before it.
+    held = np.where(np.isfinite(values), np.arange(len(stamps)), -1)
+    held = np.maximum.accumulate(held)
+    out = np.full(len(stamps), np.nan)
+    ok = held >= 0
+    out[ok] = values[held[ok]]
+    return out
