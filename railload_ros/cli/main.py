@@ -21,6 +21,8 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "record": ("railload_ros.cli.record", "record the suite's topics to a bag"),
     "urdf": ("railload_ros.cli.urdf", "print a URDF of the machine from the parameter file"),
     "demo": ("railload_ros.cli.demo", "the demo: replay the paper cycle, then the figures"),
+    "calibrate": ("railload_ros.cli.calibrate", "fit the parameter file to the machine from "
+                  "free-air recordings and a weighbridge"),
     "bench": ("railload_ros.cli.bench", "measure the suite against its speed limits"),
 }
 

@@ -190,5 +190,43 @@ SAFE = TaskSpec(
     fill_fraction=0.35,
 )
 
+
+def calibration_task(name: str, fill_fraction: float) -> TaskSpec:
+    """The calibration routine of docs/calibration.md in free air (no soil), with a
+    known load of ``fill_fraction`` of a full bucket held the whole time (it is in the
+    bucket before the recording starts and leaves after it ends)."""
+    rest = (0.0, 0.0, 0.0)
+    home = (22.0, -95.0, -70.0)
+    keys = [  # (t, boom, stick, bucket): rest-to-rest moves; the holds are rest poses
+        (0.0, *home), (2.0, *home),
+        (6.0, 46.0, -95.0, -70.0), (10.0, 8.0, -95.0, -70.0),        # boom, slow
+        (11.5, 40.0, -95.0, -70.0), (13.0, 22.0, -95.0, -70.0),      # boom, fast
+        (16.0, 22.0, -50.0, -70.0), (19.0, 22.0, -135.0, -70.0),     # stick, slow
+        (20.2, *home),                                                # stick, fast
+        (23.0, 22.0, -95.0, 20.0), (26.0, 22.0, -95.0, -150.0),      # bucket, slow
+        (27.0, *home), (28.0, *home),                                 # bucket, fast
+        (30.5, 30.0, -55.0, -30.0), (36.0, 30.0, -55.0, -30.0),      # swing out, stretched
+        (37.5, 42.0, -135.0, -150.0), (43.0, 42.0, -135.0, -150.0),  # swing back, tucked
+        (45.0, *home), (48.0, *home),
+    ]
+    return TaskSpec(
+        name=name,
+        description=f"calibration routine in free air with {100 * fill_fraction:.0f} % of a "
+                    "full bucket as a known load: boom, stick and bucket sweeps at two "
+                    "speeds, a swing each way, rest poses at two swing angles",
+        period=48.0, dig_planes=(-30.0,), unload_plane=60.0,
+        arm=tuple(ArmKey(t, *pose, rates=rest) for t, *pose in keys),
+        swing_out=Swing(28.5, 34.0, 1.5, 1.5), swing_back=Swing(37.5, 42.5, 1.2, 1.2),
+        soil=(SoilKey(0.0, 0.0, 0.0), SoilKey(48.0, 0.0, 0.0)),
+        fill=(-0.2, -0.1), dump=(48.1, 48.2), fill_fraction=fill_fraction,
+        notes={"rest_poses": ((0.0, 2.0), (34.0, 36.0), (42.5, 43.0), (45.0, 48.0))})
+
+
+#: The calibration routine, empty and with known loads.
+CALIBRATION_TASKS = (calibration_task("calibration_empty", 0.0),
+                     calibration_task("calibration_half", 0.5),
+                     calibration_task("calibration_full", 1.0))
+
 #: Every task by name (the ``--scenario`` choices).
-SCENARIOS: dict[str, TaskSpec] = {spec.name: spec for spec in (PAPER, SAFE)}
+SCENARIOS: dict[str, TaskSpec] = {spec.name: spec for spec in (PAPER, SAFE,
+                                                              *CALIBRATION_TASKS)}

@@ -1,0 +1,76 @@
+"""How right the analysis of a synthesized cycle is with one parameter file: the figures
+the calibration must meet (docs/calibration.md), for the truth issue's accuracy table.
+
+:func:`cycle_accuracy` analyses a bag that carries the ground truth (``truth/*``) with
+a parameter file and gives W's RMS error as a share of its peak, each wheel's Q RMS
+error as a share of the nominal wheel load (a quarter of the weight of the machine in
+the file used for the analysis), the alarm's start and end against the truth's, and
+the per-cycle payload.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from os import PathLike
+
+import numpy as np
+
+from railload_ros.analysis import analyze, compare, interval_offsets
+from railload_ros.core.params import MachineParams
+
+
+@dataclass
+class CycleAccuracy:
+    """:func:`cycle_accuracy`'s figures (fractions, not percent; seconds)."""
+
+    w_rms_of_peak: float
+    q_rms_of_nominal: tuple[float, float, float, float]   # wheels A..D
+    alarm_offsets: list[tuple[float, float]]              # (start, end) per truth interval
+    payload: float                                         # per-cycle estimate [kg]
+
+    @property
+    def worst_q(self) -> float:
+        """The largest of the four wheels' Q errors."""
+        return max(self.q_rms_of_nominal)
+
+    @property
+    def worst_alarm_offset(self) -> float:
+        """The largest |start| or |end| offset [s] (inf: an interval not found)."""
+        values = [abs(v) for pair in self.alarm_offsets for v in pair]
+        return max(values, default=0.0) if all(map(math.isfinite, values)) else math.inf
+
+
+def cycle_accuracy(bag: str | PathLike[str], params: MachineParams, *,
+                   causal: bool = False) -> CycleAccuracy:
+    """Analyse a synthesized bag with ``params`` against its ground truth.
+
+    Raises:
+        ValueError: the bag has no ground truth.
+    """
+    analysis = analyze(bag, params, causal=causal)
+    truth = compare(analysis)
+    result = analysis.result
+    both = (result.valid & result.primed & np.isfinite(truth.truth_q).all(axis=1)
+            & np.isfinite(result.q).all(axis=1))
+    error = result.q[both] - truth.truth_q[both]
+    q_rms = np.sqrt(np.mean(error ** 2, axis=0)) / params.nominal_wheel_load
+    offsets = interval_offsets(analysis.summary.lift_off, truth.truth_lift_off)
+    return CycleAccuracy(truth.digging_force.relative, tuple(float(v) for v in q_rms),
+                         offsets, float(analysis.summary.payload))
+
+
+def format_accuracy(columns: dict[str, CycleAccuracy]) -> str:
+    """A small table, one column per parameter file (e.g. nominal, calibrated)."""
+    names = list(columns)
+    lines = [f"{'figure':28s}" + "".join(f"{n:>14s}" for n in names)]
+    rows = [("W RMS, % of peak", lambda a: f"{100 * a.w_rms_of_peak:.2f}")]
+    for k, wheel in enumerate("ABCD"):
+        rows.append((f"Q_{wheel} RMS, % of nominal", lambda a, k=k:
+                     f"{100 * a.q_rms_of_nominal[k]:.2f}"))
+    rows.append(("alarm start/end, ms", lambda a: " ".join(
+        f"{1e3 * s:+.0f}/{1e3 * e:+.0f}" for s, e in a.alarm_offsets) or "-"))
+    rows.append(("payload per cycle, kg", lambda a: f"{a.payload:.0f}"))
+    for label, cell in rows:
+        lines.append(f"{label:28s}" + "".join(f"{cell(columns[n]):>14s}" for n in names))
+    return "\n".join(lines)

@@ -1,0 +1,174 @@
+"""The fit: linear least squares on the regressor with a prior toward the nominal file.
+
+With the regressor Y (:mod:`.regressor`), the measured torques tau and the known part
+tau_0, the parameters p minimise (Bayesian least squares, a Tikhonov term per
+parameter scaled by its stated prior uncertainty sigma_p)
+
+    sum_rows ((tau - tau_0 - Y p) / sigma_tau,j)^2 + sum_i ((p_i - p_nominal,i) / sigma_p,i)^2
+
+solved by ``scipy.linalg.lstsq`` in the scaled unknowns x = (p - p_nominal) / sigma_p.
+sigma_tau,j, the torque scatter of drive j, is the RMS residual of a first fit (two
+passes).  The posterior covariance (A^T A)^-1 of the stacked system gives each
+parameter's standard error; a parameter whose standard error is not below
+:data:`EXCITED_RATIO` of its prior uncertainty was not excited by the recordings
+and stays (near) its prior, which the table says.
+
+Prior uncertainties (:func:`prior_sigma`, typical as-built scatter of a machine
+against its data sheet): masses 20 %, centres of mass 0.15 m, inertias 30 % (about
+the joint), cylinder masses 20 %; friction 0 +- 3 % of the drive's largest force
+(Coulomb) and that per 0.1 m/s (0.3 rad/s for the swing) (viscous).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg
+
+from railload_ros.calibration.recordings import Samples
+from railload_ros.calibration.regressor import columns, regressor, standard_parameters
+from railload_ros.core.hydraulics import swing_torque_per_pascal
+from railload_ros.core.kinematics import Geometry
+from railload_ros.core.params import MachineParams
+
+#: A parameter counts as excited when its standard error is below this share of its
+#: prior uncertainty (the recordings told more than the prior).
+EXCITED_RATIO = 0.5
+MASS_SCATTER = 0.20
+COM_SCATTER = 0.15         # [m]
+INERTIA_SCATTER = 0.30
+FRICTION_SCATTER = 0.03    # of the drive's largest force or torque
+VISCOUS_SPEED = 0.1        # [m/s]
+SWING_VISCOUS_RATE = 0.3   # [rad/s]
+
+#: What motion excites each kind of parameter (for the warnings).
+HINTS = {
+    "m": "no joint torque sees a member's own mass at its joint: weigh the machine "
+         "(weighbridge) or lift known loads; a mass error there barely moves the loads",
+    "s_u": "hold and sweep the joint through its range slowly (gravity torque vs angle)",
+    "s_w": "sweep the joint slowly through a wide range of angles",
+    "I_uu": "swing with the member steep (its long axis near vertical), both ways",
+    "I_ww": "swing briskly with the arm stretched out, both ways",
+    "I_nn": "sweep the joint briskly (start and stop hard), at two speeds",
+    "I_uw": "swing while sweeping the joint",
+    "I_zz_axis": "swing with hard starts and stops, both ways",
+    "mass_total": "sweep the joint slowly through its range (the cylinder's weight)",
+    "friction_coulomb": "move the drive both ways at a slow, steady speed",
+    "friction_viscous": "move the drive both ways at two different speeds",
+}
+
+
+@dataclass
+class FitResult:
+    """The fitted parameters with their uncertainty and what was excited."""
+
+    names: list[str]
+    units: list[str]
+    nominal: np.ndarray
+    fitted: np.ndarray
+    std_error: np.ndarray
+    prior_sigma: np.ndarray
+    excited: np.ndarray            # (P,) bool
+    residual_before: np.ndarray    # (4,) RMS torque residual per drive [N*m]
+    residual_after: np.ndarray
+    condition_data: float          # of the scaled regressor alone (inf: rank deficient)
+    rank_data: int
+    condition: float               # with the prior
+    samples: int
+    warnings: list[str]
+
+    def value(self, name: str) -> float:
+        """The fitted value of a parameter."""
+        return float(self.fitted[self.names.index(name)])
+
+
+def prior_sigma(params: MachineParams) -> np.ndarray:
+    """Stated prior uncertainty of each parameter (module docstring), column order."""
+    nominal = standard_parameters(params)
+    sigma = []
+    index = 0
+    for member in (params.boom, params.stick, params.bucket):
+        m = member.mass
+        mass, s_u, s_w, i_uu, i_ww, i_nn, i_uw = nominal[index:index + 7]
+        first = [np.hypot(MASS_SCATTER * s, m * COM_SCATTER) for s in (s_u, s_w)]
+        inertias = [INERTIA_SCATTER * value for value in (i_uu, i_ww, i_nn)]
+        sigma += [MASS_SCATTER * mass, *first, *inertias,
+                  INERTIA_SCATTER * np.sqrt(i_uu * i_ww)]
+        index += 7
+    sigma.append(INERTIA_SCATTER * nominal[index])
+    sigma += [MASS_SCATTER * c.total_mass for c in params.cylinders]
+    swing = FRICTION_SCATTER * swing_torque_per_pascal(params) * params.max_pressure
+    sigma += [swing, swing / SWING_VISCOUS_RATE]
+    for c in params.cylinders:
+        force = FRICTION_SCATTER * c.count * c.head_area * params.max_pressure
+        sigma += [force, force / VISCOUS_SPEED]
+    return np.asarray(sigma)
+
+
+def fit(params: MachineParams, samples: Samples, *, passes: int = 2) -> FitResult:
+    """Fit the parameters to the samples (module docstring)."""
+    geometry = Geometry(params)
+    matrix, known = regressor(params, samples.theta, samples.rate, samples.accel,
+                              samples.load, geometry)
+    count, drives, size = matrix.shape
+    nominal = standard_parameters(params)
+    sigma_p = prior_sigma(params)
+    target = samples.torque - known
+    before = target - np.einsum("nkp,p->nk", matrix, nominal)
+    residual_before = np.sqrt(np.mean(before ** 2, axis=0))
+    scaled = matrix * sigma_p[None, None, :]
+    scatter = np.maximum(residual_before, 1e-6 * np.abs(target).max(axis=0) + 1e-9)
+    for _ in range(passes):
+        rows = (scaled / scatter[None, :, None]).reshape(count * drives, size)
+        right = (before / scatter[None, :]).reshape(count * drives)
+        stacked = np.vstack([rows, np.eye(size)])
+        solution, _, _, singular = scipy.linalg.lstsq(
+            stacked, np.concatenate([right, np.zeros(size)]), lapack_driver="gelsd")
+        fitted = nominal + sigma_p * solution
+        after = target - np.einsum("nkp,p->nk", matrix, fitted)
+        scatter = np.maximum(np.sqrt(np.mean(after ** 2, axis=0)), scatter * 1e-3)
+    # Posterior covariance of x from the final weights.
+    normal = rows.T @ rows
+    covariance = np.linalg.inv(normal + np.eye(size))
+    std_error = sigma_p * np.sqrt(np.diag(covariance))
+    excited = std_error < EXCITED_RATIO * sigma_p
+    data_singular = np.linalg.svd(rows, compute_uv=False)
+    rank = int((data_singular > 1e-9 * data_singular[0]).sum())
+    condition_data = (float(data_singular[0] / data_singular[-1])
+                      if data_singular[-1] > 1e-12 * data_singular[0] else float("inf"))
+    condition = float(singular[0] / singular[-1])
+    names = [c.name for c in columns()]
+    warnings = [_warning(name, ratio) for name, ratio, ok in
+                zip(names, std_error / sigma_p, excited) if not ok]
+    return FitResult(names=names, units=[c.unit for c in columns()], nominal=nominal,
+                     fitted=fitted, std_error=std_error, prior_sigma=sigma_p,
+                     excited=excited, residual_before=residual_before,
+                     residual_after=np.sqrt(np.mean(after ** 2, axis=0)),
+                     condition_data=condition_data, rank_data=rank, condition=condition,
+                     samples=count, warnings=warnings)
+
+
+def _warning(name: str, ratio: float) -> str:
+    kind = name.split(".", 1)[1]
+    return (f"{name}: not identified by the recordings (standard error {100 * ratio:.0f} % "
+            f"of the prior's): kept near its prior; what would: {HINTS.get(kind, '-')}")
+
+
+def format_table(result: FitResult) -> str:
+    """The table: parameter, nominal, fitted, standard error, excited or prior."""
+    lines = [f"{'parameter':34s} {'nominal':>12s} {'fitted':>12s} {'std error':>10s}  "
+             f"{'unit':10s} source"]
+    for i, name in enumerate(result.names):
+        lines.append(f"{name:34s} {result.nominal[i]:12.5g} {result.fitted[i]:12.5g} "
+                     f"{result.std_error[i]:10.3g}  {result.units[i]:10s} "
+                     f"{'excited' if result.excited[i] else 'prior'}")
+    drives = ("swing", "boom", "stick", "bucket")
+    lines.append("torque residual RMS [kN*m] before -> after: " + ", ".join(
+        f"{d} {b / 1e3:.3f} -> {a / 1e3:.3f}" for d, b, a in
+        zip(drives, result.residual_before, result.residual_after)))
+    lines.append(f"condition number (columns scaled by the prior): recordings alone "
+                 f"{result.condition_data:.3g} (rank {result.rank_data} of "
+                 f"{len(result.names)}), with the prior {result.condition:.3g}; "
+                 f"{result.samples} samples")
+    return "\n".join(lines)

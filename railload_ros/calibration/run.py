@@ -1,0 +1,89 @@
+"""Recordings (+ weighbridge) -> fitted parameters and the file: :func:`calibrate`."""
+
+from __future__ import annotations
+
+import datetime
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from railload_ros.calibration.fit import fit, FitResult, format_table
+from railload_ros.calibration.output import Fitted, fitted_values, write_parameter_file
+from railload_ros.calibration.recordings import Samples, samples_from_bag
+from railload_ros.calibration.weighbridge import (fit_base, read_weighbridge, RestPose,
+                                                  total_weight_pose)
+from railload_ros.core.params import MachineParams, params_from_flat
+
+
+@dataclass
+class Calibration:
+    """Everything one calibration found."""
+
+    arm: FitResult
+    base: FitResult | None
+    fitted: Fitted
+    samples: Samples
+    sources: list[str]
+    messages: list[str] = field(default_factory=list)
+
+    def params(self, nominal: MachineParams) -> MachineParams:
+        """The calibrated machine."""
+        flat = dict(nominal.flat)
+        flat.update(self.fitted.values)
+        return params_from_flat(flat)
+
+    def report(self) -> str:
+        """Messages, the tables and the warnings, for the terminal."""
+        lines = list(self.messages)
+        lines.append(format_table(self.arm))
+        if self.base is not None:
+            lines.append("weighbridge:")
+            lines.append(format_table(self.base).split("\ntorque residual")[0])
+            lines.append(f"weighbridge residual RMS [N, N*m] before -> after: "
+                         f"{self.base.residual_before[0]:.4g} -> {self.base.residual_after[0]:.4g}")
+        for warning in self.arm.warnings + (self.base.warnings if self.base else []):
+            lines.append(f"warning: {warning}")
+        lines += [f"note: {remark}" for remark in self.fitted.remarks]
+        return "\n".join(lines)
+
+
+def calibrate(params: MachineParams, recordings: list[tuple[str, float]], *,
+              weighbridge: str | Path | None = None, total_mass: float | None = None,
+              ground_height: float = 0.0, namespace: str | None = None) -> Calibration:
+    """Fit the machine to free-air recordings (path, test load [kg]) and, if given, a
+    weighbridge file or the total mass (docs/calibration.md).
+
+    Raises:
+        CalibrationError: a recording or the weighbridge file cannot be used.
+        BagError: a bag cannot be read.
+    """
+    parts = [samples_from_bag(path, params, test_load=load, ground_height=ground_height,
+                              namespace=namespace) for path, load in recordings]
+    samples = Samples.join(parts)
+    arm = fit(params, samples)
+    sources = [f"{path} (test load {load:g} kg)" for path, load in recordings]
+    fitted = fitted_values(params, arm, None)
+    base = None
+    poses: list[RestPose] = []
+    if weighbridge is not None:
+        poses += read_weighbridge(weighbridge, samples.pose_at)
+        sources.append(f"weighbridge {weighbridge} ({len(poses)} rest poses)")
+    if total_mass is not None:
+        poses.append(total_weight_pose(total_mass))
+        sources.append(f"total mass {total_mass:g} kg")
+    if poses:
+        # The base is fitted against the rest of the machine as the torques fitted it.
+        partial = dict(params.flat)
+        partial.update(fitted.values)
+        base = fit_base(params_from_flat(partial), poses)
+        fitted = fitted_values(params, arm, base)
+    return Calibration(arm, base, fitted, samples, sources, list(samples.messages))
+
+
+def write(calibration: Calibration, nominal_path: str | Path, out_path: str | Path) -> None:
+    """Write the calibrated parameter file (comments: what was fitted, from what)."""
+    stamp = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
+    header = [f"Calibrated by railload calibrate ({stamp}) from {nominal_path}, on:"]
+    header += [f"  {source}" for source in calibration.sources]
+    header += ["Values marked 'fitted' come from these recordings; 'near prior' ones were not",
+               "excited and stay near the nominal file's (docs/calibration.md).", ""]
+    write_parameter_file(nominal_path, out_path, calibration.fitted, header)
