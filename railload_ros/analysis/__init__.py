@@ -14,11 +14,11 @@ tests use it.  The public API:
 """
 
 from .analysis import Analysis, analyze, analyze_arrays
+from .payload import estimate_payload, PayloadEstimate
 from .phases import detect_phases, PhaseInterval, Phases, PHASES
 from .recording import AnalysisError, arrays_from_recording, load_recording, SensorArrays
 from .summary import (
     alarm_intervals,
-    estimate_payload,
     format_report,
     Interval,
     summarize,
@@ -30,7 +30,7 @@ from .truth import compare, has_truth, interval_offsets, TruthComparison, Vector
 
 __all__ = [
     'Analysis', 'AnalysisError', 'COLUMNS', 'CONTRACT_COLUMNS', 'EXTRA_COLUMNS', 'Interval',
-    'PHASES', 'PhaseInterval', 'Phases', 'SensorArrays', 'Summary', 'TruthComparison',
+    'PHASES', 'PayloadEstimate', 'PhaseInterval', 'Phases', 'SensorArrays', 'Summary', 'TruthComparison',
     'VectorError', 'WheelSummary', 'alarm_intervals', 'analyze', 'analyze_arrays',
     'arrays_from_recording', 'compare', 'detect_phases', 'estimate_payload', 'format_report',
     'has_truth', 'interval_offsets', 'load_recording', 'summarize', 'table', 'write_csv',

@@ -29,19 +29,10 @@ import numpy as np
 from railload_ros.core.chain import BatchResult
 from railload_ros.core.names import WHEELS
 from railload_ros.core.params import MachineParams
-from railload_ros.core.rates import offline_derivatives
 from railload_ros.core.support import nadal_limit
 
+from .payload import estimate_payload
 from .phases import PhaseInterval, Phases
-
-#: The bucket edge must be this far above ``ground_height`` for a carrying sample [m].
-CARRY_CLEARANCE = 0.5
-#: ... and accelerate less than this [m/s^2] (the payload is lumped at the edge, so
-#: its inertia is modelled only roughly).
-CARRY_MAX_ACCEL = 2.0
-#: Rate [Hz] of the samples the payload estimate uses.
-PAYLOAD_RATE = 100.0
-
 
 @dataclass
 class Interval:
@@ -136,6 +127,10 @@ class Summary:
     payload_samples: int
     payload_capacity: float
     """A full bucket: capacity * material density [kg]."""
+    cycle_payloads: list[float]
+    """Per carry (cycle) [kg], in the order of the recording."""
+    payload_total: float
+    """Their sum [kg]."""
     w_residual_median: float
     """Median RMS residual of the four joint equations behind W [N*m]."""
     w_residual_max: float
@@ -251,50 +246,6 @@ def result_intervals(result: BatchResult, t: np.ndarray, params: MachineParams
                            valid=result.valid)
 
 
-# ----------------------------------------------------------------------------- payload
-def estimate_payload(result: BatchResult, t: np.ndarray, phases: Phases, params: MachineParams,
-                     *, ground_height: float = 0.0) -> tuple[float, float, int]:
-    """The mass in the bucket while it is carried.
-
-    While the bucket carries material of mass m (and touches nothing), the force on it
-    is W = m (g - a), a the acceleration of the cutting edge (the material is lumped
-    there, as W is).  Each carrying sample gives m_i = W.(g - a) / |g - a|^2 (the
-    least-squares mass of that sample); the estimate is their median.  Carrying
-    samples: phases ``lift`` and ``swing_out`` (from the end of digging to the start
-    of unloading), the edge at least :data:`CARRY_CLEARANCE` above ``ground_height``
-    and accelerating less than :data:`CARRY_MAX_ACCEL`, taken at about
-    :data:`PAYLOAD_RATE` (every k-th sample of faster recordings).
-
-    Returns:
-        (mass [kg], half the interquartile range [kg], samples used); NaN, NaN, 0 if
-        no sample qualifies.
-    """
-    usable = np.isfinite(result.digging_force).all(axis=1) & np.isfinite(result.edge).all(axis=1)
-    carrying = usable & phases.mask("lift", "swing_out")
-    carrying &= np.where(usable, result.edge[:, 2], -np.inf) > ground_height + CARRY_CLEARANCE
-    if carrying.sum() < 3:
-        return math.nan, math.nan, 0
-    # The edge's acceleration at about PAYLOAD_RATE (enough for a median; the filter's
-    # cost grows with its length in samples).
-    steps = np.diff(t)
-    period = float(np.median(steps[steps > 0])) if (steps > 0).any() else 1.0
-    stride = max(1, int(1.0 / (PAYLOAD_RATE * period)))
-    rows = np.flatnonzero(usable)[::stride]
-    _, edge_accel = offline_derivatives(t[rows], result.edge[rows],
-                                        window=params.offline_window,
-                                        max_gap=stride * params.max_gap)
-    chosen = carrying[rows]
-    with np.errstate(invalid="ignore"):
-        chosen &= np.linalg.norm(edge_accel, axis=1) < CARRY_MAX_ACCEL
-    if chosen.sum() < 3:
-        return math.nan, math.nan, 0
-    down = np.asarray(params.gravity)[None, :] - edge_accel[chosen]
-    masses = np.einsum("ij,ij->i", result.digging_force[rows[chosen]], down) / np.einsum(
-        "ij,ij->i", down, down)
-    low, median, high = np.percentile(masses, [25, 50, 75])
-    return float(median), float(0.5 * (high - low)), int(chosen.sum())
-
-
 # ----------------------------------------------------------------------------- summary
 def _arg_extreme(values: np.ndarray, t: np.ndarray, *, largest: bool = True
                  ) -> tuple[float, float]:
@@ -352,8 +303,7 @@ def summarize(result: BatchResult, t: np.ndarray, phases: Phases, params: Machin
         f_i_max, t_f_i_max = _arg_extreme(inertial_force, t)
         m_i_max, t_m_i_max = _arg_extreme(inertial_moment, t)
         residual = np.where(known, result.w_residual, np.nan)
-    payload, spread, used = estimate_payload(result, t, phases, params,
-                                             ground_height=ground_height)
+    payload = estimate_payload(result, t, phases, params, ground_height=ground_height)
     steps = np.diff(t)
     steps = steps[np.isfinite(steps) & (steps > 0)]
     return Summary(
@@ -368,8 +318,9 @@ def summarize(result: BatchResult, t: np.ndarray, phases: Phases, params: Machin
         w_max=w_max, t_w_max=t_w_max,
         inertial_force_max=f_i_max, t_inertial_force_max=t_f_i_max,
         inertial_moment_max=m_i_max, t_inertial_moment_max=t_m_i_max,
-        payload=payload, payload_spread=spread, payload_samples=used,
-        payload_capacity=params.payload_capacity,
+        payload=payload.payload, payload_spread=payload.spread,
+        payload_samples=payload.samples, payload_capacity=params.payload_capacity,
+        cycle_payloads=payload.cycles, payload_total=payload.total,
         w_residual_median=float(np.nanmedian(residual)) if np.isfinite(residual).any()
         else math.nan,
         w_residual_max=_arg_extreme(residual, t)[0],
@@ -448,6 +399,8 @@ def format_report(summary: Summary, *, title: str = "") -> str:
         lines.append(f"payload      {s.payload:.0f} kg +- {s.payload_spread:.0f} kg "
                      f"(median of {s.payload_samples} carrying samples; a full bucket is "
                      f"{s.payload_capacity:.0f} kg)")
+        lines.append(f"per cycle    {', '.join(f'{m:.0f}' for m in s.cycle_payloads)} kg; "
+                     f"total {s.payload_total:.0f} kg in {len(s.cycle_payloads)} cycle(s)")
     else:
         lines.append("payload      - (no carrying samples)")
     if s.phases:
