@@ -7,6 +7,11 @@ Published (reliable), one of each per joint_states message, with its header stam
     about O, with the inertial terms (paper eq. 4-8);
     ``load/static``: the same without the inertial terms (F_Is, M_Is);
     ``digging_force``: W at the cutting edge in track_center axes (torque zero).
+    ``payload`` (geometry_msgs/InertiaStamped, frame ``track_center``) at most every
+    :data:`PAYLOAD_PERIOD` s of header stamps: ``inertia.m`` the mass of the material in
+    the bucket [kg] (core.payload: the mean over ``payload.window`` out of the soil,
+    held while digging; NaN before the first weighing), ``inertia.com`` the cutting
+    edge where it is lumped, the moments of inertia zero (a point mass).
     ``/diagnostics``: the node's status at 1 Hz, and at once when the loads turn unknown
     or known again (at most ten times a second).
 
@@ -23,7 +28,7 @@ import time
 
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray
-from geometry_msgs.msg import WrenchStamped
+from geometry_msgs.msg import InertiaStamped, WrenchStamped
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
@@ -31,6 +36,7 @@ from railload_ros.core.chain import LoadModel
 from railload_ros.core.kinematics import KinematicsError
 from railload_ros.core.names import JOINT_NAMES, TRACK_FRAME
 from railload_ros.core.params import MachineParams
+from railload_ros.core.payload import PayloadFilter
 from railload_ros.core.rates import CausalDerivatives
 from railload_ros.core.xp import SCALAR
 from railload_ros.nodes.common import (
@@ -52,6 +58,9 @@ from railload_ros.nodes.wire import WrenchPacker, joint_state_from_cdr
 
 #: Fewest seconds between two diagnostics published at once on a change of state.
 CHANGE_PERIOD = 0.1
+#: Fewest seconds of header stamps between two payload messages (a 1 s mean needs no
+#: more than 10 Hz, and it costs the 1 kHz path nothing).
+PAYLOAD_PERIOD = 0.1
 
 _JOINT_INDEX = {name: index for index, name in enumerate(JOINT_NAMES)}
 
@@ -107,6 +116,8 @@ class DynamicsNode(Node):
             self.destroy_node()
             raise
         self.rates: CausalDerivatives | None = None
+        self.payload: PayloadFilter | None = None
+        self._payload_at = -math.inf
         self._configure(self.machine.params)
         self.meter = RateMeter()
         self.input_count = 0
@@ -121,6 +132,7 @@ class DynamicsNode(Node):
         self.total_publisher = self.create_publisher(WrenchStamped, "load/total", qos)
         self.static_publisher = self.create_publisher(WrenchStamped, "load/static", qos)
         self.digging_publisher = self.create_publisher(WrenchStamped, "digging_force", qos)
+        self.payload_publisher = self.create_publisher(InertiaStamped, "payload", qos)
         self.diagnostics_publisher = self.create_publisher(DiagnosticArray, DIAGNOSTICS_TOPIC,
                                                            output_qos(10))
         # Taken raw and published as bytes (nodes.wire): the message conversion of rclpy
@@ -142,6 +154,9 @@ class DynamicsNode(Node):
                 or self.rates.max_gap != params.max_gap):
             self.rates = CausalDerivatives(len(JOINT_NAMES), window=params.causal_window,
                                            max_gap=params.max_gap)
+        if (self.payload is None or self.payload.window != params.payload_window
+                or self.payload.clearance != params.payload_clearance):
+            self.payload = PayloadFilter(params.payload_window, params.payload_clearance)
 
     @property
     def last_stamp(self) -> Time | None:
@@ -157,7 +172,8 @@ class DynamicsNode(Node):
         self.input_count += 1
         sec, nanosec = fields.sec, fields.nanosec
         theta, effort, reason = joints_from_fields(fields)
-        force = moment = static_force = static_moment = digging = NAN3
+        force = moment = static_force = static_moment = digging = edge = NAN3
+        stamp = sec + nanosec * 1e-9
         if not reason:
             rate, accel, primed = self.rates.update(sec + nanosec * 1e-9, theta)
             if not primed:
@@ -170,7 +186,8 @@ class DynamicsNode(Node):
             else:
                 force, moment = loads.force, loads.moment
                 static_force, static_moment = loads.static_force, loads.static_moment
-                digging = loads.digging_force
+                digging, edge = loads.digging_force, loads.edge
+                self.payload.update(stamp, loads.payload_sample, edge[2])
         if reason:
             self.unknown_count += 1
         changed = reason != self.last_reason
@@ -180,8 +197,20 @@ class DynamicsNode(Node):
         self.total_publisher.publish(pack(sec, nanosec, force, moment))
         self.static_publisher.publish(pack(sec, nanosec, static_force, static_moment))
         self.digging_publisher.publish(pack(sec, nanosec, digging))
+        if not 0.0 <= stamp - self._payload_at < PAYLOAD_PERIOD:
+            self._payload_at = stamp
+            self._publish_payload(fields, edge)
         if changed:
             self._state_changed()
+
+    def _publish_payload(self, fields, edge) -> None:
+        message = InertiaStamped()
+        message.header.stamp.sec, message.header.stamp.nanosec = fields.sec, fields.nanosec
+        message.header.frame_id = TRACK_FRAME
+        message.inertia.m = float(self.payload.value)
+        message.inertia.com.x, message.inertia.com.y, message.inertia.com.z = (
+            float(v) for v in edge)
+        self.payload_publisher.publish(message)
 
     def _state_changed(self) -> None:
         """The status at once when the loads turn unknown or known again (a new reason at
