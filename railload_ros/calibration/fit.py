@@ -11,7 +11,11 @@ sigma_tau,j, the torque scatter of drive j, is the RMS residual of a first fit (
 passes).  The posterior covariance (A^T A)^-1 of the stacked system gives each
 parameter's standard error; a parameter whose standard error is not below
 :data:`EXCITED_RATIO` of its prior uncertainty was not excited by the recordings
-and stays (near) its prior, which the table says.
+and stays (near) its prior, which the table says.  Noise in the differentiated joint
+states is not excitation: a column that is no larger than :data:`NOISE_RATIO` times
+its change between the filter and one twice as wide (the regressor's noise, mostly)
+is left out of the data, so its parameter is its prior exactly (otherwise the noise
+would also bias it toward zero).
 
 Prior uncertainties (:func:`prior_sigma`, typical as-built scatter of a machine
 against its data sheet): masses 20 %, centres of mass 0.15 m, inertias 30 % (about
@@ -41,6 +45,9 @@ INERTIA_SCATTER = 0.30
 FRICTION_SCATTER = 0.03    # of the drive's largest force or torque
 VISCOUS_SPEED = 0.1        # [m/s]
 SWING_VISCOUS_RATE = 0.3   # [rad/s]
+
+#: A column whose RMS is below this multiple of its noise RMS is not excited.
+NOISE_RATIO = 3.0
 
 #: What motion excites each kind of parameter (for the warnings).
 HINTS = {
@@ -111,14 +118,19 @@ def fit(params: MachineParams, samples: Samples, *, passes: int = 2) -> FitResul
     geometry = Geometry(params)
     matrix, known = regressor(params, samples.theta, samples.rate, samples.accel,
                               samples.load, geometry)
+    wide, _ = regressor(params, samples.theta, samples.rate_wide, samples.accel_wide,
+                        samples.load, geometry)
     count, drives, size = matrix.shape
     nominal = standard_parameters(params)
     sigma_p = prior_sigma(params)
     target = samples.torque - known
     before = target - np.einsum("nkp,p->nk", matrix, nominal)
     residual_before = np.sqrt(np.mean(before ** 2, axis=0))
-    scaled = matrix * sigma_p[None, None, :]
     scatter = np.maximum(residual_before, 1e-6 * np.abs(target).max(axis=0) + 1e-9)
+    signal = np.sqrt(np.mean((matrix / scatter[None, :, None]) ** 2, axis=(0, 1)))
+    noise = np.sqrt(np.mean(((matrix - wide) / scatter[None, :, None]) ** 2, axis=(0, 1)))
+    noisy = ~(signal > NOISE_RATIO * noise)
+    scaled = matrix * np.where(noisy, 0.0, sigma_p)[None, None, :]
     for _ in range(passes):
         rows = (scaled / scatter[None, :, None]).reshape(count * drives, size)
         right = (before / scatter[None, :]).reshape(count * drives)
@@ -132,15 +144,15 @@ def fit(params: MachineParams, samples: Samples, *, passes: int = 2) -> FitResul
     normal = rows.T @ rows
     covariance = np.linalg.inv(normal + np.eye(size))
     std_error = sigma_p * np.sqrt(np.diag(covariance))
-    excited = std_error < EXCITED_RATIO * sigma_p
+    excited = (std_error < EXCITED_RATIO * sigma_p) & ~noisy
     data_singular = np.linalg.svd(rows, compute_uv=False)
     rank = int((data_singular > 1e-9 * data_singular[0]).sum())
     condition_data = (float(data_singular[0] / data_singular[-1])
                       if data_singular[-1] > 1e-12 * data_singular[0] else float("inf"))
     condition = float(singular[0] / singular[-1])
     names = [c.name for c in columns()]
-    warnings = [_warning(name, ratio) for name, ratio, ok in
-                zip(names, std_error / sigma_p, excited) if not ok]
+    warnings = [_warning(name, ratio, bad) for name, ratio, ok, bad in
+                zip(names, std_error / sigma_p, excited, noisy) if not ok]
     return FitResult(names=names, units=[c.unit for c in columns()], nominal=nominal,
                      fitted=fitted, std_error=std_error, prior_sigma=sigma_p,
                      excited=excited, residual_before=residual_before,
@@ -149,10 +161,12 @@ def fit(params: MachineParams, samples: Samples, *, passes: int = 2) -> FitResul
                      samples=count, warnings=warnings)
 
 
-def _warning(name: str, ratio: float) -> str:
+def _warning(name: str, ratio: float, noisy: bool) -> str:
     kind = name.split(".", 1)[1]
-    return (f"{name}: not identified by the recordings (standard error {100 * ratio:.0f} % "
-            f"of the prior's): kept near its prior; what would: {HINTS.get(kind, '-')}")
+    why = ("the recordings show only sensor noise in it" if noisy else
+           f"standard error {100 * ratio:.0f} % of the prior's")
+    return (f"{name}: not identified by the recordings ({why}): kept near its prior; "
+            f"what would: {HINTS.get(kind, '-')}")
 
 
 def format_table(result: FitResult) -> str:

@@ -43,6 +43,8 @@ class Samples:
     accel: np.ndarray       # (N, 4) [rad/s^2]
     torque: np.ndarray      # (N, 4) measured actuator torques [N*m]
     load: np.ndarray        # (N, 3) known force at the edge (test load) [N]
+    rate_wide: np.ndarray   # (N, 4) the rates by a filter twice as wide (noise check)
+    accel_wide: np.ndarray  # (N, 4)
     source: np.ndarray      # (N,) index of the recording
     stamps: np.ndarray      # (N,) header stamps [s]
     names: list[str] = field(default_factory=list)
@@ -64,8 +66,15 @@ class Samples:
             messages += part.messages
         stack = lambda name: np.concatenate([getattr(p, name) for p in parts])  # noqa: E731
         return Samples(stack("theta"), stack("rate"), stack("accel"), stack("torque"),
-                       stack("load"), np.concatenate(sources), stack("stamps"), names,
-                       messages)
+                       stack("load"), stack("rate_wide"), stack("accel_wide"),
+                       np.concatenate(sources), stack("stamps"), names, messages)
+
+    def subset(self, keep: np.ndarray) -> Samples:
+        """The samples where ``keep`` is True."""
+        return Samples(self.theta[keep], self.rate[keep], self.accel[keep], self.torque[keep],
+                       self.load[keep], self.rate_wide[keep], self.accel_wide[keep],
+                       self.source[keep], self.stamps[keep], list(self.names),
+                       list(self.messages))
 
     def pose_at(self, stamp: float, half_width: float = 0.1) -> tuple:
         """Mean joint angles over +-half_width s around a stamp (a rest pose).
@@ -112,10 +121,12 @@ def samples_from_arrays(inputs: SensorArrays, params: MachineParams, *, name: st
     t = stamps[rows]
     rate, accel = offline_derivatives(t, theta, window=params.offline_window,
                                       max_gap=params.max_gap)
+    rate_wide, accel_wide = offline_derivatives(t, theta, window=2.0 * params.offline_window,
+                                                max_gap=params.max_gap)
     keep = np.ones(rows.size, dtype=bool)
     steps = np.diff(t)
     period = float(np.median(steps)) if steps.size else 0.01
-    half = int(round(params.offline_window / period)) // 2 + 1
+    half = int(round(2.0 * params.offline_window / period)) // 2 + 1
     starts = list(segment_starts(t, params.max_gap))
     gaps = len(starts) - 1
     for begin, end in zip(starts, starts[1:] + [rows.size]):
@@ -140,13 +151,14 @@ def samples_from_arrays(inputs: SensorArrays, params: MachineParams, *, name: st
         raise CalibrationError(f"{name}: only {int(keep.sum())} of {total} samples usable "
                                "(digging, gaps or invalid input); record it again in free air")
     theta, rate, accel, torque, t = theta[keep], rate[keep], accel[keep], torque[keep], t[keep]
+    rate_wide, accel_wide = rate_wide[keep], accel_wide[keep]
     load = np.zeros((len(theta), 3))
     if test_load:
         accel_edge = np.stack(edge_acceleration(geometry, tuple(theta.T), tuple(rate.T),
                                                 tuple(accel.T), NUMPY), axis=1)
         load = test_load * (np.asarray(params.gravity) - accel_edge)
-    return Samples(theta, rate, accel, torque, load, np.zeros(len(theta), dtype=int), t,
-                   [name], messages)
+    return Samples(theta, rate, accel, torque, load, rate_wide, accel_wide,
+                   np.zeros(len(theta), dtype=int), t, [name], messages)
 
 
 def samples_from_bag(path: str | PathLike[str], params: MachineParams, *,
