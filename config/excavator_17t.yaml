@@ -42,6 +42,8 @@
       friction_coulomb: 0.0     # [N*m] chosen: none until fitted by railload calibrate
                                 #     (docs/calibration.md); taken off the measured torque
       friction_viscous: 0.0     # [N*m*s/rad] chosen: none until fitted
+      torque_offset: 0.0        # [N*m] chosen: none until fitted (what the swing lines'
+                                #     transducer offsets show as torque at rest)
       friction_smoothing: 0.02  # [rad/s] chosen: Coulomb term tanh(rate / this), about
                                 #     the swing encoder's resolution differentiated at 100 Hz
     platform:                   # L2: rotating upper structure with counterweight
@@ -87,6 +89,8 @@
       friction_coulomb: 0.0     # [N] chosen: none until fitted by railload calibrate
                                 #     (seals of all cylinders of the drive together)
       friction_viscous: 0.0     # [N*s/m] chosen: none until fitted
+      force_offset: 0.0         # [N] chosen: none until fitted (the force the transducer
+                                #     offsets show at no force)
     stick_cylinder:             # C4
       count: 1                  # [-] paper Table 1 "1xC4"
       mass: 280.0               # [kg] paper Table 1
@@ -100,6 +104,8 @@
       friction_coulomb: 0.0     # [N] chosen: none until fitted by railload calibrate
                                 #     (seals of all cylinders of the drive together)
       friction_viscous: 0.0     # [N*s/m] chosen: none until fitted
+      force_offset: 0.0         # [N] chosen: none until fitted (the force the transducer
+                                #     offsets show at no force)
     bucket_cylinder:            # C5, drives the bucket through a four-bar linkage
       count: 1                  # [-] paper Table 1 "1xC5"
       mass: 190.0               # [kg] paper Table 1
@@ -112,6 +118,8 @@
       friction_coulomb: 0.0     # [N] chosen: none until fitted by railload calibrate
                                 #     (seals of all cylinders of the drive together)
       friction_viscous: 0.0     # [N*s/m] chosen: none until fitted
+      force_offset: 0.0         # [N] chosen: none until fitted (the force the transducer
+                                #     offsets show at no force)
     bucket_linkage:             # backhoe four-bar: rocker on the stick, link to the bucket
       rocker_pivot: [1.52, 0.06]  # E [m] [u, w] on the stick from O4, assumed
       rocker_length: 0.50       # |E K| [m] assumed; K = cylinder rod pin

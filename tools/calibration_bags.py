@@ -1,8 +1,10 @@
 """Synthesize the bundled calibration recordings and their weighbridge file.
 
-    PYTHONPATH=. python tools/calibration_bags.py --out bags/calibration [--params FILE]
+    PYTHONPATH=. python tools/calibration_bags.py --out bags/calibration \
+        --truth config/excavator_17t_as_built.yaml
 
-Writes, for the machine in FILE (the 'real' machine; default the nominal file):
+Writes, for the machine in FILE (the 'real' machine, simulated by the synthesizer's own
+model with the effects of FILE's ``truth:`` block; default the nominal file):
 ``empty/`` and ``loaded/`` (the calibration routine of docs/calibration.md at 50 Hz,
 without and with a known load of half a bucket, 450 kg; sensor topics only) and
 ``weighbridge.csv`` (the four wheel loads at the routine's rest poses, read from the
@@ -21,6 +23,7 @@ import numpy as np
 from railload_ros.core.params import G, load_params
 from railload_ros.synth import START_TIME, synthesize, write_bag
 from railload_ros.synth.model import four_point_loads
+from railload_ros.synth.truth import load_effects, TruthEffects
 
 RATE = 50.0
 #: (folder, scenario, test load [kg], seed); the second starts 60 s after the first
@@ -33,16 +36,17 @@ WHEEL_SCATTER = 120.0
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", required=True)
-    parser.add_argument("--params", default=None)
+    parser.add_argument("--truth", default=None, metavar="FILE")
     args = parser.parse_args(argv)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=False)
-    params = load_params(args.params)
+    params = load_params(args.truth)
+    effects = load_effects(args.truth) if args.truth else TruthEffects()
     rng = np.random.default_rng(11)
     rows = []
     for index, (folder, scenario, load, seed) in enumerate(RECORDINGS):
         run = synthesize(params, scenario=scenario, rate=RATE, seed=seed,
-                         start=START_TIME + 120.0 * index)
+                         start=START_TIME + 120.0 * index, effects=effects)
         write_bag(run, out / folder, truth=False)
         for begin, end in run.spec.notes["rest_poses"]:
             middle = 0.5 * (begin + end)

@@ -20,7 +20,8 @@ would also bias it toward zero).
 Prior uncertainties (:func:`prior_sigma`, typical as-built scatter of a machine
 against its data sheet): masses 20 %, centres of mass 0.15 m, inertias 30 % (about
 the joint), cylinder masses 20 %; friction 0 +- 3 % of the drive's largest force
-(Coulomb) and that per 0.1 m/s (0.3 rad/s for the swing) (viscous).
+(Coulomb) and that per 0.1 m/s (0.3 rad/s for the swing) (viscous); force offsets
+0 +- 0.5 MPa on the piston area (swing: on the motor).
 """
 
 from __future__ import annotations
@@ -45,6 +46,7 @@ INERTIA_SCATTER = 0.30
 FRICTION_SCATTER = 0.03    # of the drive's largest force or torque
 VISCOUS_SPEED = 0.1        # [m/s]
 SWING_VISCOUS_RATE = 0.3   # [rad/s]
+OFFSET_SCATTER = 0.5e6     # [Pa] of transducer offset on the piston side
 
 #: A column whose RMS is below this multiple of its noise RMS is not excited.
 NOISE_RATIO = 3.0
@@ -63,6 +65,9 @@ HINTS = {
     "mass_total": "sweep the joint slowly through its range (the cylinder's weight)",
     "friction_coulomb": "move the drive both ways at a slow, steady speed",
     "friction_viscous": "move the drive both ways at two different speeds",
+    "force_offset": "hold the joint at rest at several angles (the offset does not turn "
+                    "with the gravity torque)",
+    "torque_offset": "hold the platform at rest at several swing angles",
 }
 
 
@@ -106,10 +111,11 @@ def prior_sigma(params: MachineParams) -> np.ndarray:
     sigma.append(INERTIA_SCATTER * nominal[index])
     sigma += [MASS_SCATTER * c.total_mass for c in params.cylinders]
     swing = FRICTION_SCATTER * swing_torque_per_pascal(params) * params.max_pressure
-    sigma += [swing, swing / SWING_VISCOUS_RATE]
+    offset = OFFSET_SCATTER * swing_torque_per_pascal(params)
+    sigma += [swing, swing / SWING_VISCOUS_RATE, offset]
     for c in params.cylinders:
         force = FRICTION_SCATTER * c.count * c.head_area * params.max_pressure
-        sigma += [force, force / VISCOUS_SPEED]
+        sigma += [force, force / VISCOUS_SPEED, OFFSET_SCATTER * c.count * c.head_area]
     return np.asarray(sigma)
 
 

@@ -68,6 +68,11 @@ def fitted_values(params: MachineParams, arm: FitResult, base: FitResult | None)
         cylinder = params.cylinders[index]
         out.values[f"{drive}.mass"] = max(get(f"{drive}.mass_total"), 1.0) / cylinder.count
         out.excited[f"{drive}.mass"] = excited(f"{drive}.mass_total")
+    for drive in ("boom_cylinder", "stick_cylinder", "bucket_cylinder"):
+        out.values[f"{drive}.force_offset"] = get(f"{drive}.force_offset")
+        out.excited[f"{drive}.force_offset"] = excited(f"{drive}.force_offset")
+    out.values["swing.torque_offset"] = get("swing.torque_offset")
+    out.excited["swing.torque_offset"] = excited("swing.torque_offset")
     for drive in ("swing", "boom_cylinder", "stick_cylinder", "bucket_cylinder"):
         for kind in ("friction_coulomb", "friction_viscous"):
             value = get(f"{drive}.{kind}")

@@ -26,7 +26,8 @@ seven parameters per member: m, s_u, s_w, I_uu, I_ww, I_nn, I_uw.  The platform 
 swing motor turn about z only: one parameter, their inertia about the swing axis.  The
 cylinders are weights at ``com_fraction`` between their pins (as in the paper), one
 mass per drive.  Friction adds, per drive, its Coulomb and viscous coefficients
-(:func:`railload_ros.core.hydraulics.friction`, in the drive's own force units).
+(:func:`railload_ros.core.hydraulics.friction`, in the drive's own force units) and
+the force (swing: torque) its transducers' offsets show.
 """
 
 from __future__ import annotations
@@ -67,6 +68,8 @@ def columns() -> tuple[Column, ...]:
         out.append(Column(f"{drive}.friction_coulomb", "N*m" if swing else "N", "friction"))
         out.append(Column(f"{drive}.friction_viscous", "N*m*s/rad" if swing else "N*s/m",
                           "friction"))
+        out.append(Column(f"{drive}.torque_offset" if swing else f"{drive}.force_offset",
+                          "N*m" if swing else "N", "offset"))
     return tuple(out)
 
 
@@ -83,9 +86,10 @@ def standard_parameters(params: MachineParams) -> np.ndarray:
     values.append(params.platform_inertia[2] + params.platform_mass * (rho ** 2 + lateral ** 2)
                   + params.motor_mass * (m_rho ** 2 + m_lat ** 2))
     values += [cylinder.total_mass for cylinder in params.cylinders]
-    values += [params.swing_friction_coulomb, params.swing_friction_viscous]
+    values += [params.swing_friction_coulomb, params.swing_friction_viscous,
+               params.swing_torque_offset]
     for cylinder in params.cylinders:
-        values += [cylinder.friction_coulomb, cylinder.friction_viscous]
+        values += [cylinder.friction_coulomb, cylinder.friction_viscous, cylinder.force_offset]
     return np.array(values)
 
 
@@ -220,23 +224,19 @@ def _cylinder_columns(params, geo, theta, joints, unit, gravity) -> list[np.ndar
 
 
 def _friction_columns(params, geo, theta, rate) -> list[np.ndarray]:
-    """tau per unit Coulomb / viscous coefficient of each drive."""
+    """tau per unit Coulomb / viscous coefficient and force offset of each drive."""
     count = len(theta)
     linkage = geo.linkage_velocity(theta[:, 3], NUMPY)
     levers = cylinder_levers(geo, tuple(theta.T), linkage, NUMPY)
     out = []
-    coulomb = np.zeros((count, 4))
-    viscous = np.zeros((count, 4))
-    coulomb[:, 0] = np.tanh(rate[:, 0] / params.swing_friction_smoothing)
-    viscous[:, 0] = rate[:, 0]
-    out += [coulomb, viscous]
-    for j, lever in enumerate(levers):
-        speed = lever * rate[:, 1 + j]
-        coulomb = np.zeros((count, 4))
-        viscous = np.zeros((count, 4))
-        coulomb[:, 1 + j] = lever * np.tanh(speed / params.friction_smoothing)
-        viscous[:, 1 + j] = lever * speed
-        out += [coulomb, viscous]
+    for j, (lever, smoothing) in enumerate(zip((1.0, *levers), (
+            params.swing_friction_smoothing, *(params.friction_smoothing,) * 3))):
+        speed = lever * rate[:, j]
+        coulomb, viscous, offset = (np.zeros((count, 4)) for _ in range(3))
+        coulomb[:, j] = lever * np.tanh(speed / smoothing)
+        viscous[:, j] = lever * speed
+        offset[:, j] = lever
+        out += [coulomb, viscous, offset]
     return out
 
 

@@ -21,6 +21,8 @@ push harder than the linkage is pushed; what the mechanism receives is
 
 and for the swing drive tau_2,mech = tau_2 - (T_c tanh(theta2' / w_s) + T_v theta2').
 The tanh stands for the sign of v, smoothed over v_s (stick-slip is not modelled).
+Transducer offsets make the pressures show a force F_0 (swing: a torque T_0) where
+there is none; it is taken off the same way: tau_j,mech = tau_j - (dc_j/dtheta_j) F_0.
 """
 
 from __future__ import annotations
@@ -85,14 +87,15 @@ def cylinder_levers(geometry, theta, linkage, xp):
 
 
 def friction_torques(params: MachineParams, geometry, theta, rate, linkage, xp):
-    """Friction torques (tau2..tau5) [N*m] to take off the measured ones (docstring)."""
+    """Friction and offset torques (tau2..tau5) [N*m] to take off the measured ones
+    (module docstring)."""
     swing = friction(params.swing_friction_coulomb, params.swing_friction_viscous,
                      params.swing_friction_smoothing, rate[0], xp)
-    torques = [swing]
+    torques = [swing + params.swing_torque_offset]
     for cylinder, lever, joint_rate in zip(params.cylinders,
                                            cylinder_levers(geometry, theta, linkage, xp),
                                            rate[1:]):
         force = friction(cylinder.friction_coulomb, cylinder.friction_viscous,
-                         params.friction_smoothing, lever * joint_rate, xp)
+                         params.friction_smoothing, lever * joint_rate, xp) + cylinder.force_offset
         torques.append(lever * force)
     return tuple(torques)

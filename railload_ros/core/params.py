@@ -87,6 +87,8 @@ def _cylinder(prefix: str, what: str, pins: str) -> list[ParamSpec]:
                   default=0.0),
         ParamSpec(f"{prefix}.friction_viscous", "float", "N*s/m", f"viscous friction of all "
                   f"{what}s together per m/s of stroke speed", low=0.0, default=0.0),
+        ParamSpec(f"{prefix}.force_offset", "float", "N", f"force the pressures of the {what}s "
+                  "show at no force (transducer offsets), taken off", default=0.0),
     ]
 
 
@@ -122,6 +124,8 @@ SCHEMA: tuple[ParamSpec, ...] = tuple([
               "at the platform, taken off the measured torque", low=0.0, default=0.0),
     ParamSpec("swing.friction_viscous", "float", "N*m*s/rad", "viscous friction of the swing "
               "drive per rad/s of swing rate", low=0.0, default=0.0),
+    ParamSpec("swing.torque_offset", "float", "N*m", "swing torque the pressures show at no "
+              "torque (transducer offsets), taken off", default=0.0),
     ParamSpec("swing.friction_smoothing", "float", "rad/s", "swing rate over which the "
               "Coulomb friction changes sign (tanh)", positive=True, default=0.02),
     *_body("platform", "rotating platform"),
@@ -217,6 +221,7 @@ class Cylinder:
     com_fraction: float
     friction_coulomb: float = 0.0   # [N] all cylinders of the drive together
     friction_viscous: float = 0.0   # [N*s/m]
+    force_offset: float = 0.0       # [N] shown by the pressures at no force
 
     @property
     def head_area(self) -> float:
@@ -290,6 +295,7 @@ class MachineParams:
     swing_friction_coulomb: float
     swing_friction_viscous: float
     swing_friction_smoothing: float
+    swing_torque_offset: float
     friction_smoothing: float
     payload_clearance: float
     payload_window: float
@@ -315,11 +321,12 @@ class MachineParams:
 
     @property
     def has_friction(self) -> bool:
-        """Whether any drive has friction to take off the measured torques."""
-        return any(value > 0.0 for value in (
-            self.swing_friction_coulomb, self.swing_friction_viscous,
+        """Whether any drive has friction or an offset to take off the measured torques."""
+        return any(value != 0.0 for value in (
+            self.swing_friction_coulomb, self.swing_friction_viscous, self.swing_torque_offset,
             *(c.friction_coulomb for c in self.cylinders),
-            *(c.friction_viscous for c in self.cylinders)))
+            *(c.friction_viscous for c in self.cylinders),
+            *(c.force_offset for c in self.cylinders)))
 
     @property
     def cylinders(self) -> tuple[Cylinder, Cylinder, Cylinder]:
@@ -478,7 +485,8 @@ def params_from_flat(flat: Mapping[str, Any]) -> MachineParams:
                         min_length=shortest, max_length=longest,
                         com_fraction=v[f"{prefix}.com_fraction"],
                         friction_coulomb=v[f"{prefix}.friction_coulomb"],
-                        friction_viscous=v[f"{prefix}.friction_viscous"])
+                        friction_viscous=v[f"{prefix}.friction_viscous"],
+                        force_offset=v[f"{prefix}.force_offset"])
 
     if v["alarm.split"] not in ("rigid", "paper"):
         raise ParameterError(f"parameter 'alarm.split' = {v['alarm.split']!r}: must be "
@@ -517,6 +525,7 @@ def params_from_flat(flat: Mapping[str, Any]) -> MachineParams:
         swing_friction_coulomb=v["swing.friction_coulomb"],
         swing_friction_viscous=v["swing.friction_viscous"],
         swing_friction_smoothing=v["swing.friction_smoothing"],
+        swing_torque_offset=v["swing.torque_offset"],
         friction_smoothing=v["hydraulics.friction_smoothing"],
         payload_clearance=v["payload.clearance"], payload_window=v["payload.window"],
         flat=dict(v),

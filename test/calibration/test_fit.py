@@ -7,7 +7,7 @@ import pytest
 
 from railload_ros.calibration.fit import fit
 from railload_ros.calibration.recordings import Samples
-from railload_ros.calibration.regressor import regressor, standard_parameters
+from railload_ros.calibration.regressor import columns, regressor, standard_parameters
 from railload_ros.core.hydraulics import friction_torques
 from railload_ros.core.kinematics import Geometry
 from railload_ros.core.params import load_params, params_from_flat
@@ -67,7 +67,8 @@ def test_friction_and_what_the_torques_see_are_recovered(routine):
     exact = run.truth
     matrix, known = regressor(nominal, exact.theta, exact.rate, exact.accel,
                               exact.digging_force)
-    frictionless = np.concatenate([result.fitted[:-8], np.zeros(8)])
+    drives = np.array([c.group in ("friction", "offset") for c in columns()])
+    frictionless = np.where(drives, 0.0, result.fitted)
     errors = {}
     for label, vector in (("nominal", result.nominal), ("fitted", frictionless)):
         predicted = np.einsum("nkp,p->nk", matrix, vector) + known

@@ -1,5 +1,5 @@
-"""The regressor against the core's own inverse dynamics, and its friction columns
-against the virtual power of a friction force on the measured cylinder speed."""
+"""The regressor against the core's own inverse dynamics, and its friction and offset
+columns against the virtual power of a force on the cylinder speed."""
 
 from __future__ import annotations
 
@@ -54,13 +54,15 @@ def test_friction_columns_are_the_virtual_power_of_the_friction_force():
                  "boom_cylinder.friction_coulomb": 4000.0,
                  "boom_cylinder.friction_viscous": 9000.0,
                  "stick_cylinder.friction_coulomb": 3000.0,
-                 "bucket_cylinder.friction_viscous": 5000.0})
+                 "bucket_cylinder.friction_viscous": 5000.0,
+                 "stick_cylinder.force_offset": -2500.0, "swing.torque_offset": 300.0})
     params = params_from_flat(flat)
     geometry = Geometry(params)
     rng = np.random.default_rng(3)
     theta, rate, accel = _states(params, 200, rng)
     matrix, _ = regressor(params, theta, rate, accel)
-    friction = np.einsum("nkp,p->nk", matrix[:, :, -8:], standard_parameters(params)[-8:])
+    drives = np.array([c.group in ("friction", "offset") for c in columns()])
+    friction = np.einsum("nkp,p->nk", matrix[:, :, drives], standard_parameters(params)[drives])
     # Independently: the stroke speed by finite differences of the inverse kinematics,
     # F = F_c tanh(v / v_s) + F_v v, and tau = F dc/dtheta (virtual power F v = tau theta').
     step = 1e-6
@@ -69,10 +71,11 @@ def test_friction_columns_are_the_virtual_power_of_the_friction_force():
     speed = (np.stack(ahead, axis=1) - np.stack(back, axis=1)) / (2 * step)
     for j, cylinder in enumerate(params.cylinders):
         force = (cylinder.friction_coulomb * np.tanh(speed[:, j] / params.friction_smoothing)
-                 + cylinder.friction_viscous * speed[:, j])
+                 + cylinder.friction_viscous * speed[:, j] + cylinder.force_offset)
         expected = force * speed[:, j] / rate[:, 1 + j]
         assert np.allclose(friction[:, 1 + j], expected, rtol=1e-5, atol=1e-6 * 4000)
-    swing = 900.0 * np.tanh(rate[:, 0] / params.swing_friction_smoothing) + 2500.0 * rate[:, 0]
+    swing = (900.0 * np.tanh(rate[:, 0] / params.swing_friction_smoothing)
+             + 2500.0 * rate[:, 0] + 300.0)
     assert np.allclose(friction[:, 0], swing, rtol=1e-12)
     core = np.stack(friction_torques(params, geometry, tuple(theta.T), tuple(rate.T),
                                      geometry.linkage_velocity(theta[:, 3], NUMPY), NUMPY),
