@@ -7,7 +7,7 @@ import pytest
 
 from railload_ros.calibration.fit import fit
 from railload_ros.calibration.recordings import Samples
-from railload_ros.calibration.regressor import columns, regressor, standard_parameters
+from railload_ros.calibration.regressor import regressor, standard_parameters
 from railload_ros.core.hydraulics import friction_torques
 from railload_ros.core.kinematics import Geometry
 from railload_ros.core.params import load_params, params_from_flat
@@ -61,18 +61,18 @@ def test_friction_and_what_the_torques_see_are_recovered(routine):
         index = result.names.index(name)
         assert result.excited[index], name
         assert abs(result.fitted[index] - truth[index]) <= 0.05 * abs(truth[index]), name
-    # The rest shows in combinations: held out, the paper's task (another motion, the
-    # soil's force known from the truth) is predicted far better than by the file.
+    # The rest shows in combinations: held out, the torques the pressures show during
+    # the paper's task (another motion, the soil's force known from the truth) are
+    # predicted far better than by the file.
     run = synthesize(machine, scenario="paper", rate=50.0, noise=False)
     exact = run.truth
     matrix, known = regressor(nominal, exact.theta, exact.rate, exact.accel,
                               exact.digging_force)
-    drives = np.array([c.group in ("friction", "offset") for c in columns()])
-    frictionless = np.where(drives, 0.0, result.fitted)
+    shown = np.einsum("nkp,p->nk", matrix, truth) + known
     errors = {}
-    for label, vector in (("nominal", result.nominal), ("fitted", frictionless)):
+    for label, vector in (("nominal", result.nominal), ("fitted", result.fitted)):
         predicted = np.einsum("nkp,p->nk", matrix, vector) + known
-        errors[label] = np.sqrt(np.mean((predicted - exact.torque) ** 2, axis=0))
+        errors[label] = np.sqrt(np.mean((predicted - shown) ** 2, axis=0))
     # The arm's joints to a few % of the file's error; the swing less well (the routine
     # swings in two arm poses only, the paper's task in others).
     assert np.all(errors["fitted"][1:] < 0.05 * errors["nominal"][1:]), errors
