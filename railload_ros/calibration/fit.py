@@ -6,7 +6,8 @@ parameter scaled by its stated prior uncertainty sigma_p)
 
     sum_rows ((tau - tau_0 - Y p) / sigma_tau,j)^2 + sum_i ((p_i - p_nominal,i) / sigma_p,i)^2
 
-solved by ``scipy.linalg.lstsq`` in the scaled unknowns x = (p - p_nominal) / sigma_p.
+solved in the scaled unknowns x = (p - p_nominal) / sigma_p (normal equations of the
+stacked system, Cholesky).
 sigma_tau,j, the torque scatter of drive j, is the RMS residual of a first fit (two
 passes).  The posterior covariance (A^T A)^-1 of the stacked system gives each
 parameter's standard error; a parameter whose standard error is not below
@@ -140,22 +141,27 @@ def fit(params: MachineParams, samples: Samples, *, passes: int = 2) -> FitResul
     for _ in range(passes):
         rows = (scaled / scatter[None, :, None]).reshape(count * drives, size)
         right = (before / scatter[None, :]).reshape(count * drives)
-        stacked = np.vstack([rows, np.eye(size)])
-        solution, _, _, singular = scipy.linalg.lstsq(
-            stacked, np.concatenate([right, np.zeros(size)]), lapack_driver="gelsd")
+        # The stacked system [rows; I] x = [right; 0] through its normal equations
+        # (P x P: a 120,000-row least squares in milliseconds; the prior keeps them
+        # well conditioned, see the condition number reported).
+        # (einsum, not BLAS: OpenBLAS' threads on a busy two-core machine took 15x as
+        # long for this tall, narrow product.)
+        normal = np.einsum("ij,ik->jk", rows, rows)
+        posterior = normal + np.eye(size)
+        factor = scipy.linalg.cho_factor(posterior)
+        solution = scipy.linalg.cho_solve(factor, np.einsum("ij,i->j", rows, right))
         fitted = nominal + sigma_p * solution
         after = target - np.einsum("nkp,p->nk", matrix, fitted)
         scatter = np.maximum(np.sqrt(np.mean(after ** 2, axis=0)), scatter * 1e-3)
-    # Posterior covariance of x from the final weights.
-    normal = rows.T @ rows
-    covariance = np.linalg.inv(normal + np.eye(size))
+    covariance = scipy.linalg.cho_solve(factor, np.eye(size))
     std_error = sigma_p * np.sqrt(np.diag(covariance))
     excited = (std_error < EXCITED_RATIO * sigma_p) & ~noisy
-    data_singular = np.linalg.svd(rows, compute_uv=False)
-    rank = int((data_singular > 1e-9 * data_singular[0]).sum())
+    eigen = np.clip(np.linalg.eigvalsh(normal), 0.0, None)[::-1]
+    data_singular = np.sqrt(eigen)
+    rank = int((data_singular > 1e-7 * data_singular[0]).sum())
     condition_data = (float(data_singular[0] / data_singular[-1])
-                      if data_singular[-1] > 1e-12 * data_singular[0] else float("inf"))
-    condition = float(singular[0] / singular[-1])
+                      if data_singular[-1] > 1e-7 * data_singular[0] else float("inf"))
+    condition = float(np.sqrt((eigen[0] + 1.0) / (eigen[-1] + 1.0)))
     names = [c.name for c in columns()]
     warnings = [_warning(name, ratio, bad) for name, ratio, ok, bad in
                 zip(names, std_error / sigma_p, excited, noisy) if not ok]

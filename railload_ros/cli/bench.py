@@ -7,6 +7,7 @@ by another library (rosbags' read speed, rclpy's message handling):
     core_batch_throughput       the whole chain on arrays, one core   aim >= 1,000,000/s
     core_stream_latency         the live path, one sample at a time    aim <= 50 us
     analyze_vs_raw_read         railload analyze / rosbags raw read    aim <= 1.5
+    calibrate_5min_100hz        railload calibrate on 5 min at 100 Hz  aim < 10 s
     pipeline_max_lossless_rate  three node processes fed by bag_replay
     baseline_relay_max_lossless_rate   three bare rclpy relays, same messages
     pipeline_p50/p99_latency_1khz, cpu_per_node_100hz
@@ -35,7 +36,8 @@ EXAMPLES = """examples:
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Options of ``railload bench``."""
-    parser.add_argument("--only", choices=("core", "analyze", "pipeline"), default=None,
+    parser.add_argument("--only", choices=("core", "analyze", "calibrate", "pipeline"),
+                        default=None,
                         help="measure one group of figures")
     parser.add_argument("--samples", type=int, default=1_000_000,
                         help="samples of the batch throughput run (default 1,000,000)")
@@ -102,6 +104,10 @@ def run(args: argparse.Namespace) -> int:
         _line("analyze_vs_raw_read", result["ratio"], "",
               f"aim <= 1.5; analyze {result['analyze_s']:.2f} s, rosbags raw "
               f"{result['raw_iteration_s']:.2f} s, {result['messages']} messages")
+    if args.only in (None, "calibrate"):
+        from railload_ros.calibration.bench import figures as calibration_figures
+        for name, value, unit, note in calibration_figures(params):
+            _line(name, value, unit, note)
     if args.only in (None, "pipeline"):
         try:
             from railload_ros import bench_pipeline
