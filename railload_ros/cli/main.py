@@ -24,6 +24,8 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "calibrate": ("railload_ros.cli.calibrate", "fit the parameter file to the machine from "
                   "free-air recordings and a weighbridge"),
     "bench": ("railload_ros.cli.bench", "measure the suite against its speed limits"),
+    "accuracy": ("railload_ros.cli.accuracy", "how wrong the monitor is on a real (as-built) "
+                 "machine: the accuracy table"),
 }
 
 
