@@ -3,9 +3,12 @@ the calibration must meet (docs/calibration.md), for the truth issue's accuracy 
 
 :func:`cycle_accuracy` analyses a bag that carries the ground truth (``truth/*``) with
 a parameter file and gives W's RMS error as a share of its peak, each wheel's Q RMS
-error as a share of the nominal wheel load (a quarter of the weight of the machine in
-the file used for the analysis), the alarm's start and end against the truth's, and
-the per-cycle payload.
+error as a share of the nominal wheel load (a quarter of the weight of the nominal
+config/excavator_17t.yaml, the same scale for every file), the alarm's start and end
+against the truth's, and the per-cycle payload.  :func:`bundled_calibration` is the
+machine ``railload calibrate`` fits to the bundled calibration bags: the
+"calibrated" column of the truth issue's accuracy table is
+``analysis.accuracy.evaluate(case, bundled_calibration())``.
 """
 
 from __future__ import annotations
@@ -17,7 +20,10 @@ from os import PathLike
 import numpy as np
 
 from railload_ros.analysis import analyze, compare, interval_offsets
-from railload_ros.core.params import MachineParams
+from railload_ros.core.params import default_params_path, load_params, MachineParams
+
+#: The bundled calibration recordings (bags/README.md): (folder, test load [kg]).
+BUNDLED = (("empty", 0.0), ("loaded", 450.0))
 
 
 @dataclass
@@ -54,7 +60,7 @@ def cycle_accuracy(bag: str | PathLike[str], params: MachineParams, *,
     both = (result.valid & result.primed & np.isfinite(truth.truth_q).all(axis=1)
             & np.isfinite(result.q).all(axis=1))
     error = result.q[both] - truth.truth_q[both]
-    q_rms = np.sqrt(np.mean(error ** 2, axis=0)) / params.nominal_wheel_load
+    q_rms = np.sqrt(np.mean(error ** 2, axis=0)) / load_params().nominal_wheel_load
     offsets = interval_offsets(analysis.summary.lift_off, truth.truth_lift_off)
     return CycleAccuracy(truth.digging_force.relative, tuple(float(v) for v in q_rms),
                          offsets, float(analysis.summary.payload))
@@ -74,3 +80,14 @@ def format_accuracy(columns: dict[str, CycleAccuracy]) -> str:
     for label, cell in rows:
         lines.append(f"{label:28s}" + "".join(f"{cell(columns[n]):>14s}" for n in names))
     return "\n".join(lines)
+
+
+def bundled_calibration(nominal: MachineParams | None = None) -> MachineParams:
+    """The machine fitted by ``railload calibrate`` to bags/calibration (both recordings
+    and the weighbridge file), starting from ``nominal`` (default: the bundled file)."""
+    from railload_ros.calibration.run import calibrate
+    nominal = nominal or load_params()
+    folder = default_params_path().parents[1] / "bags" / "calibration"
+    result = calibrate(nominal, [(str(folder / name), load) for name, load in BUNDLED],
+                       weighbridge=folder / "weighbridge.csv")
+    return result.params(nominal)

@@ -15,7 +15,7 @@ from railload_ros.calibration.accuracy import cycle_accuracy
 from railload_ros.cli.main import main
 from railload_ros.core.chain import Chain
 from railload_ros.core.params import load_params
-from railload_ros.synth import PAPER, synthesize, write_bag
+from railload_ros.synth import PAPER, synthesize
 from railload_ros.synth.truth import load_effects
 
 
@@ -39,30 +39,24 @@ def machine():
 
 
 @pytest.fixture(scope="module")
-def paper_bag(tmp_path_factory, machine):
-    params, effects = machine
-    path = tmp_path_factory.mktemp("as_built") / "paper"
-    write_bag(synthesize(params, scenario="paper", effects=effects), path)
-    return path
+def paper_bag():
+    """The paper's task on the as-built machine (bags/README.md)."""
+    return REPO_ROOT / "bags" / "paper_cycle_as_built"
 
 
 def test_the_calibrated_file_meets_the_accuracy_the_nominal_file_misses(fitted, paper_bag,
                                                                          machine):
+    """railload analyze of the bundled as-built cycle with the fitted file."""
     nominal = cycle_accuracy(paper_bag, load_params())
     calibrated = cycle_accuracy(paper_bag, fitted)
     as_built_file = cycle_accuracy(paper_bag, machine[0])
     assert calibrated.w_rms_of_peak < 0.05 < nominal.w_rms_of_peak
     assert calibrated.worst_q < 0.02 < nominal.worst_q
     assert abs(calibrated.payload - RATED) <= 0.02 * RATED
-    # Every lift-off of the truth is found.  Where a wheel crosses the limit steeply the
-    # alarm is within 50 ms; at a grazing crossing (a wheel load that creeps along the
-    # limit, where the load's sample-to-sample noise decides the instant) no worse
-    # than with the machine's true masses in the file.
+    # Every lift-off of the truth is found, its start and end within 50 ms.
     offsets = np.abs(np.array(calibrated.alarm_offsets))
-    reference = np.abs(np.array(as_built_file.alarm_offsets))
-    assert offsets.shape == reference.shape and np.isfinite(offsets).all()
-    assert np.median(offsets) <= 0.05
-    assert np.all((offsets <= 0.05) | (offsets <= reference + 0.02))
+    assert offsets.size and np.all(offsets <= 0.05), calibrated.alarm_offsets
+    assert as_built_file.alarm_offsets
 
 
 @pytest.mark.parametrize("fill", [0.0, 0.5, 1.0])
