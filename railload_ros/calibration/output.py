@@ -17,9 +17,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+import yaml
 
 from railload_ros.calibration.fit import FitResult
-from railload_ros.core.params import MachineParams, ParameterError, params_from_flat
+from railload_ros.core.params import flatten, MachineParams, params_from_flat
 
 
 @dataclass
@@ -173,8 +174,6 @@ def write_parameter_file(nominal_path: str | Path, out_path: str | Path, fitted:
         else:
             result.append(line)
     body = "\n".join(result) + "\n"
-    from railload_ros.core.params import flatten
-    import yaml
     document = yaml.safe_load(body)
     block = next(v["ros__parameters"] for v in document.values()
                  if isinstance(v, dict) and "ros__parameters" in v)
@@ -202,5 +201,3 @@ def _line(indent: int, key: str, name: str, fitted: Fitted, nominal: str,
     return (f"{' ' * indent}{key}: {_literal(fitted.values[name])}  # {unit + ' ' if unit else ''}"
             f"{how}; nominal {nominal}")
 
-
-__all__ = ["Fitted", "ParameterError", "fitted_values", "write_parameter_file"]

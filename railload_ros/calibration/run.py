@@ -39,7 +39,8 @@ class Calibration:
             lines.append("weighbridge:")
             lines.append(format_table(self.base).split("\ntorque residual")[0])
             lines.append(f"weighbridge residual RMS [N, N*m] before -> after: "
-                         f"{self.base.residual_before[0]:.4g} -> {self.base.residual_after[0]:.4g}")
+                         f"{self.base.residual_before[0]:.4g} -> "
+                         f"{self.base.residual_after[0]:.4g}")
         for warning in self.arm.warnings + (self.base.warnings if self.base else []):
             lines.append(f"warning: {warning}")
         lines += [f"note: {remark}" for remark in self.fitted.remarks]
