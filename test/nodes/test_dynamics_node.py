@@ -131,3 +131,36 @@ def test_an_invalid_sample_is_unknown_and_a_jump_restarts_the_filter(harness, pa
     expected = ([False] * (window - 1) + [True, False, True]
                 + [False] * (window - 1) + [True])
     assert known == expected
+
+
+def test_payload_is_the_core_rule_at_most_every_tenth_of_a_second(harness, params, joints):
+    from geometry_msgs.msg import InertiaStamped
+    from railload_ros.core.payload import PayloadFilter
+    from railload_ros.nodes.dynamics import PAYLOAD_PERIOD
+
+    rig = Rig(harness)
+    payload = harness.collect(InertiaStamped, "payload")
+    stamps, theta, torque = joints
+    for i in range(len(stamps)):
+        rig.send(joint_msg(float(stamps[i]), theta[i], torque[i]))
+    rig.wait(len(stamps))
+    assert harness.spin_until(lambda: len(payload) >= 5)
+    model = LoadModel(params)
+    rates = CausalDerivatives(4, window=params.causal_window, max_gap=params.max_gap)
+    rule = PayloadFilter(params.payload_window, params.payload_clearance)
+    expected = {}
+    for i in range(len(stamps)):
+        rate, accel, primed = rates.update(float(stamps[i]), tuple(theta[i]))
+        if primed:
+            loads = model.evaluate(tuple(theta[i]), rate, accel, tuple(torque[i]), SCALAR)
+            rule.update(float(stamps[i]), loads.payload_sample, loads.edge[2])
+        stamp = seconds_stamp(float(stamps[i]))
+        expected[(stamp.sec, stamp.nanosec)] = rule.value
+    span = float(stamps[-1] - stamps[0])
+    assert len(payload) <= span / PAYLOAD_PERIOD + 1
+    for msg in payload:
+        assert msg.header.frame_id == TRACK_FRAME
+        value = expected[(msg.header.stamp.sec, msg.header.stamp.nanosec)]
+        assert (math.isnan(msg.inertia.m) and math.isnan(value)) or (
+            msg.inertia.m == pytest.approx(value, rel=1e-9, abs=1e-9))
+        assert (msg.inertia.ixx, msg.inertia.iyy, msg.inertia.izz) == (0.0, 0.0, 0.0)
