@@ -33,6 +33,8 @@ class ParamSpec:
         read_only: machine geometry cannot change while a node runs.
         low, high: allowed closed range of a scalar (None = unbounded).
         positive: must be > 0 (masses, lengths).
+        default: taken when a file does not give the parameter (None: it must); only
+            for parameters whose absence has one meaning, e.g. friction 0 (none fitted).
     """
 
     name: str
@@ -43,6 +45,7 @@ class ParamSpec:
     low: float | None = None
     high: float | None = None
     positive: bool = False
+    default: Any = None
 
 
 def _body(prefix: str, what: str) -> list[ParamSpec]:
@@ -79,6 +82,13 @@ def _cylinder(prefix: str, what: str, pins: str) -> list[ParamSpec]:
                   f"{what}", positive=True),
         ParamSpec(f"{prefix}.com_fraction", "float", "-", f"centre of mass of the {what} as a "
                   "fraction of the way from the base pin to the rod pin", low=0.0, high=1.0),
+        ParamSpec(f"{prefix}.friction_coulomb", "float", "N", f"Coulomb (seal) friction of "
+                  f"all {what}s together, taken off the measured force", low=0.0,
+                  default=0.0),
+        ParamSpec(f"{prefix}.friction_viscous", "float", "N*s/m", f"viscous friction of all "
+                  f"{what}s together per m/s of stroke speed", low=0.0, default=0.0),
+        ParamSpec(f"{prefix}.force_offset", "float", "N", f"force the pressures of the {what}s "
+                  "show at no force (transducer offsets), taken off", default=0.0),
     ]
 
 
@@ -110,6 +120,14 @@ SCHEMA: tuple[ParamSpec, ...] = tuple([
     ParamSpec("swing.motor_mass", "float", "kg", "mass of the swing motor", positive=True),
     ParamSpec("swing.motor_position", "float3", "m", "swing motor [rho, lateral, h] on the "
               "platform from P_s"),
+    ParamSpec("swing.friction_coulomb", "float", "N*m", "Coulomb friction of the swing drive "
+              "at the platform, taken off the measured torque", low=0.0, default=0.0),
+    ParamSpec("swing.friction_viscous", "float", "N*m*s/rad", "viscous friction of the swing "
+              "drive per rad/s of swing rate", low=0.0, default=0.0),
+    ParamSpec("swing.torque_offset", "float", "N*m", "swing torque the pressures show at no "
+              "torque (transducer offsets), taken off", default=0.0),
+    ParamSpec("swing.friction_smoothing", "float", "rad/s", "swing rate over which the "
+              "Coulomb friction changes sign (tanh)", positive=True, default=0.02),
     *_body("platform", "rotating platform"),
     ParamSpec("platform.com", "float3", "m", "centre of mass [rho, lateral, h] of the "
               "platform from P_s"),
@@ -137,6 +155,13 @@ SCHEMA: tuple[ParamSpec, ...] = tuple([
               "from O5"),
     ParamSpec("bucket_linkage.assembly", "int", "-", "which closure of the four-bar (+1/-1)",
               low=-1, high=1),
+    ParamSpec("hydraulics.friction_smoothing", "float", "m/s", "stroke speed over which a "
+              "cylinder's Coulomb friction changes sign (tanh)", positive=True, default=0.005),
+    ParamSpec("payload.clearance", "float", "m", "the cutting edge this far above the top "
+              "of rail counts as out of the soil (payload weighed)", read_only=False,
+              default=0.5),
+    ParamSpec("payload.window", "float", "s", "the live payload is the mean over this long "
+              "out of the soil", read_only=False, positive=True, default=1.0),
     ParamSpec("hydraulics.max_pressure", "float", "Pa", "highest plausible line pressure; "
               "above it a reading is a fault", read_only=False, positive=True),
     ParamSpec("rates.causal_window", "float", "s", "live (causal) quadratic-fit window for "
@@ -215,6 +240,9 @@ class Cylinder:
     min_length: float
     max_length: float
     com_fraction: float
+    friction_coulomb: float = 0.0   # [N] all cylinders of the drive together
+    friction_viscous: float = 0.0   # [N*s/m]
+    force_offset: float = 0.0       # [N] shown by the pressures at no force
 
     @property
     def head_area(self) -> float:
@@ -291,6 +319,13 @@ class MachineParams:
     forecast_horizon: float
     diagnostics_period: float
     machine_id: str
+    swing_friction_coulomb: float
+    swing_friction_viscous: float
+    swing_friction_smoothing: float
+    swing_torque_offset: float
+    friction_smoothing: float
+    payload_clearance: float
+    payload_window: float
     flat: Mapping[str, Any]
 
     @property
@@ -315,6 +350,18 @@ class MachineParams:
     def deadline(self) -> float:
         """QoS deadline of lift_off and motion_permit: two heartbeat periods [s]."""
         return 2.0 / self.heartbeat_rate
+    def has_friction(self) -> bool:
+        """Whether any drive has friction or an offset to take off the measured torques."""
+        return any(value != 0.0 for value in (
+            self.swing_friction_coulomb, self.swing_friction_viscous, self.swing_torque_offset,
+            *(c.friction_coulomb for c in self.cylinders),
+            *(c.friction_viscous for c in self.cylinders),
+            *(c.force_offset for c in self.cylinders)))
+
+    @property
+    def cylinders(self) -> tuple[Cylinder, Cylinder, Cylinder]:
+        """The boom, stick and bucket drives."""
+        return (self.boom_cylinder, self.stick_cylinder, self.bucket_cylinder)
 
     @property
     def payload_capacity(self) -> float:
@@ -385,6 +432,8 @@ def default_params_path() -> Path:
 
 
 def _checked(flat: Mapping[str, Any], spec: ParamSpec) -> Any:
+    if spec.name not in flat and spec.default is not None:
+        return spec.default
     if spec.name not in flat:
         raise ParameterError(f"parameter '{spec.name}' is missing ({spec.description}, "
                              f"{spec.unit})")
@@ -464,7 +513,10 @@ def params_from_flat(flat: Mapping[str, Any]) -> MachineParams:
                         piston_diameter=piston, rod_diameter=rod,
                         base_pin=_complex(v[f"{prefix}.base_pin"]), rod_pin=_complex(rod_pin),
                         min_length=shortest, max_length=longest,
-                        com_fraction=v[f"{prefix}.com_fraction"])
+                        com_fraction=v[f"{prefix}.com_fraction"],
+                        friction_coulomb=v[f"{prefix}.friction_coulomb"],
+                        friction_viscous=v[f"{prefix}.friction_viscous"],
+                        force_offset=v[f"{prefix}.force_offset"])
 
     if v["alarm.split"] not in ("rigid", "paper"):
         raise ParameterError(f"parameter 'alarm.split' = {v['alarm.split']!r}: must be "
@@ -509,6 +561,12 @@ def params_from_flat(flat: Mapping[str, Any]) -> MachineParams:
         heartbeat_rate=v["alarm.heartbeat_rate"], liveliness_lease=v["alarm.liveliness_lease"],
         trend_window=v["alarm.trend_window"], forecast_horizon=v["alarm.forecast_horizon"],
         diagnostics_period=v["diagnostics.period"], machine_id=v["machine_id"],
+        swing_friction_coulomb=v["swing.friction_coulomb"],
+        swing_friction_viscous=v["swing.friction_viscous"],
+        swing_friction_smoothing=v["swing.friction_smoothing"],
+        swing_torque_offset=v["swing.torque_offset"],
+        friction_smoothing=v["hydraulics.friction_smoothing"],
+        payload_clearance=v["payload.clearance"], payload_window=v["payload.window"],
         flat=dict(v),
     )
     _check_pins(params)
