@@ -43,11 +43,10 @@ def run(args: argparse.Namespace) -> int:
         raise CommandError(f"'{args.out}' exists already, not overwriting")
     if args.duration is not None and not args.duration > 0:
         raise CommandError(f"--duration must be > 0, got {args.duration}")
-    from railload_ros.nodes.common import LATCHED_READER_PROFILE, run_node
-    from railload_ros.nodes.record import RecorderNode
+    from railload_ros.nodes.record import RecorderNode, run_recorder
 
     def factory() -> RecorderNode:
         return RecorderNode(args.out, args.topics, storage=args.storage,
                             duration=args.duration, namespace=args.namespace or None)
 
-    return run_node(factory, args=[], fastdds_profile=LATCHED_READER_PROFILE)
+    return run_recorder(factory)

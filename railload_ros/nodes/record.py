@@ -20,18 +20,29 @@ invalid input samples with its reason, so a recording tells what happened and wh
 
 from __future__ import annotations
 
+import signal
 import sys
+import threading
 import time
-from typing import Any, Sequence
+from typing import Any, Callable, Sequence
 
+import rclpy
+from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.signals import SignalHandlerOptions
 
 from railload_ros.bagio.errors import BagError
 from railload_ros.bagio.messages import BOOL, FLUID_PRESSURE, JOINT_STATE, WRENCH_STAMPED
 from railload_ros.bagio.writer import BagWriter
 from railload_ros.core.names import PRESSURE_LINES, WHEELS, pressure_topic
-from railload_ros.nodes.common import DIAGNOSTICS_TOPIC, NodeStartupError
+from railload_ros.nodes.common import (
+    DIAGNOSTICS_TOPIC,
+    EXIT_STARTUP,
+    NodeStartupError,
+    make_executor,
+    spin,
+)
 from railload_ros.nodes.replay import message_class
 
 DIAGNOSTIC_ARRAY = "diagnostic_msgs/msg/DiagnosticArray"
@@ -72,6 +83,10 @@ RECORD_DEPTH = 1000
 #: Seconds a latched topic may have a publisher and no state before it is subscribed
 #: again (RecorderNode._await_latched_states).
 LATCHED_WAIT = 2.0
+#: After SIGINT/SIGTERM the recorder takes what is still queued for it (for at most
+#: DRAIN_LIMIT s), then closes the bag: on a busy machine it can be seconds of messages
+#: behind, received by the middleware but not yet taken, and a stop must not drop them.
+DRAIN_LIMIT = 20.0
 
 
 def default_topics() -> list[str]:
@@ -123,6 +138,8 @@ class RecorderNode(Node):
         self.duration = duration
         self.requested = list(topics) if topics else default_topics()
         self.counts: dict[str, int] = {}
+        #: topic -> messages the middleware reported lost before they reached this node
+        self.lost: dict[str, int] = {}
         self._subscriptions_by_topic: dict[str, Any] = {}
         self.ready = False  #: see ``_on_timer``
         #: latched topic -> monotonic time its publisher was seen without a state yet
@@ -166,8 +183,12 @@ class RecorderNode(Node):
             write(name, time.time_ns(), raw)
             counts[name] += 1
 
+        def count_lost(status: Any, name: str = name) -> None:
+            self.lost[name] = self.lost.get(name, 0) + status.total_count_change
+
         self._subscriptions_by_topic[topic] = self.create_subscription(
-            message_class(msgtype), topic, record, qos, raw=True)
+            message_class(msgtype), topic, record, qos, raw=True,
+            event_callbacks=SubscriptionEventCallbacks(message_lost=count_lost))
         self._types[topic] = msgtype
 
     def _await_latched_states(self) -> None:
@@ -241,6 +262,23 @@ class RecorderNode(Node):
         """True after ``duration`` seconds."""
         return self.duration is not None and time.monotonic() - self.started >= self.duration
 
+    def drain(self) -> None:
+        """Take what is queued for the subscriptions now (see :data:`DRAIN_LIMIT`).
+
+        Taken directly, queue by queue until each is empty, without the executor: what
+        arrives meanwhile has hardly time to join, so a stop mid-run stays a stop.
+        """
+        deadline = time.monotonic() + DRAIN_LIMIT
+        taken = True
+        while taken and time.monotonic() < deadline:
+            taken = False
+            for subscription in self._subscriptions_by_topic.values():
+                with subscription.handle:
+                    got = subscription.handle.take_message(subscription.msg_type, True)
+                if got is not None:
+                    subscription.callback(got[0])
+                    taken = True
+
     def close(self) -> None:
         """Close the bag (writes its metadata); idempotent."""
         if self._closed:
@@ -250,10 +288,45 @@ class RecorderNode(Node):
         total = sum(self.counts.values())
         busy = sum(1 for count in self.counts.values() if count)
         summary = f"recorded {total} messages on {busy} topics to '{self.out}'"
+        lost = {name: count for name, count in self.lost.items() if count}
+        if lost:
+            summary += "; lost before they arrived: " + ", ".join(
+                f"{count} on {name}" for name, count in sorted(lost.items()))
         if self.context.ok():
             self.get_logger().info(summary)
-        else:  # after SIGINT/SIGTERM the logger can no longer reach /rosout
+        else:
             print(f"[railload_record] {summary}", file=sys.stderr)
+
+
+def run_recorder(factory: Callable[[], RecorderNode]) -> int:
+    """Record until SIGINT, SIGTERM or the end of ``--duration``; the exit code.
+
+    Unlike ``common.run_node``, a signal does not shut ROS down at once: it ends the
+    recording, the recorder takes what is still queued (:meth:`RecorderNode.drain`),
+    then closes the bag.  rmw_fastrtps' default profile (common.LATCHED_READER_PROFILE).
+    """
+    stop = threading.Event()
+    rclpy.init(args=[], signal_handler_options=SignalHandlerOptions.NO)
+    previous = {sig: signal.signal(sig, lambda *_: stop.set())
+                for sig in (signal.SIGINT, signal.SIGTERM)}
+    node = None
+    try:
+        node = factory()
+        executor = make_executor(node.context)
+        executor.add_node(node)
+        spin(executor, node.context, until=lambda: stop.is_set() or node.finished())
+        if stop.is_set():
+            node.drain()
+        return 0
+    except NodeStartupError:
+        return EXIT_STARTUP
+    finally:
+        if node is not None:
+            node.close()
+            node.destroy_node()
+        rclpy.try_shutdown()
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
 
 
 def main(args: list[str] | None = None) -> int:

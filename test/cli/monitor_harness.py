@@ -156,8 +156,9 @@ class Recorder:
                 stderr=subprocess.STDOUT, start_new_session=True)
 
     def stop(self) -> int:
-        """SIGTERM (the recorder closes its bag); the return code."""
-        return stop_group(self.process)
+        """SIGTERM (the recorder takes what is queued for it, closes its bag); the return
+        code.  Its drain (nodes/record.py DRAIN_LIMIT) is bounded well within the wait."""
+        return stop_group(self.process, timeout=60.0)
 
     def output(self) -> str:
         return self.log.read_text(errors="replace")

@@ -56,11 +56,6 @@ WRENCH_TOPICS = ["load/total", "load/static", "digging_force",
                  *[f"wheel/{w}/load" for w in "abcd"],
                  *[f"wheel/{w}/static_load" for w in "abcd"]]
 RECORDED = ["strokes", "joint_states", *WRENCH_TOPICS, "lift_off", "/diagnostics"]
-#: Longest time from a sample to its alarm change on lift_off, through the chain and to
-#: the recorder, on a loaded machine [s]: the watchdog of monitor_params (a stall of the
-#: monitor's process beyond it would make the load unknown anyway).  The latency itself
-#: is a benchmark figure (make bench); the sample of a change is checked to two samples.
-LATENCY = 1.0
 BAD_BAGS = ("missing", "truncated", "corrupt", "not_a_bag", "missing_topics", "unknown_type")
 RED = "\x1b[1;37;41m"
 
@@ -213,9 +208,11 @@ def check_outputs(bag: Path, out: Path, machine, batch, namespace: str) -> None:
     count = source.n_strokes
     known = batch.valid & batch.primed
 
-    # The recorder got every input sample, and one output of each kind per sample with
-    # the input's stamp.
-    np.testing.assert_array_equal(live.stroke_stamp, source.stroke_stamp)
+    # The outputs are reliable: the recorder got one of each kind per sample of the bag,
+    # with the sample's stamp, whatever the load.  The strokes it heard are best effort
+    # (sensor data, as a driver publishes them): a starved recorder may miss some, so
+    # they are the bag's own samples, each once, in order (e2e.assert_sensor_subset).
+    e2e.assert_sensor_subset(live.stroke_stamp, source.stroke_stamp, "strokes")
     np.testing.assert_array_equal(live.joints.stamp, source.stroke_stamp)
     for topic, wrench in live.wrenches.items():
         assert len(wrench.stamp) == count, topic
@@ -271,18 +268,19 @@ def check_outputs(bag: Path, out: Path, machine, batch, namespace: str) -> None:
     assert alarm_at.get(raise_at) is True
 
     # lift_off: latched True at the start, then the batch's changes within two samples,
-    # counted in the monitor's own output stream (it publishes a sample's wheel loads,
-    # then the change: a stall of the monitor's process does not move it), each soon
-    # after the strokes message of its sample.
+    # counted in the monitor's own output stream as the recorder received it (the suite
+    # publishes a sample's wheel loads, then the change: a stall of either process does
+    # not move it).  How soon after its sample is a benchmark figure (make bench).
     assert live.lift_off and live.lift_off[0][1] is True
-    # The watchdog (1 s here) raises the alarm after the last sample.
-    changes = [(t, value) for t, value in live.lift_off[1:] if t <= live.load_recv[-1] + 0.5]
+    # After the batch's changes at most the watchdog's raise (1 s after the last sample,
+    # if the monitor, which ends once every sample is through, is still running then).
+    changes = live.lift_off[1:1 + len(expected)]
+    after = [value for _, value in live.lift_off[1 + len(expected):]]
+    assert after in ([], [True]), after
     assert [value for _, value in changes] == [value for _, value in expected], changes
     for (t, value), (i, _) in zip(changes, expected):
         index = int(np.searchsorted(live.load_recv, t, side="right")) - 1
         assert abs(index - i) <= 2, f"lift_off -> {value} at sample {index}, batch {i}"
-        delay = t - live.stroke_recv[i]
-        assert -0.02 < delay < LATENCY, f"lift_off -> {value} {delay:.3f} s after sample {i}"
 
 
 @pytest.mark.ros

@@ -79,6 +79,12 @@ from synthetic import motion  # noqa: E402  (test/nodes/synthetic.py, on sys.pat
 #: bundled 0.5 s is shortened so that a test can clear the alarm between faults quickly
 #: (the rule itself is the same; test/core and test/nodes hold the bundled value).
 FAST_CLEAR_DELAY = 0.1
+#: The suite's input watchdog (ingest.input_timeout, bundled 0.2 s) [s]: this test
+#: process publishes, runs the suite and checks in one thread, and on a busy machine it
+#: stalls for longer than 0.2 s now and then; the watchdog then rightly makes the load
+#: unknown ("no strokes for 0.3 s") in the middle of a test about something else.  The
+#: watchdog's own test (test_silence case 6) runs with this value as well.
+LOADED_INPUT_TIMEOUT = 1.0
 #: Sampling rate of the synthetic motion [Hz].
 RATE = 100.0
 _NAMESPACES = iter(range(1, 1_000_000))
@@ -140,7 +146,8 @@ class Suite:
     Args:
         harness: the private ROS world (test/nodes ``harness``).
         flat: machine parameters (flat mapping); default the bundled file with
-            ``alarm.clear_delay`` = :data:`FAST_CLEAR_DELAY`.
+            ``alarm.clear_delay`` = :data:`FAST_CLEAR_DELAY` and ``ingest.input_timeout``
+            = :data:`LOADED_INPUT_TIMEOUT`.
         lift_force: the upward digging force of the synthetic motion [N] (0: safe).
         namespace: of the three nodes and their topics (default: a unique one).
     """
@@ -165,7 +172,8 @@ class Suite:
 
         if flat is None:
             flat = flat_with(read_yaml_parameters(default_params_path()),
-                             alarm__clear_delay=FAST_CLEAR_DELAY)
+                             alarm__clear_delay=FAST_CLEAR_DELAY,
+                             ingest__input_timeout=LOADED_INPUT_TIMEOUT)
         self.flat = flat
         self.params = params_from_flat(flat)
         self.harness = harness

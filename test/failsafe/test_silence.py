@@ -26,6 +26,8 @@ from railload_ros.core.names import PRESSURE_LINES  # noqa: E402
 pytestmark = pytest.mark.ros
 
 STALE = DiagnosticStatus.STALE
+#: Timeout of one spin of the executor in case 6 [s].
+SPIN = 0.01
 
 
 @pytest.mark.parametrize("line", ["boom_rod", "swing_a"])
@@ -73,25 +75,34 @@ def test_case5_a_transducer_never_heard_of(harness, params):
     suite.until_clear()
 
 
-def test_case6_silent_strokes_a_watchdog_raises_the_alarm(suite, params):
+def test_case6_silent_strokes_a_watchdog_raises_the_alarm(suite):
+    timeout = suite.params.input_timeout
     suite.until_clear()
     since = len(suite.diagnostics)
     sent = suite.sent
     last = suite.wheels.meter.last       # monotonic time of the last sample processed
-    assert suite.harness.spin_until(lambda: suite.alarm() is True,
-                                    timeout=params.input_timeout + 2.0)
+    # Spin by hand to measure how long this process was held up between two spins
+    # (the watchdog's timer cannot fire meanwhile): a busy machine stalls it.
+    stalled, before = 0.0, last
+    deadline = time.monotonic() + timeout + 5.0
+    while suite.alarm() is not True and before < deadline:
+        suite.harness.executor.spin_once(timeout_sec=SPIN)
+        now = time.monotonic()
+        stalled += max(0.0, now - before - 2 * SPIN)
+        before = now
+    assert suite.alarm() is True, "the watchdog did not raise the alarm"
     raised = suite.lift_off[-1][0]
     assert suite.sent == sent, "no message may be needed to raise the alarm"
     delay = raised - last
-    # The watchdog checks every input_timeout / 4; allow for a loaded machine.
-    assert params.input_timeout <= delay <= params.input_timeout + 0.3, delay
+    # Never before the timeout; at the latest one check (timeout / 4) after it, plus
+    # however long this process was held up.
+    assert timeout <= delay <= timeout * 1.25 + stalled + 0.05, (delay, stalled)
     alarm = suite.wait_status("wheel_load_node", lambda s: "LIFT-OFF" in s.message,
                               since=since)
     assert alarm.level == STALE
     assert "no input for" in alarm.message
     assert {s.level for s in alarm_array(suite, alarm)} == {STALE}
-    ingest = suite.wait_status("ingest_node", lambda s: s.level == STALE, since=since,
-                               timeout=0.5)
+    ingest = suite.wait_status("ingest_node", lambda s: s.level == STALE, since=since)
     assert ingest.message.startswith("no strokes for")
     assert suite.harness.spin_until(lambda: any(
         "LIFT-OFF ALARM raised: load unknown: no input for" in text

@@ -7,11 +7,13 @@ import signal
 import subprocess
 import time
 
+import numpy as np
 import pytest
 
 pytest.importorskip("rclpy")
 
 from railload_ros.bagio.reader import bag_info, iter_raw, read_sensor_recording  # noqa: E402
+from test_suite_e2e import assert_sensor_subset  # noqa: E402
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
 
@@ -47,7 +49,10 @@ def test_a_stop_mid_recording_leaves_a_readable_bag_of_everything_received(
     recorded = [m.raw for m in iter_raw(out, ["strokes"])]
     source = [m.raw for m in iter_raw(synthetic_bag, ["strokes"])]
     assert 50 < len(recorded) < len(source)
-    assert recorded == source[:len(recorded)]  # every message up to the stop, as sent
+    # Each message as sent, in order (strokes is best effort: a starved recorder may
+    # miss one, never alter, repeat or reorder one).
+    sent = iter(source)
+    assert all(any(raw == other for other in sent) for raw in recorded)
     assert info.topics["/strokes"].count == len(recorded)
     assert "recorded" in processes.log("record")
 
@@ -72,8 +77,11 @@ def test_duration_storage_and_namespace(processes, tmp_path, synthetic_bag):
     recording = read_sensor_recording(out)
     source = read_sensor_recording(synthetic_bag)
     assert recording.namespace == "excavator_7/"
-    assert (recording.stroke_stamp == source.stroke_stamp).all()
-    assert (recording.strokes == source.strokes).all()
+    # The bag's samples, each once and in order, with their values (best effort: a
+    # starved recorder may miss some; --duration may end before the replay).
+    assert_sensor_subset(recording.stroke_stamp, source.stroke_stamp, "strokes")
+    rows = np.searchsorted(source.stroke_stamp, recording.stroke_stamp)
+    np.testing.assert_array_equal(recording.strokes, source.strokes[rows])
 
 
 def test_an_existing_output_is_refused_in_one_line(processes, tmp_path):

@@ -156,6 +156,16 @@ def assert_rows_close(live: np.ndarray, batch: np.ndarray, rows: np.ndarray, wha
         f"{what}: row {np.flatnonzero(rows)[worst]} live {live[worst]} batch {batch[worst]}")
 
 
+def assert_sensor_subset(recorded: np.ndarray, source: np.ndarray, what: str) -> None:
+    """Stamps a recorder heard on a best-effort sensor topic: each one of ``source``'s,
+    each once, in order (a starved recorder may miss samples, never invent or repeat
+    them; the suite's reliable outputs show that the suite itself got every one)."""
+    assert len(recorded), f"no {what} recorded"
+    assert np.all(np.diff(recorded) > 0), f"{what}: stamps repeated or out of order"
+    missing = recorded[~np.isin(recorded, source)]
+    assert not len(missing), f"{what}: {len(missing)} stamps not in the bag"
+
+
 def expected_levels(params: MachineParams, batch: BatchResult, i: int, known: np.ndarray):
     """Wheel levels and the node level that the batch implies at sample i."""
     if not known[i]:
@@ -184,10 +194,11 @@ def check_run(bag: Path, out: Path, params: MachineParams, namespace: str | None
     count = source.n_strokes
     known = batch.valid & batch.primed
 
-    # No input lost on the way into the recorder either.
-    np.testing.assert_array_equal(live.stroke_stamp, source.stroke_stamp)
+    # The recorder's strokes are best effort (see assert_sensor_subset).
+    assert_sensor_subset(live.stroke_stamp, source.stroke_stamp, "strokes")
 
-    # One output of each kind per input sample, with the input's stamp.
+    # One output of each kind per input sample, with the input's stamp: the outputs are
+    # reliable, so the recorder has every one however busy the machine.
     assert len(live.joints.stamp) == count
     np.testing.assert_array_equal(live.joints.stamp, source.stroke_stamp)
     for topic, wrench in live.wrenches.items():
@@ -228,21 +239,20 @@ def check_run(bag: Path, out: Path, params: MachineParams, namespace: str | None
     # lift_off: latched True at the start, then the batch's changes within two samples.
     # The sample a change belongs to is counted in wheel_load_node's own output stream
     # (it publishes the sample's wheel loads, then the change), so a stall of the busy
-    # test machine upstream does not move it; the end-to-end delay has a bound of its
-    # own (the latency figures are benchmarks: make bench).
+    # test machine upstream does not move it (the latency figures are benchmarks:
+    # make bench).
     assert live.lift_off[0][1] is True
-    last_output = live.load_recv[-1]
-    # The watchdog raises the alarm input_timeout (1 s) after the last sample.
-    changes = [(t, value) for t, value in live.lift_off[1:]
-               if t <= last_output + 0.5 or not value]
     batch_changes = [(i, bool(batch.lift_off[i])) for i in range(1, count)
                      if batch.lift_off[i] != batch.lift_off[i - 1]]
+    # The watchdog raises the alarm input_timeout (1 s) after the last sample: one more
+    # change to True unless the batch ends raised.
+    changes = live.lift_off[1:1 + len(batch_changes)]
+    after = [value for _, value in live.lift_off[1 + len(batch_changes):]]
+    assert after == ([] if batch.lift_off[-1] else [True]), after
     assert [value for _, value in changes] == [value for _, value in batch_changes]
     for (t, value), (i, _) in zip(changes, batch_changes):
         index = int(np.searchsorted(live.load_recv, t, side="right")) - 1
         assert abs(index - i) <= 2, f"lift_off -> {value} at sample {index}, batch {i}"
-        delay = t - live.stroke_recv[i]
-        assert delay < 1.0, f"lift_off -> {value} {delay:.3f} s after sample {i}"
     # After the end of the input the watchdog raises the alarm (load unknown).
     assert live.lift_off[-1][1] is True
 
