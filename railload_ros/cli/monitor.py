@@ -66,6 +66,9 @@ PROBE_WAIT = 1.5
 GRAPH_CHECK = 1.0
 #: Longest wait for the in-process subscriptions to match the publishers [s].
 MATCH_TIMEOUT = 5.0
+#: At the end: longest wait for other processes (railload record) to acknowledge the
+#: last reliable outputs [s]; a busy subscriber can be seconds behind.
+ACK_TIMEOUT = 10.0
 
 CLEAR = "\x1b[2J"
 HOME = "\x1b[H"
@@ -494,6 +497,20 @@ class Suite:
                 seen[name] = seen.get(name, 0) + 1
         return next((name for name, count in sorted(seen.items()) if count > 1), "")
 
+    def _wait_for_acknowledgements(self) -> None:
+        """Until every reliable subscriber has the outputs (at most ACK_TIMEOUT s): a
+        process that ends takes with it what its subscribers have not acknowledged."""
+        from rclpy.duration import Duration
+
+        deadline = time.monotonic() + ACK_TIMEOUT
+        for node in self.nodes:
+            for publisher in node.publishers:
+                if publisher.topic_name in ("/rosout", "/parameter_events"):
+                    continue  # rclpy's own, not the suite's outputs
+                left = deadline - time.monotonic()
+                if left <= 0.0 or not publisher.wait_for_all_acked(Duration(seconds=left)):
+                    return
+
     def stage_counts(self) -> str:
         """How many samples each stage has seen (where samples were lost)."""
         strokes = getattr(getattr(self.ingest, "strokes_meter", None), "count", "?")
@@ -504,9 +521,12 @@ class Suite:
 
     # ------------------------------------------------------------------ the end
     def close(self) -> None:
-        """Stop the replay, destroy the nodes (the context is the caller's)."""
+        """Stop the replay, deliver the last outputs, destroy the nodes (the context is
+        the caller's)."""
         if self.replay is not None:
             self.replay.close()
+        if self.context.ok():
+            self._wait_for_acknowledgements()
         for node in reversed(self.nodes):
             try:
                 self.executor.remove_node(node)

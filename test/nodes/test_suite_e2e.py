@@ -87,9 +87,12 @@ def run_suite(processes, bag: Path, out: Path, params_file: Path, *,
     assert "fewer than" not in processes.log("bag_replay"), processes.summary()
     # The last samples through the chain, then the watchdog (input_timeout) fires.
     assert processes.wait_for_line("wheel_load_node", "no input for", timeout=10.0)
-    # The recorder takes what it has not yet (seconds of it on a loaded machine).
+    # The recorder takes what it has not yet (seconds of it on a loaded machine), and on
+    # SIGTERM what is still queued for it, while the nodes still run (a reliable writer
+    # gone cannot resend what the recorder has not acknowledged yet).
     assert wait_until_idle(recorder.pid), processes.summary()
-    for process in [*nodes, recorder]:
+    assert processes.stop(recorder, timeout=60.0) == 0, processes.summary()
+    for process in nodes:
         assert processes.stop(process) == 0, processes.summary()  # SIGTERM: a clean exit
 
 
