@@ -46,7 +46,12 @@ def test_a_wheel_below_the_warn_fraction_is_warned_before_the_alarm(harness):
     assert "at or below the limit" in suite.samples[-1].reason
     suite.feed(200)                       # the force goes again: the alarm clears
     assert not suite.samples[-1].lift_off
-    harness.spin_for(0.3)
+    # Until the log of this second clearing is in (the log lines come over /rosout,
+    # behind the samples on a busy machine).
+    assert harness.spin_until(lambda: sum(
+        line.startswith("lift-off alarm cleared at t = ")
+        for line in suite.log_lines("wheel_load_node")) >= 2, timeout=10.0), \
+        suite.log_lines("wheel_load_node")
 
     # The first WARN of a wheel came before the alarm, published at once (the array is
     # stamped with the sample that crossed), with Q between the two levels.

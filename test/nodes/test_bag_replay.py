@@ -83,9 +83,10 @@ def test_the_recorded_bytes_are_published_with_the_recorded_timing(harness, shor
     started = time.monotonic()
     node.start()
     assert harness.spin_until(node.finished, timeout=10.0)
-    harness.spin_for(0.2)
     assert node.exit_code == 0
     recorded = [m for m in iter_raw(short_bag, ["strokes"])]
+    harness.spin_until(lambda: len(strokes) >= len(recorded))   # what is still on its way
+    harness.spin_for(0.2)   # (the truth topics must stay silent)
     assert [raw for _, raw in strokes] == [m.raw for m in recorded]  # byte for byte
     assert [raw for _, raw in boom] == [m.raw for m in iter_raw(short_bag,
                                                                 ["pressure/boom_head"])]
@@ -104,10 +105,10 @@ def test_rate_start_offset_and_truth(harness, short_bag):
     started = time.monotonic()
     node.start()
     assert harness.spin_until(node.finished, timeout=10.0)
-    harness.spin_for(0.2)
     recorded = [m for m in iter_raw(short_bag, ["strokes"])]
     start = recorded[0].timestamp_ns + 500_000_000
     expected = [m.raw for m in recorded if m.timestamp_ns >= start]
+    harness.spin_until(lambda: len(strokes) >= len(expected) and len(truth) >= len(expected))
     assert [raw for _, raw in strokes] == expected
     assert len(truth) == len(expected)
     # Twice the recorded pace, never faster.

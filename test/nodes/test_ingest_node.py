@@ -42,9 +42,18 @@ def pressure_msg(stamp, value):
 class Rig:
     """ingest_node with publishers of its inputs and a collector of joint_states."""
 
-    def __init__(self, harness):
+    def __init__(self, harness, max_pressure_age: float | None = None):
+        from railload_ros.core.params import default_params_path, read_yaml_parameters
+        from railload_ros.nodes.common import machine_parameter_overrides
+
         self.harness = harness
-        self.node = harness.add(IngestNode(context=harness.context))
+        overrides = []
+        if max_pressure_age is not None:
+            flat = read_yaml_parameters(default_params_path())
+            flat["ingest.max_pressure_age"] = max_pressure_age
+            overrides = machine_parameter_overrides(flat)
+        self.node = harness.add(IngestNode(context=harness.context,
+                                           parameter_overrides=overrides))
         self.out = harness.collect(JointState, "joint_states")
         self.strokes = harness.publisher(JointState, "strokes", sensor_qos())
         self.lines = [harness.publisher(FluidPressure, pressure_topic(line), sensor_qos())
@@ -64,6 +73,18 @@ class Rig:
 @pytest.fixture
 def rig(harness):
     return Rig(harness)
+
+
+#: ingest.max_pressure_age of the tests of the join's wait [s]: the age is also how long a
+#: sample waits in wall time, and the bundled 0.05 s is shorter than a stall of this test
+#: process on a busy machine (the wait would end by the clock in the middle of a test of
+#: what ends it otherwise).
+PATIENT_AGE = 2.0
+
+
+@pytest.fixture
+def patient_rig(harness):
+    return Rig(harness, max_pressure_age=PATIENT_AGE)
 
 
 @pytest.fixture(scope="module")
@@ -102,7 +123,8 @@ def test_each_sample_is_joined_and_converted_as_the_core_does(rig, params, sampl
     assert rig.node.invalid_count == 0
 
 
-def test_a_sample_waits_for_its_pressures(rig, samples):
+def test_a_sample_waits_for_its_pressures(patient_rig, samples):
+    rig = patient_rig
     stamps, strokes, pressures = samples
     rig.pressures(float(stamps[0]) - 0.03, pressures[0] * 0.5)   # older readings
     rig.harness.spin_for(0.05)
@@ -129,10 +151,11 @@ def test_without_pressures_the_wait_ends_and_the_sample_is_unknown(rig, params, 
     assert "pressure/swing_a" in rig.node.last_reason
 
 
-def test_a_strokes_sample_beyond_the_pressure_age_ends_the_wait(rig, params, samples):
+def test_a_strokes_sample_beyond_the_pressure_age_ends_the_wait(patient_rig, samples):
     # The wait ends once a strokes sample stamped more than ingest.max_pressure_age
     # later arrives (no reading that could still join the first is due then); the next
     # sample alone does not end it, since late pressures may still be on their way.
+    rig = patient_rig
     stamps, strokes, pressures = samples
     rig.pressures(float(stamps[0]) - 0.005, pressures[0])  # all before the stamp
     rig.harness.spin_for(0.05)
@@ -141,9 +164,9 @@ def test_a_strokes_sample_beyond_the_pressure_age_ends_the_wait(rig, params, sam
     rig.strokes.publish(strokes_msg(float(stamps[1]), strokes[1]))
     rig.harness.spin_for(0.005)
     assert not rig.out
-    later = float(stamps[1]) + params.max_pressure_age + 0.01
+    later = float(stamps[1]) + PATIENT_AGE + 0.01
     rig.strokes.publish(strokes_msg(later, strokes[2]))
-    rig.wait(2, timeout=0.02)
+    rig.wait(2, timeout=PATIENT_AGE / 2)   # well before the clock would end the wait
     assert rig.node.last_reason == ""   # joined with the readings 5 ms before
     assert np.isfinite(list(rig.out[0].position)).all()
 
