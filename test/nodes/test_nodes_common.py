@@ -202,13 +202,21 @@ def test_the_nodes_run_under_the_profile_and_the_recorder_under_rmw_defaults(
     other: dict = {}
     assert open(common.use_fastdds_profile(other, profile="<dds/>")).read() == "<dds/>"
 
-    chosen = {}
-    monkeypatch.setattr(common, "run_node",
-                        lambda factory, args=None, **kw: chosen.update(kw) or 0)
+    # railload record runs through record.run_recorder, which sets no profile: neither
+    # run_node (with its FASTDDS_PROFILE default) nor use_fastdds_profile is called.
+    from railload_ros.nodes import record as record_node
+
+    calls = []
+    monkeypatch.setattr(common, "run_node", lambda *a, **kw: calls.append("run_node") or 0)
+    monkeypatch.setattr(common, "use_fastdds_profile",
+                        lambda *a, **kw: calls.append("use_fastdds_profile") or "")
+    monkeypatch.setattr(record_node, "run_recorder",
+                        lambda factory: calls.append("run_recorder") or 0)
     args = argparse.Namespace(out=str(tmp_path / "bag"), topics=None, storage="mcap",
                               duration=None, namespace=None)
     assert record_cli.run(args) == 0
-    assert chosen["fastdds_profile"] is common.LATCHED_READER_PROFILE is None
+    assert calls == ["run_recorder"] and common.LATCHED_READER_PROFILE is None
+    assert "use_fastdds_profile" not in record_node.__dict__
 
 def _udp_sockets() -> int:
     """UDP sockets this process holds (a Fast DDS participant opens several)."""
