@@ -131,6 +131,7 @@ def suite_nodes():
     from railload_ros.nodes.dynamics import DynamicsNode
     from railload_ros.nodes.ingest import IngestNode
     from railload_ros.nodes.markers import MarkersNode
+    from railload_ros.nodes.permit import PermitNode
     from railload_ros.nodes.replay import BagReplayNode
     from railload_ros.nodes.wheel_load import WheelLoadNode
 
@@ -140,6 +141,7 @@ def suite_nodes():
     try:
         nodes = [IngestNode(context=context), DynamicsNode(context=context),
                  WheelLoadNode(context=context), MarkersNode(context=context),
+                 PermitNode(context=context),
                  BagReplayNode(context=context, autostart=False, parameter_overrides=[
                      rclpy.parameter.Parameter("bag_path", value=str(REPO / "bags" /
                                                                      "paper_cycle")),

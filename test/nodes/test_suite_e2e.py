@@ -31,6 +31,8 @@ from railload_ros.core.chain import BatchResult, Chain  # noqa: E402
 from railload_ros.core.join import join_nearest  # noqa: E402
 from railload_ros.core.names import JOINT_NAMES, PRESSURE_LINES, WHEELS  # noqa: E402
 from railload_ros.core.params import MachineParams  # noqa: E402
+from railload_ros.core.risk import LiftOffForecast  # noqa: E402
+from railload_ros.nodes.alarm_state import INDEX, STATE_NAMES  # noqa: E402
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
 
@@ -108,6 +110,7 @@ class Recorded:
     wrenches: dict[str, object]
     lift_off: list[tuple[float, bool]]
     diagnostics: list[object]
+    state: object              # alarm/state (decode_joint_states by STATE_NAMES)
 
 
 def read_outputs(out: Path, prefix: str) -> Recorded:
@@ -126,12 +129,16 @@ def read_outputs(out: Path, prefix: str) -> Recorded:
     load_recv = payloads("wheel/a/load")[1]
     raw, recv = payloads("lift_off")
     store = typestore()
-    lift_off = [(float(t), bool(store.deserialize_cdr(r, "std_msgs/msg/Bool").data))
-                for r, t in zip(raw, recv)]
+    values = [(float(t), bool(store.deserialize_cdr(r, "std_msgs/msg/Bool").data))
+              for r, t in zip(raw, recv)]
+    # Each change once: lift_off repeats its value with every sample and at the
+    # heartbeat rate (nodes.heartbeat).
+    lift_off = [item for k, item in enumerate(values) if k == 0 or item[1] != values[k - 1][1]]
     diagnostics = [store.deserialize_cdr(m.raw, "diagnostic_msgs/msg/DiagnosticArray")
                    for m in iter_raw(out, ["/diagnostics"])]
+    state = decode_joint_states(payloads("alarm/state")[0], STATE_NAMES)
     return Recorded(inputs.stroke_stamp, inputs.stroke_recv, load_recv, joints, wrenches,
-                    lift_off, diagnostics)
+                    lift_off, diagnostics, state)
 
 
 def batch_of(bag: Path, params: MachineParams) -> BatchResult:
@@ -169,8 +176,17 @@ def assert_sensor_subset(recorded: np.ndarray, source: np.ndarray, what: str) ->
     assert not len(missing), f"{what}: {len(missing)} stamps not in the bag"
 
 
-def expected_levels(params: MachineParams, batch: BatchResult, i: int, known: np.ndarray):
-    """Wheel levels and the node level that the batch implies at sample i."""
+def forecasts_of(params: MachineParams, batch: BatchResult, known: np.ndarray):
+    """Per sample, core.risk's forecast, fed as wheel_load_node feeds it."""
+    forecast = LiftOffForecast(params)
+    return [forecast.update(float(t), tuple(q) if ok else (np.nan,) * 4)
+            for t, q, ok in zip(batch.stamps, batch.q.tolist(), known)]
+
+
+def expected_levels(params: MachineParams, batch: BatchResult, i: int, known: np.ndarray,
+                    warned: list[bool]):
+    """Wheel levels and the node level that the batch implies at sample i (the node
+    WARN while a lift-off is forecast and the alarm is clear)."""
     if not known[i]:
         return [STALE] * 4, STALE
     levels = []
@@ -183,7 +199,7 @@ def expected_levels(params: MachineParams, batch: BatchResult, i: int, known: np
         else:
             levels.append(OK)
     if not batch.lift_off[i]:
-        return levels, OK
+        return levels, WARN if warned[i] else OK
     recovering = bool(np.all(batch.q[i] > params.min_wheel_load) and not batch.tipping[i])
     return levels, WARN if recovering else ERROR
 
@@ -259,6 +275,21 @@ def check_run(bag: Path, out: Path, params: MachineParams, namespace: str | None
     # After the end of the input the watchdog raises the alarm (load unknown).
     assert live.lift_off[-1][1] is True
 
+    # alarm/state: one per sample with its stamp (then the watchdog's "no input"), the
+    # batch's alarm at every sample, the smallest Q and the forecast where known.
+    state = live.state.position
+    np.testing.assert_array_equal(live.state.stamp[:count], source.stroke_stamp)
+    assert np.array_equal(state[:count, INDEX["lift_off"]] == 1.0, batch.lift_off)
+    assert_rows_close(state[:count, INDEX["min_q"]], batch.q.min(axis=1), known, "min_q")
+    forecasts = forecasts_of(params, batch, known & np.isfinite(batch.q).all(axis=1))
+    warned = [f.warn for f in forecasts]
+    live_warn = state[:count, INDEX["time_to_lift_off"]] <= params.forecast_horizon
+    # The same forecast, but for a sample whose batch time to lift-off lies within
+    # rounding of the horizon (the live loads equal the batch's to 1e-6).
+    differ = [i for i in np.flatnonzero(live_warn != np.array(warned))
+              if not abs(forecasts[i].time_to_lift_off - params.forecast_horizon) < 1e-3]
+    assert differ == [], f"forecast WARN differs at samples {differ[:10]}"
+
     # /diagnostics: the levels the batch implies, at the stamp each array carries.
     name = f"railload {namespace}" if namespace else "railload"
     index_of = {float(s): i for i, s in enumerate(source.stroke_stamp)}
@@ -273,7 +304,7 @@ def check_run(bag: Path, out: Path, params: MachineParams, namespace: str | None
         if stamp not in index_of or "no input" in values["reason"]:
             continue  # before the first sample, or after the last (watchdog)
         i = index_of[stamp]
-        wheel_levels, node_level = expected_levels(params, batch, i, known)
+        wheel_levels, node_level = expected_levels(params, batch, i, known, warned)
         got = [statuses[f"{name}: wheel {w.upper()}"].level for w in WHEELS]
         assert got == wheel_levels, f"sample {i}: wheel levels {got}, batch {wheel_levels}"
         assert node.level == node_level, f"sample {i}: node level {node.level!r}"
