@@ -99,7 +99,9 @@ def _qos_of(topic: str) -> tuple[QoSProfile, str]:
     """Subscription QoS and the offered profile kind to store in the bag."""
     key = topic.lstrip("/")
     if key == "lift_off":
-        return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
+        # Deep, though latched: lift_off comes with every sample, and a reader of depth 1
+        # behind by two messages would keep only the newer (a change lost).
+        return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=RECORD_DEPTH,
                           reliability=ReliabilityPolicy.RELIABLE,
                           durability=DurabilityPolicy.TRANSIENT_LOCAL), "latched"
     if topic == ROSOUT_TOPIC:
