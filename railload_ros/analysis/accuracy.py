@@ -17,14 +17,16 @@ that machine would, and holds the result against the truth at every sample:
 :func:`cases` lists the truth machines of the table: the nominal machine without any
 effect (the setup of every earlier figure: it measures noise and filtering only),
 the as-built machine with every effect, its parameters alone, and each effect alone
-on the nominal machine.  The chain runs with the live causal rate filter, as the nodes
+on the nominal machine.  For the bundled as-built machine one more row runs the chain
+with the file ``railload calibrate`` fits to the bundled calibration bags (recorded on
+that machine) instead of the nominal one: the "calibrated" row.  The chain runs with the live causal rate filter, as the nodes
 do, so the alarm is the one the monitor raises (``causal=False``: the offline filter of
 ``railload analyze``).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -175,11 +177,26 @@ def format_tables(rows: list[CaseAccuracy], nominal: MachineParams) -> str:
     return "\n".join(lines)
 
 
+def calibrated_row(case: Case, nominal: MachineParams, **options) -> CaseAccuracy:
+    """The as-built ``case`` analysed with the file fitted to bags/calibration (recorded
+    on the bundled as-built machine) in place of the nominal one."""
+    from railload_ros.calibration.accuracy import bundled_calibration
+    row = evaluate(case, bundled_calibration(nominal), **options)
+    row.case = replace(case, name=f"{case.name}_calibrated",
+                       label=f"{case.label}, **calibrated** file")
+    return row
+
+
 def accuracy_table(as_built: str | Path | None = None, *, seed: int = 0,
                    rate: float = 100.0, causal: bool = True
                    ) -> tuple[list[CaseAccuracy], str]:
-    """Every case evaluated, and the tables as Markdown."""
+    """Every case evaluated, and the tables as Markdown.  The calibrated row only for
+    the bundled as-built machine: the bundled calibration bags were recorded on it."""
     nominal = load_params()
-    rows = [evaluate(case, nominal, seed=seed, rate=rate, causal=causal)
-            for case in cases(as_built)]
+    options = dict(seed=seed, rate=rate, causal=causal)
+    table_cases = cases(as_built)
+    rows = [evaluate(case, nominal, **options) for case in table_cases]
+    if as_built is None or Path(as_built).resolve() == as_built_path().resolve():
+        built = next(case for case in table_cases if case.name == "as_built")
+        rows.insert(2, calibrated_row(built, nominal, **options))
     return rows, format_tables(rows, nominal)

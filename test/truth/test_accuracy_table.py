@@ -62,6 +62,27 @@ def test_pressure_errors_alone_move_the_wheel_loads_by_kilonewtons(nominal_and_p
     assert text.count('\n|') >= 6 and 'pressure offsets and gains alone' in text
 
 
+def test_the_calibrated_file_brings_the_as_built_machine_to_the_nominal_figures(table_cases):
+    """The calibrated row (issue: calibration): the as-built machine with every effect,
+    analysed live with the file fitted to bags/calibration, meets the calibration's
+    targets for the wheel loads and the alarm: every wheel's Q within 2 % of the nominal
+    wheel load (RMS), the alarm's start and end within 50 ms of the truth's, no false
+    alarm.  (W's 5 % target is for the offline filter of ``railload analyze``:
+    test/calibration/test_as_built.py; the live filter's lag alone costs ~4.5 % of the
+    peak on the nominal machine, so W is printed here, not held to it.)"""
+    from railload_ros.analysis.accuracy import calibrated_row
+
+    params = load_params()
+    row = calibrated_row(table_cases['as_built'], params)
+    assert 'calibrated' in row.case.label
+    assert np.all(row.q_rms < 0.02 * params.nominal_wheel_load), row.q_rms
+    print(f"calibrated, live filter: W RMS {100 * row.w[0] / row.w[2]:.2f} % of the peak, "
+          f"Q RMS {np.round(row.q_rms / 1e3, 2).tolist()} kN")
+    (truth,) = row.truth_lift_off
+    (found,) = row.lift_off
+    assert abs(found.start - truth.start) <= 0.05 and abs(found.end - truth.end) <= 0.05
+
+
 def test_accuracy_command_rejects_a_bad_truth_file(tmp_path, capsys):
     bad = tmp_path / 'bad.yaml'
     bad.write_text('/**:\n  ros__parameters:\n    truth:\n      friction: 1\n')
