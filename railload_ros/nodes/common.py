@@ -397,6 +397,17 @@ class MachineParameters:
             has logged it (one line) and ``error.railload_logged`` is True.
     """
 
+    @classmethod
+    def of(cls, node: Node, on_change: Callable[[MachineParams], None] | None = None
+           ) -> MachineParameters:
+        """The parameters of a node under construction; a node that cannot have them
+        is destroyed before the error goes on (it must not stay half made on the graph)."""
+        try:
+            return cls(node, on_change)
+        except Exception:
+            node.destroy_node()
+            raise
+
     def __init__(self, node: Node, on_change: Callable[[MachineParams], None] | None = None):
         self.node = node
         self.on_change = on_change

@@ -119,11 +119,7 @@ class DynamicsNode(Node):
 
     def __init__(self, node_name: str = "dynamics_node", **kwargs):
         super().__init__(node_name, **kwargs)
-        try:
-            self.machine = MachineParameters(self, on_change=self._configure)
-        except Exception:
-            self.destroy_node()
-            raise
+        self.machine = MachineParameters.of(self, on_change=self._configure)
         self.rates: CausalDerivatives | None = None
         self.payload: PayloadFilter | None = None
         self._payload_at = -math.inf

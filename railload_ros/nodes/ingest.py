@@ -251,11 +251,7 @@ class IngestNode(Node):
 
     def __init__(self, node_name: str = "ingest_node", **kwargs):
         super().__init__(node_name, **kwargs)
-        try:
-            self.machine = MachineParameters(self, on_change=self._configure)
-        except Exception:
-            self.destroy_node()
-            raise
+        self.machine = MachineParameters.of(self, on_change=self._configure)
         self._pending: deque[_Sample] = deque()
         self.join: EpochJoin | None = None
         self.rates: CausalDerivatives | None = None

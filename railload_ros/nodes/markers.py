@@ -74,11 +74,7 @@ class MarkersNode(Node):
 
     def __init__(self, node_name: str = "markers_node", **kwargs):
         super().__init__(node_name, **kwargs)
-        try:
-            self.machine = MachineParameters(self)
-        except Exception:
-            self.destroy_node()
-            raise
+        self.machine = MachineParameters.of(self)
         rate = self.declare_parameter("publish_rate", 10.0, ParameterDescriptor(
             description="most marker arrays a second [Hz]", read_only=True,
             floating_point_range=[FloatingPointRange(from_value=0.1, to_value=100.0,

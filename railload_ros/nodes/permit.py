@@ -58,11 +58,7 @@ class PermitNode(Node):
 
     def __init__(self, node_name: str = "permit_node", **kwargs):
         super().__init__(node_name, **kwargs)
-        try:
-            self.machine = MachineParameters(self, on_change=self._configure)
-        except Exception:
-            self.destroy_node()
-            raise
+        self.machine = MachineParameters.of(self, on_change=self._configure)
         p = self.params
         self.rule = Permit(qualified_name(self.get_namespace(), SOURCE_NODE), p.deadline,
                            p.input_timeout)

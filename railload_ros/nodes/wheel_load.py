@@ -98,11 +98,7 @@ class WheelLoadNode(Node):
 
     def __init__(self, node_name: str = "wheel_load_node", **kwargs):
         super().__init__(node_name, **kwargs)
-        try:
-            self.machine = MachineParameters(self, on_change=self._configure)
-        except Exception:
-            self.destroy_node()
-            raise
+        self.machine = MachineParameters.of(self, on_change=self._configure)
         self.alarm = AlarmState(AlarmLimits.from_params(self.params))
         self.forecast = LiftOffForecast(self.params)
         self._configure(self.params)
