@@ -294,6 +294,47 @@ def _decode(path: BagPath, topic: str, func: Callable[..., T], *args: object) ->
         raise BagError.corrupt(path, f'{topic}, {exc}') from None
 
 
+def sensor_connections(reader: Reader, path: BagPath, namespace: str | None, *,
+                       truth: bool = True) -> tuple[str, dict[str, list[Connection]]]:
+    """The namespace prefix and the connections of the sensor topics of an open bag.
+
+    Args:
+        reader: The open bag.
+        path: The bag, for messages.
+        namespace: As for :func:`read_sensor_recording`.
+        truth: Include the ground-truth topics the bag has.
+
+    Returns:
+        (prefix, connections by relative topic name: ``strokes``, ``pressure/<line>``
+        and the truth topics).
+
+    Raises:
+        BagError: A sensor topic is missing or has another or an unknown type.
+
+    """
+    topics = _by_topic(reader.connections)
+    prefix = _namespace_prefix(namespace)
+    if prefix is None:
+        prefix = detect_namespace(list(topics), path=path)
+    required = [STROKES_TOPIC] + [pressure_topic(line) for line in PRESSURE_LINES]
+    missing = [name for name in required if prefix + name not in topics]
+    if missing:
+        where = f' under /{prefix.rstrip("/")}' if prefix else ''
+        raise BagError(f"bag '{path}' lacks the topics {', '.join(missing)}{where}")
+    expected = {STROKES_TOPIC: JOINT_STATE}
+    expected.update({pressure_topic(line): FLUID_PRESSURE for line in PRESSURE_LINES})
+    for name, msgtype in ((TRUTH_JOINT_STATES_TOPIC, JOINT_STATE),
+                          (TRUTH_DIGGING_FORCE_TOPIC, WRENCH_STAMPED),
+                          (TRUTH_LOAD_TOTAL_TOPIC, WRENCH_STAMPED)):
+        if truth and prefix + name in topics:
+            expected[name] = msgtype
+    wanted = {}
+    for name, msgtype in expected.items():
+        _check_type(path, topics[prefix + name], msgtype)
+        wanted[name] = topics[prefix + name]
+    return prefix, wanted
+
+
 def read_sensor_recording(path: BagPath, *, namespace: str | None = None) -> SensorRecording:
     """Read the stroke and pressure sensors (and any ground truth) of a bag.
 
@@ -313,26 +354,7 @@ def read_sensor_recording(path: BagPath, *, namespace: str | None = None) -> Sen
 
     """
     with open_bag(path) as reader:
-        topics = _by_topic(reader.connections)
-        prefix = _namespace_prefix(namespace)
-        if prefix is None:
-            prefix = detect_namespace(list(topics), path=path)
-        required = [STROKES_TOPIC] + [pressure_topic(line) for line in PRESSURE_LINES]
-        missing = [name for name in required if prefix + name not in topics]
-        if missing:
-            where = f' under /{prefix.rstrip("/")}' if prefix else ''
-            raise BagError(f"bag '{path}' lacks the topics {', '.join(missing)}{where}")
-        expected = {STROKES_TOPIC: JOINT_STATE}
-        expected.update({pressure_topic(line): FLUID_PRESSURE for line in PRESSURE_LINES})
-        for name, msgtype in ((TRUTH_JOINT_STATES_TOPIC, JOINT_STATE),
-                              (TRUTH_DIGGING_FORCE_TOPIC, WRENCH_STAMPED),
-                              (TRUTH_LOAD_TOTAL_TOPIC, WRENCH_STAMPED)):
-            if prefix + name in topics:
-                expected[name] = msgtype
-        wanted = {}
-        for name, msgtype in expected.items():
-            _check_type(path, topics[prefix + name], msgtype)
-            wanted[name] = topics[prefix + name]
+        prefix, wanted = sensor_connections(reader, path, namespace)
         try:
             raw = _collect(reader, wanted)
         except Exception as exc:  # whatever rosbags raises on damaged data

@@ -260,7 +260,7 @@ class Chain:
         return LiveChain(self)
 
     def batch(self, stamps: np.ndarray, strokes: np.ndarray, pressures: np.ndarray, *,
-              causal: bool = False) -> BatchResult:
+              causal: bool = False, periods: np.ndarray | None = None) -> BatchResult:
         """Run a whole recording.
 
         Args:
@@ -269,6 +269,9 @@ class Chain:
                 order (NaN for a missing or stale reading).
             causal: use the live causal rate filter (as the nodes do) instead of the
                 centred Savitzky-Golay filter.
+            periods: (N,) the sampling period of each sample's stretch as measured on the
+                whole recording, when this is a piece of it (``rates.*_period``); None:
+                measured on ``stamps``.
         """
         p = self.params
         stamps = np.asarray(stamps, dtype=float)
@@ -276,6 +279,7 @@ class Chain:
         pressures = np.asarray(pressures, dtype=float)
         count = len(stamps)
         valid = self.ingest.check_batch(strokes, pressures)
+        stretch = None if periods is None else np.asarray(periods, dtype=float)
         out = BatchResult.empty(stamps, valid)
         rows = np.flatnonzero(valid)
         every = len(rows) == count
@@ -300,12 +304,14 @@ class Chain:
             k_point[lo:hi], d_k[lo:hi] = k_chunk, dk_chunk
         if causal:
             rate, accel, primed = causal_derivatives(
-                stamps[rows], theta, window=p.causal_window, max_gap=p.max_gap)
+                stamps[rows], theta, window=p.causal_window, max_gap=p.max_gap,
+                periods=None if stretch is None else stretch[rows])
             rate[~primed] = np.nan
             accel[~primed] = np.nan
         else:
-            rate, accel = offline_derivatives(stamps[rows], theta,
-                                              window=p.offline_window, max_gap=p.max_gap)
+            rate, accel = offline_derivatives(
+                stamps[rows], theta, window=p.offline_window, max_gap=p.max_gap,
+                periods=None if stretch is None else stretch[rows])
             primed = np.ones(len(rows), dtype=bool)
         out.primed[rows] = primed
         for name, values in (("theta", theta), ("rate", rate), ("accel", accel),

@@ -38,8 +38,14 @@ def segment_starts(stamps: np.ndarray, max_gap: float) -> np.ndarray:
     return np.concatenate(([0], breaks)).astype(np.int64)
 
 
+def offline_period(stamps: np.ndarray) -> float:
+    """The sampling period of one stretch for the centred filter: its median step [s]."""
+    return float(np.median(np.diff(stamps)))
+
+
 def offline_derivatives(stamps: np.ndarray, values: np.ndarray, *, window: float,
-                        max_gap: float) -> tuple[np.ndarray, np.ndarray]:
+                        max_gap: float, periods: np.ndarray | None = None
+                        ) -> tuple[np.ndarray, np.ndarray]:
     """Rates and accelerations of ``values`` (N, k) by Savitzky-Golay, per stretch.
 
     Args:
@@ -47,6 +53,8 @@ def offline_derivatives(stamps: np.ndarray, values: np.ndarray, *, window: float
         values: (N, k) sampled signals.
         window: filter window [s]; rounded to an odd number of samples >= 5.
         max_gap: a larger step between stamps starts a new stretch.
+        periods: (N,) the period of each sample's stretch (:func:`offline_period` of
+            the whole stretch), for a recording filtered in pieces; None: measured here.
 
     Returns:
         (rates, accelerations), each (N, k).
@@ -59,7 +67,8 @@ def offline_derivatives(stamps: np.ndarray, values: np.ndarray, *, window: float
         count = end - begin
         if count < 3:
             continue
-        period = float(np.median(np.diff(stamps[begin:end])))
+        period = (offline_period(stamps[begin:end]) if periods is None
+                  else float(periods[begin]))
         length = int(round(window / period)) | 1
         length = max(5, min(length, count if count % 2 else count - 1))
         if length > count:
@@ -90,21 +99,30 @@ PERIOD_SAMPLES = 5
 MIN_WINDOW = 5
 
 
-def window_samples(first_stamps, window: float) -> int:
-    """Samples per window: ``window`` [s] over the median spacing of ``first_stamps``
-    (the first :data:`PERIOD_SAMPLES` stamps of a stretch; plain floats, so that the
-    batch and the live path get the same number)."""
+def causal_period(first_stamps) -> float:
+    """The sampling period of one stretch for the causal filter: the median spacing of
+    ``first_stamps`` (its first :data:`PERIOD_SAMPLES` stamps; plain floats, so that
+    the batch and the live path get the same number) [s]."""
     stamps = [float(t) for t in first_stamps]
-    period = statistics.median(b - a for a, b in zip(stamps[:-1], stamps[1:]))
+    return statistics.median(b - a for a, b in zip(stamps[:-1], stamps[1:]))
+
+
+def window_samples(first_stamps, window: float, period: float | None = None) -> int:
+    """Samples per window: ``window`` [s] over :func:`causal_period` of ``first_stamps``
+    (or over ``period`` if given)."""
+    period = causal_period(first_stamps) if period is None else period
     return max(MIN_WINDOW, int(round(window / period)))
 
 
 def causal_derivatives(stamps: np.ndarray, values: np.ndarray, *, window: float,
-                       max_gap: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+                       max_gap: float, periods: np.ndarray | None = None
+                       ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Batch form of :class:`CausalDerivatives` (same results, vectorized).
 
     Args:
         window: length of the fit window [s].
+        periods: (N,) the period of each sample's stretch (:func:`causal_period` of
+            its first stamps), for a recording filtered in pieces; None: measured here.
 
     Returns:
         (rates (N, k), accelerations (N, k), primed (N,) bool).
@@ -119,7 +137,8 @@ def causal_derivatives(stamps: np.ndarray, values: np.ndarray, *, window: float,
     for begin, end in zip(starts[:-1], starts[1:]):
         if end - begin < PERIOD_SAMPLES:
             continue
-        window = window_samples(stamps[begin:begin + PERIOD_SAMPLES], window_s)
+        window = window_samples(stamps[begin:begin + PERIOD_SAMPLES], window_s,
+                                None if periods is None else float(periods[begin]))
         if end - begin < window:
             continue
         times = sliding_window_view(stamps[begin:end], window)

@@ -22,12 +22,12 @@ load known (valid input, rates primed):
 
 from __future__ import annotations
 
-from dataclasses import fields, replace
 import math
 
 import numpy as np
 
 from railload_ros.analysis import Analysis, estimate_payload, Phases
+from railload_ros.analysis.chunked import sliced_result, StreamedAnalysis
 from railload_ros.core.chain import BatchResult
 from railload_ros.core.names import WHEELS
 
@@ -40,7 +40,7 @@ SUMMARY_COLUMNS: tuple[str, ...] = (
 )
 
 
-def cycle_bounds(analysis: Analysis) -> list[tuple[int, int]]:
+def cycle_bounds(analysis: Analysis | StreamedAnalysis) -> list[tuple[int, int]]:
     """Sample ranges [begin, end) of the work cycles (module docstring)."""
     count = len(analysis.t)
     starts = [interval.start for previous, interval in
@@ -50,18 +50,6 @@ def cycle_bounds(analysis: Analysis) -> list[tuple[int, int]]:
             if 0 < index < count]
     edges = [0] + sorted(set(cuts)) + [count]
     return list(zip(edges[:-1], edges[1:]))
-
-
-def _sliced(result: BatchResult, part: slice) -> BatchResult:
-    count = len(result.stamps)
-
-    def cut(value):
-        return value[part] if isinstance(value, np.ndarray) and len(value) == count else value
-
-    changes = {item.name: cut(getattr(result, item.name)) for item in fields(result)
-               if item.name != 'extra'}
-    changes['extra'] = {key: cut(value) for key, value in result.extra.items()}
-    return replace(result, **changes)
 
 
 def _extreme(values: np.ndarray, largest: bool) -> float:
@@ -79,9 +67,9 @@ def utilisation(result: BatchResult) -> np.ndarray | None:
     return None if values is None else np.asarray(values, dtype=float)
 
 
-def _row(analysis: Analysis, begin: int, end: int) -> dict:
+def _row(analysis: Analysis | StreamedAnalysis, begin: int, end: int) -> dict:
     part = slice(begin, end)
-    result = _sliced(analysis.result, part)
+    result = sliced_result(analysis.result, part)
     t = analysis.t[part]
     known = result.valid & result.primed & np.isfinite(result.q).all(axis=1)
     row: dict = {'start': float(t[0]), 'end': float(t[-1]), 'samples': end - begin}
@@ -112,7 +100,7 @@ def _row(analysis: Analysis, begin: int, end: int) -> dict:
     return row
 
 
-def cycle_rows(analysis: Analysis, bag: str) -> list[dict]:
+def cycle_rows(analysis: Analysis | StreamedAnalysis, bag: str) -> list[dict]:
     """The bag's row (``cycle`` None) followed by one row per work cycle (0, 1, ...)."""
     head = {'bag': bag, 'status': 'analysed', 'error': None}
     rows = [{**head, 'cycle': None, **_row(analysis, 0, len(analysis.t))}]

@@ -18,19 +18,23 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 import json
+import math
 import os
 from pathlib import Path
 import time
+from typing import NamedTuple
 import uuid
 
 import numpy as np
 import pyarrow as pa
 import pyarrow.parquet as pq
-import yaml
 
-from railload_ros.analysis import analyze, AnalysisError, COLUMNS, table
+from railload_ros.analysis import AnalysisError, COLUMNS, Phases, table
+from railload_ros.analysis.chunked import analyze_in_chunks, StreamedAnalysis
+from railload_ros.analysis.phases import NO_PHASE
 from railload_ros.analysis.table import INTEGER_COLUMNS
 from railload_ros.bagio.errors import BagError, one_line
+from railload_ros.core.chain import BatchResult
 from railload_ros.core.kinematics import KinematicsError
 from railload_ros.core.params import load_params, MachineParams
 
@@ -43,13 +47,10 @@ METADATA_KEY = b'railload'
 ROW_GROUP = 32_768
 #: Name pattern of the temporary files (``.<name>.<random>.tmp``).
 TEMPORARY_SUFFIX = '.tmp'
-#: Memory one sample takes while its bag is analysed [bytes]: 3.5 kB measured on a
-#: 40,000-sample bag (the raw messages, the decoded arrays, the chain's output, the table).
-BYTES_PER_SAMPLE = 4096
-#: Share of a worker's memory limit that one bag may need; a longer bag is refused.
-MEMORY_SHARE = 0.6
+#: Samples of a bag in work at a time (:mod:`railload_ros.analysis.chunked`); with
+#: about 3.5 kB each in work that is about 60 MB, plus ~125 bytes per sample of the bag.
+CHUNK = 16_384
 _ANALYSIS_ERRORS = (BagError, AnalysisError, KinematicsError)
-_YAML_LOADER = getattr(yaml, 'CSafeLoader', yaml.SafeLoader)
 _params_cache: dict[tuple[str, str], MachineParams] = {}
 
 
@@ -114,7 +115,7 @@ def arrow_table(values: np.ndarray, metadata: dict) -> pa.Table:
 def write_atomically(data: pa.Table, target: Path) -> None:
     """Write a Parquet file by a temporary file in the same folder and a rename."""
     target.parent.mkdir(parents=True, exist_ok=True)
-    temporary = target.with_name(f'.{target.name}.{uuid.uuid4().hex}{TEMPORARY_SUFFIX}')
+    temporary = _temporary(target)
     try:
         with temporary.open('wb') as stream:
             pq.write_table(data, stream, row_group_size=ROW_GROUP, compression='zstd')
@@ -131,37 +132,6 @@ def _params(job: BagJob) -> MachineParams:
         cached = _params_cache[(job.params_path, job.params_digest)] = load_params(
             job.params_path)
     return cached
-
-
-def strokes_messages(bag: Path) -> int:
-    """The ``strokes`` messages a bag's ``metadata.yaml`` announces (0 if it cannot say)."""
-    try:
-        info = yaml.load((bag / 'metadata.yaml').read_text(), Loader=_YAML_LOADER)
-        topics = info['rosbag2_bagfile_information']['topics_with_message_count']
-        return max((int(item['message_count']) for item in topics
-                    if item['topic_metadata']['name'].endswith('/strokes')), default=0)
-    except (OSError, yaml.YAMLError, KeyError, TypeError, ValueError):
-        return 0
-
-
-def memory_refusal(job: BagJob) -> str:
-    """Why the bag is too long for this worker's memory limit ('' if it fits).
-
-    The analysis holds a whole bag (the centred rate filter and the phases look at all
-    of it), so a bag that would exceed the worker's limit is reported instead of having
-    Dask kill and restart the worker again and again.
-    """
-    try:
-        from distributed import get_worker
-        limit = get_worker().memory_manager.memory_limit
-    except (ImportError, ValueError, AttributeError):
-        return ''
-    need = strokes_messages(Path(job.bag)) * BYTES_PER_SAMPLE
-    if not limit or need <= MEMORY_SHARE * limit:
-        return ''
-    return (f"bag '{job.bag}' needs about {need / 2**30:.1f} GiB to analyse, more than "
-            f"{MEMORY_SHARE:.0%} of the worker's {limit / 2**30:.1f} GiB; give the workers "
-            "more memory (dask worker --memory-limit) or split the bag")
 
 
 def _failed(job: BagJob, key: str, error: str, began: float) -> BagOutcome:
@@ -187,15 +157,73 @@ def analyse_bag(job: BagJob) -> BagOutcome:
         return BagOutcome(job.name, 'skipped', [{**row, 'status': 'skipped'} for row in rows],
                           key=key, samples=int(rows[0].get('samples') or 0),
                           seconds=time.perf_counter() - began)
-    refusal = memory_refusal(job)
-    if refusal:
-        return _failed(job, key, refusal, began)
     try:
-        analysis = analyze(job.bag, _params(job), causal=job.causal, namespace=job.namespace)
+        analysis = write_streamed(job, key)
     except _ANALYSIS_ERRORS as error:
         return _failed(job, key, one_line(error), began)
-    rows = cycle_rows(analysis, job.name)
-    write_atomically(arrow_table(table(analysis), {'key': key, 'bag': job.bag, 'rows': rows}),
-                     job.target)
-    return BagOutcome(job.name, 'analysed', rows, key=key, samples=len(analysis.t),
+    return BagOutcome(job.name, 'analysed', analysis.rows, key=key, samples=len(analysis.t),
                       seconds=time.perf_counter() - began)
+
+
+class _Piece(NamedTuple):
+    """A piece of the chain's output as :func:`railload_ros.analysis.table` reads it."""
+
+    result: BatchResult
+    t: np.ndarray
+    phases: Phases
+
+
+def _temporary(target: Path, what: str = '') -> Path:
+    return target.with_name(f'.{target.name}.{uuid.uuid4().hex}{what}{TEMPORARY_SUFFIX}')
+
+
+def write_streamed(job: BagJob, key: str, *, chunk: int = CHUNK) -> StreamedAnalysis:
+    """Analyse a bag in pieces into ``job.target`` (memory bounded by ``chunk``).
+
+    The pieces go to a first temporary table as they come, with the phase unknown
+    (the phases need the whole bag); a second pass copies it, a row group at a time,
+    with the phases and the summary rows into a second temporary file, which then
+    replaces the target.  Returns the analysis with ``rows``, the summary rows, set.
+    """
+    target = job.target
+    target.parent.mkdir(parents=True, exist_ok=True)
+    first, final = _temporary(target, '.pieces'), _temporary(target)
+    writer: list[pq.ParquetWriter] = []
+
+    def sink(t: np.ndarray, result: BatchResult) -> None:
+        unknown = Phases(np.full(len(t), NO_PHASE), [], math.nan, math.nan)
+        data = arrow_table(table(_Piece(result, t, unknown)), {})
+        if not writer:
+            writer.append(pq.ParquetWriter(first, data.schema, compression='zstd'))
+        writer[0].write_table(data, row_group_size=ROW_GROUP)
+
+    try:
+        try:
+            analysis = analyze_in_chunks(job.bag, _params(job), sink, causal=job.causal,
+                                         namespace=job.namespace, chunk=chunk,
+                                         scratch=target.parent)
+        finally:
+            for open_writer in writer:
+                open_writer.close()
+        analysis.rows = cycle_rows(analysis, job.name)
+        metadata = {'key': key, 'bag': job.bag, 'rows': analysis.rows}
+        pieces = pq.ParquetFile(first)
+        schema = pieces.schema_arrow.with_metadata({METADATA_KEY: json.dumps(metadata)})
+        phase = schema.get_field_index('phase')
+        done = 0
+        with final.open('wb') as stream:
+            with pq.ParquetWriter(stream, schema, compression='zstd') as out:
+                for group in range(pieces.num_row_groups):
+                    data = pieces.read_row_group(group)
+                    labels = analysis.phases.labels[done:done + data.num_rows]
+                    done += data.num_rows
+                    out.write_table(data.set_column(phase, schema.field(phase),
+                                                    pa.array(labels.astype(np.int8)))
+                                    .replace_schema_metadata(schema.metadata))
+            stream.flush()
+            os.fsync(stream.fileno())
+        os.replace(final, target)
+    finally:
+        first.unlink(missing_ok=True)
+        final.unlink(missing_ok=True)
+    return analysis
