@@ -220,31 +220,40 @@ def analyze_in_chunks(path: str, params: MachineParams, sink: Callable[[np.ndarr
     folder = Path(scratch) if scratch is not None else Path(tempfile.gettempdir())
     inputs = folder / f'.{Path(path).name}.{uuid.uuid4().hex}.inputs.tmp'
     try:
-        valid_parts = []
+        valid_parts, stamp_parts = [], []
         count = 0
         with inputs.open('wb') as out:
             for piece in joined_batches(path, params, namespace=namespace, batch=chunk):
                 out.write(np.column_stack(piece).astype(float).tobytes())
                 valid = chain.ingest.check_batch(piece.strokes, piece.pressures)
                 valid_parts.append(np.flatnonzero(valid) + count)
+                stamp_parts.append(piece.stamps[valid])
                 count += len(piece.stamps)
         if not count:
             raise AnalysisError(f"bag '{path}' has no strokes messages")
         valid_rows = np.concatenate(valid_parts)
         if not len(valid_rows):
             raise AnalysisError(f"bag '{path}': none of the {count} strokes samples is valid")
-        table = np.memmap(inputs, dtype=float, mode='r', shape=(count, _WIDTH))
-        return _run(path, params, chain, table, valid_rows, sink, causal, chunk)
+        stretches = measure_stretches(np.concatenate(stamp_parts), params, causal)
+        del stamp_parts
+        with inputs.open('rb') as scratch_file:
+            return _run(path, params, chain, scratch_file, count, valid_rows, stretches,
+                        sink, causal, chunk)
     finally:
         inputs.unlink(missing_ok=True)
 
 
-def _run(path, params, chain, table, valid_rows, sink, causal, chunk) -> StreamedAnalysis:
-    """Pass 3 of the module docstring over the scratch ``table``."""
-    count = len(table)
-    stretches = measure_stretches(np.array(table[valid_rows, 0]), params, causal)
+def _rows(scratch, lo: int, hi: int) -> np.ndarray:
+    """Rows lo..hi of the scratch file (read, not mapped: the pages are not kept)."""
+    scratch.seek(lo * _WIDTH * 8)
+    return np.fromfile(scratch, dtype=float, count=(hi - lo) * _WIDTH).reshape(-1, _WIDTH)
+
+
+def _run(path, params, chain, scratch, count, valid_rows, stretches, sink, causal,
+         chunk) -> StreamedAnalysis:
+    """Pass 3 of the module docstring over the ``scratch`` file of ``count`` rows."""
     carry = AlarmCarry(chain.wheel_model.limits)
-    first = float(table[0, 0])
+    first = float(_rows(scratch, 0, 1)[0, 0])
     kept: dict[str, list[np.ndarray]] = {name: [] for name in KEPT + ('theta2',)}
     for lo in range(0, count, chunk):
         hi = min(lo + chunk, count)
@@ -253,7 +262,7 @@ def _run(path, params, chain, table, valid_rows, sink, causal, chunk) -> Streame
         wide_lo = min(wide_lo, lo)
         last = min(len(valid_rows) - 1, at_hi + stretches.overlap - 1)
         wide_hi = max(hi, int(valid_rows[last]) + 1)
-        rows = np.array(table[wide_lo:wide_hi])
+        rows = _rows(scratch, wide_lo, wide_hi)
         periods = np.full(len(rows), np.nan)
         inside = valid_rows[(valid_rows >= wide_lo) & (valid_rows < wide_hi)]
         which = np.searchsorted(stretches.starts, np.searchsorted(valid_rows, inside),
@@ -269,14 +278,13 @@ def _run(path, params, chain, table, valid_rows, sink, causal, chunk) -> Streame
         t = result.stamps - first
         sink(t, result)
         for name in KEPT:
-            kept[name].append(getattr(result, name))
-        kept['theta2'].append(result.theta[:, :1])
+            kept[name].append(np.array(getattr(result, name)))   # not views of the piece
+        kept['theta2'].append(np.array(result.theta[:, :1]))
     columns = {name: np.concatenate(parts) for name, parts in kept.items()}
     theta2 = columns.pop('theta2')
     t = columns['stamps'] - first
     nothing = {item.name: None for item in fields(BatchResult) if item.name not in KEPT}
     result = BatchResult(**{**nothing, **columns, 'extra': {}})
-    edge = result.edge
-    phases = detect_phases(t, theta2, edge)
+    phases = detect_phases(t, theta2, result.edge)
     priming, intervals = result_intervals(result, t, params)
     return StreamedAnalysis(str(path), params, causal, result, t, phases, priming, intervals)
