@@ -18,7 +18,8 @@ piece of the chain's output and a few columns of the whole bag.  Three passes:
    piece, the causal one its window before it).  The alarm's latch and clear delay are
    carried from piece to piece (:class:`AlarmCarry`).
 
-Kept for the whole bag (about 125 bytes a sample, the rest is bounded by ``chunk``):
+Kept for the whole bag (:data:`KEPT_BYTES` a sample; the rest is bounded by ``chunk`` x
+:data:`PIECE_BYTES`):
 the valid samples' indices and the columns the task's phases and the summary rows look
 at as a whole (t, theta2, the cutting edge, W, Q, margin, W residual, the flags).  The
 phases (:func:`railload_ros.analysis.detect_phases`) need the whole bag (the digging
@@ -53,8 +54,16 @@ from .phases import detect_phases, Phases
 from .recording import AnalysisError, SensorArrays
 from .summary import Interval, result_intervals
 
-#: Samples per piece of the chain's output (about 3.5 kB each while in work).
+#: Samples per piece of the chain's output.
 CHUNK = 16_384
+#: Bound of the memory [bytes] a sample of the piece in work takes (the bag's batch of
+#: messages, the joined inputs, the chain's output, its table): 2.5 kB measured with
+#: tracemalloc (``test/fleet``), Arrow's buffers besides.
+PIECE_BYTES = 4096
+#: Bound of the memory [bytes] kept per sample of the whole bag (:data:`KEPT`, the
+#: valid samples' indices and stamps, the phases' and summary rows' temporaries):
+#: about 200 B measured.
+KEPT_BYTES = 300
 #: How far [s] a pressure reading may arrive out of stamp order and still be joined.
 ARRIVAL_LAG = 1.0
 #: Columns of a scratch row: stamp, 4 strokes, 8 pressures.

@@ -7,10 +7,12 @@ precision (7 significant digits; t to the microsecond; the flags and the phase e
 
 from __future__ import annotations
 
+import gc
 import json
 import math
 from pathlib import Path
 import shutil
+import tracemalloc
 
 import numpy as np
 import pyarrow.parquet as pq
@@ -132,28 +134,47 @@ def test_one_bag_without_out_is_the_one_bag_command_and_several_need_out(
     assert several.returncode == 2 and '--out' in several.stderr
 
 
-def test_a_bag_too_long_for_the_workers_memory_is_refused_in_one_line(
-        archive, tmp_path, monkeypatch):
-    import types
+def _traced_peak(run) -> tuple[object, int]:
+    gc.collect()
+    tracemalloc.start()
+    try:
+        return run(), tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
 
-    import distributed
 
-    from railload_ros.core.params import default_params_path
-    from railload_ros.fleet import analyse_bag, BagJob
-    from railload_ros.fleet.task import BYTES_PER_SAMPLE, strokes_messages
+def test_a_task_holds_a_piece_of_its_bag_not_the_bag(tmp_path):
+    """Peak memory (tracemalloc) of one task: bounded by chunk x PIECE_BYTES + samples x
+    KEPT_BYTES, so a 4x longer bag needs far less than 4x; the whole-bag analysis of the
+    long bag exceeds that bound (the measurement sees the difference)."""
+    from railload_ros.analysis import analyze, table
+    from railload_ros.analysis.chunked import KEPT_BYTES, PIECE_BYTES
+    from railload_ros.core.params import default_params_path, load_params
+    from railload_ros.fleet import BagJob
+    from railload_ros.fleet.task import write_streamed
+    from railload_ros.synth import synthesize, write_bag
 
-    bag = archive / 'machine_01' / 'shift_01'
-    samples = strokes_messages(bag)
-    assert samples == 2501                         # 25 s at 100 Hz, from metadata.yaml
-    limit = samples * BYTES_PER_SAMPLE              # the bag needs all of it: too much
-    worker = types.SimpleNamespace(memory_manager=types.SimpleNamespace(memory_limit=limit))
-    monkeypatch.setattr(distributed, 'get_worker', lambda: worker)
-    job = BagJob(str(bag), 'long', str(tmp_path), str(default_params_path()), 'digest')
-    outcome = analyse_bag(job)
-    assert outcome.status == 'failed' and 'split the bag' in outcome.error
-    assert '\n' not in outcome.error and not job.target.exists()
-    worker.memory_manager.memory_limit = 4 * limit
-    assert analyse_bag(job).status == 'analysed' and job.target.exists()
+    params = load_params()
+    jobs = {}
+    for cycles in (1, 4):
+        bag = tmp_path / f'cycles_{cycles}'
+        write_bag(synthesize(params, scenario='paper', cycles=cycles, seed=4), bag,
+                  truth=False)
+        jobs[cycles] = BagJob(str(bag), bag.name, str(tmp_path / 'out'),
+                              str(default_params_path()), 'digest')
+    chunk = 1024
+    write_streamed(jobs[1], 'warm-up', chunk=chunk)     # caches and imports not counted
+    peaks, samples = {}, {}
+    for cycles, job in jobs.items():
+        analysis, peaks[cycles] = _traced_peak(lambda: write_streamed(job, 'k', chunk=chunk))
+        samples[cycles] = len(analysis.t)
+        assert pq.read_metadata(job.target).num_rows == samples[cycles]
+    assert samples[4] > 3.9 * samples[1] > 3.9 * 2 * chunk
+    assert peaks[4] < 2.0 * peaks[1]
+    bound = 4e6 + chunk * PIECE_BYTES + samples[4] * KEPT_BYTES
+    assert peaks[4] < bound
+    _, whole = _traced_peak(lambda: table(analyze(jobs[4].bag, params)))
+    assert whole > bound > peaks[4]
 
 
 def test_a_task_reuses_its_table_until_the_bag_or_the_parameter_file_changes(
