@@ -48,12 +48,15 @@ setup(
         'test': ['pytest'],
         # the fleet analysis (railload analyze --out): no rosdep key exists for these
         'fleet': ['dask', 'distributed', 'pyarrow'],
+        # the independent simulator of railload synth / accuracy (or the rosdep key pinocchio)
+        'sim': ['pin'],
     },
     entry_points={
         'console_scripts': [
             'ingest_node = railload_ros.nodes.ingest:main',
             'dynamics_node = railload_ros.nodes.dynamics:main',
             'wheel_load_node = railload_ros.nodes.wheel_load:main',
+            'permit_node = railload_ros.nodes.permit:main',
             'markers_node = railload_ros.nodes.markers:main',
             'bag_replay = railload_ros.nodes.replay:main',
             'railload = railload_ros.cli.main:main',

@@ -1,9 +1,9 @@
 """Launch the railload_ros suite for one machine.
 
-Starts ingest_node, dynamics_node, wheel_load_node and markers_node with one parameter
-file, all in the machine's namespace and with its frame prefix; optionally bag_replay
-(a recorded cycle as the sensor input) and robot_state_publisher (TF of the machine
-from its URDF and ``joint_states``, under the same frame prefix).
+Starts ingest_node, dynamics_node, wheel_load_node, permit_node and markers_node with
+one parameter file, all in the machine's namespace and with its frame prefix; optionally
+bag_replay (a recorded cycle as the sensor input) and robot_state_publisher (TF of the
+machine from its URDF and ``joint_states``, under the same frame prefix).
 
     ros2 launch railload_ros railload.launch.py --show-args
     ros2 launch railload_ros railload.launch.py namespace:=excavator_7 \\
@@ -29,7 +29,7 @@ from launch_ros.parameter_descriptions import ParameterValue
 from launch_ros.substitutions import ExecutableInPackage, FindPackageShare
 
 PACKAGE = 'railload_ros'
-SUITE = ('ingest_node', 'dynamics_node', 'wheel_load_node')
+SUITE = ('ingest_node', 'dynamics_node', 'wheel_load_node', 'permit_node')
 
 
 def generate_launch_description() -> LaunchDescription:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import time
 
 import numpy as np
 import pytest
@@ -50,11 +51,19 @@ class Rig:
             timeout=30.0)
         self.t = 100.0
 
-    def lift_off_listener(self):
-        """A late-joining latched subscriber: the list of lift_off values it gets."""
+    def lift_off_listener(self, every: list | None = None):
+        """A late-joining latched subscriber: the list of the lift_off values it gets, each
+        change once (the node repeats the value with every sample and at the heartbeat
+        rate); ``every`` gets (monotonic time, value) of every message."""
         values = []
-        self.harness.driver.create_subscription(Bool, "lift_off",
-                                                lambda m: values.append(m.data), latched_qos())
+
+        def on_lift_off(msg):
+            if every is not None:
+                every.append((time.monotonic(), msg.data))
+            if not values or values[-1] != msg.data:
+                values.append(msg.data)
+
+        self.harness.driver.create_subscription(Bool, "lift_off", on_lift_off, latched_qos())
         return values
 
     def send(self, force, moment, static=None, *, dt=DT, static_first=False):
@@ -161,7 +170,9 @@ def test_unknown_load_raises_the_alarm_and_the_watchdog_when_input_stops(harness
     # A NaN load (invalid input, filter not primed) is unknown: alarm, NaN wheel loads.
     rig.send((math.nan,) * 3, (math.nan,) * 3)
     assert harness.spin_until(lambda: states[-1:] == [True])
-    assert all(math.isnan(rig.loads[k][-1].wrench.force.z) for k in range(4))
+    # Each wheel topic is its own stream: wait for the sample on every one.
+    assert harness.spin_until(lambda: all(math.isnan(rig.loads[k][-1].wrench.force.z)
+                                          for k in range(4)))
     assert rig.node.alarm_reason.startswith("load unknown")
     for _ in range(math.ceil(params.clear_delay / DT) + 2):
         rig.send(*steady)
@@ -212,3 +223,64 @@ def test_statuses_name_the_namespace(harness):
     assert node.load_publishers[0].topic_name == "/excavator_7/wheel/a/load"
     assert node.lift_off_publisher.topic_name == "/excavator_7/lift_off"
     assert node.diagnostics_publisher.topic_name == "/diagnostics"
+
+
+def test_lift_off_comes_with_every_sample_and_at_the_heartbeat_rate(harness, params):
+    rig = Rig(harness)
+    every: list = []
+    rig.lift_off_listener(every)
+    assert harness.spin_until(lambda: every)
+    steady = load_at(params, 1.0, 0.0, 0.0)
+    before = rig.node.lift_off.count
+    for _ in range(30):
+        rig.send(*steady)
+    rig.wait(30)
+    # One per sample at least (the heartbeat may add some while the test paused).
+    assert rig.node.lift_off.count - before >= 30
+    # Input stops: the value still comes, at least once per heartbeat period.
+    harness.spin_for(0.1)
+    start = len(every)
+    harness.spin_for(1.0)
+    beats = [t for t, _ in every[start:]]
+    period = 1.0 / params.heartbeat_rate
+    assert len(beats) >= 5, beats
+    assert max(np.diff(beats)) <= params.deadline, np.diff(beats)
+    assert period / 2 <= float(np.median(np.diff(beats))) <= 1.5 * period
+
+
+def test_alarm_state_holds_the_numbers_behind_the_alarm(harness, params):
+    from sensor_msgs.msg import JointState
+
+    from railload_ros.core.alarm import Reason
+    from railload_ros.nodes.alarm_state import INDEX, STATE_NAMES
+
+    rig = Rig(harness)
+    states = harness.collect(JointState, "alarm/state")
+    half_l, half_h = params.wheelbase / 2.0, params.gauge / 2.0
+    stamps = [rig.send(*load_at(params, 1.0, 0.0, 0.0))]
+    # Centre of pressure to the front left, inside the diamond: all four wheels down,
+    # Q_k = Q/4 (1 + xi_k xi + eta_k eta) (paper eq. 13-14), wheel B the least loaded.
+    xi, eta = 0.3, 0.4
+    stamps.append(rig.send(*load_at(params, 1.0, xi * half_l, eta * half_h)))
+    assert harness.spin_until(lambda: len(states) >= 2)
+    first, second = states[-2], states[-1]
+    assert list(second.name) == list(STATE_NAMES)
+    assert second.header.stamp == stamps[1] and second.header.frame_id == TRACK_FRAME
+    value = dict(zip(second.name, second.position))
+    quarter = params.total_mass * G / 4.0
+    q = [quarter * (1 + sx * xi + sy * eta) for sx, sy in
+         ((-1, 1), (-1, -1), (1, 1), (1, -1))]
+    assert value["wheel_at_risk"] == 1.0 and value["min_q"] == pytest.approx(q[1], rel=1e-9)
+    span = params.nominal_wheel_load - params.min_wheel_load
+    for k, wheel in enumerate(WHEELS):
+        expected = max(0.0, (params.nominal_wheel_load - q[k]) / span)
+        assert value[f"utilisation_{wheel}"] == pytest.approx(expected, abs=1e-9)
+    assert value["utilisation"] == pytest.approx(max(
+        value[f"utilisation_{w}"] for w in WHEELS))
+    # The centre of pressure (0.3 L/2, 0.4 H/2): nearest edge the left rail.
+    assert value["stability_margin"] == pytest.approx(
+        min(half_l * (1 - xi), half_h * (1 - eta)), rel=1e-9)
+    # Raised at start (clear delay not yet over): recovering, not clear.
+    assert value["reason"] == float(Reason.RECOVERING) and value["lift_off"] == 1.0
+    assert math.isnan(value["time_to_lift_off"])           # the trend window not full
+    assert first.position[INDEX["utilisation"]] == pytest.approx(0.0, abs=1e-9)
