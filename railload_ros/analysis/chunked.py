@@ -71,6 +71,8 @@ _WIDTH = 13
 #: BatchResult fields kept for the whole bag (the phases and the summary rows).
 KEPT = ('stamps', 'valid', 'primed', 'edge', 'digging_force', 'w_residual', 'q', 'margin',
         'tipping', 'lift_off')
+#: Kept too when the core provides it (the summary rows' ``utilisation_max``).
+UTILISATION = 'utilisation'
 
 
 def sliced_result(result: BatchResult, part: slice) -> BatchResult:
@@ -84,6 +86,14 @@ def sliced_result(result: BatchResult, part: slice) -> BatchResult:
                if item.name != 'extra'}
     changes['extra'] = {key: cut(value) for key, value in result.extra.items()}
     return replace(result, **changes)
+
+
+def result_utilisation(result: BatchResult) -> np.ndarray | None:
+    """The core's utilisation per sample (a field or ``extra``), None if it has none."""
+    values = getattr(result, UTILISATION, None)
+    if values is None:
+        values = result.extra.get(UTILISATION)
+    return None if values is None else np.asarray(values, dtype=float)
 
 
 class AlarmCarry:
@@ -264,6 +274,7 @@ def _run(path, params, chain, scratch, count, valid_rows, stretches, sink, causa
     carry = AlarmCarry(chain.wheel_model.limits)
     first = float(_rows(scratch, 0, 1)[0, 0])
     kept: dict[str, list[np.ndarray]] = {name: [] for name in KEPT + ('theta2',)}
+    extra: list[np.ndarray] = []
     for lo in range(0, count, chunk):
         hi = min(lo + chunk, count)
         at_lo, at_hi = np.searchsorted(valid_rows, (lo, hi))
@@ -289,11 +300,15 @@ def _run(path, params, chain, scratch, count, valid_rows, stretches, sink, causa
         for name in KEPT:
             kept[name].append(np.array(getattr(result, name)))   # not views of the piece
         kept['theta2'].append(np.array(result.theta[:, :1]))
+        used = result_utilisation(result)
+        if used is not None:
+            extra.append(np.array(used))
     columns = {name: np.concatenate(parts) for name, parts in kept.items()}
     theta2 = columns.pop('theta2')
     t = columns['stamps'] - first
     nothing = {item.name: None for item in fields(BatchResult) if item.name not in KEPT}
-    result = BatchResult(**{**nothing, **columns, 'extra': {}})
+    used = {UTILISATION: np.concatenate(extra)} if extra else {}
+    result = BatchResult(**{**nothing, **columns, 'extra': used})
     phases = detect_phases(t, theta2, result.edge)
     priming, intervals = result_intervals(result, t, params)
     return StreamedAnalysis(str(path), params, causal, result, t, phases, priming, intervals)

@@ -27,8 +27,8 @@ import math
 import numpy as np
 
 from railload_ros.analysis import Analysis, estimate_payload, Phases
-from railload_ros.analysis.chunked import sliced_result, StreamedAnalysis
-from railload_ros.core.chain import BatchResult
+from railload_ros.analysis.chunked import (
+    result_utilisation, sliced_result, StreamedAnalysis)
 from railload_ros.core.names import WHEELS
 
 #: Columns of the summary table, in order (``utilisation_max`` only when provided).
@@ -59,14 +59,6 @@ def _extreme(values: np.ndarray, largest: bool) -> float:
     return float(finite.max() if largest else finite.min())
 
 
-def utilisation(result: BatchResult) -> np.ndarray | None:
-    """The core's utilisation per sample, if it provides one (module docstring)."""
-    values = getattr(result, 'utilisation', None)
-    if values is None:
-        values = result.extra.get('utilisation')
-    return None if values is None else np.asarray(values, dtype=float)
-
-
 def _row(analysis: Analysis | StreamedAnalysis, begin: int, end: int) -> dict:
     part = slice(begin, end)
     result = sliced_result(analysis.result, part)
@@ -85,7 +77,7 @@ def _row(analysis: Analysis | StreamedAnalysis, begin: int, end: int) -> dict:
     row['alarm_count'] = len(inside)
     row['alarm_time'] = float(sum(overlap))
     row['alarm_longest'] = max((item.duration for item in inside), default=0.0)
-    used = utilisation(result)
+    used = result_utilisation(result)
     if used is not None:
         row['utilisation_max'] = _extreme(np.where(
             known.reshape((-1,) + (1,) * (used.ndim - 1)), used, np.nan), True)
