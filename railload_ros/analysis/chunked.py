@@ -27,8 +27,9 @@ plane is where the edge is lowest over the bag), so the sink gets the ``phase`` 
 at the end, from :attr:`StreamedAnalysis.phases`.
 
 The join holds a batch until every pressure line has a reading stamped
-:data:`ARRIVAL_LAG` beyond it (or the bag ends): it equals the whole-bag join when the
-readings of a line arrive at most that far out of stamp order.
+:data:`ARRIVAL_LAG` beyond it (or the bag ends, or a silent line has held back
+:data:`HELD_BATCHES` batches): it equals the whole-bag join when the readings of a line
+arrive at most that far out of stamp order and the ``strokes`` stamps increase.
 """
 
 from __future__ import annotations
@@ -66,6 +67,8 @@ PIECE_BYTES = 4096
 KEPT_BYTES = 300
 #: How far [s] a pressure reading may arrive out of stamp order and still be joined.
 ARRIVAL_LAG = 1.0
+#: A line that has gone silent holds the join back for at most this many batches.
+HELD_BATCHES = 4
 #: Columns of a scratch row: stamp, 4 strokes, 8 pressures.
 _WIDTH = 13
 #: BatchResult fields kept for the whole bag (the phases and the summary rows).
@@ -206,8 +209,11 @@ def joined_batches(path: str, params: MachineParams, *, namespace: str | None = 
             line_values[line] = np.concatenate([line_values[line], v])
         if len(piece.stroke_stamp):
             held.append((piece.stroke_stamp, piece.strokes))
-        if held and all(len(s) and s.max() >= max(np.max(h[0]) for h in held)
-                        + age + ARRIVAL_LAG for s in line_stamps):
+        if not held:
+            continue
+        newest = max(np.max(stamps) for stamps, _ in held)
+        ready = all(len(s) and s.max() >= newest + age + ARRIVAL_LAG for s in line_stamps)
+        if ready or sum(len(stamps) for stamps, _ in held) >= HELD_BATCHES * batch:
             yield join()
     if held:
         yield join()
