@@ -233,7 +233,8 @@ def analyze_in_chunks(path: str, params: MachineParams, sink: Callable[[np.ndarr
         causal: as for :func:`railload_ros.analysis.analyze`.
         namespace: of the machine's topics.
         chunk: samples per piece.
-        scratch: folder of the scratch file (the system's temporary folder if None).
+        scratch: the scratch file to make and remove (None: one in the system's
+            temporary folder).
 
     Returns:
         :class:`StreamedAnalysis` (the phases, the alarm intervals, the kept columns).
@@ -242,8 +243,8 @@ def analyze_in_chunks(path: str, params: MachineParams, sink: Callable[[np.ndarr
         BagError, AnalysisError, KinematicsError: as ``analyze``.
     """
     chain = Chain(params)
-    folder = Path(scratch) if scratch is not None else Path(tempfile.gettempdir())
-    inputs = folder / f'.{Path(path).name}.{uuid.uuid4().hex}.inputs.tmp'
+    inputs = Path(scratch) if scratch is not None else (
+        Path(tempfile.gettempdir()) / f'railload-{uuid.uuid4().hex}.inputs')
     try:
         valid_parts, stamp_parts = [], []
         count = 0

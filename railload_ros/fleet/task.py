@@ -187,7 +187,8 @@ def write_streamed(job: BagJob, key: str, *, chunk: int = CHUNK) -> StreamedAnal
     """
     target = job.target
     target.parent.mkdir(parents=True, exist_ok=True)
-    first, final = _temporary(target, '.pieces'), _temporary(target)
+    scratch, first, final = (_temporary(target, '.inputs'), _temporary(target, '.pieces'),
+                             _temporary(target))
     writer: list[pq.ParquetWriter] = []
 
     def sink(t: np.ndarray, result: BatchResult) -> None:
@@ -201,7 +202,7 @@ def write_streamed(job: BagJob, key: str, *, chunk: int = CHUNK) -> StreamedAnal
         try:
             analysis = analyze_in_chunks(job.bag, _params(job), sink, causal=job.causal,
                                          namespace=job.namespace, chunk=chunk,
-                                         scratch=target.parent)
+                                         scratch=scratch)
         finally:
             for open_writer in writer:
                 open_writer.close()
