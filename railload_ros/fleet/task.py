@@ -2,8 +2,10 @@
 
 The table holds every sample with the columns of ``railload analyze --csv``
 (:data:`railload_ros.analysis.COLUMNS`, SI units, NaN where unknown; the flags and the
-phase as small integers), from the same :func:`railload_ros.analysis.analyze` call, so
-the two cannot differ.  The file's key-value metadata ``railload`` holds the bag's
+phase as small integers), from :func:`railload_ros.analysis.chunked.analyze_in_chunks`,
+the same chain as :func:`railload_ros.analysis.analyze` run over pieces of the bag, so
+that a worker holds a piece and not the bag (equal to the whole-bag rows:
+test/analysis/test_chunked.py).  The file's key-value metadata ``railload`` holds the bag's
 content key and its summary rows (:func:`railload_ros.fleet.cycles.cycle_rows`): a
 table is the whole result of its bag, and a later run that finds the same key reads
 the rows back instead of analysing again.
