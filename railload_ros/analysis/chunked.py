@@ -28,7 +28,7 @@ at the end, from :attr:`StreamedAnalysis.phases`.
 
 The join holds a batch until every pressure line has a reading stamped
 :data:`ARRIVAL_LAG` beyond it (or the bag ends, or a silent line has held back
-:data:`HELD_BATCHES` batches): it equals the whole-bag join when the readings of a line
+:data:`HELD_SECONDS` of samples): it equals the whole-bag join when the readings of a line
 arrive at most that far out of stamp order and the ``strokes`` stamps increase.
 """
 
@@ -67,8 +67,8 @@ PIECE_BYTES = 4096
 KEPT_BYTES = 300
 #: How far [s] a pressure reading may arrive out of stamp order and still be joined.
 ARRIVAL_LAG = 1.0
-#: A line that has gone silent holds the join back for at most this many batches.
-HELD_BATCHES = 4
+#: A line that has gone silent holds the join back for at most this long [s] of strokes.
+HELD_SECONDS = 10.0
 #: Columns of a scratch row: stamp, 4 strokes, 8 pressures.
 _WIDTH = 13
 #: BatchResult fields kept for the whole bag (the phases and the summary rows).
@@ -188,10 +188,13 @@ def joined_batches(path: str, params: MachineParams, *, namespace: str | None = 
     line_stamps: list[np.ndarray] = []
     line_values: list[np.ndarray] = []
 
-    def join() -> SensorArrays:
-        stamps = np.concatenate([stamp for stamp, _ in held])
-        strokes = np.concatenate([rows for _, rows in held])
-        held.clear()
+    def join(count: int | None) -> SensorArrays:
+        """Join the first ``count`` held samples (all if None); hold the rest."""
+        all_stamps = np.concatenate([stamp for stamp, _ in held])
+        all_strokes = np.concatenate([rows for _, rows in held])
+        count = len(all_stamps) if count is None else count
+        stamps, strokes = all_stamps[:count], all_strokes[:count]
+        held[:] = [(all_stamps[count:], all_strokes[count:])] if count < len(all_stamps) else []
         pressures = np.column_stack([join_nearest(stamps, s, v, age)
                                      for s, v in zip(line_stamps, line_values)])
         oldest = np.max(stamps) - age - ARRIVAL_LAG
@@ -209,14 +212,19 @@ def joined_batches(path: str, params: MachineParams, *, namespace: str | None = 
             line_values[line] = np.concatenate([line_values[line], v])
         if len(piece.stroke_stamp):
             held.append((piece.stroke_stamp, piece.strokes))
-        if not held:
+        if not held or not all(len(s) for s in line_stamps):
             continue
-        newest = max(np.max(stamps) for stamps, _ in held)
-        ready = all(len(s) and s.max() >= newest + age + ARRIVAL_LAG for s in line_stamps)
-        if ready or sum(len(stamps) for stamps, _ in held) >= HELD_BATCHES * batch:
-            yield join()
+        # Samples every line has readings well beyond: a prefix (in bag order).
+        # A line gone silent holds back no more than HELD_SECONDS of samples.
+        stamps = np.concatenate([stamp for stamp, _ in held])
+        horizon = max(min(float(s.max()) for s in line_stamps) - age - ARRIVAL_LAG,
+                      float(stamps.max()) - HELD_SECONDS)
+        beyond = np.flatnonzero(stamps > horizon)
+        ready = int(beyond[0]) if beyond.size else len(stamps)
+        if ready:
+            yield join(ready)
     if held:
-        yield join()
+        yield join(None)
 
 
 def analyze_in_chunks(path: str, params: MachineParams, sink: Callable[[np.ndarray,

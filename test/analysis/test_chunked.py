@@ -125,7 +125,7 @@ def test_the_alarm_carried_over_pieces_is_the_live_alarm_state():
 
 def test_the_batched_join_is_the_whole_bag_join(faulty_bag, params):
     whole = arrays_from_recording(read_sensor_recording(faulty_bag), params)
-    for batch in (1, 333, 100_000):
+    for batch in (1, 333, 1520, 100_000):
         pieces = list(joined_batches(str(faulty_bag), params, batch=batch))
         for got, expected in zip(zip(*pieces), whole):
             np.testing.assert_array_equal(np.concatenate(got), expected)
