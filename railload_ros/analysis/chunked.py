@@ -21,7 +21,8 @@ piece of the chain's output and a few columns of the whole bag.  Three passes:
 Kept for the whole bag (:data:`KEPT_BYTES` a sample; the rest is bounded by ``chunk`` x
 :data:`PIECE_BYTES`):
 the valid samples' indices and the columns the task's phases and the summary rows look
-at as a whole (t, theta2, the cutting edge, W, Q, margin, W residual, the flags).  The
+at as a whole (t, the joint states and rates, the cutting edge, W and the sample's
+payload mass, Q, margin, W residual, the flags).  The
 phases (:func:`railload_ros.analysis.detect_phases`) need the whole bag (the digging
 plane is where the edge is lowest over the bag), so the sink gets the ``phase`` column
 at the end, from :attr:`StreamedAnalysis.phases`.
@@ -63,8 +64,8 @@ CHUNK = 16_384
 PIECE_BYTES = 4096
 #: Bound of the memory [bytes] kept per sample of the whole bag (:data:`KEPT`, the
 #: valid samples' indices and stamps, the phases' and summary rows' temporaries):
-#: about 200 B measured.
-KEPT_BYTES = 300
+#: about 300 B measured.
+KEPT_BYTES = 500
 #: How far [s] a pressure reading may arrive out of stamp order and still be joined.
 ARRIVAL_LAG = 1.0
 #: A line that has gone silent holds the join back for at most this long [s] of strokes.
@@ -72,8 +73,8 @@ HELD_SECONDS = 10.0
 #: Columns of a scratch row: stamp, 4 strokes, 8 pressures.
 _WIDTH = 13
 #: BatchResult fields kept for the whole bag (the phases and the summary rows).
-KEPT = ('stamps', 'valid', 'primed', 'edge', 'digging_force', 'w_residual', 'q', 'margin',
-        'tipping', 'lift_off')
+KEPT = ('stamps', 'valid', 'primed', 'theta', 'rate', 'accel', 'edge', 'digging_force',
+        'payload_sample', 'w_residual', 'q', 'margin', 'tipping', 'lift_off')
 #: Kept too when the core provides it (the summary rows' ``utilisation_max``).
 UTILISATION = 'utilisation'
 
@@ -160,7 +161,7 @@ def measure_stretches(stamps: np.ndarray, params: MachineParams, causal: bool) -
 @dataclass
 class StreamedAnalysis:
     """What :func:`analyze_in_chunks` keeps of a bag (duck-types ``Analysis`` for the
-    summary rows: ``result`` holds only the :data:`KEPT` fields and theta2)."""
+    summary rows: ``result`` holds only the :data:`KEPT` fields)."""
 
     path: str
     params: MachineParams
@@ -288,7 +289,7 @@ def _run(path, params, chain, scratch, count, valid_rows, stretches, sink, causa
     """Pass 3 of the module docstring over the ``scratch`` file of ``count`` rows."""
     carry = AlarmCarry(chain.wheel_model.limits)
     first = float(_rows(scratch, 0, 1)[0, 0])
-    kept: dict[str, list[np.ndarray]] = {name: [] for name in KEPT + ('theta2',)}
+    kept: dict[str, list[np.ndarray]] = {name: [] for name in KEPT}
     extra: list[np.ndarray] = []
     for lo in range(0, count, chunk):
         hi = min(lo + chunk, count)
@@ -314,16 +315,14 @@ def _run(path, params, chain, scratch, count, valid_rows, stretches, sink, causa
         sink(t, result)
         for name in KEPT:
             kept[name].append(np.array(getattr(result, name)))   # not views of the piece
-        kept['theta2'].append(np.array(result.theta[:, :1]))
         used = result_utilisation(result)
         if used is not None:
             extra.append(np.array(used))
     columns = {name: np.concatenate(parts) for name, parts in kept.items()}
-    theta2 = columns.pop('theta2')
     t = columns['stamps'] - first
     nothing = {item.name: None for item in fields(BatchResult) if item.name not in KEPT}
     used = {UTILISATION: np.concatenate(extra)} if extra else {}
     result = BatchResult(**{**nothing, **columns, 'extra': used})
-    phases = detect_phases(t, theta2, result.edge)
+    phases = detect_phases(t, result.theta, result.edge)
     priming, intervals = result_intervals(result, t, params)
     return StreamedAnalysis(str(path), params, causal, result, t, phases, priming, intervals)

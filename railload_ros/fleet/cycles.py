@@ -83,8 +83,9 @@ def _row(analysis: Analysis | StreamedAnalysis, begin: int, end: int) -> dict:
             known.reshape((-1,) + (1,) * (used.ndim - 1)), used, np.nan), True)
     phases = Phases(analysis.phases.labels[part], [], analysis.phases.dig_angle,
                     analysis.phases.unload_angle)
-    row['payload'], row['payload_spread'], _ = estimate_payload(
+    estimate = estimate_payload(
         result, t, phases, analysis.params)
+    row['payload'], row['payload_spread'] = estimate.payload, estimate.spread
     residual = np.where(known, result.w_residual, np.nan)
     row['w_residual_max'] = _extreme(residual, True)
     row['w_residual_median'] = (float(np.nanmedian(residual)) if np.isfinite(residual).any()
