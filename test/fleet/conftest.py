@@ -30,7 +30,7 @@ LIFETIME = 300
 def archive(tmp_path_factory) -> Path:
     """The 12-bag archive (manifest.csv lists scenario and seed per bag)."""
     folder = tmp_path_factory.mktemp('fleet') / 'archive'
-    write_archive(folder, 3, 4, seed=5)
+    write_archive(folder, 3, 4, seed=5, scenarios=('paper', 'safe'))
     return folder
 
 
