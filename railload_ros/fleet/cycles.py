@@ -22,13 +22,13 @@ load known (valid input, rates primed):
 
 from __future__ import annotations
 
-from dataclasses import fields, replace
 import math
 
 import numpy as np
 
 from railload_ros.analysis import Analysis, estimate_payload, Phases
-from railload_ros.core.chain import BatchResult
+from railload_ros.analysis.chunked import (
+    result_utilisation, sliced_result, StreamedAnalysis)
 from railload_ros.core.names import WHEELS
 
 #: Columns of the summary table, in order (``utilisation_max`` only when provided).
@@ -40,7 +40,7 @@ SUMMARY_COLUMNS: tuple[str, ...] = (
 )
 
 
-def cycle_bounds(analysis: Analysis) -> list[tuple[int, int]]:
+def cycle_bounds(analysis: Analysis | StreamedAnalysis) -> list[tuple[int, int]]:
     """Sample ranges [begin, end) of the work cycles (module docstring)."""
     count = len(analysis.t)
     starts = [interval.start for previous, interval in
@@ -52,18 +52,6 @@ def cycle_bounds(analysis: Analysis) -> list[tuple[int, int]]:
     return list(zip(edges[:-1], edges[1:]))
 
 
-def _sliced(result: BatchResult, part: slice) -> BatchResult:
-    count = len(result.stamps)
-
-    def cut(value):
-        return value[part] if isinstance(value, np.ndarray) and len(value) == count else value
-
-    changes = {item.name: cut(getattr(result, item.name)) for item in fields(result)
-               if item.name != 'extra'}
-    changes['extra'] = {key: cut(value) for key, value in result.extra.items()}
-    return replace(result, **changes)
-
-
 def _extreme(values: np.ndarray, largest: bool) -> float:
     finite = values[np.isfinite(values)]
     if not finite.size:
@@ -71,17 +59,9 @@ def _extreme(values: np.ndarray, largest: bool) -> float:
     return float(finite.max() if largest else finite.min())
 
 
-def utilisation(result: BatchResult) -> np.ndarray | None:
-    """The core's utilisation per sample, if it provides one (module docstring)."""
-    values = getattr(result, 'utilisation', None)
-    if values is None:
-        values = result.extra.get('utilisation')
-    return None if values is None else np.asarray(values, dtype=float)
-
-
-def _row(analysis: Analysis, begin: int, end: int) -> dict:
+def _row(analysis: Analysis | StreamedAnalysis, begin: int, end: int) -> dict:
     part = slice(begin, end)
-    result = _sliced(analysis.result, part)
+    result = sliced_result(analysis.result, part)
     t = analysis.t[part]
     known = result.valid & result.primed & np.isfinite(result.q).all(axis=1)
     row: dict = {'start': float(t[0]), 'end': float(t[-1]), 'samples': end - begin}
@@ -97,14 +77,15 @@ def _row(analysis: Analysis, begin: int, end: int) -> dict:
     row['alarm_count'] = len(inside)
     row['alarm_time'] = float(sum(overlap))
     row['alarm_longest'] = max((item.duration for item in inside), default=0.0)
-    used = utilisation(result)
+    used = result_utilisation(result)
     if used is not None:
         row['utilisation_max'] = _extreme(np.where(
             known.reshape((-1,) + (1,) * (used.ndim - 1)), used, np.nan), True)
     phases = Phases(analysis.phases.labels[part], [], analysis.phases.dig_angle,
                     analysis.phases.unload_angle)
-    row['payload'], row['payload_spread'], _ = estimate_payload(
+    estimate = estimate_payload(
         result, t, phases, analysis.params)
+    row['payload'], row['payload_spread'] = estimate.payload, estimate.spread
     residual = np.where(known, result.w_residual, np.nan)
     row['w_residual_max'] = _extreme(residual, True)
     row['w_residual_median'] = (float(np.nanmedian(residual)) if np.isfinite(residual).any()
@@ -112,7 +93,7 @@ def _row(analysis: Analysis, begin: int, end: int) -> dict:
     return row
 
 
-def cycle_rows(analysis: Analysis, bag: str) -> list[dict]:
+def cycle_rows(analysis: Analysis | StreamedAnalysis, bag: str) -> list[dict]:
     """The bag's row (``cycle`` None) followed by one row per work cycle (0, 1, ...)."""
     head = {'bag': bag, 'status': 'analysed', 'error': None}
     rows = [{**head, 'cycle': None, **_row(analysis, 0, len(analysis.t))}]
