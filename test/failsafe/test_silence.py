@@ -108,7 +108,7 @@ def test_case6_silent_strokes_a_watchdog_raises_the_alarm(suite):
                                  timeout=1.5)
     assert dynamics.message.startswith("no joint_states for")
     # As diagnostic_updater names the device: every status by the machine's id.
-    assert {s.hardware_id for s in (alarm, ingest, dynamics)} == {params.machine_id}
+    assert {s.hardware_id for s in (alarm, ingest, dynamics)} == {suite.params.machine_id}
     assert suite.harness.spin_until(lambda: any(
         "LIFT-OFF ALARM raised: load unknown: no input for" in text
         for text in suite.log_lines("wheel_load_node")))

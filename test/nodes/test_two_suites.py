@@ -43,6 +43,11 @@ OUTPUTS = ("load/total", *(f"wheel/{w}/load" for w in WHEELS))
 LEAST_SHARE = 0.5
 
 
+def machine_id(machine: str) -> str:
+    """The ``machine_id`` each suite is given (its diagnostics' hardware_id)."""
+    return f"excavator_{machine}"
+
+
 def expected_stamps(bag: Path) -> np.ndarray:
     recording = read_sensor_recording(bag)
     stamps = recording.stroke_stamp
@@ -61,7 +66,7 @@ def test_two_suites_do_not_mix(processes, harness, params_file_with):
             received[machine][topic] = harness.collect(WrenchStamped, f"{namespace}/{topic}")
         markers[machine] = harness.collect(MarkerArray, f"{namespace}/markers")
         ros = ["--ros-args", "--params-file", str(params_file), "-r", f"__ns:={namespace}",
-               "-p", f"frame_prefix:={prefix}"]
+               "-p", f"frame_prefix:={prefix}", "-p", f"machine_id:={machine_id(machine)}"]
         for name in ("ingest_node", "dynamics_node", "wheel_load_node", "markers_node"):
             processes.start(name, *ros, label=f"{machine}_{name}")
     players = []
@@ -103,8 +108,11 @@ def test_two_suites_do_not_mix(processes, harness, params_file_with):
         assert {s.name.split(": ", 1)[1] for s in mine} >= {
             "ingest_node", "dynamics_node", "wheel_load_node", "bag_replay",
             *(f"wheel {w.upper()}" for w in WHEELS)}
-        # the hardware id names the machine (its namespace), not the other one
-        assert all(namespace.strip("/") in s.hardware_id for s in mine), machine
+        # the hardware id names the machine (its machine_id; bag_replay, which is no part
+        # of the machine, its own node name), not the other one
+        assert all(s.hardware_id == (namespace + "/bag_replay" if s.name.endswith(
+            ": bag_replay") else machine_id(machine)) for s in mine), \
+            (machine, sorted({s.hardware_id for s in mine}))
     ours = [s for s in statuses if s.name.startswith("railload")]
     assert all(any(s.name.startswith(f"railload {ns}: ") for ns, _, _ in MACHINES.values())
                for s in ours), "a status without its machine's namespace"
