@@ -101,8 +101,7 @@ def test_no_forecast_for_a_rising_or_unknown_load_and_a_restart_after_a_gap(para
 def _bag_run(params, name: str):
     """(analysis, per-sample forecasts) of a bundled bag through the live causal chain."""
     path = BAGS / name
-    if not (path / "metadata.yaml").is_file():
-        pytest.skip(f"{path} is missing (railload synth makes it)")
+    assert (path / "metadata.yaml").is_file(), f"{path} is missing (railload synth makes it)"
     analysis = analyze(path, params, causal=True)
     result = analysis.result
     known = result.valid & result.primed & np.isfinite(result.q).all(axis=1)
