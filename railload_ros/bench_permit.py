@@ -65,7 +65,7 @@ class Watched:
     permit: list = field(default_factory=list)          # (t, value)
     lift_off: list = field(default_factory=list)        # (t, value)
     deadline: list = field(default_factory=list)        # (t, total_count)
-    liveliness: list = field(default_factory=list)      # (t, alive_count)
+    liveliness: list = field(default_factory=list)      # (t, alive_count, alive change)
     state: list = field(default_factory=list)           # (t, stamp [s], lift_off)
     truth: list = field(default_factory=list)           # (t, stamp [s], force, torque)
 
@@ -124,7 +124,8 @@ class KillRig:
                                       lambda m: seen.permit.append((now(), m.data)), qos)
         events = SubscriptionEventCallbacks(
             deadline=lambda s: seen.deadline.append((now(), s.total_count)),
-            liveliness=lambda s: seen.liveliness.append((now(), s.alive_count)))
+            liveliness=lambda s: seen.liveliness.append(
+                (now(), s.alive_count, s.alive_count_change)))
         self.node.create_subscription(Bool, topic("lift_off"),
                                       lambda m: seen.lift_off.append((now(), m.data)), qos,
                                       event_callbacks=events)
@@ -205,11 +206,11 @@ class KillRig:
         watch_events = name == "wheel_load_node"
         if watch_events:
             self.spin_until(lambda: len(seen.deadline) > marks[1] and any(
-                alive == 0 for _, alive in seen.liveliness[marks[2]:]), wait)
+                map(_lost, seen.liveliness[marks[2]:])), wait)
         permit_drop = (next(t for t, v in seen.permit[marks[0]:] if not v) - at
                        if dropped else math.nan)
         deadline = next((t - at for t, _ in seen.deadline[marks[1]:]), math.nan)
-        lost = next((t - at for t, alive in seen.liveliness[marks[2]:] if alive == 0),
+        lost = next((event[0] - at for event in seen.liveliness[marks[2]:] if _lost(event)),
                     math.nan)
         return FaultResult(name, kind.name, permit_drop,
                            deadline if watch_events else math.nan,
@@ -223,6 +224,16 @@ class KillRig:
         else:
             process.wait(timeout=10.0)
             self._start(name)
+
+
+def _lost(event: tuple) -> bool:
+    """Whether a liveliness event says a publisher lost its liveliness.
+
+    The change, not only the count: the count also holds the publishers of earlier
+    processes that Fast DDS has not yet dropped from the match.
+    """
+    _, alive, change = event
+    return alive == 0 or change < 0
 
 
 def _signal(process, kind: signal.Signals) -> None:

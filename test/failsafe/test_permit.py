@@ -39,8 +39,10 @@ pytestmark = [pytest.mark.ros, pytest.mark.slow]
 
 #: The requirement: the permit drops within this of a fault [s].
 REQUIRED = 0.5
+#: wheel_load_node is stopped before it is killed, so that the stop is watched on the
+#: publisher that the watcher matched first, not next to a killed one still matched.
 FAULTS = [("ingest_node", signal.SIGKILL), ("dynamics_node", signal.SIGKILL),
-          ("wheel_load_node", signal.SIGKILL), ("wheel_load_node", signal.SIGSTOP)]
+          ("wheel_load_node", signal.SIGSTOP), ("wheel_load_node", signal.SIGKILL)]
 
 
 @pytest.fixture(scope="module")
@@ -74,7 +76,7 @@ def test_the_permit_drops_within_half_a_second_of_every_fault(run, params):
 
 
 def test_a_plain_subscriber_gets_the_deadline_and_liveliness_events(run):
-    results, _ = run
+    results, seen = run
     checked = 0
     for result in results:
         if result.node != "wheel_load_node":
@@ -83,7 +85,7 @@ def test_a_plain_subscriber_gets_the_deadline_and_liveliness_events(run):
               f"{result.deadline_missed * 1e3:.0f} ms, liveliness lost after "
               f"{result.liveliness_lost * 1e3:.0f} ms")
         assert result.deadline_missed <= REQUIRED, result
-        assert result.liveliness_lost <= REQUIRED, result
+        assert result.liveliness_lost <= REQUIRED, (result, seen.liveliness)
         checked += 1
     assert checked == 2
 
