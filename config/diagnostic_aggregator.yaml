@@ -4,7 +4,7 @@
 #       $(ros2 pkg prefix railload_ros)/share/railload_ros/config/diagnostic_aggregator.yaml
 #
 # The suite names its statuses "railload: <what>" in the root namespace and
-# "railload /<namespace>: <what>" under one (nodes.common.status_prefix), <what> being
+# "railload /<namespace>: <what>" under one (nodes.diagnostics.status_prefix), <what> being
 # "wheel A" ... "wheel D" (wheel_load_node) or the node's name.  The analyzers below group
 # them for every machine at once: Railload/Wheels and Railload/Nodes.  The expected names
 # are those of one machine in the root namespace: a node that is not running then shows

@@ -86,7 +86,7 @@ class KillRig:
         import rclpy
         from rclpy.context import Context
 
-        from railload_ros.nodes.common import make_executor
+        from railload_ros.nodes.runtime import make_executor
 
         self.params = params
         self.namespace = namespace
@@ -112,8 +112,9 @@ class KillRig:
         from std_msgs.msg import Bool
 
         from railload_ros.nodes.alarm_state import INDEX, STATE_TOPIC
-        from railload_ros.nodes.common import output_qos, stamp_seconds
         from railload_ros.nodes.heartbeat import heartbeat_qos
+        from railload_ros.nodes.messages import stamp_seconds
+        from railload_ros.nodes.qos import output_qos
 
         seen, now, qos = self.seen, time.monotonic, heartbeat_qos(self.params)
 

@@ -21,7 +21,7 @@
     machine used meanwhile.
 ``baseline_relay_max_lossless_rate`` [Hz]
     The same search for three bare rclpy relays (``bench_relay relay 1|2|3``) with the
-    same executor (EventsExecutor through ``nodes.common.run_node``), the same QoS and
+    same executor (EventsExecutor through ``nodes.runtime.run_node``), the same QoS and
     the same nine input messages per sample: what rclpy and the DDS carry on this
     machine with no computation, the limit the pipeline is held against.  The two
     searches take turns, one trial each, so that both meet the same load of the

@@ -4,7 +4,7 @@ Started as ``python -m railload_ros.bench_relay <role> ... [--ros-args ...]``:
 
 ``relay 1|2|3``
     The baseline: a bare chain of three rclpy relays with the suite's executor (the
-    EventsExecutor through :func:`railload_ros.nodes.common.run_node`) and QoS.  Relay 1
+    EventsExecutor through :func:`railload_ros.nodes.runtime.run_node`) and QoS.  Relay 1
     subscribes ``strokes`` and the eight ``pressure/<line>`` (sensor-data QoS, as
     ingest_node does; a pressure only updates a slot) and republishes each strokes
     message on ``relay/stage_1``; relay 2 relays that to ``relay/stage_2``, relay 3 to
@@ -38,8 +38,9 @@ from typing import Any
 from rclpy.node import Node
 
 from railload_ros.core.names import PRESSURE_LINES, pressure_topic
-from railload_ros.nodes.common import output_qos, run_node, sensor_qos
+from railload_ros.nodes.qos import output_qos, sensor_qos
 from railload_ros.nodes.replay import BagReplayNode, message_class
+from railload_ros.nodes.runtime import run_node
 
 #: The topics of the baseline chain: relay k publishes RELAY_TOPICS[k - 1].
 RELAY_TOPICS = ("relay/stage_1", "relay/stage_2", "relay/out")

@@ -28,7 +28,7 @@ def group() -> dict:
 
 
 def status_names(namespace: str) -> dict[str, list[str]]:
-    """The names the suite gives its statuses (nodes.common.status_prefix)."""
+    """The names the suite gives its statuses (nodes.diagnostics.status_prefix)."""
     prefix = "railload" if namespace in ("", "/") else f"railload {namespace}"
     return {"wheels": [f"{prefix}: wheel {w.upper()}" for w in WHEELS],
             "nodes": [f"{prefix}: {node}" for node in NODES]}
@@ -59,7 +59,7 @@ def test_the_names_follow_the_nodes_rule():
     from types import SimpleNamespace
 
     pytest.importorskip("rclpy")
-    from railload_ros.nodes.common import status_prefix
+    from railload_ros.nodes.diagnostics import status_prefix
 
     for namespace in ("/", "/excavator_7"):
         node = SimpleNamespace(get_namespace=lambda namespace=namespace: namespace)

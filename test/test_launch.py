@@ -197,7 +197,7 @@ def test_every_node_gets_the_frame_prefix_and_use_sim_time(tree):
 def test_the_fastdds_profile_can_be_turned_off_from_the_launch(tree):
     (call,) = _calls(tree, "SetEnvironmentVariable")
     assert _value(call.args[0], tree) == "RAILLOAD_FASTDDS_PROFILE"
-    from railload_ros.nodes.common import PROFILE_SWITCH
+    from railload_ros.nodes.runtime import PROFILE_SWITCH
     assert PROFILE_SWITCH == "RAILLOAD_FASTDDS_PROFILE"
     assert _names_launch_configuration(call.args[1], "fastdds_profile", tree)
 

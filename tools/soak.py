@@ -166,7 +166,7 @@ class Watcher:
         from diagnostic_msgs.msg import DiagnosticArray
         from geometry_msgs.msg import WrenchStamped
 
-        from railload_ros.nodes.common import output_qos
+        from railload_ros.nodes.qos import output_qos
 
         self.rclpy = rclpy
         self.prefix = f"railload {namespace}: "

@@ -355,9 +355,10 @@ class Suite:
                  stop: threading.Event | None = None):
         from rclpy.parameter import Parameter
 
-        from railload_ros.nodes.common import machine_parameter_overrides, make_executor
         from railload_ros.nodes.dynamics import DynamicsNode
         from railload_ros.nodes.ingest import IngestNode
+        from railload_ros.nodes.parameters import machine_parameter_overrides
+        from railload_ros.nodes.runtime import make_executor
         from railload_ros.nodes.wheel_load import WheelLoadNode
 
         self.context = context
@@ -596,7 +597,7 @@ def run(args: argparse.Namespace) -> int:
 
     from railload_ros.bagio.errors import BagError
     from railload_ros.core.params import ParameterError
-    from railload_ros.nodes.common import NodeStartupError
+    from railload_ros.nodes.runtime import NodeStartupError
 
     view = not args.no_view
     context = Context()

@@ -30,7 +30,7 @@ from railload_ros.core.alarm import Reason
 from railload_ros.core.names import TRACK_FRAME, WHEELS
 from railload_ros.core.params import MachineParams
 from railload_ros.core.risk import Forecast, utilisation, wheel_at_risk
-from railload_ros.nodes.common import output_qos
+from railload_ros.nodes.qos import output_qos
 from railload_ros.nodes.wire import JointStatePacker
 
 STATE_TOPIC = "alarm/state"

@@ -41,21 +41,19 @@ from railload_ros.core.params import MachineParams
 from railload_ros.core.payload import PayloadFilter
 from railload_ros.core.rates import CausalDerivatives
 from railload_ros.core.xp import SCALAR
-from railload_ros.nodes.common import (
+from railload_ros.nodes.diagnostics import (
     DIAGNOSTICS_TOPIC,
-    NAN3,
-    NAN4,
     OK,
     STALE,
     WARN,
-    MachineParameters,
     RateMeter,
-    all_finite,
     diagnostic_status,
-    output_qos,
-    run_node,
     status_prefix,
 )
+from railload_ros.nodes.messages import NAN3, NAN4, all_finite
+from railload_ros.nodes.parameters import MachineParameters
+from railload_ros.nodes.qos import output_qos
+from railload_ros.nodes.runtime import run_node
 from railload_ros.nodes.wire import WrenchPacker, joint_state_from_cdr
 
 #: Fewest seconds between two diagnostics published at once on a change of state.

@@ -63,23 +63,20 @@ from railload_ros.core.names import JOINT_NAMES, PRESSURE_LINES, STROKE_NAMES, p
 from railload_ros.core.params import MachineParams
 from railload_ros.core.rates import CausalDerivatives
 from railload_ros.core.xp import SCALAR
-from railload_ros.nodes.common import (
+from railload_ros.nodes.diagnostics import (
     DIAGNOSTICS_TOPIC,
     ERROR,
-    NAN4,
     OK,
     STALE,
-    MachineParameters,
     RateMeter,
     Throttle,
-    all_finite,
     diagnostic_status,
-    output_qos,
-    run_node,
-    sensor_qos,
-    stamp_seconds,
     status_prefix,
 )
+from railload_ros.nodes.messages import NAN4, all_finite, stamp_seconds
+from railload_ros.nodes.parameters import MachineParameters
+from railload_ros.nodes.qos import output_qos, sensor_qos
+from railload_ros.nodes.runtime import run_node
 from railload_ros.nodes.wire import (
     JointStatePacker,
     fluid_pressure_from_cdr,
@@ -246,7 +243,7 @@ class IngestNode(Node):
 
     Constructible in-process (e.g. by the monitor) with a shared ``context``, a
     ``namespace`` and explicit ``parameter_overrides`` (see
-    :func:`~railload_ros.nodes.common.machine_parameter_overrides`).
+    :func:`~railload_ros.nodes.parameters.machine_parameter_overrides`).
     """
 
     def __init__(self, node_name: str = "ingest_node", **kwargs):

@@ -28,13 +28,11 @@ from visualization_msgs.msg import Marker, MarkerArray
 from railload_ros.core.markers import Shape, scene
 from railload_ros.core.names import TRACK_FRAME
 from railload_ros.core.params import MachineParams
-from railload_ros.nodes.common import (
-    NAN3,
-    MachineParameters,
-    RateMeter,
-    output_qos,
-    run_node,
-)
+from railload_ros.nodes.diagnostics import RateMeter
+from railload_ros.nodes.messages import NAN3
+from railload_ros.nodes.parameters import MachineParameters
+from railload_ros.nodes.qos import output_qos
+from railload_ros.nodes.runtime import run_node
 from railload_ros.nodes.wire import wrench_from_cdr
 
 #: visualization_msgs/Marker type of each core.markers kind.

@@ -32,20 +32,19 @@ from std_msgs.msg import Bool
 from railload_ros.core.params import MachineParams
 from railload_ros.core.permit import SOURCE_NODE, Permit
 from railload_ros.nodes.alarm_state import STATE_TOPIC
-from railload_ros.nodes.common import (
+from railload_ros.nodes.diagnostics import (
     DIAGNOSTICS_TOPIC,
-    LATCHED_READER_PROFILE,
     OK,
     STALE,
     WARN,
-    MachineParameters,
     diagnostic_status,
-    output_qos,
-    run_node,
-    stamp_seconds,
     status_prefix,
 )
 from railload_ros.nodes.heartbeat import HeartbeatPublisher, heartbeat_qos
+from railload_ros.nodes.messages import stamp_seconds
+from railload_ros.nodes.parameters import MachineParameters
+from railload_ros.nodes.qos import output_qos
+from railload_ros.nodes.runtime import LATCHED_READER_PROFILE, run_node
 
 
 def qualified_name(namespace: str, name: str) -> str:
@@ -165,7 +164,7 @@ def main(args: list[str] | None = None) -> int:
     """Entry point of ``ros2 run railload_ros permit_node``."""
     # rmw_fastrtps' defaults, not the suite's XML profile: under it a reader of a
     # transient-local topic (lift_off) at times never got a restarted writer's samples
-    # (nodes.common.LATCHED_READER_PROFILE).
+    # (nodes.runtime.LATCHED_READER_PROFILE).
     return run_node(PermitNode, args, fastdds_profile=LATCHED_READER_PROFILE)
 
 

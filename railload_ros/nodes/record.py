@@ -36,14 +36,9 @@ from railload_ros.bagio.errors import BagError
 from railload_ros.bagio.messages import BOOL, FLUID_PRESSURE, JOINT_STATE, WRENCH_STAMPED
 from railload_ros.bagio.writer import BagWriter
 from railload_ros.core.names import PRESSURE_LINES, WHEELS, pressure_topic
-from railload_ros.nodes.common import (
-    DIAGNOSTICS_TOPIC,
-    EXIT_STARTUP,
-    NodeStartupError,
-    make_executor,
-    spin,
-)
+from railload_ros.nodes.diagnostics import DIAGNOSTICS_TOPIC
 from railload_ros.nodes.replay import message_class
+from railload_ros.nodes.runtime import EXIT_STARTUP, NodeStartupError, make_executor, spin
 
 DIAGNOSTIC_ARRAY = "diagnostic_msgs/msg/DiagnosticArray"
 LOG = "rcl_interfaces/msg/Log"
@@ -203,7 +198,7 @@ class RecorderNode(Node):
         profile, lift_off's state had not come 2 s after its publisher appeared in 14
         of 160 starts (once not in 20 s; the recording then began with the first
         change, not the True at start).  ``railload record`` therefore runs with
-        rmw_fastrtps' defaults (common.LATCHED_READER_PROFILE; 0 of 119 starts).
+        rmw_fastrtps' defaults (runtime.LATCHED_READER_PROFILE; 0 of 119 starts).
         Should it still happen, live samples flow to such a reader, and a new reader
         had the history within 1 s each time (13 of the 14 timed): after
         :data:`LATCHED_WAIT` s with a publisher and no state, the subscription is made
@@ -304,9 +299,9 @@ class RecorderNode(Node):
 def run_recorder(factory: Callable[[], RecorderNode]) -> int:
     """Record until SIGINT, SIGTERM or the end of ``--duration``; the exit code.
 
-    Unlike ``common.run_node``, a signal does not shut ROS down at once: it ends the
+    Unlike ``runtime.run_node``, a signal does not shut ROS down at once: it ends the
     recording, the recorder takes what is still queued (:meth:`RecorderNode.drain`),
-    then closes the bag.  rmw_fastrtps' default profile (common.LATCHED_READER_PROFILE).
+    then closes the bag.  rmw_fastrtps' default profile (runtime.LATCHED_READER_PROFILE).
     """
     stop = threading.Event()
     rclpy.init(args=[], signal_handler_options=SignalHandlerOptions.NO)

@@ -61,17 +61,15 @@ from railload_ros.bagio.reader import (
     topic_qos,
 )
 from railload_ros.core.names import PRESSURE_LINES, pressure_topic
-from railload_ros.nodes.common import (
+from railload_ros.nodes.diagnostics import (
     DIAGNOSTICS_TOPIC,
-    EXIT_STARTUP,
     OK,
     WARN,
-    NodeStartupError,
     diagnostic_status,
-    output_qos,
-    run_node,
     status_prefix,
 )
+from railload_ros.nodes.qos import output_qos
+from railload_ros.nodes.runtime import EXIT_STARTUP, NodeStartupError, run_node
 
 #: After the last message, keep the publishers this long so reliable readers get it all.
 LINGER = 0.5

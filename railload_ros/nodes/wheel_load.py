@@ -46,19 +46,12 @@ from railload_ros.core.risk import UNKNOWN as FORECAST_UNKNOWN
 from railload_ros.core.risk import Forecast, LiftOffForecast
 from railload_ros.core.xp import SCALAR
 from railload_ros.nodes.alarm_state import AlarmStatePublisher, state_values
-from railload_ros.nodes.common import (
-    DIAGNOSTICS_TOPIC,
-    NAN3,
-    NAN4,
-    OUTPUT_DEPTH,
-    MachineParameters,
-    RateMeter,
-    all_finite,
-    output_qos,
-    run_node,
-    stamp_seconds,
-)
+from railload_ros.nodes.diagnostics import DIAGNOSTICS_TOPIC, RateMeter
 from railload_ros.nodes.heartbeat import HeartbeatPublisher
+from railload_ros.nodes.messages import NAN3, NAN4, all_finite, stamp_seconds
+from railload_ros.nodes.parameters import MachineParameters
+from railload_ros.nodes.qos import OUTPUT_DEPTH, output_qos
+from railload_ros.nodes.runtime import run_node
 from railload_ros.nodes.wheel_load_status import wheel_load_diagnostics
 from railload_ros.nodes.wire import WrenchPacker, wrench_from_cdr
 

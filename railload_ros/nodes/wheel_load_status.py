@@ -19,15 +19,15 @@ from railload_ros.core.names import WHEELS
 from railload_ros.core.params import MachineParams
 from railload_ros.core.risk import UNKNOWN as FORECAST_UNKNOWN
 from railload_ros.core.risk import utilisation
-from railload_ros.nodes.common import (
+from railload_ros.nodes.diagnostics import (
     ERROR,
-    NAN4,
     OK,
     STALE,
     WARN,
     diagnostic_status,
     status_prefix,
 )
+from railload_ros.nodes.messages import NAN4
 
 
 def wheel_level(params: MachineParams, q: float, tipping: bool) -> tuple[bytes, str]:

@@ -164,10 +164,10 @@ class Suite:
         from railload_ros.core.names import PRESSURE_LINES, pressure_topic
         from railload_ros.core.params import default_params_path, params_from_flat
         from railload_ros.core.params import read_yaml_parameters
-        from railload_ros.nodes.common import latched_qos, machine_parameter_overrides
-        from railload_ros.nodes.common import sensor_qos
         from railload_ros.nodes.dynamics import DynamicsNode
         from railload_ros.nodes.ingest import IngestNode
+        from railload_ros.nodes.parameters import machine_parameter_overrides
+        from railload_ros.nodes.qos import latched_qos, sensor_qos
         from railload_ros.nodes.wheel_load import WheelLoadNode
 
         if flat is None:
@@ -237,7 +237,7 @@ class Suite:
         from sensor_msgs.msg import JointState
 
         from railload_ros.core.names import STROKE_NAMES
-        from railload_ros.nodes.common import seconds_stamp
+        from railload_ros.nodes.messages import seconds_stamp
 
         msg = JointState()
         msg.header.stamp = seconds_stamp(stamp)
@@ -250,7 +250,7 @@ class Suite:
     def pressure_msg(self, stamp: float, value: float):
         from sensor_msgs.msg import FluidPressure
 
-        from railload_ros.nodes.common import seconds_stamp
+        from railload_ros.nodes.messages import seconds_stamp
 
         msg = FluidPressure()
         msg.header.stamp = seconds_stamp(stamp)

@@ -30,7 +30,8 @@ from sensor_msgs.msg import JointState
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from railload_ros.core.names import STROKE_NAMES  # noqa: E402
-from railload_ros.nodes.common import output_qos, seconds_stamp, sensor_qos  # noqa: E402
+from railload_ros.nodes.messages import seconds_stamp  # noqa: E402
+from railload_ros.nodes.qos import output_qos, sensor_qos  # noqa: E402
 
 #: A Fast DDS profile with a 128 MB shared-memory segment for this process's writers.
 BIG_SHM_PROFILE = """\

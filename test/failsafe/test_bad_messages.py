@@ -26,8 +26,9 @@ from sensor_msgs.msg import JointState  # noqa: E402
 
 from failsafe_rig import fault_then_recover, rss_bytes  # noqa: E402
 from railload_ros.core.names import STROKE_NAMES  # noqa: E402
-from railload_ros.nodes.common import seconds_stamp, sensor_qos  # noqa: E402
 from railload_ros.nodes.ingest import MAX_STROKES_BYTES, strokes_from_cdr  # noqa: E402
+from railload_ros.nodes.messages import seconds_stamp  # noqa: E402
+from railload_ros.nodes.qos import sensor_qos  # noqa: E402
 
 pytestmark = pytest.mark.ros
 
@@ -150,7 +151,7 @@ def test_case9_a_huge_message_through_the_suite(suite, harness):
 def test_case9_many_huge_messages_do_not_grow_the_node(processes, install_env, tmp_path):
     """ingest_node as a process of its own: after ten huge messages (the allocator
     settles), fifty more leave its own memory (RssAnon: heap and anonymous maps) where it
-    was.  Without the Fast DDS profile of nodes/common.py the subscription's history
+    was.  Without the Fast DDS profile of nodes/runtime.py the subscription's history
     would keep a buffer as large as the largest message per slot (up to 50 x 16 MB).
 
     The bound: once the node has taken a message, nothing of it stays; while it lags, it

@@ -23,7 +23,7 @@ from diagnostic_msgs.msg import DiagnosticStatus  # noqa: E402
 
 from failsafe_rig import Suite, bundled_bag, flat_with, params_file  # noqa: E402
 from failsafe_rig import unique_namespace  # noqa: E402
-from railload_ros.nodes.common import stamp_seconds  # noqa: E402
+from railload_ros.nodes.messages import stamp_seconds  # noqa: E402
 
 pytestmark = pytest.mark.ros
 

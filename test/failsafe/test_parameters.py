@@ -11,7 +11,7 @@ computing with the value it had.
 Already covered elsewhere and not repeated here: a missing ``boom.mass`` for the three
 executables (test/nodes/test_suite_e2e.py::test_a_bad_parameter_file_stops_the_node_
 with_one_line), several bad values on IngestNode and run-time validation of tunable
-parameters (test/nodes/test_nodes_common.py).
+parameters (test/nodes/test_node_parameters.py).
 """
 
 from __future__ import annotations
@@ -26,9 +26,9 @@ from rclpy.parameter import Parameter  # noqa: E402
 from failsafe_rig import flat_with, params_file, status_prefix  # noqa: E402
 from failsafe_rig import unique_namespace  # noqa: E402
 from railload_ros.core.params import ParameterError  # noqa: E402
-from railload_ros.nodes.common import machine_parameter_overrides  # noqa: E402
 from railload_ros.nodes.dynamics import DynamicsNode  # noqa: E402
 from railload_ros.nodes.ingest import IngestNode  # noqa: E402
+from railload_ros.nodes.parameters import machine_parameter_overrides  # noqa: E402
 from railload_ros.nodes.wheel_load import WheelLoadNode  # noqa: E402
 
 pytestmark = pytest.mark.ros
@@ -80,7 +80,7 @@ def test_case11_the_executable_exits_2_with_one_line(processes, harness, tmp_pat
     from diagnostic_msgs.msg import DiagnosticArray
     from std_msgs.msg import Bool
 
-    from railload_ros.nodes.common import latched_qos
+    from railload_ros.nodes.qos import latched_qos
 
     node_name = list(NODES)[[p[0] for p in PROBLEMS].index(problem) % len(NODES)]
     namespace = unique_namespace()

@@ -29,7 +29,7 @@ from railload_ros.core.chain import Chain  # noqa: E402
 from railload_ros.core.join import join_nearest  # noqa: E402
 from railload_ros.core.names import PRESSURE_LINES  # noqa: E402
 from railload_ros.core.rates import window_samples  # noqa: E402
-from railload_ros.nodes.common import stamp_seconds  # noqa: E402
+from railload_ros.nodes.messages import stamp_seconds  # noqa: E402
 
 pytestmark = pytest.mark.ros
 

@@ -62,7 +62,7 @@ class Harness:
         import rclpy
         from rclpy.context import Context
 
-        from railload_ros.nodes.common import make_executor
+        from railload_ros.nodes.runtime import make_executor
 
         self.rclpy = rclpy
         self.context = Context()
@@ -94,7 +94,7 @@ class Harness:
 
     def collect(self, msg_type, topic: str, qos=None) -> list:
         """Subscribe the driver to ``topic``; the list the messages arrive in."""
-        from railload_ros.nodes.common import output_qos
+        from railload_ros.nodes.qos import output_qos
 
         received: list = []
         self.driver.create_subscription(msg_type, topic, received.append,
@@ -103,7 +103,7 @@ class Harness:
 
     def publisher(self, msg_type, topic: str, qos=None, *, subscribers: int = 1):
         """A driver publisher, once ``subscribers`` subscriptions have matched it."""
-        from railload_ros.nodes.common import output_qos
+        from railload_ros.nodes.qos import output_qos
 
         pub = self.driver.create_publisher(msg_type, topic,
                                            qos if qos is not None else output_qos(1000))

@@ -16,8 +16,8 @@ from railload_ros.core.chain import Ingest, LoadModel  # noqa: E402
 from railload_ros.core.names import JOINT_NAMES, TRACK_FRAME  # noqa: E402
 from railload_ros.core.rates import CausalDerivatives, window_samples  # noqa: E402
 from railload_ros.core.xp import NUMPY, SCALAR  # noqa: E402
-from railload_ros.nodes.common import seconds_stamp  # noqa: E402
 from railload_ros.nodes.dynamics import DynamicsNode  # noqa: E402
+from railload_ros.nodes.messages import seconds_stamp  # noqa: E402
 from synthetic import sensor_samples  # noqa: E402
 
 pytestmark = pytest.mark.ros

@@ -16,8 +16,9 @@ from railload_ros.core.names import JOINT_NAMES, PRESSURE_LINES, STROKE_NAMES  #
 from railload_ros.core.names import pressure_topic  # noqa: E402
 from railload_ros.core.rates import CausalDerivatives, window_samples  # noqa: E402
 from railload_ros.core.xp import SCALAR  # noqa: E402
-from railload_ros.nodes.common import seconds_stamp, sensor_qos  # noqa: E402
 from railload_ros.nodes.ingest import IngestNode, strokes_from_message  # noqa: E402
+from railload_ros.nodes.messages import seconds_stamp  # noqa: E402
+from railload_ros.nodes.qos import sensor_qos  # noqa: E402
 from synthetic import sensor_samples  # noqa: E402
 
 pytestmark = pytest.mark.ros
@@ -44,7 +45,7 @@ class Rig:
 
     def __init__(self, harness, max_pressure_age: float | None = None):
         from railload_ros.core.params import default_params_path, read_yaml_parameters
-        from railload_ros.nodes.common import machine_parameter_overrides
+        from railload_ros.nodes.parameters import machine_parameter_overrides
 
         self.harness = harness
         overrides = []

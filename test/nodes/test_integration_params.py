@@ -15,15 +15,19 @@ from sensor_msgs.msg import JointState  # noqa: E402
 
 from railload_ros.core.names import JOINT_NAMES, WHEELS, frame_prefix_problem  # noqa: E402
 from railload_ros.core.params import SUITE_WIDE, ParameterError  # noqa: E402
-from railload_ros.nodes import common  # noqa: E402
-from railload_ros.nodes.common import (  # noqa: E402
-    PROFILE_SWITCH,
-    command_line_parameters,
-    machine_parameter_overrides,
-    use_fastdds_profile,
-)
+from railload_ros.nodes import parameters  # noqa: E402
 from railload_ros.nodes.dynamics import DynamicsNode, joints_from_message  # noqa: E402
 from railload_ros.nodes.ingest import IngestNode  # noqa: E402
+from railload_ros.nodes.messages import seconds_stamp  # noqa: E402
+from railload_ros.nodes.parameters import (  # noqa: E402
+    command_line_parameters,
+    machine_parameter_overrides,
+)
+from railload_ros.nodes.runtime import (  # noqa: E402
+    FASTDDS_PROFILE,
+    PROFILE_SWITCH,
+    use_fastdds_profile,
+)
 from railload_ros.nodes.wheel_load import WheelLoadNode  # noqa: E402
 from test_ingest_node import Rig, strokes_msg  # noqa: E402
 from synthetic import sensor_samples  # noqa: E402
@@ -40,7 +44,7 @@ def test_command_line_parameters_are_read_as_rcl_reads_them():
 
 
 def test_p_alone_takes_the_rest_from_the_bundled_file(harness, params, monkeypatch):
-    monkeypatch.setattr(common, "_command_line",
+    monkeypatch.setattr(parameters, "_command_line",
                         ["wheel_load_node", "--ros-args", "-p", "alarm.min_wheel_load:=5000.0"])
     node = harness.add(WheelLoadNode(context=harness.context, parameter_overrides=[
         Parameter("alarm.min_wheel_load", value=5000.0)]))
@@ -52,7 +56,7 @@ def test_p_alone_takes_the_rest_from_the_bundled_file(harness, params, monkeypat
 def test_a_parameter_file_missing_a_parameter_is_still_refused(harness, flat_params,
                                                                monkeypatch):
     # A file for another machine that forgets one must not take the 17 t value.
-    monkeypatch.setattr(common, "_command_line", ["wheel_load_node"])
+    monkeypatch.setattr(parameters, "_command_line", ["wheel_load_node"])
     flat = {k: v for k, v in flat_params.items() if k != "boom.mass"}
     with pytest.raises(ParameterError, match=r"boom\.mass"):
         WheelLoadNode(context=harness.context,
@@ -115,7 +119,7 @@ def test_every_published_frame_id_carries_the_prefix(harness, params):
     for t, s, p in zip(stamps, strokes, pressures):
         theta, torque, _ = ingest.convert(tuple(s), tuple(p), SCALAR)
         msg = JointState(name=list(JOINT_NAMES), position=list(theta), effort=list(torque))
-        msg.header.stamp = common.seconds_stamp(float(t))
+        msg.header.stamp = seconds_stamp(float(t))
         joints.publish(msg)
     assert harness.spin_until(lambda: all(wheels.values()) and totals, timeout=10.0)
     assert {m.header.frame_id for m in totals} == {prefix + "track_center"}
@@ -152,7 +156,7 @@ def test_the_fastdds_profile_is_written_and_can_be_turned_off(tmp_path, monkeypa
     monkeypatch.setattr("tempfile.tempdir", str(tmp_path))
     environ: dict[str, str] = {}
     path = use_fastdds_profile(environ)
-    assert path and open(path).read() == common.FASTDDS_PROFILE
+    assert path and open(path).read() == FASTDDS_PROFILE
     assert environ == {"FASTRTPS_DEFAULT_PROFILES_FILE": path,
                        "RMW_FASTRTPS_USE_QOS_FROM_XML": "1"}
     for off in ("0", "false", "OFF"):

@@ -11,8 +11,8 @@ from rclpy.parameter import Parameter  # noqa: E402
 from visualization_msgs.msg import Marker, MarkerArray  # noqa: E402
 
 from railload_ros.core.markers import GREY  # noqa: E402
-from railload_ros.nodes.common import seconds_stamp, wrench_msg  # noqa: E402
 from railload_ros.nodes.markers import MarkersNode  # noqa: E402
+from railload_ros.nodes.messages import seconds_stamp, wrench_msg  # noqa: E402
 
 pytestmark = pytest.mark.ros
 

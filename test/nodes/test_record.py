@@ -101,7 +101,7 @@ def test_ready_waits_for_the_latched_state_not_only_for_a_publisher(harness, tmp
     from std_msgs.msg import Bool
 
     from railload_ros.bagio.messages import typestore
-    from railload_ros.nodes.common import latched_qos
+    from railload_ros.nodes.qos import latched_qos
     from railload_ros.nodes.record import RecorderNode
 
     out = tmp_path / "ready"
@@ -134,7 +134,7 @@ def test_a_latched_state_lost_in_discovery_is_fetched_by_subscribing_again(
 
     from railload_ros.bagio.messages import typestore
     from railload_ros.nodes import record
-    from railload_ros.nodes.common import latched_qos
+    from railload_ros.nodes.qos import latched_qos
 
     lift_off = harness.driver.create_publisher(Bool, "lift_off", latched_qos())
     lift_off.publish(Bool(data=True))  # before the recorder exists

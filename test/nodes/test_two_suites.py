@@ -24,7 +24,7 @@ from visualization_msgs.msg import MarkerArray  # noqa: E402
 
 from railload_ros.bagio.reader import read_sensor_recording  # noqa: E402
 from railload_ros.core.names import WHEELS  # noqa: E402
-from railload_ros.nodes.common import stamp_key  # noqa: E402
+from railload_ros.nodes.messages import stamp_key  # noqa: E402
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
 

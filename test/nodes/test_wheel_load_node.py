@@ -15,7 +15,8 @@ from geometry_msgs.msg import WrenchStamped  # noqa: E402
 from std_msgs.msg import Bool  # noqa: E402
 
 from railload_ros.core.names import TRACK_FRAME, WHEELS, wheel_frame  # noqa: E402
-from railload_ros.nodes.common import latched_qos, seconds_stamp, wrench_msg  # noqa: E402
+from railload_ros.nodes.messages import seconds_stamp, wrench_msg  # noqa: E402
+from railload_ros.nodes.qos import latched_qos  # noqa: E402
 from railload_ros.nodes.wheel_load import WheelLoadNode  # noqa: E402
 
 pytestmark = pytest.mark.ros

@@ -15,7 +15,7 @@ from rclpy.serialization import deserialize_message, serialize_message  # noqa: 
 from sensor_msgs.msg import FluidPressure, JointState  # noqa: E402
 
 from railload_ros.core.names import JOINT_NAMES  # noqa: E402
-from railload_ros.nodes.common import seconds_stamp, wrench_msg  # noqa: E402
+from railload_ros.nodes.messages import seconds_stamp, wrench_msg  # noqa: E402
 from railload_ros.nodes.wire import (  # noqa: E402
     JointStatePacker,
     WrenchPacker,

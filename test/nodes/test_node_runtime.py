@@ -1,0 +1,97 @@
+"""nodes/runtime.py: the Fast DDS profile of the nodes (none for the recorder), and the
+DDS participant of an in-process test."""
+
+from __future__ import annotations
+
+import argparse
+
+import pytest
+
+pytest.importorskip("rclpy")
+
+from railload_ros.nodes.ingest import IngestNode  # noqa: E402
+
+pytestmark = pytest.mark.ros
+
+
+def _memory_policies(xml: str) -> dict[str, str]:
+    """{'subscriber' | 'publisher': historyMemoryPolicy} of a profile's default profiles."""
+    import xml.etree.ElementTree as ElementTree
+    namespace = "{http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles}"
+    profiles = ElementTree.fromstring(xml).find(f"{namespace}profiles")
+    return {element.tag.removeprefix(namespace):
+            element.find(f"{namespace}historyMemoryPolicy").text
+            for element in profiles if element.get("is_default_profile") == "true"}
+
+
+def test_the_nodes_run_under_the_profile_and_the_recorder_under_rmw_defaults(
+        tmp_path, monkeypatch):
+    """Nodes: FASTDDS_PROFILE (DYNAMIC readers: bounded memory under oversized
+    messages; a 0.1 s heartbeat).  railload record: no profile, with which its reader
+    of lift_off gets the latched state at matching (runtime.LATCHED_READER_PROFILE)."""
+    from railload_ros.cli import record as record_cli
+    from railload_ros.nodes import runtime
+
+    assert _memory_policies(runtime.FASTDDS_PROFILE) == {
+        "subscriber": "DYNAMIC", "publisher": "PREALLOCATED_WITH_REALLOC"}
+    monkeypatch.setattr("tempfile.tempdir", str(tmp_path))
+    environ: dict = {}
+    path = runtime.use_fastdds_profile(environ)
+    assert environ["FASTRTPS_DEFAULT_PROFILES_FILE"] == path
+    assert environ["RMW_FASTRTPS_USE_QOS_FROM_XML"] == "1"
+    assert open(path).read() == runtime.FASTDDS_PROFILE
+    assert runtime.use_fastdds_profile(environ) == ""   # the environment's choice stays
+    other: dict = {}
+    assert open(runtime.use_fastdds_profile(other, profile="<dds/>")).read() == "<dds/>"
+
+    # railload record runs through record.run_recorder, which sets no profile: neither
+    # run_node (with its FASTDDS_PROFILE default) nor use_fastdds_profile is called.
+    from railload_ros.nodes import record as record_node
+
+    calls = []
+    monkeypatch.setattr(runtime, "run_node", lambda *a, **kw: calls.append("run_node") or 0)
+    monkeypatch.setattr(runtime, "use_fastdds_profile",
+                        lambda *a, **kw: calls.append("use_fastdds_profile") or "")
+    monkeypatch.setattr(record_node, "run_recorder",
+                        lambda factory: calls.append("run_recorder") or 0)
+    args = argparse.Namespace(out=str(tmp_path / "bag"), topics=None, storage="mcap",
+                              duration=None, namespace=None)
+    assert record_cli.run(args) == 0
+    assert calls == ["run_recorder"] and runtime.LATCHED_READER_PROFILE is None
+    assert "use_fastdds_profile" not in record_node.__dict__
+
+
+def _udp_sockets() -> int:
+    """UDP sockets this process holds (a Fast DDS participant opens several)."""
+    import os
+    inodes = set()
+    for name in os.listdir("/proc/self/fd"):
+        try:
+            target = os.readlink(f"/proc/self/fd/{name}")
+        except OSError:
+            continue
+        if target.startswith("socket:["):
+            inodes.add(target[8:-1])
+    udp = set()
+    for table in ("/proc/net/udp", "/proc/net/udp6"):
+        try:
+            with open(table) as handle:
+                udp |= {line.split()[9] for line in handle.readlines()[1:]}
+        except OSError:
+            continue
+    return len(inodes & udp)
+
+
+def test_an_ended_in_process_test_leaves_no_dds_participant_behind(harness):
+    """The harness frees its context's participant when it closes: the in-process tests
+    of a whole session must not pile participants up in the pytest process (beyond 32
+    on the domain, processes started later stop discovering each other)."""
+    Harness = type(harness)
+    before = _udp_sockets()
+    for _ in range(3):
+        world = Harness()
+        world.add(IngestNode(context=world.context))
+        world.spin_for(0.05)
+        assert _udp_sockets() > before      # the participant is there while it runs
+        world.close()
+        assert _udp_sockets() == before
