@@ -1,12 +1,12 @@
 """``railload monitor``: the whole live suite in one process, with a terminal view.
 
-ingest_node, dynamics_node, wheel_load_node (and bag_replay when a BAG is given) are
-constructed in this process on one context and spun by one ``EventsExecutor``.  They
-talk over their normal topics, so ``ros2 topic echo`` and ``railload record`` see the
-outputs (under ``--namespace`` if given).  The view is filled from the wheel_load node's
-in-process sample listeners (:attr:`WheelLoadNode.sample_listeners`) and redrawn a few
-times per second with ANSI escapes (home, then the lines of
-:func:`railload_ros.cli.monitor_view.render`); colours only on a terminal.
+The suite is :class:`railload_ros.nodes.composed_suite.ComposedSuite`: ingest_node,
+dynamics_node, wheel_load_node (and bag_replay when a BAG is given) on one context and
+one executor, on their normal topics, so ``ros2 topic echo`` and ``railload record`` see
+the outputs (under ``--namespace`` if given).  The view is filled from the wheel_load
+node's in-process sample listeners (:attr:`WheelLoadNode.sample_listeners`) and redrawn
+a few times per second (:mod:`railload_ros.cli.monitor_view`); colours only on a
+terminal.  This module parses the arguments, checks them and runs the loop.
 
 With BAG the monitor ends, exit code 0, once the replay is over and every strokes
 sample of the bag has been through the chain, with a final frame and a one-line
@@ -26,17 +26,18 @@ every output, so that a recording started before the monitor gets the whole run.
 from __future__ import annotations
 
 import argparse
-import math
-import shutil
 import signal
 import sys
 import threading
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, TextIO
+from typing import TYPE_CHECKING, Any
 
-from railload_ros.cli.monitor_view import ViewState, render
+from railload_ros.cli.monitor_view import Screen, Tally, view_state
+
+if TYPE_CHECKING:
+    from railload_ros.nodes.composed_suite import ComposedSuite
 
 EXAMPLES = """\
 examples:
@@ -52,30 +53,14 @@ examples:
 
 #: Seconds between two frames of the view.
 FRAME_PERIOD = 0.2
-#: How long the executor waits for an event before the loop looks around again [s].
-SPIN_PERIOD = 0.05
 #: After the replay: how long to wait for samples still on their way [s].
 DRAIN_TIMEOUT = 3.0
 #: Without BAG and with --until-end: the input has ended after this long without a sample.
 END_QUIET = 2.0
-#: After another process subscribed (--wait-for-subscribers): wait this long more [s].
-SETTLE = 0.5
 #: Without BAG: how long to look for a suite already running in the namespace [s].
 PROBE_WAIT = 1.5
 #: How often the ROS graph is checked for a second suite in the namespace [s].
 GRAPH_CHECK = 1.0
-#: Longest wait for the in-process subscriptions to match the publishers [s].
-MATCH_TIMEOUT = 5.0
-#: At the end: longest wait for other processes (railload record) to acknowledge the
-#: last reliable outputs [s]; a busy subscriber can be seconds behind.
-ACK_TIMEOUT = 10.0
-
-CLEAR = "\x1b[2J"
-HOME = "\x1b[H"
-ERASE_LINE = "\x1b[K"
-ERASE_BELOW = "\x1b[J"
-HIDE_CURSOR = "\x1b[?25l"
-SHOW_CURSOR = "\x1b[?25h"
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -99,143 +84,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="with BAG: before playing, wait up to S seconds until another "
                              "process (e.g. 'railload record') subscribes to strokes and to "
                              "every output topic, so that it sees the whole replay (default 0)")
-
-
-# ----------------------------------------------------------------------------- the samples
-@dataclass
-class Tally:
-    """What the monitor keeps of the processed samples (no ROS; fed one Sample at a time).
-
-    ``alarm_stamps`` are the stamps at which the alarm went from clear to raised: the
-    raised state before the first clear (filters not primed) is no lift-off alarm.
-    """
-
-    samples: int = 0
-    known: int = 0
-    first_stamp: float = math.nan
-    last_stamp: float = math.nan
-    min_q: list = field(default_factory=lambda: [math.inf] * 4)
-    min_q_stamp: list = field(default_factory=lambda: [math.nan] * 4)
-    alarm_stamps: list = field(default_factory=list)
-    latest: Any = None
-    #: Why the alarm was last raised from clear (kept while it is held).
-    raised_reason: str = ""
-    #: The alarm changed since the view last looked (it then draws at once).
-    changed: bool = False
-    _previous_alarm: bool | None = None
-
-    def add(self, sample: Any) -> None:
-        """Count one :class:`railload_ros.nodes.wheel_load.Sample`."""
-        stamp = sample.stamp.sec + sample.stamp.nanosec * 1e-9
-        if self.samples == 0:
-            self.first_stamp = stamp
-        self.samples += 1
-        self.last_stamp = stamp
-        self.latest = sample
-        if sample.known:
-            self.known += 1
-            for k, q in enumerate(sample.wheels.q):
-                if q < self.min_q[k]:
-                    self.min_q[k] = q
-                    self.min_q_stamp[k] = stamp
-        if sample.lift_off and self._previous_alarm is False:
-            self.alarm_stamps.append(stamp)
-            self.raised_reason = sample.reason
-        if bool(sample.lift_off) != self._previous_alarm:
-            self.changed = True
-        self._previous_alarm = bool(sample.lift_off)
-
-    def since_start(self, stamp: float) -> float:
-        """Seconds from the first sample to ``stamp``."""
-        return stamp - self.first_stamp
-
-    def summary(self, expected: int | None = None) -> str:
-        """The one-line summary: samples, lift-off alarms, min Q per wheel."""
-        count = f"{self.samples}" if expected is None else f"{self.samples}/{expected}"
-        alarms = len(self.alarm_stamps)
-        when = ", ".join(f"{self.since_start(t):.2f} s" for t in self.alarm_stamps[:5])
-        when += ", ..." if alarms > 5 else ""
-        text = (f"railload monitor: {count} samples ({self.known} with known loads), "
-                f"{alarms} lift-off alarm{'' if alarms == 1 else 's'}"
-                f"{f' (at {when})' if alarms else ''}, min Q: ")
-        parts = []
-        for k, wheel in enumerate("ABCD"):
-            if math.isfinite(self.min_q[k]):
-                parts.append(f"{wheel} {self.min_q[k] / 1e3:.2f} kN at "
-                             f"{self.since_start(self.min_q_stamp[k]):.2f} s")
-            else:
-                parts.append(f"{wheel} --")
-        return text + ", ".join(parts)
-
-
-def view_state(tally: Tally, *, source: str, rate: float, stale_reason: str | None,
-               waiting: str) -> ViewState:
-    """The view of the latest sample.
-
-    Args:
-        tally: the samples so far.
-        source: what feeds the suite (shown in the header).
-        rate: samples per second through the chain.
-        stale_reason: the watchdog's reason while the input is stale (None: fresh).
-        waiting: the reason shown before the first sample.
-    """
-    state = ViewState(source=source, rate=rate, samples=tally.samples)
-    sample = tally.latest
-    if sample is None:
-        state.reason = waiting
-        return state
-    state.stamp = tally.since_start(tally.last_stamp)
-    if sample.known:
-        wheels = sample.wheels
-        state.q = list(wheels.q)
-        state.static_q = list(wheels.static_q)
-        state.y = list(wheels.y)
-        state.y_over_q = list(wheels.y_over_q)
-        state.unloading = list(wheels.unloading)
-        state.margin = wheels.margin
-    state.lift_off = bool(sample.lift_off)
-    state.reason = sample.reason
-    if state.lift_off and tally.alarm_stamps and sample.reason != tally.raised_reason:
-        # Held (e.g. recovering): first what raised it, however briefly that lasted.
-        state.reason = (f"{tally.raised_reason} (at "
-                        f"{tally.since_start(tally.alarm_stamps[-1]):.2f} s; now "
-                        f"{sample.reason})")
-    if stale_reason is not None:
-        state.lift_off, state.reason = True, stale_reason
-    return state
-
-
-class Screen:
-    """Draws frames in place: home, the lines (each erased to its end), erase below."""
-
-    def __init__(self, stream: TextIO, params: Any, nadal: float):
-        self.stream = stream
-        self.tty = bool(getattr(stream, "isatty", lambda: False)())
-        self.limit = params.min_wheel_load
-        self.nadal = nadal
-        nominal = params.nominal_wheel_load
-        self.full_scale = math.ceil(2.2 * nominal / 1e4) * 1e4
-        self.started = False
-
-    def width(self) -> int:
-        columns = shutil.get_terminal_size(fallback=(100, 24)).columns
-        return max(70, min(columns, 120))
-
-    def draw(self, state: ViewState) -> None:
-        lines = render(state, limit=self.limit, nadal=self.nadal, full_scale=self.full_scale,
-                       width=self.width(), color=self.tty)
-        head = HOME
-        if not self.started:
-            head = (HIDE_CURSOR if self.tty else "") + CLEAR + HOME
-            self.started = True
-        self.stream.write(head + "".join(line + ERASE_LINE + "\n" for line in lines)
-                          + ERASE_BELOW)
-        self.stream.flush()
-
-    def close(self) -> None:
-        if self.started and self.tty:
-            self.stream.write(SHOW_CURSOR)
-            self.stream.flush()
 
 
 class StopSignals:
@@ -341,208 +189,6 @@ def check_arguments(args: argparse.Namespace) -> Setup:
     return setup
 
 
-# ----------------------------------------------------------------------------- the suite
-class Suite:
-    """The nodes on one context and one EventsExecutor.
-
-    Args:
-        context: an initialized rclpy context.
-        setup: the checked arguments.
-        rate: replay speed.
-    """
-
-    def __init__(self, context: Any, setup: Setup, *, rate: float,
-                 stop: threading.Event | None = None):
-        from rclpy.parameter import Parameter
-
-        from railload_ros.nodes.dynamics import DynamicsNode
-        from railload_ros.nodes.ingest import IngestNode
-        from railload_ros.nodes.parameters import machine_parameter_overrides
-        from railload_ros.nodes.runtime import make_executor
-        from railload_ros.nodes.wheel_load import WheelLoadNode
-
-        self.context = context
-        self.setup = setup
-        self.stop = stop or threading.Event()
-        self.nodes: list[Any] = []
-        self.replay = None
-        self.executor = make_executor(context)
-        overrides = machine_parameter_overrides(
-            str(setup.params_path) if setup.params_path else None)
-        common = {"context": context, "namespace": setup.namespace or "/"}
-        try:
-            self.ingest = self._add(IngestNode(parameter_overrides=overrides, **common))
-            self.dynamics = self._add(DynamicsNode(parameter_overrides=overrides, **common))
-            self.wheel_load = self._add(WheelLoadNode(parameter_overrides=overrides,
-                                                      **common))
-            if setup.bag is not None:
-                from railload_ros.nodes.replay import BagReplayNode, is_sensor_topic
-
-                replay_overrides = [
-                    Parameter("bag_path", value=str(setup.bag)),
-                    Parameter("rate", value=float(rate)),
-                    Parameter("wait_for_subscribers", value=MATCH_TIMEOUT),
-                ]
-                self.replay = self._add(BagReplayNode(
-                    autostart=False, parameter_overrides=replay_overrides,
-                    cli_args=self._prefix_remaps(), **common))
-                # Play the sensors only: a bag made by 'railload record' also holds the
-                # outputs of an earlier run, which must not mix with this run's.
-                playing = {}
-                for name, publisher in self.replay.publishers_by_topic.items():
-                    if is_sensor_topic(name):
-                        playing[name] = publisher
-                    else:
-                        self.replay.destroy_publisher(publisher)
-                self.replay.publishers_by_topic = playing
-        except Exception:
-            self.close()
-            raise
-
-    def _add(self, node: Any) -> Any:
-        self.nodes.append(node)
-        self.executor.add_node(node)
-        return node
-
-    def _prefix_remaps(self) -> list[str]:
-        """Remaps from the bag's namespace to the suite's (relative names)."""
-        prefix = self.setup.bag_prefix
-        if not prefix:
-            return []
-        rules = ["--ros-args"]
-        for name in self.setup.bag_topics:
-            relative = name.lstrip("/")
-            if relative.startswith(prefix):
-                rules += ["-r", f"{relative}:={relative[len(prefix):]}"]
-        return rules if len(rules) > 1 else []
-
-    # ------------------------------------------------------------------ matching
-    def _internal_matched(self) -> bool:
-        return (self.ingest.joint_publisher.get_subscription_count() >= 1
-                and self.dynamics.total_publisher.get_subscription_count() >= 1
-                and self.dynamics.static_publisher.get_subscription_count() >= 1)
-
-    def _external_subscribed(self) -> bool:
-        """Whether ``strokes`` and every output topic have a subscriber outside the
-        suite's own chain (in-process: ingest on the sensors, dynamics on joint_states,
-        wheel_load on load/*)."""
-        strokes = [publisher for publisher in self.replay.sensor_publishers
-                   if publisher.topic_name.endswith("/strokes")]
-        wanted = [(publisher, 2) for publisher in strokes]
-        wanted += [(self.ingest.joint_publisher, 2), (self.dynamics.total_publisher, 2),
-                   (self.dynamics.static_publisher, 2), (self.dynamics.digging_publisher, 1),
-                   (self.wheel_load.lift_off_publisher, 1)]
-        wanted += [(publisher, 1) for publisher in (*self.wheel_load.load_publishers,
-                                                    *self.wheel_load.static_publishers)]
-        return all(publisher.get_subscription_count() >= count
-                   for publisher, count in wanted)
-
-    def spin_once(self) -> None:
-        """One turn of the executor.
-
-        Raises:
-            ExternalShutdownException: SIGINT or SIGTERM came (:attr:`stop`), or the
-                context was shut down, also when that made a callback fail half-way (its
-                publisher became invalid).
-        """
-        from rclpy.executors import ExternalShutdownException
-
-        if self.stop.is_set():
-            raise ExternalShutdownException()
-        try:
-            self.executor.spin_once(timeout_sec=SPIN_PERIOD)
-        except ExternalShutdownException:
-            raise
-        except Exception:
-            if not self.context.ok():
-                raise ExternalShutdownException() from None
-            raise
-
-    def spin_until(self, predicate, timeout: float, tick=None) -> bool:
-        """Spin until ``predicate()`` or ``timeout``; ``tick()`` after each spin."""
-        deadline = time.monotonic() + timeout
-        while self.context.ok():
-            if predicate():
-                return True
-            if time.monotonic() >= deadline:
-                return False
-            self.spin_once()
-            if tick is not None:
-                tick()
-        return False
-
-    def start_replay(self, external_wait: float, tick=None) -> str:
-        """Start playing once the subscriptions match; a warning text ('' if none)."""
-        warning = ""
-        if not self.spin_until(self._internal_matched, MATCH_TIMEOUT, tick):
-            warning = "the in-process subscriptions did not all match"
-        if external_wait > 0:
-            if self.spin_until(self._external_subscribed, external_wait, tick):
-                # The rest of the other process's subscriptions match meanwhile.
-                self.spin_until(lambda: False, SETTLE, tick)
-            else:
-                warning = (f"no other process subscribed to strokes and every output "
-                           f"topic within {external_wait:g} s; played anyway")
-        if self.context.ok() and not self.stop.is_set():
-            self.replay.start()
-        return warning
-
-    def duplicate_node(self) -> str:
-        """The name of one of the suite's nodes that runs twice in its namespace (here and
-        in another process: every output would go out twice); '' if none."""
-        where = self.setup.namespace or "/"
-        ours = {node.get_name() for node in self.nodes}
-        seen: dict[str, int] = {}
-        for name, space in self.wheel_load.get_node_names_and_namespaces():
-            if space == where and name in ours:
-                seen[name] = seen.get(name, 0) + 1
-        return next((name for name, count in sorted(seen.items()) if count > 1), "")
-
-    def _wait_for_acknowledgements(self) -> None:
-        """Until every reliable subscriber has the outputs (at most ACK_TIMEOUT s): a
-        process that ends takes with it what its subscribers have not acknowledged."""
-        from rclpy.duration import Duration
-
-        deadline = time.monotonic() + ACK_TIMEOUT
-        for node in self.nodes:
-            for publisher in node.publishers:
-                if publisher.topic_name in ("/rosout", "/parameter_events"):
-                    continue  # rclpy's own, not the suite's outputs
-                left = deadline - time.monotonic()
-                if left <= 0.0 or not publisher.wait_for_all_acked(Duration(seconds=left)):
-                    return
-
-    def stage_counts(self) -> str:
-        """How many samples each stage has seen (where samples were lost)."""
-        strokes = getattr(getattr(self.ingest, "strokes_meter", None), "count", "?")
-        return (f"strokes received {strokes}, joint_states published "
-                f"{getattr(self.ingest, 'output_count', '?')}, received "
-                f"{getattr(self.dynamics, 'input_count', '?')}, wheel loads computed "
-                f"{self.wheel_load.sample_count}")
-
-    # ------------------------------------------------------------------ the end
-    def close(self) -> None:
-        """Stop the replay, deliver the last outputs, destroy the nodes (the context is
-        the caller's)."""
-        if self.replay is not None:
-            self.replay.close()
-        if self.context.ok():
-            self._wait_for_acknowledgements()
-        for node in reversed(self.nodes):
-            try:
-                self.executor.remove_node(node)
-            except Exception:  # noqa: BLE001 - shutting down anyway
-                pass
-            node.destroy_node()
-        self.nodes.clear()
-        shutdown = getattr(self.executor, "shutdown", None)
-        if shutdown is not None:
-            try:
-                shutdown()
-            except Exception:  # noqa: BLE001 - shutting down anyway
-                pass
-
-
 # ----------------------------------------------------------------------------- run
 def _source_label(setup: Setup, rate: float) -> str:
     where = setup.namespace or "/"
@@ -550,28 +196,6 @@ def _source_label(setup: Setup, rate: float) -> str:
         return f"live topics {where}"
     speed = "" if rate == 1.0 else f" at {rate:g}x"
     return f"bag {setup.bag.name}{speed} -> {where}"
-
-
-def running_suite(context: Any, namespace: str, wait: float,
-                  stop: threading.Event) -> str:
-    """The name of a suite node that already runs in ``namespace`` ('' if none seen
-    within ``wait`` seconds): a second suite there would publish every output twice."""
-    import rclpy
-
-    names = {"ingest_node", "dynamics_node", "wheel_load_node"}
-    where = namespace or "/"
-    probe = rclpy.create_node("railload_monitor", context=context, namespace=where)
-    try:
-        deadline = time.monotonic() + wait
-        while context.ok() and not stop.is_set():
-            found = sorted(name for name, space in probe.get_node_names_and_namespaces()
-                           if space == where and name in names)
-            if found or time.monotonic() >= deadline:
-                return found[0] if found else ""
-            time.sleep(0.05)
-        return ""
-    finally:
-        probe.destroy_node()
 
 
 def already_running(name: str, namespace: str) -> str:
@@ -597,6 +221,7 @@ def run(args: argparse.Namespace) -> int:
 
     from railload_ros.bagio.errors import BagError
     from railload_ros.core.params import ParameterError
+    from railload_ros.nodes.composed_suite import ComposedSuite, running_suite_node
     from railload_ros.nodes.runtime import NodeStartupError
 
     view = not args.no_view
@@ -614,11 +239,14 @@ def run(args: argparse.Namespace) -> int:
     code = 0
     try:
         if setup.bag is None:
-            other = running_suite(context, setup.namespace, PROBE_WAIT, signals.event)
+            other = running_suite_node(context, setup.namespace, PROBE_WAIT, signals.event)
             if other:
                 raise CommandError(already_running(other, setup.namespace))
         try:
-            suite = Suite(context, setup, rate=args.rate, stop=signals.event)
+            suite = ComposedSuite(context, namespace=setup.namespace,
+                                  params_path=setup.params_path, bag=setup.bag,
+                                  bag_namespace=setup.bag_prefix, bag_topics=setup.bag_topics,
+                                  rate=args.rate, stop=signals.event)
         except (ParameterError, BagError, NodeStartupError) as error:
             raise CommandError(str(error).splitlines()[0]) from None
         suite.wheel_load.sample_listeners.append(tally.add)
@@ -691,13 +319,13 @@ def run(args: argparse.Namespace) -> int:
     return code
 
 
-def _spin(suite: Suite, setup: Setup, tally: Tally, args: argparse.Namespace,
+def _spin(suite: ComposedSuite, setup: Setup, tally: Tally, args: argparse.Namespace,
           frame) -> str:
     """Spin until the end of the replay (COMPLETE: every sample processed, INCOMPLETE)
     or, with --until-end and no replay, of the input (ENDED).
 
     Raises:
-        ExternalShutdownException: SIGINT / SIGTERM (see :meth:`Suite.spin_once`).
+        ExternalShutdownException: SIGINT / SIGTERM (see :meth:`ComposedSuite.spin_once`).
     """
     from rclpy.executors import ExternalShutdownException
 

@@ -1,16 +1,20 @@
-"""The terminal view of ``railload monitor``: pure text rendering, no ROS, no curses.
+"""The terminal view of ``railload monitor``: what it keeps of the samples and how it
+draws them; no ROS, no curses.
 
-:func:`render` turns a :class:`ViewState` into lines: a header, the alarm and its reason,
-one bar per wheel (vertical load Q against its static load and the alarm limit), the
-lateral load, Y/Q against Nadal's limit, dQ/Q, and the stability margin.  The monitor
-redraws it in place with ANSI escapes; tests read the same lines from a pseudo-terminal
-or a tmux pane.
+:class:`Tally` counts the processed samples (alarms, min Q per wheel, the summary line);
+:func:`view_state` makes the :class:`ViewState` of the latest one.  :func:`render` turns
+a :class:`ViewState` into lines: a header, the alarm and its reason, one bar per wheel
+(vertical load Q against its static load and the alarm limit), the lateral load, Y/Q
+against Nadal's limit, dQ/Q, and the stability margin.  :class:`Screen` redraws them in
+place with ANSI escapes; tests read the same lines from a pseudo-terminal or a tmux pane.
 """
 
 from __future__ import annotations
 
 import math
+import shutil
 from dataclasses import dataclass, field
+from typing import Any, TextIO
 
 WHEEL_NAMES = ("A", "B", "C", "D")
 WHEEL_PLACES = ("rear left", "rear right", "front left", "front right")
@@ -19,6 +23,12 @@ RED = "\x1b[1;37;41m"
 GREEN = "\x1b[1;30;42m"
 YELLOW = "\x1b[1;30;43m"
 RESET = "\x1b[0m"
+CLEAR = "\x1b[2J"
+HOME = "\x1b[H"
+ERASE_LINE = "\x1b[K"
+ERASE_BELOW = "\x1b[J"
+HIDE_CURSOR = "\x1b[?25l"
+SHOW_CURSOR = "\x1b[?25h"
 
 
 @dataclass
@@ -109,3 +119,139 @@ def render(state: ViewState, *, limit: float, nadal: float, full_scale: float,
     lines.extend(state.footer)
     # Coloured lines are cut to the width above; the escapes take no columns.
     return [line if line.startswith("\x1b") else line[:width - 1] for line in lines]
+
+
+@dataclass
+class Tally:
+    """What the monitor keeps of the processed samples (no ROS; fed one Sample at a time).
+
+    ``alarm_stamps`` are the stamps at which the alarm went from clear to raised: the
+    raised state before the first clear (filters not primed) is no lift-off alarm.
+    """
+
+    samples: int = 0
+    known: int = 0
+    first_stamp: float = math.nan
+    last_stamp: float = math.nan
+    min_q: list = field(default_factory=lambda: [math.inf] * 4)
+    min_q_stamp: list = field(default_factory=lambda: [math.nan] * 4)
+    alarm_stamps: list = field(default_factory=list)
+    latest: Any = None
+    #: Why the alarm was last raised from clear (kept while it is held).
+    raised_reason: str = ""
+    #: The alarm changed since the view last looked (it then draws at once).
+    changed: bool = False
+    _previous_alarm: bool | None = None
+
+    def add(self, sample: Any) -> None:
+        """Count one :class:`railload_ros.nodes.wheel_load.Sample`."""
+        stamp = sample.stamp.sec + sample.stamp.nanosec * 1e-9
+        if self.samples == 0:
+            self.first_stamp = stamp
+        self.samples += 1
+        self.last_stamp = stamp
+        self.latest = sample
+        if sample.known:
+            self.known += 1
+            for k, q in enumerate(sample.wheels.q):
+                if q < self.min_q[k]:
+                    self.min_q[k] = q
+                    self.min_q_stamp[k] = stamp
+        if sample.lift_off and self._previous_alarm is False:
+            self.alarm_stamps.append(stamp)
+            self.raised_reason = sample.reason
+        if bool(sample.lift_off) != self._previous_alarm:
+            self.changed = True
+        self._previous_alarm = bool(sample.lift_off)
+
+    def since_start(self, stamp: float) -> float:
+        """Seconds from the first sample to ``stamp``."""
+        return stamp - self.first_stamp
+
+    def summary(self, expected: int | None = None) -> str:
+        """The one-line summary: samples, lift-off alarms, min Q per wheel."""
+        count = f"{self.samples}" if expected is None else f"{self.samples}/{expected}"
+        alarms = len(self.alarm_stamps)
+        when = ", ".join(f"{self.since_start(t):.2f} s" for t in self.alarm_stamps[:5])
+        when += ", ..." if alarms > 5 else ""
+        text = (f"railload monitor: {count} samples ({self.known} with known loads), "
+                f"{alarms} lift-off alarm{'' if alarms == 1 else 's'}"
+                f"{f' (at {when})' if alarms else ''}, min Q: ")
+        parts = []
+        for k, wheel in enumerate("ABCD"):
+            if math.isfinite(self.min_q[k]):
+                parts.append(f"{wheel} {self.min_q[k] / 1e3:.2f} kN at "
+                             f"{self.since_start(self.min_q_stamp[k]):.2f} s")
+            else:
+                parts.append(f"{wheel} --")
+        return text + ", ".join(parts)
+
+
+def view_state(tally: Tally, *, source: str, rate: float, stale_reason: str | None,
+               waiting: str) -> ViewState:
+    """The view of the latest sample.
+
+    Args:
+        tally: the samples so far.
+        source: what feeds the suite (shown in the header).
+        rate: samples per second through the chain.
+        stale_reason: the watchdog's reason while the input is stale (None: fresh).
+        waiting: the reason shown before the first sample.
+    """
+    state = ViewState(source=source, rate=rate, samples=tally.samples)
+    sample = tally.latest
+    if sample is None:
+        state.reason = waiting
+        return state
+    state.stamp = tally.since_start(tally.last_stamp)
+    if sample.known:
+        wheels = sample.wheels
+        state.q = list(wheels.q)
+        state.static_q = list(wheels.static_q)
+        state.y = list(wheels.y)
+        state.y_over_q = list(wheels.y_over_q)
+        state.unloading = list(wheels.unloading)
+        state.margin = wheels.margin
+    state.lift_off = bool(sample.lift_off)
+    state.reason = sample.reason
+    if state.lift_off and tally.alarm_stamps and sample.reason != tally.raised_reason:
+        # Held (e.g. recovering): first what raised it, however briefly that lasted.
+        state.reason = (f"{tally.raised_reason} (at "
+                        f"{tally.since_start(tally.alarm_stamps[-1]):.2f} s; now "
+                        f"{sample.reason})")
+    if stale_reason is not None:
+        state.lift_off, state.reason = True, stale_reason
+    return state
+
+
+class Screen:
+    """Draws frames in place: home, the lines (each erased to its end), erase below."""
+
+    def __init__(self, stream: TextIO, params: Any, nadal: float):
+        self.stream = stream
+        self.tty = bool(getattr(stream, "isatty", lambda: False)())
+        self.limit = params.min_wheel_load
+        self.nadal = nadal
+        nominal = params.nominal_wheel_load
+        self.full_scale = math.ceil(2.2 * nominal / 1e4) * 1e4
+        self.started = False
+
+    def width(self) -> int:
+        columns = shutil.get_terminal_size(fallback=(100, 24)).columns
+        return max(70, min(columns, 120))
+
+    def draw(self, state: ViewState) -> None:
+        lines = render(state, limit=self.limit, nadal=self.nadal, full_scale=self.full_scale,
+                       width=self.width(), color=self.tty)
+        head = HOME
+        if not self.started:
+            head = (HIDE_CURSOR if self.tty else "") + CLEAR + HOME
+            self.started = True
+        self.stream.write(head + "".join(line + ERASE_LINE + "\n" for line in lines)
+                          + ERASE_BELOW)
+        self.stream.flush()
+
+    def close(self) -> None:
+        if self.started and self.tty:
+            self.stream.write(SHOW_CURSOR)
+            self.stream.flush()

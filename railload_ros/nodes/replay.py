@@ -12,6 +12,9 @@ Parameters:
         0 = start at once.
     ``min_subscribers`` (int, 1): how many subscribers each sensor topic must have.
     ``play_truth`` (bool, false): also publish the synthesizer's ``truth/...`` topics.
+    ``sensors_only`` (bool, false): publish only the sensor topics (``strokes``,
+        ``pressure/*``), not the outputs of an earlier run that a bag made by
+        ``railload record`` holds beside them (``railload monitor`` plays so).
 
 Status: ``/diagnostics`` at 1 Hz, ``railload: bag_replay``: messages and strokes
 published, passes over the bag done, how far behind the recorded timing the replay is
@@ -19,7 +22,8 @@ now and was at worst (OK on time, WARN more than :data:`BEHIND_WARN` s behind: t
 replay cannot keep up with the bag's rate).  Behind its schedule (after a stall of its
 process) the replay catches up at most :data:`CATCH_UP` times faster than recorded.
 
-Every other recorded topic is published as the bytes recorded (the header stamps as
+Every recorded topic (but ``truth/...`` without ``play_truth``, and all but the sensor
+topics with ``sensors_only``) is published as the bytes recorded (the header stamps as
 recorded) with the recorded timing (receive times, divided by ``rate``) and the recorded
 QoS (the bag's offered_qos_profiles; without them sensor topics are best effort and
 the others reliable).  Topic names are made relative (the leading ``/`` is dropped), so
@@ -227,6 +231,9 @@ class BagReplayNode(Node):
             ParameterType.PARAMETER_INTEGER, low=1, high=100, integer=True))
         self.declare_parameter("play_truth", False, descriptor(
             "also publish the synthesizer's truth/... topics", ParameterType.PARAMETER_BOOL))
+        self.declare_parameter("sensors_only", False, descriptor(
+            "publish only strokes and pressure/*, not the outputs of an earlier run",
+            ParameterType.PARAMETER_BOOL))
         get = self.get_parameter
         self.bag_path = get("bag_path").value
         self.rate = float(get("rate").value)
@@ -235,6 +242,7 @@ class BagReplayNode(Node):
         self.wait_for_subscribers = float(get("wait_for_subscribers").value)
         self.min_subscribers = int(get("min_subscribers").value)
         self.play_truth = bool(get("play_truth").value)
+        self.sensors_only = bool(get("sensors_only").value)
 
     def _fail(self, message: str) -> None:
         self.get_logger().fatal(message)
@@ -255,6 +263,8 @@ class BagReplayNode(Node):
         self.sensor_publishers = []
         for name, topic in sorted(info.topics.items()):
             if is_truth_topic(name) and not self.play_truth:
+                continue
+            if self.sensors_only and not is_sensor_topic(name):
                 continue
             try:
                 kind = message_class(topic.msgtype)

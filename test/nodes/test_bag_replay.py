@@ -15,6 +15,7 @@ from rclpy.qos import DurabilityPolicy, ReliabilityPolicy  # noqa: E402
 from sensor_msgs.msg import FluidPressure, JointState  # noqa: E402
 
 from railload_ros.bagio.reader import iter_raw  # noqa: E402
+from railload_ros.core.names import PRESSURE_LINES, pressure_topic  # noqa: E402
 from railload_ros.nodes.replay import BagReplayNode  # noqa: E402
 from synthetic import write_sensor_bag  # noqa: E402
 
@@ -127,6 +128,13 @@ def test_recorded_qos_and_a_namespace(harness, short_bag):
     truth_pub = truth_node.publishers_by_topic["/truth/joint_states"]
     assert truth_pub.qos_profile.reliability == ReliabilityPolicy.RELIABLE
     assert truth_pub.qos_profile.durability == DurabilityPolicy.VOLATILE
+
+
+def test_sensors_only_plays_strokes_and_pressures_alone(harness, short_bag):
+    node = harness.add(replay_node(harness, short_bag, play_truth=True, sensors_only=True))
+    sensors = sorted(["/strokes", *(f"/{pressure_topic(line)}" for line in PRESSURE_LINES)])
+    assert sorted(node.publishers_by_topic) == sensors
+    assert sorted(publisher.topic_name for publisher in node.sensor_publishers) == sensors
 
 
 def run(processes, *args, timeout=30.0):
