@@ -233,7 +233,6 @@ class MachineParameters:
             self.on_change(params)
 
 
-
 def params_file_problem(argv: Sequence[str]) -> str:
     """Why a ``--params-file`` of the command line cannot be read ('' if all can).
 

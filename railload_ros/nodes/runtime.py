@@ -23,6 +23,7 @@ from rclpy.node import Node
 from railload_ros.core.params import ParameterError
 from railload_ros.nodes.parameters import params_file_problem, remember_command_line
 
+
 class NodeStartupError(Exception):
     """A node cannot start (bad parameter, unreadable bag); already logged by the node."""
 
