@@ -14,7 +14,9 @@ from __future__ import annotations
 import re
 import sys
 from pathlib import Path
+from typing import Any, Mapping, Sequence
 
+from railload_ros.core.param_schema import ParamSpec
 from railload_ros.core.params import (
     SCHEMA,
     SUITE_WIDE,
@@ -66,14 +68,16 @@ def _value(value) -> str:
     return str(value)
 
 
-def parameter_table() -> str:
-    """The markdown table of every machine parameter (one row each, schema order)."""
+def parameter_table(schema: Sequence[ParamSpec] = SCHEMA,
+                    values: Mapping[str, Any] | None = None) -> str:
+    """The markdown table of the machine parameters (one row each, schema order), their
+    values those of the bundled file unless ``values`` are given."""
     path = default_params_path()
-    values = read_yaml_parameters(path)
+    values = read_yaml_parameters(path) if values is None else values
     sources = _sources(path.read_text())
     rows = ["| parameter | type | default | unit | source | meaning |",
             "|---|---|---|---|---|---|"]
-    for spec in SCHEMA:
+    for spec in schema:
         kind = {"float": "double", "int": "integer", "str": "string"}.get(
             spec.kind, f"double[{spec.kind[5:]}]")
         access = ("" if spec.read_only

@@ -595,7 +595,7 @@ def run(args: argparse.Namespace) -> int:
     from rclpy.signals import SignalHandlerOptions
 
     from railload_ros.bagio.errors import BagError
-    from railload_ros.core.params import ParameterError
+    from railload_ros.core.param_schema import ParameterError
     from railload_ros.nodes.common import NodeStartupError
 
     view = not args.no_view

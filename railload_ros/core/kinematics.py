@@ -25,7 +25,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from railload_ros.core.params import MachineParams, ParameterError
+from railload_ros.core.param_schema import ParameterError
+from railload_ros.core.params import MachineParams
 from railload_ros.core.xp import NUMPY, SCALAR, expi
 
 

@@ -12,7 +12,7 @@ built-in defaults:
 * a node that got machine parameters from a parameter file (or as overrides in-process)
   needs all of them, valid, since a file for another machine that forgets one must not
   silently take the 17 t machine's value: otherwise it logs one line naming the
-  parameter (the :class:`~railload_ros.core.params.ParameterError` message), publishes
+  parameter (the :class:`~railload_ros.core.param_schema.ParameterError` message), publishes
   nothing and its ``main`` exits with code 2.
 
 The tunable parameters (``alarm.*``, ``ingest.max_pressure_age``, ...) may be set while
@@ -105,13 +105,12 @@ from rclpy.qos import (
 )
 
 from railload_ros.core.names import frame_prefix_problem
+from railload_ros.core.param_schema import ParameterError, ParamSpec
 from railload_ros.core.params import (
     SCHEMA,
     SPECS,
     SUITE_WIDE,
     MachineParams,
-    ParamSpec,
-    ParameterError,
     default_params_path,
     params_from_flat,
     read_yaml_parameters,

@@ -3,12 +3,15 @@
 from __future__ import annotations
 
 import re
+from dataclasses import fields, is_dataclass
 
+import numpy as np
 import pytest
 import yaml
 
-from railload_ros.core.params import (SCHEMA, ParameterError, default_params_path,
-                                      load_params, params_from_flat, read_yaml_parameters)
+from railload_ros.core.param_schema import ParameterError
+from railload_ros.core.params import (SCHEMA, default_params_path, load_params, params_from_flat,
+                                      read_yaml_parameters)
 
 FLAT = read_yaml_parameters(default_params_path())
 
@@ -94,3 +97,52 @@ def test_the_heartbeat_and_the_alarm_limits_must_make_sense():
             params_from_flat({**flat, name: value})
         assert words in str(error.value)
     assert params_from_flat(flat).deadline == pytest.approx(2.0 / flat["alarm.heartbeat_rate"])
+
+
+
+def _leaves(record, prefix=""):
+    """Every field of the record and of the records in it but ``flat``, by path."""
+    leaves = {}
+    for item in fields(record):
+        value = getattr(record, item.name)
+        if is_dataclass(value):
+            leaves.update(_leaves(value, f"{prefix}{item.name}."))
+        elif item.name != "flat":
+            leaves[prefix + item.name] = value
+    return leaves
+
+
+def _changed(name, value):
+    """Another valid value of a parameter (arrays scaled whole, so that inertias keep
+    their triangle and pins stay apart)."""
+    if isinstance(value, str):
+        return "paper" if value == "rigid" else value + "_b"
+    if name == "bucket_linkage.assembly":
+        return -value
+    if isinstance(value, int):
+        return value + 1
+    if isinstance(value, list):
+        return [1.01 * item for item in value]
+    return 1.01 * value if value else 0.001
+
+
+def _differs(a, b):
+    if isinstance(a, (str, int)) and not isinstance(a, bool):
+        return a != b
+    return not np.allclose(np.asarray(a, dtype=complex), np.asarray(b, dtype=complex),
+                           rtol=1e-6, atol=0.0)
+
+
+def test_every_parameter_is_one_field_of_machine_params_and_back():
+    """Changing one parameter changes one field; every field is some parameter's."""
+    nominal = _leaves(params_from_flat(FLAT))
+    reached = set()
+    for spec in SCHEMA:
+        flat = dict(FLAT)
+        flat[spec.name] = _changed(spec.name, FLAT[spec.name])
+        changed = [path for path, value in _leaves(params_from_flat(flat)).items()
+                   if _differs(value, nominal[path])]
+        assert len(changed) == 1, (spec.name, changed)
+        reached.update(changed)
+    # The bucket cylinder's rod ends at the linkage: it has no rod pin of its own.
+    assert set(nominal) - reached == {"bucket_cylinder.rod_pin"}

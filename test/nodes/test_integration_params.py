@@ -14,7 +14,8 @@ from rclpy.parameter import Parameter  # noqa: E402
 from sensor_msgs.msg import JointState  # noqa: E402
 
 from railload_ros.core.names import JOINT_NAMES, WHEELS, frame_prefix_problem  # noqa: E402
-from railload_ros.core.params import SUITE_WIDE, ParameterError  # noqa: E402
+from railload_ros.core.param_schema import ParameterError  # noqa: E402
+from railload_ros.core.params import SUITE_WIDE  # noqa: E402
 from railload_ros.nodes import common  # noqa: E402
 from railload_ros.nodes.common import (  # noqa: E402
     PROFILE_SWITCH,

@@ -14,12 +14,8 @@ from rclpy.parameter import Parameter  # noqa: E402
 from rclpy.qos import DurabilityPolicy, ReliabilityPolicy  # noqa: E402
 
 from railload_ros.bagio.messages import split_stamps, stamp_seconds as bag_stamp_seconds  # noqa
-from railload_ros.core.params import (  # noqa: E402
-    SCHEMA,
-    SUITE_WIDE,
-    ParameterError,
-    default_params_path,
-)
+from railload_ros.core.param_schema import ParameterError  # noqa: E402
+from railload_ros.core.params import SCHEMA, SUITE_WIDE, default_params_path  # noqa: E402
 from railload_ros.nodes.common import (  # noqa: E402
     latched_qos,
     machine_parameter_overrides,

@@ -32,7 +32,8 @@ from typing import Any, Mapping
 import numpy as np
 
 from railload_ros.core.names import PRESSURE_LINES, STROKE_NAMES
-from railload_ros.core.params import ParameterError, read_yaml_parameters
+from railload_ros.core.param_schema import ParameterError
+from railload_ros.core.params import read_yaml_parameters
 
 #: The drives with cylinders, in the core's order.
 CYLINDER_DRIVES = ("boom_cylinder", "stick_cylinder", "bucket_cylinder")
