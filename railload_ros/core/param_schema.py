@@ -112,16 +112,20 @@ def _specs(cls: type, prefix: str, words: Mapping[str, str], without: tuple[str,
                               nested.words, nested.without)
 
 
-def build(cls: type, values: Mapping[str, Any], prefix: str = "",
-          without: tuple[str, ...] = (), **others: Any) -> Any:
+def build(cls: type, values: Mapping[str, Any], **others: Any) -> Any:
     """The record ``cls`` from validated values by parameter name; ``others`` are its
     fields that are no parameters."""
+    return _filled(cls, values, "", (), others)
+
+
+def _filled(cls: type, values: Mapping[str, Any], prefix: str, without: tuple[str, ...],
+            others: Mapping[str, Any]) -> Any:
     hints = _hints(cls)
     given: dict[str, Any] = {}
     for item, spec, nested in _declared(cls, without):
         if spec is None:
-            given[item.name] = build(hints[item.name], values, f"{prefix}{nested.prefix}.",
-                                     nested.without)
+            given[item.name] = _filled(hints[item.name], values, f"{prefix}{nested.prefix}.",
+                                       nested.without, {})
         elif hints[item.name] is complex:
             u, w = values[prefix + spec.name]
             given[item.name] = complex(u, w)

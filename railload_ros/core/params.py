@@ -377,16 +377,16 @@ def default_params_path() -> Path:
 
 
 def params_from_flat(flat: Mapping[str, Any],
-                     record: type[MachineParams] = MachineParams) -> MachineParams:
+                     record_type: type[MachineParams] = MachineParams) -> MachineParams:
     """Validate a flat parameter mapping and build :class:`MachineParams` (or the
-    ``record`` that extends it with more declarations).
+    ``record_type`` that extends it with more declarations).
 
     Raises:
         ParameterError: naming the first offending parameter and its value.
     """
-    values = validated(schema_of(record), flat)
+    values = validated(schema_of(record_type), flat)
     check_values(values)
-    params = build(record, values, flat=dict(values))
+    params = build(record_type, values, flat=dict(values))
     check_machine(params)
     return params
 
