@@ -220,7 +220,7 @@ def run(args: argparse.Namespace) -> int:
     from rclpy.signals import SignalHandlerOptions
 
     from railload_ros.bagio.errors import BagError
-    from railload_ros.core.params import ParameterError
+    from railload_ros.core.param_schema import ParameterError
     from railload_ros.nodes.composed_suite import ComposedSuite, running_suite_node
     from railload_ros.nodes.runtime import NodeStartupError
 

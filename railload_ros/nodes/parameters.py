@@ -29,13 +29,12 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 
 from railload_ros.core.names import frame_prefix_problem
+from railload_ros.core.param_schema import ParameterError, ParamSpec
 from railload_ros.core.params import (
     SCHEMA,
     SPECS,
     SUITE_WIDE,
     MachineParams,
-    ParamSpec,
-    ParameterError,
     default_params_path,
     params_from_flat,
     read_yaml_parameters,

@@ -9,12 +9,8 @@ pytest.importorskip("rclpy")
 
 from rclpy.parameter import Parameter  # noqa: E402
 
-from railload_ros.core.params import (  # noqa: E402
-    SCHEMA,
-    SUITE_WIDE,
-    ParameterError,
-    default_params_path,
-)
+from railload_ros.core.param_schema import ParameterError  # noqa: E402
+from railload_ros.core.params import SCHEMA, SUITE_WIDE, default_params_path  # noqa: E402
 from railload_ros.nodes.dynamics import DynamicsNode  # noqa: E402
 from railload_ros.nodes.ingest import IngestNode  # noqa: E402
 from railload_ros.nodes.parameters import (  # noqa: E402
