@@ -11,8 +11,8 @@ Public API:
 * :func:`cycle_rows` (per bag and per work cycle);
 * :func:`write_archive` (a test archive: machines x shifts from ``railload synth``).
 
-Modules: :mod:`.archive`, :mod:`.task`, :mod:`.cycles`, :mod:`.run`, :mod:`.synth_archive`,
-:mod:`.bench`.
+Modules: :mod:`.archive`, :mod:`.task`, :mod:`.cycles`, :mod:`.run`, :mod:`.synth_archive`
+(``make bench``'s figure: :mod:`railload_ros.bench.fleet`).
 """
 
 from .archive import BagSource, content_key, find_bags, FleetInputError

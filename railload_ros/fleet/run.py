@@ -63,8 +63,18 @@ class FleetResult:
 
 
 @contextmanager
-def _client(scheduler: str | None, workers: int | None, client=None) -> Iterator:
+def local_client(workers: int) -> Iterator:
+    """A client of a new local cluster: ``workers`` processes of one thread each."""
     from distributed import Client, LocalCluster
+    with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                      host='127.0.0.1', dashboard_address=None,
+                      silence_logs=logging.ERROR) as cluster, Client(cluster) as client:
+        yield client
+
+
+@contextmanager
+def _client(scheduler: str | None, workers: int | None, client=None) -> Iterator:
+    from distributed import Client
     if client is not None:
         yield client
         return
@@ -77,9 +87,7 @@ def _client(scheduler: str | None, workers: int | None, client=None) -> Iterator
                                       f"within {WORKER_WAIT:g} s") from None
             yield client
         return
-    with LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1,
-                      processes=True, host='127.0.0.1', dashboard_address=None,
-                      silence_logs=logging.ERROR) as cluster, Client(cluster) as client:
+    with local_client(workers or os.cpu_count() or 1) as client:
         yield client
 
 

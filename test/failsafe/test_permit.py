@@ -2,7 +2,7 @@
 
 The suite and permit_node run as processes from the install space with the bundled
 parameters, bag_replay plays bags/paper_cycle in a loop with its ground truth, and a
-watcher in this process (railload_ros.bench_permit.KillRig) holds a subscriber of
+watcher in this process (railload_ros.bench.permit.KillRig) holds a subscriber of
 ``motion_permit`` and a plain subscriber of ``lift_off`` with the documented QoS.
 While the permit is given, each of ingest_node, dynamics_node and wheel_load_node is
 killed (SIGKILL) and started again, and wheel_load_node is stopped (SIGSTOP) and
@@ -31,7 +31,7 @@ import pytest
 pytest.importorskip("rclpy")
 
 from failsafe_rig import bundled_bag, unique_namespace  # noqa: E402
-from railload_ros.bench_permit import KillRig  # noqa: E402
+from railload_ros.bench.permit import KillRig  # noqa: E402
 from railload_ros.core.support import wheel_loads  # noqa: E402
 from railload_ros.core.xp import NUMPY  # noqa: E402
 

@@ -1,6 +1,6 @@
-"""The helper processes of the pipeline benchmark (:mod:`railload_ros.bench_pipeline`).
+"""The helper processes of the pipeline benchmark (:mod:`railload_ros.bench.pipeline`).
 
-Started as ``python -m railload_ros.bench_relay <role> ... [--ros-args ...]``:
+Started as ``python -m railload_ros.bench.relay <role> ... [--ros-args ...]``:
 
 ``relay 1|2|3``
     The baseline: a bare chain of three rclpy relays with the suite's executor (the
@@ -168,11 +168,11 @@ class TimedReplay(BagReplayNode):
 
 # ----------------------------------------------------------------------------- main
 def main(argv: list[str] | None = None) -> int:
-    """``python -m railload_ros.bench_relay relay|counter|replay ... [--ros-args ...]``."""
+    """``python -m railload_ros.bench.relay relay|counter|replay ... [--ros-args ...]``."""
     argv = list(sys.argv[1:] if argv is None else argv)
     ros_args = argv[argv.index("--ros-args"):] if "--ros-args" in argv else []
     own = argv[:len(argv) - len(ros_args)]
-    parser = argparse.ArgumentParser(prog="python -m railload_ros.bench_relay")
+    parser = argparse.ArgumentParser(prog="python -m railload_ros.bench.relay")
     roles = parser.add_subparsers(dest="role", required=True)
     relay = roles.add_parser("relay")
     relay.add_argument("stage", type=int, choices=(1, 2, 3))

@@ -9,22 +9,21 @@ clock starts, so the figure is the analysis itself plus Dask's scheduling and th
 summary table, not the start-up of processes.  Aim: the time with 2 workers at most
 1/1.7 of the time with 1 (a speedup >= 1.7) on the 2-core machine.
 
-``python -m railload_ros.fleet.bench [BAGS]`` prints the result as JSON.
+``python -m railload_ros.bench.fleet [BAGS]`` prints the result as JSON.
 """
 
 from __future__ import annotations
 
 import json
-import logging
 from pathlib import Path
 import sys
 import tempfile
 import time
 
-from .archive import find_bags
-from .run import run_fleet
-from .synth_archive import write_archive
-from .task import analyse_bag, BagJob
+from railload_ros.fleet.archive import find_bags
+from railload_ros.fleet.run import local_client, run_fleet
+from railload_ros.fleet.synth_archive import write_archive
+from railload_ros.fleet.task import analyse_bag, BagJob
 
 #: The issue's aim on time(1 worker) / time(2 workers).
 SPEEDUP_AIM = 1.7
@@ -45,11 +44,8 @@ def _params_path() -> Path:
 
 
 def _timed_run(workers: int, archive: Path, folder: Path, runs: int) -> float:
-    from distributed import Client, LocalCluster
     best = float('inf')
-    with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                      host='127.0.0.1', dashboard_address=None,
-                      silence_logs=logging.ERROR) as cluster, Client(cluster) as client:
+    with local_client(workers) as client:
         client.wait_for_workers(workers)
         _warm(client, folder, archive)
         for run in range(runs):
@@ -80,6 +76,14 @@ def measure(bags: int = 40, *, repeat: int = 2) -> dict:
     speedup = one / two
     return {'bags': machines * shifts, 'one_worker_s': one, 'two_workers_s': two,
             'speedup': speedup, 'aim': SPEEDUP_AIM, 'ok': speedup >= SPEEDUP_AIM}
+
+
+def figures() -> list[tuple[str, float, str, str]]:
+    """The (name, value, unit, note) row of ``railload bench``."""
+    fleet = measure()
+    return [("archive_speedup_2_workers", fleet["speedup"], "",
+             f"aim >= {SPEEDUP_AIM}; {fleet['bags']} bags (25 s at 100 Hz): 1 worker "
+             f"{fleet['one_worker_s']:.2f} s, 2 workers {fleet['two_workers_s']:.2f} s")]
 
 
 def main(argv: list[str] | None = None) -> int:

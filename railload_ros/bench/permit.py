@@ -33,16 +33,19 @@ from typing import Callable
 
 import numpy as np
 
-from railload_ros.bench_pipeline import (
-    PACKAGE,
-    Processes,
-    find_install_space,
-    install_env,
-)
 from railload_ros.core.params import MachineParams, default_params_path
 
+from .processes import (
+    COMPUTE_NODES,
+    find_install_space,
+    install_env,
+    PACKAGE,
+    Processes,
+    signal_group,
+)
+
 #: The computing nodes, in the order the kills take turns.
-SUITE = ("ingest_node", "dynamics_node", "wheel_load_node")
+SUITE = COMPUTE_NODES
 #: Kills measured by ``railload bench``.
 KILLS = 20
 
@@ -91,7 +94,7 @@ class KillRig:
         self.params = params
         self.namespace = namespace
         self.install = install_space or find_install_space()
-        self.processes = Processes(install_env(self.install), work)
+        self.processes = Processes(self.install, install_env(self.install), work, cwd=work)
         self.ros = ["--ros-args", "--params-file", str(params_file or default_params_path()),
                     "-r", f"__ns:={namespace}"]
         self.bag = Path(bag).resolve()
@@ -143,32 +146,29 @@ class KillRig:
     def _start(self, name: str) -> None:
         label = name if name not in self.running else f"{name}_{self.restarts}"
         self.restarts += 1
-        self.running[name] = self.processes.start(
-            label, [str(self.install / "lib" / PACKAGE / name), *self.ros])
+        self.running[name] = self.processes.start(name, *self.ros, label=label)
 
     def start(self) -> None:
         """The four nodes, then the replay of the bag in a loop with its truth."""
         for name in (*SUITE, "permit_node"):
             self._start(name)
-        self.processes.start("bag_replay", [
-            str(self.install / "lib" / PACKAGE / "bag_replay"), *self.ros,
-            "-p", f"bag_path:={self.bag}", "-p", "loop:=true", "-p", "play_truth:=true",
-            "-p", "wait_for_subscribers:=60.0"])
+        self.processes.start("bag_replay", *self.ros, "-p", f"bag_path:={self.bag}",
+                             "-p", "loop:=true", "-p", "play_truth:=true",
+                             "-p", "wait_for_subscribers:=60.0")
 
     def close(self) -> None:
         """Stop every process and the watcher."""
         for process in self.running.values():
             if process.poll() is None:
-                _signal(process, signal.SIGCONT)
-        self.processes.stop_all()
+                signal_group(process, signal.SIGCONT)
+        self.processes.stop_all(timeout=5.0)
         self.executor.shutdown()
         self.node.destroy_node()
         self.context.try_shutdown()
 
     def logs(self) -> str:
         """The end of every log (for a failure message)."""
-        return "\n".join(f"--- {label}:\n{self.processes.log(label)[-2000:]}"
-                         for label, _ in self.processes.started)
+        return self.processes.summary(tail=2000)
 
     # ------------------------------------------------------------------ watching
     def spin_until(self, predicate: Callable[[], bool], timeout: float) -> bool:
@@ -200,7 +200,7 @@ class KillRig:
         seen = self.seen
         marks = (len(seen.permit), len(seen.deadline), len(seen.liveliness))
         at = time.monotonic()
-        _signal(self.running[name], kind)
+        signal_group(self.running[name], kind)
         dropped = self.spin_until(lambda: any(not v for _, v in seen.permit[marks[0]:]),
                                   wait)
         watch_events = name == "wheel_load_node"
@@ -220,7 +220,7 @@ class KillRig:
         """A killed node started again, a stopped one continued."""
         process = self.running[name]
         if kind == signal.SIGSTOP:
-            _signal(process, signal.SIGCONT)
+            signal_group(process, signal.SIGCONT)
         else:
             process.wait(timeout=10.0)
             self._start(name)
@@ -236,14 +236,6 @@ def _lost(event: tuple) -> bool:
     return alive == 0 or change < 0
 
 
-def _signal(process, kind: signal.Signals) -> None:
-    import os
-    try:
-        os.killpg(process.pid, kind)
-    except ProcessLookupError:
-        pass
-
-
 def percentile_ms(delays: list[float], q: float) -> float:
     """The ``q``-th percentile of ``delays`` [s] in ms."""
     return float(np.percentile(np.asarray(delays) * 1e3, q))
@@ -253,7 +245,7 @@ def figures(params: MachineParams, *, kills: int = KILLS
             ) -> list[tuple[str, float, str, str]]:
     """``permit_drop_after_kill_ms`` p50 and p99 over ``kills`` SIGKILLs (module
     docstring): (name, value, unit, note) rows for railload bench."""
-    bag = Path(__file__).resolve().parents[1] / "bags" / "paper_cycle"
+    bag = Path(__file__).resolve().parents[2] / "bags" / "paper_cycle"
     if not (bag / "metadata.yaml").is_file():
         from ament_index_python.packages import get_package_share_directory
         bag = Path(get_package_share_directory(PACKAGE)) / "bags" / "paper_cycle"

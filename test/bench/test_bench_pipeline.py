@@ -1,4 +1,4 @@
-"""The machinery of the node figures of ``railload bench`` (railload_ros.bench_pipeline)
+"""The machinery of the node figures of ``railload bench`` (railload_ros.bench.pipeline)
 on a tiny run: the rate search, the bags, the trials of both chains, the rows.
 
 No timing is asserted (the figures are ``make bench``'s job): only that every sample
@@ -14,20 +14,9 @@ import math
 import numpy as np
 import pytest
 
-from railload_ros.bench_pipeline import (
-    RATES,
-    RateSearch,
-    Trial,
-    write_params_file,
-    write_sensor_bag,
-)
-
-
-@pytest.fixture(scope="module")
-def params():
-    """The bundled 17 t machine."""
-    from railload_ros.core.params import load_params
-    return load_params()
+from railload_ros.bench.bags import make_bench_bag
+from railload_ros.bench.pipeline import RATES, RateSearch
+from railload_ros.bench.trial import Trial, write_params_file
 
 
 @pytest.mark.parametrize("limit", [0, 250, 600, 1000, 1600, 2200, 8000, 20000])
@@ -54,7 +43,7 @@ def test_the_bag_has_one_strokes_and_eight_pressures_per_sample(tmp_path, params
     from railload_ros.bagio.reader import read_sensor_recording
     from railload_ros.core.names import PRESSURE_LINES
 
-    count = write_sensor_bag(params, tmp_path / "bag", 200.0, 0.5)
+    count = make_bench_bag(tmp_path / "bag", params, rate_hz=200.0, duration_s=0.5)
     assert count == 100
     recording = read_sensor_recording(tmp_path / "bag")
     assert recording.n_strokes == count
@@ -75,7 +64,7 @@ def test_a_stamp_is_read_from_the_serialized_bytes():
     from geometry_msgs.msg import WrenchStamped
     from rclpy.serialization import serialize_message
 
-    from railload_ros.bench_relay import raw_stamp_ns
+    from railload_ros.bench.relay import raw_stamp_ns
 
     msg = WrenchStamped()
     msg.header.stamp.sec, msg.header.stamp.nanosec = 1_717_200_003, 250_000_001
@@ -86,10 +75,10 @@ def test_a_stamp_is_read_from_the_serialized_bytes():
 @pytest.mark.slow
 def test_figures_on_a_tiny_run(install_space, tmp_path, params):
     pytest.importorskip("rclpy")
-    from railload_ros import bench_pipeline
+    from railload_ros.bench import pipeline
 
     lines = []
-    rows = bench_pipeline.figures(params, duration=1.0, rates=(100, 200), start_rate=100,
+    rows = pipeline.figures(params, duration=1.0, rates=(100, 200), start_rate=100,
                                   cpu_rate=100, install_space=install_space,
                                   log=lines.append, keep=tmp_path / "work")
     names = [row[0] for row in rows]

@@ -17,7 +17,7 @@ show where the time goes.  Without a bag it writes one with ``railload synth --r
 1000 --cycles 4`` (or, where the command is not installed, with the same synthesizer
 in this process, :mod:`railload_ros.synth`) into a temporary folder.
 
-``python -m railload_ros.analysis.bench [BAG]`` prints the result (with ``cli=True``)
+``python -m railload_ros.bench.analyze [BAG]`` prints the result (with ``cli=True``)
 as JSON.
 """
 
@@ -33,24 +33,25 @@ import sys
 import tempfile
 import time
 
-from railload_ros.bagio.bench_read import iterate_raw
+from railload_ros.analysis.analysis import analyze
+from railload_ros.analysis.phases import detect_phases
+from railload_ros.analysis.recording import arrays_from_recording
+from railload_ros.analysis.summary import format_report, summarize
+from railload_ros.analysis.truth import compare, has_truth
 from railload_ros.bagio.reader import read_sensor_recording
 from railload_ros.core.chain import Chain
 from railload_ros.core.params import load_params, MachineParams
 
-from .analysis import analyze
-from .phases import detect_phases
-from .recording import arrays_from_recording
-from .summary import format_report, summarize
-from .truth import compare, has_truth
+from .read import iterate_raw
 
 #: The issue's limit on analyze time / raw iteration time.
 RATIO_LIMIT = 1.5
 
 
-def make_bench_bag(path: str | PathLike[str], params: MachineParams | None = None, *,
-                   rate_hz: float = 1000.0, cycles: int = 4) -> str:
-    """Write the benchmark bag; return how (``railload synth`` or ``railload_ros.synth``).
+def write_synth_bag(path: str | PathLike[str], params: MachineParams | None = None, *,
+                    rate_hz: float = 1000.0, cycles: int = 4) -> str:
+    """Write the recording ``railload synth`` makes (every topic, the truth too);
+    return how (``railload synth`` or ``railload_ros.synth``).
 
     Raises:
         RuntimeError: ``railload synth`` failed.
@@ -126,7 +127,7 @@ def measure(path: str | PathLike[str] | None = None, *, repeat: int = 3,
     if path is None:
         with tempfile.TemporaryDirectory(prefix="railload_bench_") as folder:
             bag = Path(folder) / "bench_1khz_4cycles"
-            made_by = make_bench_bag(bag, params)
+            made_by = write_synth_bag(bag, params)
             result = measure(bag, repeat=repeat, params=params, cli=cli)
             result["made_by"] = made_by
             result["bag"] = "(temporary) 1 kHz, 4 cycles"
@@ -146,15 +147,18 @@ def measure(path: str | PathLike[str] | None = None, *, repeat: int = 3,
     }
     if cli:
         command = _process_seconds(["-m", "railload_ros.cli.main", "analyze", str(path)])
-        iterate = _process_seconds(["-c", "import sys; from railload_ros.bagio.bench_read "
+        iterate = _process_seconds(["-c", "import sys; from railload_ros.bench.read "
                                     "import iterate_raw; iterate_raw(sys.argv[1])", str(path)])
         result.update(cli_s=command, cli_raw_s=iterate, cli_ratio=command / iterate)
     return result
 
 
-def bench_ratio(path: str | PathLike[str] | None = None, *, repeat: int = 3) -> float:
-    """analyze time / raw iteration time (see :func:`measure`)."""
-    return float(measure(path, repeat=repeat)["ratio"])
+def figures(params: MachineParams) -> list[tuple[str, float, str, str]]:
+    """The (name, value, unit, note) row of ``railload bench``."""
+    result = measure(None, repeat=3, params=params)
+    return [("analyze_vs_raw_read", result["ratio"], "",
+             f"aim <= {RATIO_LIMIT:g}; analyze {result['analyze_s']:.2f} s, rosbags raw "
+             f"{result['raw_iteration_s']:.2f} s, {result['messages']} messages")]
 
 
 def main(argv: list[str] | None = None) -> int:
