@@ -195,11 +195,8 @@ def package_share(install_space: Path) -> Path:
 @pytest.fixture
 def install_env(install_space: Path) -> dict[str, str]:
     """Environment for subprocesses started from the install space (a fresh copy per test)."""
-    env = dict(os.environ)
-    _prepend_path('AMENT_PREFIX_PATH', str(install_space), env)
-    _prepend_path('PYTHONPATH', str(install_space / SITE_PACKAGES), env)
-    _prepend_path('PATH', str(Path(sys.executable).parent), env)
-    return env
+    from railload_ros.bench.processes import install_env as environment
+    return environment(install_space)
 
 
 @pytest.fixture(scope='session')

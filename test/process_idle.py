@@ -9,17 +9,9 @@ a process still taking a backlog does not do, however slowly the machine lets it
 
 from __future__ import annotations
 
-import os
 import time
-from pathlib import Path
 
-_TICK = 1.0 / os.sysconf("SC_CLK_TCK")
-
-
-def cpu_seconds(pid: int) -> float:
-    """User plus system CPU time of a process so far [s] (/proc/<pid>/stat)."""
-    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
-    return (int(fields[11]) + int(fields[12])) * _TICK
+from railload_ros.bench.processes import cpu_seconds
 
 
 def wait_until_idle(pid: int, *, quiet: float = 1.0, busy_share: float = 0.03,
@@ -27,12 +19,14 @@ def wait_until_idle(pid: int, *, quiet: float = 1.0, busy_share: float = 0.03,
     """Until process ``pid`` used less than ``busy_share`` of a core over ``quiet``
     seconds (True), or ``timeout`` passed or it ended (False)."""
     deadline = time.monotonic() + timeout
-    try:
-        while time.monotonic() < deadline:
-            start = cpu_seconds(pid)
-            time.sleep(quiet)
-            if cpu_seconds(pid) - start < busy_share * quiet:
-                return True
-    except (FileNotFoundError, ProcessLookupError):
-        pass
+    while time.monotonic() < deadline:
+        start = cpu_seconds(pid)
+        if start is None:
+            return False      # it ended
+        time.sleep(quiet)
+        end = cpu_seconds(pid)
+        if end is None:
+            return False
+        if end - start < busy_share * quiet:
+            return True
     return False

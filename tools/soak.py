@@ -40,19 +40,19 @@ import argparse
 import json
 import math
 import os
-import signal
 import subprocess
 import sys
 import tempfile
 import time
 from pathlib import Path
 
+from railload_ros.bench.processes import COMPUTE_NODES as NODES
+from railload_ros.bench.processes import cpu_seconds, install_env, Processes
+
 REPO = Path(__file__).resolve().parents[1]
-NODES = ("ingest_node", "dynamics_node", "wheel_load_node")
 #: Largest allowed growth of a node's resident memory [bytes].
 RSS_LIMIT = 5 * 2**20
 PAGE = os.sysconf("SC_PAGE_SIZE")
-TICKS = os.sysconf("SC_CLK_TCK")
 
 
 # ----------------------------------------------------------------------------- /proc
@@ -62,12 +62,6 @@ def rss_bytes(pid: int) -> int:
         if line.startswith("VmRSS:"):
             return int(line.split()[1]) * 1024
     return -1
-
-
-def cpu_seconds(pid: int) -> float:
-    """utime + stime of a process [s]."""
-    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
-    return (int(fields[11]) + int(fields[12])) / TICKS
 
 
 class SchedulingProbe:
@@ -98,61 +92,6 @@ class SchedulingProbe:
         return {"wake-ups": len(late), "p99 [ms]": 1e3 * pick(0.99),
                 "p99.9 [ms]": 1e3 * pick(0.999), "max [ms]": 1e3 * late[-1],
                 "over 50 ms": sum(1 for x in late if x > 0.05)}
-
-
-# ----------------------------------------------------------------------------- processes
-def install_env(install: Path) -> dict[str, str]:
-    """The environment of an installed executable (as test/conftest.py's install_env)."""
-    env = dict(os.environ)
-    site = install / "lib" / f"python{sys.version_info.major}.{sys.version_info.minor}" / \
-        "site-packages"
-
-    def prepend(name: str, entry: str) -> None:
-        parts = [p for p in env.get(name, "").split(os.pathsep) if p and p != entry]
-        env[name] = os.pathsep.join([entry, *parts])
-
-    prepend("AMENT_PREFIX_PATH", str(install))
-    prepend("PYTHONPATH", str(site))
-    prepend("PATH", str(Path(sys.executable).parent))
-    return env
-
-
-class Started:
-    """The processes of the soak, in process groups of their own, stopped by group."""
-
-    def __init__(self, install: Path, env: dict[str, str], logs: Path):
-        self.bin = install / "lib" / "railload_ros"
-        self.env = env
-        self.logs = logs
-        self.processes: dict[str, subprocess.Popen] = {}
-
-    def start(self, name: str, *args: str) -> subprocess.Popen:
-        log = (self.logs / f"{name}.log").open("wb")
-        process = subprocess.Popen([str(self.bin / name), *args], env=self.env,
-                                   stdin=subprocess.DEVNULL, stdout=log,
-                                   stderr=subprocess.STDOUT, start_new_session=True)
-        log.close()
-        self.processes[name] = process
-        return process
-
-    def log(self, name: str) -> str:
-        return (self.logs / f"{name}.log").read_text(errors="replace")
-
-    def stop(self, name: str, timeout: float = 10.0) -> int | None:
-        process = self.processes[name]
-        if process.poll() is None:
-            try:
-                os.killpg(process.pid, signal.SIGTERM)
-                process.wait(timeout=timeout)
-            except subprocess.TimeoutExpired:
-                os.killpg(process.pid, signal.SIGKILL)
-                process.wait()
-            except ProcessLookupError:
-                pass
-        return process.returncode
-
-    def stop_all(self) -> dict[str, int | None]:
-        return {name: self.stop(name) for name in list(self.processes)}
 
 
 # ----------------------------------------------------------------------------- watching
@@ -350,15 +289,14 @@ def run(args: argparse.Namespace) -> dict:
         write_bag(synthesis, bag)
     if not (args.install / "lib" / "railload_ros" / "ingest_node").is_file():
         raise SystemExit(f"soak: no install space at {args.install} (run make build)")
-    started = Started(args.install, install_env(args.install), work)
+    started = Processes(args.install, install_env(args.install), work)
     ros = ["--ros-args", "--params-file", str(params_path), "-r", f"__ns:={args.namespace}"]
     watcher = Watcher(args.namespace)
     report: dict = {"rate": args.rate, "duration": args.duration, "bag": str(bag),
                     "cycles": args.cycles, "work": str(work),
                     "load average at start": os.getloadavg()[0]}
     try:
-        for node in NODES:
-            started.start(node, *ros)
+        running = {node: started.start(node, *ros) for node in NODES}
         if not watcher.spin(60.0, lambda: all(n in watcher.latest for n in NODES)):
             raise SystemExit("soak: the nodes did not report within 60 s:\n"
                              + "\n".join(started.log(n)[-2000:] for n in NODES))
@@ -369,7 +307,8 @@ def run(args: argparse.Namespace) -> dict:
             raise SystemExit("soak: bag_replay did not start:\n" + started.log("bag_replay"))
         began = time.monotonic()
         watcher.spin(min(args.warmup, args.duration / 4))
-        pids = {node: started.processes[node].pid for node in (*NODES, "bag_replay")}
+        running["bag_replay"] = player
+        pids = {node: process.pid for node, process in running.items()}
         first = {node: (rss_bytes(pid), cpu_seconds(pid)) for node, pid in pids.items()}
         first_at = time.monotonic()
         probe = SchedulingProbe()
@@ -382,12 +321,12 @@ def run(args: argparse.Namespace) -> dict:
         for spy in spies:
             spy.wait(timeout=60)
         replay_status = dict(watcher.latest.get("bag_replay", {}))
-        started.stop("bag_replay")
+        started.stop(player)
         # The last samples through the chain, then one more 1 Hz status of each node.
         mark = time.monotonic()
         watcher.spin(3.0)
         for node in NODES:
-            if started.processes[node].poll() is not None:
+            if running[node].poll() is not None:
                 report.setdefault("died", []).append(node)
         report["exit codes"] = started.stop_all()
         replay_log = started.log("bag_replay")

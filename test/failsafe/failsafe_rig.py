@@ -67,7 +67,6 @@ _nodes = _load_nodes_conftest()
 #: unknown_type).
 CLI_FIXTURES = _load_cli_conftest()
 Harness = _nodes.Harness
-Processes = _nodes.Processes
 bundled_bag = _nodes.bundled_bag
 
 #: The fixtures of test/nodes (conftest.py of test/failsafe offers them under these names).

@@ -4,9 +4,10 @@ In-process (unit) tests: ``harness`` gives a private ``rclpy.context.Context`` (
 ros2cli's ``test_echo_pub.py`` does), an EventsExecutor on it and a ``driver`` node that
 publishes inputs and collects outputs; ``harness.spin_until(predicate)`` spins.
 
-End-to-end tests: ``Processes`` starts installed executables (``install_space``, as
-``ros2 run`` finds them) in process groups of their own and stops them by group
-(SIGTERM, then SIGKILL) in the fixtures' ``finally``.
+End-to-end tests: ``processes`` (railload_ros.bench.processes.Processes) starts
+installed executables (``install_space``, as ``ros2 run`` finds them) in process groups
+of their own and stops them by group (SIGTERM, then SIGKILL) in the fixture's
+``finally``.
 
 Bags: ``synthetic_bag`` is a small Chain-consistent recording (test/nodes/synthetic.py);
 ``bundled_bag(name)`` is ``bags/<name>`` or a skip saying that it is not made yet.
@@ -16,14 +17,14 @@ from __future__ import annotations
 
 import gc
 import os
-import signal
-import subprocess
 import sys
 import time
 from pathlib import Path
 from typing import Callable
 
 import pytest
+
+from railload_ros.bench.processes import Processes
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
@@ -154,64 +155,6 @@ def flat_params():
 
 
 # ----------------------------------------------------------------------------- processes
-class Processes:
-    """Installed executables started as ``ros2 run`` would, each in its own group."""
-
-    def __init__(self, install_space: Path, env: dict[str, str], logs: Path):
-        self.bin = install_space / "lib" / "railload_ros"
-        self.env = env
-        self.logs = logs
-        self.started: list[tuple[str, subprocess.Popen, Path]] = []
-
-    def start(self, name: str, *args: str, label: str | None = None) -> subprocess.Popen:
-        """Start ``lib/railload_ros/<name> args...``; output goes to a log file."""
-        label = label or name
-        log = self.logs / f"{label}.log"
-        handle = log.open("wb")
-        process = subprocess.Popen([str(self.bin / name), *args], env=self.env,
-                                   stdin=subprocess.DEVNULL, stdout=handle,
-                                   stderr=subprocess.STDOUT, start_new_session=True)
-        handle.close()
-        self.started.append((label, process, log))
-        return process
-
-    def log(self, label: str) -> str:
-        """The output of a started process so far."""
-        return (self.logs / f"{label}.log").read_text(errors="replace")
-
-    def wait_for_line(self, label: str, text: str, timeout: float = 20.0) -> bool:
-        """Wait until ``text`` appears in a process's output."""
-        deadline = time.monotonic() + timeout
-        while time.monotonic() < deadline:
-            if text in self.log(label):
-                return True
-            time.sleep(0.1)
-        return False
-
-    def stop(self, process: subprocess.Popen, timeout: float = 10.0) -> int:
-        """SIGTERM to the process group, SIGKILL after ``timeout``; the return code."""
-        if process.poll() is None:
-            try:
-                os.killpg(process.pid, signal.SIGTERM)
-            except ProcessLookupError:
-                pass
-            try:
-                process.wait(timeout=timeout)
-            except subprocess.TimeoutExpired:
-                os.killpg(process.pid, signal.SIGKILL)
-                process.wait()
-        return process.returncode
-
-    def stop_all(self) -> dict[str, int]:
-        """Stop every process still running; label -> return code."""
-        return {label: self.stop(process) for label, process, _ in self.started}
-
-    def summary(self) -> str:
-        """Every log, for a failure message."""
-        return "\n".join(f"--- {label}:\n{self.log(label)[-3000:]}"
-                         for label, _, _ in self.started)
-
-
 @pytest.fixture
 def processes(install_space, install_env, tmp_path):
     """Start installed executables; all of them are stopped (by group) at the end."""
