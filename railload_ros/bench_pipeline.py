@@ -92,8 +92,9 @@ def _stderr(text: str) -> None:
 def write_sensor_bag(params: MachineParams, path: Path, rate: float, duration: float) -> int:
     """The first ``duration`` s of the synthesized paper cycle at ``rate`` (strokes and
     pressures with the synthesizer's receive times; no truth topics); the sample count."""
-    from railload_ros.bagio.writer import BagWriter, fluid_pressure_batch, joint_state_batch
-    from railload_ros.bagio.writer import FLUID_PRESSURE, JOINT_STATE
+    from railload_ros.bagio.batches import fluid_pressure_batch, joint_state_batch
+    from railload_ros.bagio.messages import FLUID_PRESSURE, JOINT_STATE
+    from railload_ros.bagio.writer import BagWriter
     from railload_ros.core.names import PRESSURE_LINES, STROKE_NAMES, pressure_topic
     from railload_ros.synth import synthesize
 

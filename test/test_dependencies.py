@@ -58,6 +58,9 @@ EXTRA_PACKAGES = {"fleet": "railload_ros/fleet/", "sim": "railload_ros/synth/tru
 COMPUTE_NODES = ("railload_ros.nodes.ingest", "railload_ros.nodes.dynamics",
                  "railload_ros.nodes.wheel_load")
 NOT_FOR_COMPUTE_NODES = {"python3-matplotlib"}
+#: The CDR modules that decode and encode bags in bulk (numpy, rosbags' typestore).
+BAG_COLUMN_MODULES = ("railload_ros.cdr.groups", "railload_ros.cdr.columns",
+                      "railload_ros.cdr.encode")
 
 
 def _sources() -> list[Path]:
@@ -191,6 +194,10 @@ def test_compute_nodes_run_from_debian_packages_alone():
     assert not keys & NOT_FOR_COMPUTE_NODES
     assert not any(module.startswith(f"{PACKAGE}.bagio.") and module != f"{PACKAGE}.bagio.errors"
                    for module in modules), sorted(modules)
+    # They read CDR one message at a time (cdr.layout, cdr.single); the bag columns,
+    # which fall back on rosbags' typestore, stay out.
+    assert {f"{PACKAGE}.cdr.layout", f"{PACKAGE}.cdr.single"} <= modules
+    assert not modules & set(BAG_COLUMN_MODULES), sorted(modules)
 
 
 def test_bag_replay_and_the_cli_are_where_rosbags_is_used():

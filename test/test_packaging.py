@@ -29,7 +29,7 @@ EXEC_DEPENDS = {
     'python3-rosbags-pip',
 }
 TEST_DEPENDS = {'python3-pytest'}
-ROS_FREE_PACKAGES = ('core', 'synth')
+ROS_FREE_PACKAGES = ('core', 'synth', 'cdr')
 
 
 def _setup_call(repo_root: Path) -> ast.Call:

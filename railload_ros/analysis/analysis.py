@@ -13,7 +13,8 @@ from os import PathLike
 
 import numpy as np
 
-from railload_ros.bagio.reader import read_sensor_recording, SensorRecording
+from railload_ros.bagio.reader import read_sensor_recording
+from railload_ros.bagio.recording import SensorRecording
 from railload_ros.core.chain import BatchResult, Chain
 from railload_ros.core.params import MachineParams
 

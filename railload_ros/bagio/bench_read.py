@@ -21,8 +21,10 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .messages import FLUID_PRESSURE, JOINT_STATE
-from .reader import open_bag, read_sensor_recording, STROKES_TOPIC
-from .writer import BagWriter, fluid_pressure_batch, joint_state_batch
+from .batches import fluid_pressure_batch, joint_state_batch
+from .reader import open_bag, read_sensor_recording
+from .topics import STROKES_TOPIC
+from .writer import BagWriter
 from ..core.names import PRESSURE_LINES, pressure_topic, STROKE_NAMES
 
 if TYPE_CHECKING:

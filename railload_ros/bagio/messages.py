@@ -12,15 +12,14 @@ from typing import TYPE_CHECKING
 import numpy as np
 from rosbags.typesys import get_typestore, Stores
 
+from ..cdr.layout import FLUID_PRESSURE, JOINT_STATE, WRENCH_STAMPED
+
 if TYPE_CHECKING:
     from collections.abc import Sequence
 
     from numpy.typing import ArrayLike, NDArray
     from rosbags.typesys.store import Typestore
 
-JOINT_STATE = 'sensor_msgs/msg/JointState'
-FLUID_PRESSURE = 'sensor_msgs/msg/FluidPressure'
-WRENCH_STAMPED = 'geometry_msgs/msg/WrenchStamped'
 BOOL = 'std_msgs/msg/Bool'
 
 

@@ -13,9 +13,10 @@ from typing import NamedTuple, TYPE_CHECKING
 
 import numpy as np
 
-from .cdr import decode_fluid_pressures, decode_joint_states, MessageDecodeError
 from .errors import BagError
-from .reader import open_bag, sensor_connections, STROKES_TOPIC
+from .reader import bag_messages, open_bag
+from .topics import sensor_connections, STROKES_TOPIC
+from ..cdr.columns import decode_fluid_pressures, decode_joint_states, MessageDecodeError
 from ..core.names import PRESSURE_LINES, pressure_topic, STROKE_NAMES
 
 if TYPE_CHECKING:
@@ -78,14 +79,8 @@ def iter_sensor_batches(path: BagPath, *, namespace: str | None = None,
         target = {conn.id: strokes for conn in wanted[STROKES_TOPIC]}
         for line, payloads in zip(PRESSURE_LINES, lines):
             target.update({conn.id: payloads for conn in wanted[pressure_topic(line)]})
-        messages = reader.messages(connections=[c for g in wanted.values() for c in g])
-        while True:
-            try:
-                conn, _, raw = next(messages)
-            except StopIteration:
-                break
-            except Exception as exc:  # whatever rosbags raises on damaged data
-                raise BagError.corrupt(path, exc) from None
+        conns = [c for group in wanted.values() for c in group]
+        for conn, _, raw in bag_messages(reader, path, conns):
             target[conn.id].append(raw)
             if len(strokes) >= batch:
                 out = _decoded(path, prefix, strokes, lines)

@@ -14,33 +14,16 @@ namespace), as ``ros2 bag record`` stores it.
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Literal, NamedTuple, TYPE_CHECKING
+from typing import Any, Literal, TYPE_CHECKING
 
 import numpy as np
-from rosbags.interfaces import (
-    Qos,
-    QosDurability,
-    QosHistory,
-    QosLiveliness,
-    QosReliability,
-    QosTime,
-)
 from rosbags.rosbag2 import StoragePlugin, Writer
 
-from .cdr import encode_fluid_pressures, encode_joint_states, encode_wrenches
+from .batches import fluid_pressure_batch, joint_state_batch, wrench_batch
 from .errors import BagError, one_line
-from .messages import (
-    BOOL,
-    bool_msg,
-    FLUID_PRESSURE,
-    fluid_pressure_msg,
-    JOINT_STATE,
-    joint_state_msg,
-    stamp_ns,
-    typestore,
-    WRENCH_STAMPED,
-    wrench_stamped_msg,
-)
+from .messages import FLUID_PRESSURE, JOINT_STATE, typestore, WRENCH_STAMPED
+from .qos import qos_profile, QosName
+from .topics import absolute_topic
 
 if TYPE_CHECKING:
     from collections.abc import Sequence
@@ -48,176 +31,17 @@ if TYPE_CHECKING:
     import sys
     from types import TracebackType
 
-    from numpy.typing import ArrayLike
-    from rosbags.interfaces import Connection
+    from rosbags.interfaces import Connection, Qos
+
+    from .batches import Batch
 
     if sys.version_info >= (3, 11):
         from typing import Self
     else:
         from typing_extensions import Self
 
-__all__ = [
-    'BOOL', 'FLUID_PRESSURE', 'JOINT_STATE', 'WRENCH_STAMPED',
-    'BagWriter', 'Batch', 'QosName', 'absolute_topic', 'bool_msg', 'fluid_pressure_batch',
-    'fluid_pressure_msg', 'joint_state_batch', 'joint_state_msg', 'qos_profile', 'wrench_batch',
-    'wrench_stamped_msg',
-]
-
-QosName = Literal['sensor', 'reliable', 'latched']
-
-#: RMW_DURATION_INFINITE, the value ``ros2 bag record`` stores for unset durations.
-_INFINITE = QosTime(9223372036, 854775807)
-
-
-def qos_profile(kind: QosName) -> Qos:
-    """The offered QoS profile stored for a topic of one kind.
-
-    ``sensor``: best effort, volatile, keep last 5 (``qos_profile_sensor_data``);
-    ``reliable``: reliable, volatile, keep last 10 (the default for outputs);
-    ``latched``: reliable, transient local, keep last 1 (``lift_off``).
-
-    rosbags 0.11 takes ``offered_qos_profiles`` as a list of ``rosbags.interfaces.Qos``
-    and writes it, for bag version 9, as a YAML list with the enum names in lower case
-    (``reliability: best_effort``), which is what ``ros2 bag play`` on Jazzy reads.
-
-    Args:
-        kind: ``sensor``, ``reliable`` or ``latched``.
-
-    Returns:
-        The profile.
-
-    Raises:
-        ValueError: Unknown kind.
-
-    """
-    table = {
-        'sensor': (5, QosReliability.BEST_EFFORT, QosDurability.VOLATILE),
-        'reliable': (10, QosReliability.RELIABLE, QosDurability.VOLATILE),
-        'latched': (1, QosReliability.RELIABLE, QosDurability.TRANSIENT_LOCAL),
-    }
-    if kind not in table:
-        msg = f'unknown QoS kind {kind!r}; expected one of {", ".join(table)}'
-        raise ValueError(msg)
-    depth, reliability, durability = table[kind]
-    return Qos(
-        history=QosHistory.KEEP_LAST,
-        depth=depth,
-        reliability=reliability,
-        durability=durability,
-        deadline=_INFINITE,
-        lifespan=_INFINITE,
-        liveliness=QosLiveliness.AUTOMATIC,
-        liveliness_lease_duration=_INFINITE,
-        avoid_ros_namespace_conventions=False,
-    )
-
-
-def absolute_topic(topic: str) -> str:
-    """The topic name with exactly one leading ``/``."""
-    return '/' + topic.lstrip('/')
-
-
-class Batch(NamedTuple):
-    """Serialized messages of one topic, ready for ``BagWriter.write_batches``."""
-
-    topic: str
-    timestamps_ns: np.ndarray
-    """Bag (receive) times, int64 ns, shape (K,)."""
-    payloads: Sequence[bytes]
-    """CDR payloads, K of them."""
-
-
-def _receive_times(stamps_s: ArrayLike, recv_ns: ArrayLike | None) -> np.ndarray:
-    if recv_ns is None:
-        return stamp_ns(np.asarray(stamps_s, dtype=np.float64).reshape(-1))
-    return np.asarray(recv_ns, dtype=np.int64).reshape(-1)
-
-
-def fluid_pressure_batch(
-    topic: str,
-    stamps_s: ArrayLike,
-    pressures_pa: ArrayLike,
-    *,
-    variance: ArrayLike = 0.0,
-    frame_id: str = '',
-    recv_ns: ArrayLike | None = None,
-) -> Batch:
-    """A batch of FluidPressure messages (see ``cdr.encode_fluid_pressures``).
-
-    Args:
-        topic: Topic name.
-        stamps_s: Header stamps (s), shape (K,).
-        pressures_pa: Pressures (Pa), shape (K,).
-        variance: Variances, scalar or (K,).
-        frame_id: Header frame.
-        recv_ns: Bag times (ns), shape (K,); the header stamps if None.
-
-    Returns:
-        The batch.
-
-    """
-    payloads = encode_fluid_pressures(stamps_s, pressures_pa, variance=variance,
-                                      frame_id=frame_id)
-    return Batch(topic, _receive_times(stamps_s, recv_ns), payloads)
-
-
-def joint_state_batch(
-    topic: str,
-    stamps_s: ArrayLike,
-    names: Sequence[str],
-    position: ArrayLike,
-    *,
-    velocity: ArrayLike | None = None,
-    effort: ArrayLike | None = None,
-    frame_id: str = '',
-    recv_ns: ArrayLike | None = None,
-) -> Batch:
-    """A batch of JointState messages with the same names (see ``cdr.encode_joint_states``).
-
-    Args:
-        topic: Topic name.
-        stamps_s: Header stamps (s), shape (K,).
-        names: Joint names.
-        position: Shape (K, len(names)).
-        velocity: Shape (K, len(names)), or None for empty velocity arrays.
-        effort: Shape (K, len(names)), or None for empty effort arrays.
-        frame_id: Header frame.
-        recv_ns: Bag times (ns), shape (K,); the header stamps if None.
-
-    Returns:
-        The batch.
-
-    """
-    payloads = encode_joint_states(stamps_s, names, position, velocity=velocity,
-                                   effort=effort, frame_id=frame_id)
-    return Batch(topic, _receive_times(stamps_s, recv_ns), payloads)
-
-
-def wrench_batch(
-    topic: str,
-    stamps_s: ArrayLike,
-    frame_id: str,
-    force: ArrayLike,
-    torque: ArrayLike | None = None,
-    *,
-    recv_ns: ArrayLike | None = None,
-) -> Batch:
-    """A batch of WrenchStamped messages of one frame (see ``cdr.encode_wrenches``).
-
-    Args:
-        topic: Topic name.
-        stamps_s: Header stamps (s), shape (K,).
-        frame_id: Header frame.
-        force: Shape (K, 3).
-        torque: Shape (K, 3); zero if None.
-        recv_ns: Bag times (ns), shape (K,); the header stamps if None.
-
-    Returns:
-        The batch.
-
-    """
-    payloads = encode_wrenches(stamps_s, frame_id, force, torque)
-    return Batch(topic, _receive_times(stamps_s, recv_ns), payloads)
+    #: A kind of profile (``qos_profile``) or the profiles themselves.
+    QosSetting = QosName | Sequence[Qos]
 
 
 class BagWriter:
@@ -310,7 +134,7 @@ class BagWriter:
         self,
         topic: str,
         msgtype: str,
-        qos: QosName | Sequence[Qos] = 'reliable',
+        qos: QosSetting = 'reliable',
     ) -> str:
         """Add a topic with its offered QoS.
 
@@ -355,7 +179,7 @@ class BagWriter:
             raise BagError.about(
                 self.path, f'topic {absolute_topic(topic)} was not added') from None
 
-    def _ensure(self, topic: str, msgtype: str, qos: QosName | Sequence[Qos]) -> None:
+    def _ensure(self, topic: str, msgtype: str, qos: QosSetting) -> None:
         name = absolute_topic(topic)
         if name not in self._connections:
             self.add_topic(name, msgtype, qos)
@@ -436,79 +260,25 @@ class BagWriter:
             write(conns[s], t, payloads[s][k])
         return int(times.size)
 
-    def write_joint_states_bulk(
-        self,
-        topic: str,
-        stamps_s: ArrayLike,
-        names: Sequence[str],
-        position: ArrayLike,
-        *,
-        velocity: ArrayLike | None = None,
-        effort: ArrayLike | None = None,
-        frame_id: str = '',
-        recv_ns: ArrayLike | None = None,
-        qos: QosName | Sequence[Qos] = 'sensor',
-    ) -> int:
-        """Encode with numpy and write many JointState messages with the same names.
+    # The bulk writers encode with numpy and write many messages of one topic, adding
+    # the topic with ``qos`` if it was not added before; the other arguments are those of
+    # the batch builders (railload_ros.bagio.batches).  They return the number written.
+    # To interleave several topics in time order, build batches and use write_batches.
 
-        The topic is added with ``qos`` if it was not added before.  See
-        ``joint_state_batch`` for the arguments; to interleave several topics in time
-        order, build batches and use ``write_batches``.
-
-        Returns:
-            Number of messages written.
-
-        """
+    def write_joint_states_bulk(self, topic: str, *args: Any, qos: QosSetting = 'sensor',
+                                **kwargs: Any) -> int:
+        """Write JointState messages with the same names (see ``joint_state_batch``)."""
         self._ensure(topic, JOINT_STATE, qos)
-        return self.write_batches(joint_state_batch(
-            topic, stamps_s, names, position, velocity=velocity, effort=effort,
-            frame_id=frame_id, recv_ns=recv_ns))
+        return self.write_batches(joint_state_batch(topic, *args, **kwargs))
 
-    def write_fluid_pressures_bulk(
-        self,
-        topic: str,
-        stamps_s: ArrayLike,
-        pressures_pa: ArrayLike,
-        *,
-        variance: ArrayLike = 0.0,
-        frame_id: str = '',
-        recv_ns: ArrayLike | None = None,
-        qos: QosName | Sequence[Qos] = 'sensor',
-    ) -> int:
-        """Encode with numpy and write many FluidPressure messages.
-
-        The topic is added with ``qos`` if it was not added before.  See
-        ``fluid_pressure_batch`` for the arguments.
-
-        Returns:
-            Number of messages written.
-
-        """
+    def write_fluid_pressures_bulk(self, topic: str, *args: Any, qos: QosSetting = 'sensor',
+                                   **kwargs: Any) -> int:
+        """Write FluidPressure messages (see ``fluid_pressure_batch``)."""
         self._ensure(topic, FLUID_PRESSURE, qos)
-        return self.write_batches(fluid_pressure_batch(
-            topic, stamps_s, pressures_pa, variance=variance, frame_id=frame_id,
-            recv_ns=recv_ns))
+        return self.write_batches(fluid_pressure_batch(topic, *args, **kwargs))
 
-    def write_wrenches_bulk(
-        self,
-        topic: str,
-        stamps_s: ArrayLike,
-        frame_id: str,
-        force: ArrayLike,
-        torque: ArrayLike | None = None,
-        *,
-        recv_ns: ArrayLike | None = None,
-        qos: QosName | Sequence[Qos] = 'reliable',
-    ) -> int:
-        """Encode with numpy and write many WrenchStamped messages of one frame.
-
-        The topic is added with ``qos`` if it was not added before.  See ``wrench_batch``
-        for the arguments.
-
-        Returns:
-            Number of messages written.
-
-        """
+    def write_wrenches_bulk(self, topic: str, *args: Any, qos: QosSetting = 'reliable',
+                            **kwargs: Any) -> int:
+        """Write WrenchStamped messages of one frame (see ``wrench_batch``)."""
         self._ensure(topic, WRENCH_STAMPED, qos)
-        return self.write_batches(
-            wrench_batch(topic, stamps_s, frame_id, force, torque, recv_ns=recv_ns))
+        return self.write_batches(wrench_batch(topic, *args, **kwargs))

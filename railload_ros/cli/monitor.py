@@ -325,7 +325,8 @@ def check_arguments(args: argparse.Namespace) -> Setup:
     setup = Setup(params, params_path, namespace)
     if args.bag is None:
         return setup
-    from railload_ros.bagio.reader import bag_info, read_sensor_recording
+    from railload_ros.bagio.info import bag_info
+    from railload_ros.bagio.reader import read_sensor_recording
     # Reading the sensors finds missing topics, wrong types and damaged data before
     # anything plays; the strokes count tells when every sample has been through.
     recording = read_sensor_recording(args.bag)

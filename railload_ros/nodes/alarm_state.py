@@ -26,12 +26,12 @@ import math
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
+from railload_ros.cdr.single import JointStatePacker
 from railload_ros.core.alarm import Reason
 from railload_ros.core.names import TRACK_FRAME, WHEELS
 from railload_ros.core.params import MachineParams
 from railload_ros.core.risk import Forecast, utilisation, wheel_at_risk
 from railload_ros.nodes.common import output_qos
-from railload_ros.nodes.wire import JointStatePacker
 
 STATE_TOPIC = "alarm/state"
 STATE_NAMES: tuple[str, ...] = (
@@ -55,7 +55,7 @@ def state_values(params: MachineParams, reason: Reason, q, margin: float,
 
 class AlarmStatePublisher:
     """Publishes ``alarm/state`` (reliable, like the other outputs), packed as bytes
-    (nodes.wire: a quarter of the cost of rclpy's message conversion)."""
+    (cdr.single: a quarter of the cost of rclpy's message conversion)."""
 
     def __init__(self, node: Node):
         self.publisher = node.create_publisher(JointState, STATE_TOPIC, output_qos())

@@ -34,6 +34,7 @@ from geometry_msgs.msg import InertiaStamped, WrenchStamped
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
+from railload_ros.cdr.single import WrenchPacker
 from railload_ros.core.chain import LoadModel
 from railload_ros.core.kinematics import KinematicsError
 from railload_ros.core.names import JOINT_NAMES, TRACK_FRAME
@@ -56,7 +57,7 @@ from railload_ros.nodes.common import (
     run_node,
     status_prefix,
 )
-from railload_ros.nodes.wire import WrenchPacker, joint_state_from_cdr
+from railload_ros.nodes.wire import joint_state_from_cdr
 
 #: Fewest seconds between two diagnostics published at once on a change of state.
 CHANGE_PERIOD = 0.1

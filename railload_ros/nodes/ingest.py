@@ -46,7 +46,6 @@ from __future__ import annotations
 
 import bisect
 import math
-import struct
 import time
 from collections import deque
 
@@ -56,6 +55,8 @@ from rclpy.node import Node
 from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import FluidPressure, JointState
 
+from railload_ros.cdr.layout import peek_name_count
+from railload_ros.cdr.single import JointStatePacker
 from railload_ros.core.chain import Ingest
 from railload_ros.core.join import PressureJoin
 from railload_ros.core.kinematics import KinematicsError
@@ -81,9 +82,10 @@ from railload_ros.nodes.common import (
     status_prefix,
 )
 from railload_ros.nodes.wire import (
-    JointStatePacker,
+    JointStateView,
     fluid_pressure_from_cdr,
     joint_state_from_cdr,
+    stamp_from_cdr,
 )
 
 _STROKE_INDEX = {name: index for index, name in enumerate(STROKE_NAMES)}
@@ -125,67 +127,30 @@ def strokes_from_message(msg: JointState) -> tuple[tuple[float, ...] | None, str
     return tuple(values), ""
 
 
-def peek_stamp(raw: bytes) -> Time | None:
-    """The header stamp of a serialized message (CDR), read without decoding the rest."""
-    try:
-        endian = "<" if raw[1] & 1 else ">"
-        sec, nanosec = struct.unpack_from(endian + "iI", raw, 4)
-    except (struct.error, IndexError):
-        return None
-    if not 0 <= nanosec < 1_000_000_000:
-        return None
-    return Time(sec=sec, nanosec=nanosec)
-
-
-def peek_name_count(raw: bytes) -> int | None:
-    """The length of a serialized JointState's ``name`` sequence, read in O(1)."""
-    try:
-        endian = "<" if raw[1] & 1 else ">"
-        (frame_length,) = struct.unpack_from(endian + "I", raw, 12)
-        at = 16 + frame_length
-        at = 4 + ((at - 4 + 3) & ~3)  # 4-byte alignment after the encapsulation header
-        (count,) = struct.unpack_from(endian + "I", raw, at)
-    except (struct.error, IndexError):
-        return None
-    return count
-
-
 def strokes_from_cdr(raw: bytes) -> tuple[Time | None, str, tuple[float, ...] | None, str]:
     """(stamp, frame_id, strokes, reason) of a serialized strokes message.
 
     A message above :data:`MAX_STROKES_BYTES` is refused from its length (and, for the
     reason, the O(1) count of its names); only smaller ones are read (with struct,
-    ``nodes.wire``; rclpy's deserialization only for what that cannot read).
+    ``cdr.single``; rclpy's deserialization only for what that cannot read).
     """
     size = len(raw)
     if size > MAX_STROKES_BYTES:
         count = peek_name_count(raw)
         names = f", {count} names" if count is not None else ""
-        return (peek_stamp(raw), "", None,
+        return (stamp_from_cdr(raw), "", None,
                 f"strokes: message of {size} bytes{names} rejected unread (a strokes "
                 f"message has {len(STROKE_NAMES)} joints; limit {MAX_STROKES_BYTES} bytes)")
     fields = joint_state_from_cdr(raw, max_names=MAX_STROKES_BYTES)
     if fields is not None:
-        strokes, reason = strokes_from_message(_JointStateView(fields))
+        strokes, reason = strokes_from_message(JointStateView(fields))
         return Time(sec=fields.sec, nanosec=fields.nanosec), fields.frame_id, strokes, reason
     try:
         msg = deserialize_message(raw, JointState)
     except Exception as error:  # noqa: BLE001 - whatever rmw makes of broken bytes
-        return peek_stamp(raw), "", None, f"strokes: undecodable message ({error})"
+        return stamp_from_cdr(raw), "", None, f"strokes: undecodable message ({error})"
     strokes, reason = strokes_from_message(msg)
     return msg.header.stamp, msg.header.frame_id, strokes, reason
-
-
-class _JointStateView:
-    """What :func:`strokes_from_message` reads of a JointState, from ``wire`` fields."""
-
-    __slots__ = ("name", "position", "velocity", "effort")
-
-    def __init__(self, fields):
-        self.name = fields.names
-        self.position = fields.position
-        self.velocity = range(fields.velocity_count)   # only its length is read
-        self.effort = fields.effort
 
 
 class EpochJoin(PressureJoin):
@@ -284,7 +249,7 @@ class IngestNode(Node):
             self.create_subscription(
                 FluidPressure, pressure_topic(line),
                 lambda raw, index=index: self._on_pressure(index, raw), sensor_qos(),
-                raw=True)  # read with struct (nodes.wire): 8 messages a sample
+                raw=True)  # read with struct (cdr.single): 8 messages a sample
         self._wait_timer = None
         self._start_wait_timer()
         self.create_timer(self.params.diagnostics_period, self.publish_diagnostics)
@@ -445,7 +410,7 @@ class IngestNode(Node):
         self.last_level = level
         self.last_stamp = stamp
         if all_finite(theta, rate, torque):
-            # Packed bytes (nodes.wire), the JointState rclpy would make of these values.
+            # Packed bytes (cdr.single), the JointState rclpy would make of these values.
             self.held_theta = theta
             self.joint_publisher.publish(self._joint_state.pack(
                 stamp.sec, stamp.nanosec, sample.frame_id, theta, rate, torque))

@@ -53,13 +53,10 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 
 from railload_ros.bagio.errors import BagError
 from railload_ros.bagio.messages import FLUID_PRESSURE, JOINT_STATE
-from railload_ros.bagio.reader import (
-    bag_info,
-    detect_namespace,
-    iter_raw,
-    replay_qos,
-    topic_qos,
-)
+from railload_ros.bagio.info import bag_info
+from railload_ros.bagio.qos import replay_qos, topic_qos
+from railload_ros.bagio.reader import iter_raw
+from railload_ros.bagio.topics import detect_namespace
 from railload_ros.core.names import PRESSURE_LINES, pressure_topic
 from railload_ros.nodes.common import (
     DIAGNOSTICS_TOPIC,

@@ -37,6 +37,7 @@ from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import WrenchStamped
 from rclpy.node import Node
 
+from railload_ros.cdr.single import WrenchPacker
 from railload_ros.core import alarm as alarm_rule
 from railload_ros.core.alarm import AlarmLimits, AlarmState, Reason
 from railload_ros.core.chain import WheelModel, WheelResult, alarm_reason_of
@@ -60,7 +61,7 @@ from railload_ros.nodes.common import (
 )
 from railload_ros.nodes.heartbeat import HeartbeatPublisher
 from railload_ros.nodes.wheel_load_status import wheel_load_diagnostics
-from railload_ros.nodes.wire import WrenchPacker, wrench_from_cdr
+from railload_ros.nodes.wire import wrench_from_cdr
 
 #: Why the load is unknown when the loads arrive as NaN.
 UNKNOWN_INPUT = "invalid input or rate filter not primed"

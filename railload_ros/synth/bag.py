@@ -18,7 +18,7 @@ topic                   type                             QoS          content
 
 Every message of a sample carries the sample's header stamp; the bag time of a
 message is its receive time (stamp plus transport delay; the truth arrives with the
-strokes).  The messages are encoded in bulk (``bagio.cdr``) and written in chunks in
+strokes).  The messages are encoded in bulk (``cdr.encode``) and written in chunks in
 bag-time order.
 """
 
@@ -27,15 +27,9 @@ from __future__ import annotations
 from os import PathLike
 from typing import Callable, Literal
 
-from railload_ros.bagio.writer import (
-    BagWriter,
-    FLUID_PRESSURE,
-    fluid_pressure_batch,
-    JOINT_STATE,
-    joint_state_batch,
-    WRENCH_STAMPED,
-    wrench_batch,
-)
+from railload_ros.bagio.batches import fluid_pressure_batch, joint_state_batch, wrench_batch
+from railload_ros.bagio.messages import FLUID_PRESSURE, JOINT_STATE, WRENCH_STAMPED
+from railload_ros.bagio.writer import BagWriter
 from railload_ros.core.names import (
     JOINT_NAMES,
     PRESSURE_LINES,

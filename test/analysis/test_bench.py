@@ -10,7 +10,7 @@ import pytest
 
 from railload_ros.analysis import bench
 from railload_ros.analysis.bench import make_bench_bag, measure
-from railload_ros.bagio.reader import bag_info
+from railload_ros.bagio.info import bag_info
 from railload_ros.synth import TOPICS
 
 

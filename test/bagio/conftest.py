@@ -24,7 +24,8 @@ from railload_ros.bagio.messages import (
     WRENCH_STAMPED,
     wrench_stamped_msg,
 )
-from railload_ros.bagio.writer import BagWriter, fluid_pressure_batch, wrench_batch
+from railload_ros.bagio.batches import fluid_pressure_batch, wrench_batch
+from railload_ros.bagio.writer import BagWriter
 from railload_ros.core.names import JOINT_NAMES, PRESSURE_LINES, pressure_topic, STROKE_NAMES
 
 RATE_HZ = 100.0

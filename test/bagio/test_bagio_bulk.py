@@ -5,7 +5,6 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from railload_ros.bagio import cdr
 from railload_ros.bagio.messages import (
     FLUID_PRESSURE,
     fluid_pressure_msg,
@@ -19,6 +18,8 @@ from railload_ros.bagio.messages import (
 )
 from railload_ros.bagio.reader import iter_raw, read_sensor_recording
 from railload_ros.bagio.writer import BagWriter
+from railload_ros.cdr import columns, encode
+from railload_ros.cdr.groups import plan
 from railload_ros.core.names import PRESSURE_LINES, pressure_topic, STROKE_NAMES
 
 FRAMES = ['', 'a', 'ab', 'abc', 'abcd', 'base_link', 'excavator_7/base']
@@ -83,10 +84,10 @@ def test_bulk_joint_states_equal_per_message_decoding():
     payloads[10] = _serialize(typestore().deserialize_cdr(payloads[10], JOINT_STATE),
                               JOINT_STATE, little_endian=False)
     payloads[20] = payloads[20] + b'\x00\x00\x00'
-    groups, single = cdr.plan(payloads, JOINT_STATE)
+    groups, single = plan(payloads, JOINT_STATE)
     assert 10 in single
     assert sum(g.index.size for g in groups) > 550  # the bulk path does the work
-    bulk = cdr.decode_joint_states(payloads, STROKE_NAMES)
+    bulk = columns.decode_joint_states(payloads, STROKE_NAMES)
     reference = _reference_joint_states(payloads, list(STROKE_NAMES))
     for got, want in zip(bulk, reference):
         np.testing.assert_array_equal(got, want)
@@ -96,9 +97,9 @@ def test_bulk_joint_states_equal_per_message_decoding():
 def test_bulk_with_too_many_layouts_still_decodes_everything():
     rng = np.random.default_rng(2)
     payloads = _varied_joint_states(200, rng)
-    groups, single = cdr.plan(payloads, JOINT_STATE, max_layouts=2)
+    groups, single = plan(payloads, JOINT_STATE, max_layouts=2)
     assert len(single) > 0
-    bulk = cdr.decode_joint_states(payloads, STROKE_NAMES)
+    bulk = columns.decode_joint_states(payloads, STROKE_NAMES)
     for got, want in zip(bulk, _reference_joint_states(payloads, list(STROKE_NAMES))):
         np.testing.assert_array_equal(got, want)
 
@@ -117,14 +118,14 @@ def test_bulk_fluid_pressures_and_wrenches_equal_per_message_decoding():
             WRENCH_STAMPED))
     pressures[7] = _serialize(typestore().deserialize_cdr(pressures[7], FLUID_PRESSURE),
                               FLUID_PRESSURE, little_endian=False)
-    got = cdr.decode_fluid_pressures(pressures)
-    msgs = cdr.decode_one_by_one(pressures, FLUID_PRESSURE)
+    got = columns.decode_fluid_pressures(pressures)
+    msgs = columns.decode_one_by_one(pressures, FLUID_PRESSURE)
     np.testing.assert_array_equal(got.stamp, [_stamp(m) for m in msgs])
     np.testing.assert_array_equal(got.fluid_pressure, [m.fluid_pressure for m in msgs])
     np.testing.assert_array_equal(got.variance, [m.variance for m in msgs])
 
-    got_w = cdr.decode_wrenches(wrenches)
-    msgs = cdr.decode_one_by_one(wrenches, WRENCH_STAMPED)
+    got_w = columns.decode_wrenches(wrenches)
+    msgs = columns.decode_one_by_one(wrenches, WRENCH_STAMPED)
     np.testing.assert_array_equal(got_w.stamp, [_stamp(m) for m in msgs])
     np.testing.assert_array_equal(
         got_w.force, [(m.wrench.force.x, m.wrench.force.y, m.wrench.force.z) for m in msgs])
@@ -168,8 +169,8 @@ def test_read_sensor_recording_equals_per_message_decoding_of_the_bag(tmp_path):
 
 def test_corrupt_payload_raises_decode_error():
     good = _serialize(fluid_pressure_msg(1.0, 2.0), FLUID_PRESSURE)
-    with pytest.raises(cdr.MessageDecodeError, match='message 1'):
-        cdr.decode_fluid_pressures([good, b'\x00\x01\x00\x00\xff\xff'])
+    with pytest.raises(columns.MessageDecodeError, match='message 1'):
+        columns.decode_fluid_pressures([good, b'\x00\x01\x00\x00\xff\xff'])
 
 
 # --------------------------------------------------------------------------- encoders
@@ -185,7 +186,7 @@ def test_bulk_joint_state_encoding_is_byte_identical(frame_id, arrays):
     values = rng.normal(size=(3, count, 4))
     velocity = values[1] if arrays != 'position' else None
     effort = values[2] if arrays == 'all' else None
-    got = cdr.encode_joint_states(stamps, STROKE_NAMES, values[0], velocity=velocity,
+    got = encode.encode_joint_states(stamps, STROKE_NAMES, values[0], velocity=velocity,
                                   effort=effort, frame_id=frame_id)
     for i, raw in enumerate(got):
         msg = joint_state_msg(
@@ -201,17 +202,17 @@ def test_bulk_fluid_pressure_and_wrench_encoding_is_byte_identical(frame_id):
     stamps = 1_000.0 + np.arange(40) * 0.5e-3
     pa = rng.uniform(0, 3e7, 40)
     variance = rng.uniform(0, 1, 40)
-    got = cdr.encode_fluid_pressures(stamps, pa, variance=variance, frame_id=frame_id)
+    got = encode.encode_fluid_pressures(stamps, pa, variance=variance, frame_id=frame_id)
     for i, raw in enumerate(got):
         assert raw == _serialize(
             fluid_pressure_msg(stamps[i], pa[i], variance[i], frame_id=frame_id),
             FLUID_PRESSURE)
     force, torque = rng.normal(size=(2, 40, 3))
-    got = cdr.encode_wrenches(stamps, frame_id, force, torque)
+    got = encode.encode_wrenches(stamps, frame_id, force, torque)
     for i, raw in enumerate(got):
         assert raw == _serialize(wrench_stamped_msg(stamps[i], frame_id, force[i], torque[i]),
                                  WRENCH_STAMPED)
-    got = cdr.encode_wrenches(stamps, frame_id, force)
+    got = encode.encode_wrenches(stamps, frame_id, force)
     assert got[5] == _serialize(wrench_stamped_msg(stamps[5], frame_id, force[5]),
                                 WRENCH_STAMPED)
 

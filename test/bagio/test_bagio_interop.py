@@ -16,13 +16,9 @@ from railload_ros.bagio.messages import (
     WRENCH_STAMPED,
     wrench_stamped_msg,
 )
-from railload_ros.bagio.reader import (
-    bag_duration,
-    bag_info,
-    iter_raw,
-    replay_qos,
-    topic_qos,
-)
+from railload_ros.bagio.info import bag_duration, bag_info
+from railload_ros.bagio.qos import replay_qos, topic_qos
+from railload_ros.bagio.reader import iter_raw
 from railload_ros.bagio.writer import BagWriter
 from railload_ros.core.names import PRESSURE_LINES, pressure_topic, STROKE_NAMES
 

@@ -182,7 +182,7 @@ def read_outputs(out: Path, prefix: str, wrench_topics: list[str]) -> Outputs:
     """Read a recording of ``strokes``, ``joint_states``, ``wrench_topics``,
     ``lift_off`` (under the topic prefix ``prefix``: ``''`` or ``excavator_7/``) and
     ``/diagnostics``."""
-    from railload_ros.bagio.cdr import decode_joint_states, decode_wrenches
+    from railload_ros.cdr.columns import decode_joint_states, decode_wrenches
     from railload_ros.bagio.messages import ns_seconds, typestore
     from railload_ros.bagio.reader import iter_raw
     from railload_ros.core.names import JOINT_NAMES, STROKE_NAMES

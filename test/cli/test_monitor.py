@@ -306,7 +306,8 @@ def test_in_a_namespace(namespace_run, paper_bag, machine, batch):
 def test_on_live_topics_until_the_input_ends(tmp_path, paper_bag, monitor_params):
     """Without BAG: the suite on the topics a bag_replay process publishes in the
     namespace; --until-end ends it once they stop, every sample processed."""
-    from railload_ros.bagio.reader import bag_info, iter_raw
+    from railload_ros.bagio.info import bag_info
+    from railload_ros.bagio.reader import iter_raw
 
     namespace, offset = "/railload_live_test", 20.0
     start_ns = bag_info(paper_bag).start_ns + int(round(offset * 1e9))

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from railload_ros.analysis import analyze
-from railload_ros.bagio.reader import bag_info
+from railload_ros.bagio.info import bag_info
 from railload_ros.core.params import load_params
 from railload_ros.fleet import content_key, cycle_rows, find_bags, FleetInputError
 from railload_ros.fleet.cycles import cycle_bounds

@@ -15,12 +15,8 @@ from pathlib import Path
 import numpy as np
 
 from railload_ros.bagio.messages import FLUID_PRESSURE, JOINT_STATE, WRENCH_STAMPED
-from railload_ros.bagio.writer import (
-    BagWriter,
-    fluid_pressure_batch,
-    joint_state_batch,
-    wrench_batch,
-)
+from railload_ros.bagio.batches import fluid_pressure_batch, joint_state_batch, wrench_batch
+from railload_ros.bagio.writer import BagWriter
 from railload_ros.core.dynamics import Dynamics
 from railload_ros.core.hydraulics import pressures_for_force, swing_pressures_for_torque
 from railload_ros.core.kinematics import Geometry

@@ -24,7 +24,7 @@ pytest.importorskip("rclpy")
 
 from alarm_margins import assert_decisions_clear  # noqa: E402
 from process_idle import wait_until_idle  # noqa: E402
-from railload_ros.bagio.cdr import decode_joint_states, decode_wrenches  # noqa: E402
+from railload_ros.cdr.columns import decode_joint_states, decode_wrenches  # noqa: E402
 from railload_ros.bagio.messages import ns_seconds, typestore  # noqa: E402
 from railload_ros.bagio.reader import iter_raw, read_sensor_recording  # noqa: E402
 from railload_ros.core.chain import BatchResult, Chain  # noqa: E402

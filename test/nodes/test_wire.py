@@ -1,5 +1,6 @@
-"""nodes.wire: the bytes packed are the messages rclpy would send, and the fields read
-from serialized messages are those rclpy deserializes (round trips, no ROS graph)."""
+"""cdr.single and nodes.wire: the bytes packed are the messages rclpy would send, and the
+fields read from serialized messages are those rclpy deserializes (round trips, no ROS
+graph)."""
 
 from __future__ import annotations
 
@@ -16,9 +17,8 @@ from sensor_msgs.msg import FluidPressure, JointState  # noqa: E402
 
 from railload_ros.core.names import JOINT_NAMES  # noqa: E402
 from railload_ros.nodes.common import seconds_stamp, wrench_msg  # noqa: E402
+from railload_ros.cdr.single import JointStatePacker, WrenchPacker  # noqa: E402
 from railload_ros.nodes.wire import (  # noqa: E402
-    JointStatePacker,
-    WrenchPacker,
     fluid_pressure_from_cdr,
     joint_state_from_cdr,
     wrench_from_cdr,

@@ -13,7 +13,8 @@ import yaml
 from rosbags.interfaces import QosDurability, QosReliability
 
 from railload_ros.bagio.messages import ns_seconds, split_stamps, stamp_seconds
-from railload_ros.bagio.reader import bag_info, iter_raw, read_sensor_recording
+from railload_ros.bagio.info import bag_info
+from railload_ros.bagio.reader import iter_raw, read_sensor_recording
 from railload_ros.cli.main import main as railload
 from railload_ros.core.names import JOINT_NAMES, PRESSURE_LINES, pressure_topic
 from railload_ros.synth import message_count, TOPICS, write_bag

@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from railload_ros.bagio.reader import bag_info
+from railload_ros.bagio.info import bag_info
 from railload_ros.cli.main import main as railload
 from railload_ros.synth import SENSORS
 
