@@ -1,1 +1,2 @@
-"""Reading and writing rosbag2 recordings with rosbags, bulk decoding of sensor messages."""
+"""Reading and writing rosbag2 recordings with rosbags (the bytes of the messages are
+read and written by :mod:`railload_ros.cdr`)."""
