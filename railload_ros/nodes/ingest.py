@@ -249,7 +249,7 @@ class IngestNode(Node):
             self.create_subscription(
                 FluidPressure, pressure_topic(line),
                 lambda raw, index=index: self._on_pressure(index, raw), sensor_qos(),
-                raw=True)  # read with struct (cdr.single): 8 messages a sample
+                raw=True)  # read with struct (nodes.wire): 8 messages a sample
         self._wait_timer = None
         self._start_wait_timer()
         self.create_timer(self.params.diagnostics_period, self.publish_diagnostics)
@@ -410,7 +410,7 @@ class IngestNode(Node):
         self.last_level = level
         self.last_stamp = stamp
         if all_finite(theta, rate, torque):
-            # Packed bytes (cdr.single), the JointState rclpy would make of these values.
+            # Packed bytes (nodes.wire), the JointState rclpy would make of these values.
             self.held_theta = theta
             self.joint_publisher.publish(self._joint_state.pack(
                 stamp.sec, stamp.nanosec, sample.frame_id, theta, rate, torque))
