@@ -29,7 +29,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import struct
 import sys
 import time
 from array import array
@@ -37,6 +36,7 @@ from typing import Any
 
 from rclpy.node import Node
 
+from railload_ros.cdr.layout import peek_stamp_ns
 from railload_ros.core.names import PRESSURE_LINES, pressure_topic
 from railload_ros.nodes.qos import output_qos, sensor_qos
 from railload_ros.nodes.replay import BagReplayNode, message_class
@@ -45,14 +45,6 @@ from railload_ros.nodes.runtime import run_node
 #: The topics of the baseline chain: relay k publishes RELAY_TOPICS[k - 1].
 RELAY_TOPICS = ("relay/stage_1", "relay/stage_2", "relay/out")
 JOINT_STATE = "sensor_msgs/msg/JointState"
-_STAMP = struct.Struct("<iI")  # header.stamp after the 4-byte CDR encapsulation header
-
-
-def raw_stamp_ns(raw: bytes) -> int:
-    """The header stamp [ns] of a serialized message that begins with a std_msgs/Header."""
-    sec, nanosec = _STAMP.unpack_from(raw, 4)
-    return sec * 1_000_000_000 + nanosec
-
 
 # ----------------------------------------------------------------------------- relays
 class FirstRelay(Node):
@@ -106,7 +98,7 @@ class Counter(Node):
 
         def on_message(raw: bytes) -> None:
             arrivals(clock())
-            stamps(raw_stamp_ns(raw))
+            stamps(peek_stamp_ns(raw))
 
         self.subscription = self.create_subscription(message_class(msgtype), topic,
                                                      on_message, output_qos(1000), raw=True)
@@ -162,7 +154,7 @@ class TimedReplay(BagReplayNode):
         """Stop, then write the stamps and publish times of the strokes messages."""
         super().close()
         with open(self.out, "w") as stream:
-            json.dump({"stamp_ns": [raw_stamp_ns(raw) for raw in self.published_raw],
+            json.dump({"stamp_ns": [peek_stamp_ns(raw) for raw in self.published_raw],
                        "publish_ns": self.publish_ns.tolist()[:len(self.published_raw)]},
                       stream)
 

@@ -10,7 +10,7 @@ import pytest
 
 from railload_ros.bench import analyze
 from railload_ros.bench.analyze import measure, write_synth_bag
-from railload_ros.bagio.reader import bag_info
+from railload_ros.bagio.info import bag_info
 from railload_ros.synth import TOPICS
 
 

@@ -64,11 +64,11 @@ def test_a_stamp_is_read_from_the_serialized_bytes():
     from geometry_msgs.msg import WrenchStamped
     from rclpy.serialization import serialize_message
 
-    from railload_ros.bench.relay import raw_stamp_ns
+    from railload_ros.cdr.layout import peek_stamp_ns
 
     msg = WrenchStamped()
     msg.header.stamp.sec, msg.header.stamp.nanosec = 1_717_200_003, 250_000_001
-    assert raw_stamp_ns(serialize_message(msg)) == 1_717_200_003_250_000_001
+    assert peek_stamp_ns(serialize_message(msg)) == 1_717_200_003_250_000_001
 
 
 @pytest.mark.ros
