@@ -59,6 +59,26 @@ def reason_code(limits: AlarmLimits, known: bool, q, tipping: bool, raised: bool
     return Reason.RECOVERING if raised else Reason.CLEAR
 
 
+def reason_text(limits: AlarmLimits, code: Reason, q, unknown: str) -> str:
+    """Why the alarm is in its state, for /diagnostics and the terminal view.
+
+    Args:
+        code: the sample's :func:`reason_code`.
+        q: its four wheel loads [N] (read for a lift-off, to name the wheels).
+        unknown: why the load is unknown (the text of :attr:`Reason.UNKNOWN`).
+    """
+    if code is Reason.UNKNOWN:
+        return f"{REASON_UNKNOWN}: {unknown or 'rate filter not primed'}"
+    if code is Reason.TIPPING:
+        return REASON_TIPPING
+    if code is Reason.LIFT_OFF:
+        low = [name for name, value in zip("ABCD", q) if not value > limits.min_wheel_load]
+        return "lift-off: wheel " + ", ".join(low) + " at or below the limit"
+    if code is Reason.RECOVERING:
+        return REASON_RECOVERING
+    return REASON_OK
+
+
 @dataclass(frozen=True)
 class AlarmLimits:
     """Thresholds of the alarm rule."""

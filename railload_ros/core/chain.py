@@ -1,187 +1,30 @@
-"""The whole computation: strokes + pressures -> joint states -> loads -> wheels -> alarm.
+"""The whole computation on a recording: strokes + pressures -> loads -> wheels -> alarm.
 
-Three stages, matching the three nodes, each usable on a whole recording (numpy arrays)
-and on one live sample (floats) with the same arithmetic:
-
-1. :class:`Ingest`  strokes + line pressures -> theta2..theta5, actuator torques
-   (validated: a bad sample becomes NaN, with a reason, never an exception downstream)
-2. :class:`LoadModel`  theta, tau (+ rates) -> W, F_I, M_I, F_Is, M_Is
-3. :class:`WheelModel`  loads -> wheel forces, stability, Y/Q, dQ/Q, alarm conditions
+:meth:`Chain.batch` runs the three stages of :mod:`.stages` on numpy arrays, with the
+rate filter (centred, or the live causal one) and the alarm rule over the whole
+recording; :meth:`Chain.live` gives the same chain sample by sample
+(:class:`~railload_ros.core.live.LiveChain`, what the nodes run).
 
 "Unknown" travels as NaN: an invalid input sample, or rates before the causal filter
-is primed, give NaN loads, and a NaN load raises the alarm.  :class:`Chain` runs all
-three on a recording (:meth:`Chain.batch`) or sample by sample (:class:`LiveChain`).
+is primed, give NaN loads, and a NaN load raises the alarm.
 """
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from railload_ros.core import alarm as alarm_rule
-from railload_ros.core.dynamics import Dynamics
-from railload_ros.core.hydraulics import (cylinder_force, friction_torques,
-                                         swing_torque_per_pascal)
-from railload_ros.core.kinematics import Geometry, KinematicsError
-from railload_ros.core.names import PRESSURE_LINES, STROKE_NAMES
+from railload_ros.core.kinematics import Geometry
+from railload_ros.core.live import LiveChain
 from railload_ros.core.params import MachineParams
-from railload_ros.core.payload import edge_acceleration, PayloadFilter, payload_series, sample_mass
-from railload_ros.core.rates import CausalDerivatives, causal_derivatives, offline_derivatives
-from railload_ros.core.support import nadal_limit, unloading, wheel_loads, y_over_q
-from railload_ros.core.xp import NUMPY, SCALAR
-
-NAN3 = (math.nan, math.nan, math.nan)
-NAN4 = (math.nan,) * 4
+from railload_ros.core.payload import payload_series
+from railload_ros.core.rates import causal_derivatives, offline_derivatives
+from railload_ros.core.stages import Ingest, LoadModel, WheelModel
+from railload_ros.core.xp import NUMPY
 
 
-# ============================================================================ stage 1
-class Ingest:
-    """Strokes and pressures -> joint angles and actuator torques (paper eq. 17 set U)."""
-
-    def __init__(self, params: MachineParams, geometry: Geometry | None = None):
-        self.params = params
-        self.geometry = geometry or Geometry(params)
-        self.swing_gain = swing_torque_per_pascal(params)
-
-    def check(self, strokes, pressures) -> str:
-        """Reason a live sample cannot be used, or '' if it can."""
-        p = self.params
-        for name, value in zip(STROKE_NAMES, strokes):
-            if not math.isfinite(value):
-                return f"{name} stroke is {value}"
-        for line, value in zip(PRESSURE_LINES, pressures):
-            if not math.isfinite(value):
-                return f"pressure/{line} is {value}"
-            if value < 0.0 or value > p.max_pressure:
-                return (f"pressure/{line} = {value / 1e6:.3f} MPa is outside 0.."
-                        f"{p.max_pressure / 1e6:g} MPa")
-        for name, cylinder, value in zip(STROKE_NAMES[1:], (p.boom_cylinder, p.stick_cylinder,
-                                                             p.bucket_cylinder), strokes[1:]):
-            if not cylinder.min_length <= value <= cylinder.max_length:
-                return (f"{name} length {value:.4f} m is outside its range "
-                        f"{cylinder.min_length}..{cylinder.max_length} m")
-        return ""
-
-    def check_batch(self, strokes: np.ndarray, pressures: np.ndarray) -> np.ndarray:
-        """Validity mask of (N, 4) strokes and (N, 8) pressures (reasons: :meth:`check`)."""
-        p = self.params
-        with np.errstate(invalid="ignore"):
-            valid = np.isfinite(strokes).all(axis=1) & np.isfinite(pressures).all(axis=1)
-            valid &= ((pressures >= 0.0) & (pressures <= p.max_pressure)).all(axis=1)
-            for column, cylinder in ((1, p.boom_cylinder), (2, p.stick_cylinder),
-                                     (3, p.bucket_cylinder)):
-                valid &= ((strokes[:, column] >= cylinder.min_length)
-                          & (strokes[:, column] <= cylinder.max_length))
-        return valid
-
-    def convert(self, strokes, pressures, xp):
-        """theta (4) [rad], tau (4) [N*m] and the bucket linkage (K, dK) of valid input."""
-        p = self.params
-        geo = self.geometry
-        swing, c3, c4, c5 = strokes
-        theta3, theta4, theta5 = geo.angles_from_strokes(c3, c4, c5, xp)
-        lever3, lever4, lever5, k_point, d_k = geo.levers(theta3, theta4, theta5,
-                                                          c3, c4, c5, xp)
-        p21, p22, p31, p32, p41, p42, p51, p52 = pressures
-        torques = (
-            (p21 - p22) * self.swing_gain,
-            cylinder_force(p.boom_cylinder, p31, p32) * lever3,
-            cylinder_force(p.stick_cylinder, p41, p42) * lever4,
-            cylinder_force(p.bucket_cylinder, p51, p52) * lever5,
-        )
-        return (swing, theta3, theta4, theta5), torques, (k_point, d_k)
-
-
-# ============================================================================ stage 2
-@dataclass
-class LoadResult:
-    """Stage-2 output; components are arrays (batch) or floats (live)."""
-
-    edge: tuple
-    digging_force: tuple
-    w_residual: object
-    force: tuple
-    moment: tuple
-    static_force: tuple
-    static_moment: tuple
-    payload_sample: object    # m = W.(g - u_edge) / |g - u_edge|^2 [kg] (core.payload)
-
-
-class LoadModel:
-    """Joint states and torques -> W and the load on the track (paper eq. 4-8)."""
-
-    def __init__(self, params: MachineParams, geometry: Geometry | None = None):
-        self.params = params
-        self.geometry = geometry or Geometry(params)
-        self.dynamics = Dynamics(params, self.geometry)
-
-    def evaluate(self, theta, rate, accel, torques, xp, linkage=None) -> LoadResult:
-        """Loads for one sample or N samples (NaN rates give NaN loads).
-
-        The drives' friction (params, fitted by ``railload calibrate``) is taken off the
-        measured torques first (:func:`~railload_ros.core.hydraulics.friction_torques`).
-        """
-        if self.params.has_friction:
-            if linkage is None:
-                linkage = self.geometry.linkage_velocity(theta[3], xp)
-            lost = friction_torques(self.params, self.geometry, theta, rate, linkage, xp)
-            torques = tuple(tau - f for tau, f in zip(torques, lost))
-        loads = self.dynamics.evaluate(theta, rate, accel, xp, torques=torques,
-                                       linkage=linkage)
-        mass = sample_mass(self.params.gravity, loads.digging_force,
-                           edge_acceleration(self.geometry, theta, rate, accel, xp))
-        return LoadResult(loads.edge, loads.digging_force, loads.w_residual, loads.force,
-                          loads.moment, loads.static_force, loads.static_moment, mass)
-
-
-# ============================================================================ stage 3
-@dataclass
-class WheelResult:
-    """Stage-3 output (tuples in wheel order A, B, C, D)."""
-
-    force: tuple          # per wheel (fx, fy, fz) on the rail, total load
-    static_force: tuple   # the same from the static load
-    q: tuple
-    q_paper: tuple
-    q_rigid: tuple
-    y: tuple
-    static_q: tuple
-    cop: tuple
-    margin: object
-    tipping: object
-    y_over_q: tuple
-    unloading: tuple
-    min_q: object
-
-
-class WheelModel:
-    """Loads -> wheel forces, stability margin, Y/Q and dQ/Q."""
-
-    def __init__(self, params: MachineParams):
-        self.params = params
-        self.nadal = nadal_limit(params)
-        self.limits = alarm_rule.AlarmLimits.from_params(params)
-
-    def evaluate(self, force, moment, static_force, static_moment, xp) -> WheelResult:
-        """Split both loads onto the wheels."""
-        total = wheel_loads(self.params, force, moment, xp)
-        static = wheel_loads(self.params, static_force, static_moment, xp)
-        per_wheel = tuple((total.fx[k], total.fy[k], -total.q[k]) for k in range(4))
-        static_wheel = tuple((static.fx[k], static.fy[k], -static.q[k]) for k in range(4))
-        ratio = tuple(y_over_q(total.fy[k], total.q[k], xp) for k in range(4))
-        unload = tuple(unloading(total.q[k], static.q[k], xp) for k in range(4))
-        if xp is SCALAR:
-            min_q = min(total.q) if all(q == q for q in total.q) else math.nan
-        else:
-            min_q = np.min(np.stack(total.q), axis=0)
-        return WheelResult(per_wheel, static_wheel, total.q, total.q_paper, total.q_rigid,
-                           total.fy, static.q, total.cop, total.margin, total.tipping,
-                           ratio, unload, min_q)
-
-
-# ============================================================================ the chain
 @dataclass
 class BatchResult:
     """Every sample of a recording, arrays with N rows (NaN where unknown)."""
@@ -243,24 +86,6 @@ class BatchResult:
                    lift_off=np.ones(count, dtype=bool), payload_sample=nan(),
                    payload=np.full(count, np.nan))
 
-
-@dataclass
-class SampleResult:
-    """One live sample through the chain (floats and tuples)."""
-
-    stamp: float
-    valid: bool
-    primed: bool
-    reason: str
-    theta: tuple
-    rate: tuple
-    accel: tuple
-    torque: tuple
-    loads: LoadResult | None
-    wheels: WheelResult | None
-    lift_off: bool
-    alarm_reason: str
-    payload: float = math.nan   # the live payload (core.payload) [kg]
 
 
 class Chain:
@@ -378,75 +203,3 @@ def _put(array: np.ndarray, lo, hi, components) -> None:
     rows = slice(lo, hi) if hi is not None else lo
     for column, values in enumerate(components):
         array[rows, column] = values
-
-
-class LiveChain:
-    """The chain one sample at a time, with the causal filter and the alarm state."""
-
-    def __init__(self, chain: Chain):
-        p = chain.params
-        self.chain = chain
-        self.rates = CausalDerivatives(4, window=p.causal_window, max_gap=p.max_gap)
-        self.alarm = alarm_rule.AlarmState(chain.wheel_model.limits)
-        self.payload = PayloadFilter(p.payload_window, p.payload_clearance)
-
-    def reset(self) -> None:
-        """Restart: the filter refills and the alarm is unknown until primed."""
-        self.rates.reset()
-        self.alarm.reset()
-        self.payload.reset()
-
-    def step(self, stamp: float, strokes, pressures) -> SampleResult:
-        """Process one sample: strokes (4 floats), pressures (8 floats, NaN if stale)."""
-        chain = self.chain
-        reason = chain.ingest.check(strokes, pressures)
-        theta = torque = rate = accel = NAN4
-        linkage = None
-        if not reason:
-            try:
-                theta, torque, linkage = chain.ingest.convert(strokes, pressures, SCALAR)
-            except KinematicsError as error:
-                reason = str(error)
-        primed = False
-        if not reason:
-            rate, accel, primed = self.rates.update(stamp, theta)
-            if not primed:
-                rate = accel = NAN4
-        loads = wheels = None
-        if not reason:
-            loads = chain.load_model.evaluate(theta, rate, accel, torque, SCALAR, linkage)
-            wheels = chain.wheel_model.evaluate(loads.force, loads.moment, loads.static_force,
-                                                loads.static_moment, SCALAR)
-        return self._decide(stamp, reason, primed, theta, rate, accel, torque, loads, wheels)
-
-    def _decide(self, stamp, reason, primed, theta, rate, accel, torque, loads, wheels):
-        known = not reason and primed and wheels is not None and wheels.min_q == wheels.min_q
-        min_q = wheels.min_q if wheels is not None else math.nan
-        tipping = wheels.tipping if wheels is not None else True
-        bad, good = alarm_rule.conditions(self.alarm.limits, min_q, tipping, known)
-        raised = self.alarm.update(stamp, bad, good)
-        payload = self.payload.value
-        if known:
-            payload = self.payload.update(stamp, loads.payload_sample, loads.edge[2])
-        return SampleResult(stamp, not reason, primed, reason, theta, rate, accel, torque,
-                            loads, wheels, raised,
-                            alarm_reason_of(self.alarm.limits, reason, known, wheels, raised),
-                            payload)
-
-
-def alarm_reason_of(limits, reason: str, known: bool, wheels: WheelResult | None,
-                    raised: bool) -> str:
-    """Why the alarm is in its state, for /diagnostics and the terminal view."""
-    code = alarm_rule.reason_code(limits, known and not reason,
-                                  wheels.q if wheels is not None else (),
-                                  wheels is not None and bool(wheels.tipping), raised)
-    if code is alarm_rule.Reason.UNKNOWN:
-        return f"{alarm_rule.REASON_UNKNOWN}: {reason or 'rate filter not primed'}"
-    if code is alarm_rule.Reason.TIPPING:
-        return alarm_rule.REASON_TIPPING
-    if code is alarm_rule.Reason.LIFT_OFF:
-        low = [name for name, q in zip("ABCD", wheels.q) if not q > limits.min_wheel_load]
-        return "lift-off: wheel " + ", ".join(low) + " at or below the limit"
-    if code is alarm_rule.Reason.RECOVERING:
-        return alarm_rule.REASON_RECOVERING
-    return alarm_rule.REASON_OK

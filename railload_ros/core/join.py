@@ -49,7 +49,11 @@ def join_nearest(stroke_stamps: np.ndarray, line_stamps: np.ndarray,
 
 
 class PressureJoin:
-    """Live counterpart of :func:`join_nearest` for several lines."""
+    """Live counterpart of :func:`join_nearest` for several lines: the readings so far.
+
+    :class:`~railload_ros.core.live_join.LiveJoin` holds the strokes samples waiting
+    for them and restarts a line whose clock goes back (:meth:`starts_epoch`).
+    """
 
     def __init__(self, lines: int, max_age: float, *, keep: int = 256):
         self.max_age = max_age
@@ -88,6 +92,34 @@ class PressureJoin:
                 gap, value = gap_before, values[after - 1] if after > 0 else math.nan
             out.append(value if gap <= self.max_age else math.nan)
         return tuple(out)
+
+    def gap(self, line: int, stamp: float) -> float:
+        """Distance from ``stamp`` to the nearest reading of ``line`` [s] (inf: none)."""
+        stamps = self._stamps[line]
+        at = bisect.bisect_left(stamps, stamp)
+        before = stamp - stamps[at - 1] if at > 0 else math.inf
+        after = stamps[at] - stamp if at < len(stamps) else math.inf
+        return min(before, after)
+
+    def starts_epoch(self, line: int, stamp: float) -> bool:
+        """Whether a reading stamped ``stamp`` is more than ``max_age`` before the newest
+        of ``line`` (its clock went back: a looping bag, a restarted clock)."""
+        stamps = self._stamps[line]
+        return bool(stamps) and stamp < stamps[-1] - self.max_age
+
+    def restart(self, line: int) -> None:
+        """Drop every reading of ``line`` (kept after its clock went back, the old
+        readings would stay the newest and push every new one out of the buffer)."""
+        self._stamps[line].clear()
+        self._values[line].clear()
+
+    def forget_after(self, stamp: float) -> None:
+        """Drop every reading stamped after ``stamp``."""
+        for stamps, values in zip(self._stamps, self._values):
+            if stamps and stamps[-1] > stamp:
+                at = bisect.bisect_right(stamps, stamp)
+                del stamps[at:]
+                del values[at:]
 
     def newest_age(self, stamp: float) -> list[float]:
         """Per line, how far the newest reading is behind ``stamp`` [s] (inf if none)."""

@@ -34,13 +34,11 @@ from geometry_msgs.msg import InertiaStamped, WrenchStamped
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
-from railload_ros.core.chain import LoadModel
-from railload_ros.core.kinematics import KinematicsError
+from railload_ros.core.live import NOT_PRIMED, LiveLoads
 from railload_ros.core.names import JOINT_NAMES, TRACK_FRAME
 from railload_ros.core.params import MachineParams
-from railload_ros.core.payload import PayloadFilter
 from railload_ros.core.rates import CausalDerivatives
-from railload_ros.core.xp import SCALAR
+from railload_ros.core.stages import LoadModel
 from railload_ros.nodes.common import (
     DIAGNOSTICS_TOPIC,
     NAN3,
@@ -120,10 +118,9 @@ class DynamicsNode(Node):
     def __init__(self, node_name: str = "dynamics_node", **kwargs):
         super().__init__(node_name, **kwargs)
         self.machine = MachineParameters.of(self, on_change=self._configure)
-        self.rates: CausalDerivatives | None = None
-        self.payload: PayloadFilter | None = None
+        #: Stage 2 of the live chain: rate filter, load model, payload filter.
+        self.stage = LiveLoads(LoadModel(self.machine.params))
         self._payload_at = -math.inf
-        self._configure(self.machine.params)
         self.meter = RateMeter()
         self.input_count = 0
         self.unknown_count = 0
@@ -154,14 +151,12 @@ class DynamicsNode(Node):
         return self.machine.params
 
     def _configure(self, params: MachineParams) -> None:
-        self.model = LoadModel(params)
-        if (self.rates is None or self.rates.window != params.causal_window
-                or self.rates.max_gap != params.max_gap):
-            self.rates = CausalDerivatives(len(JOINT_NAMES), window=params.causal_window,
-                                           max_gap=params.max_gap)
-        if (self.payload is None or self.payload.window != params.payload_window
-                or self.payload.clearance != params.payload_clearance):
-            self.payload = PayloadFilter(params.payload_window, params.payload_clearance)
+        self.stage.configure(LoadModel(params))
+
+    @property
+    def rates(self) -> CausalDerivatives:
+        """The stage's causal rate filter."""
+        return self.stage.rates
 
     @property
     def last_stamp(self) -> Time | None:
@@ -180,19 +175,13 @@ class DynamicsNode(Node):
         force = moment = static_force = static_moment = digging = edge = NAN3
         stamp = sec + nanosec * 1e-9
         if not reason:
-            rate, accel, primed = self.rates.update(sec + nanosec * 1e-9, theta)
-            if not primed:
-                rate = accel = NAN4
-                reason = "rate filter not primed"
-            try:
-                loads = self.model.evaluate(theta, rate, accel, effort, SCALAR)
-            except (KinematicsError, ValueError, ZeroDivisionError, OverflowError) as error:
-                reason = f"load model: {error}"
-            else:
+            loads, _, _, primed, reason = self.stage.step(stamp, theta, effort)
+            if loads is not None:
                 force, moment = loads.force, loads.moment
                 static_force, static_moment = loads.static_force, loads.static_moment
                 digging, edge = loads.digging_force, loads.edge
-                self.payload.update(stamp, loads.payload_sample, edge[2])
+                if not primed:
+                    reason = NOT_PRIMED
         if reason:
             self.unknown_count += 1
         changed = reason != self.last_reason
@@ -212,7 +201,7 @@ class DynamicsNode(Node):
         message = InertiaStamped()
         message.header.stamp.sec, message.header.stamp.nanosec = fields.sec, fields.nanosec
         message.header.frame_id = TRACK_FRAME
-        message.inertia.m = float(self.payload.value)
+        message.inertia.m = float(self.stage.payload.value)
         message.inertia.com.x, message.inertia.com.y, message.inertia.com.z = (
             float(v) for v in edge)
         self.payload_publisher.publish(message)

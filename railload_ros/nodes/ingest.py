@@ -56,7 +56,7 @@ from rclpy.node import Node
 from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import FluidPressure, JointState
 
-from railload_ros.core.chain import Ingest
+from railload_ros.core.stages import Ingest
 from railload_ros.core.join import PressureJoin
 from railload_ros.core.kinematics import KinematicsError
 from railload_ros.core.names import JOINT_NAMES, PRESSURE_LINES, STROKE_NAMES, pressure_topic

@@ -38,13 +38,13 @@ from geometry_msgs.msg import WrenchStamped
 from rclpy.node import Node
 
 from railload_ros.core import alarm as alarm_rule
-from railload_ros.core.alarm import AlarmLimits, AlarmState, Reason
-from railload_ros.core.chain import WheelModel, WheelResult, alarm_reason_of
+from railload_ros.core.alarm import AlarmState, Reason
+from railload_ros.core.live import LiveWheels
 from railload_ros.core.names import WHEELS, wheel_frame
 from railload_ros.core.params import MachineParams
 from railload_ros.core.risk import UNKNOWN as FORECAST_UNKNOWN
-from railload_ros.core.risk import Forecast, LiftOffForecast
-from railload_ros.core.xp import SCALAR
+from railload_ros.core.risk import Forecast
+from railload_ros.core.stages import WheelModel, WheelResult
 from railload_ros.nodes.alarm_state import AlarmStatePublisher, state_values
 from railload_ros.nodes.common import (
     DIAGNOSTICS_TOPIC,
@@ -53,7 +53,6 @@ from railload_ros.nodes.common import (
     OUTPUT_DEPTH,
     MachineParameters,
     RateMeter,
-    all_finite,
     output_qos,
     run_node,
     stamp_seconds,
@@ -62,8 +61,6 @@ from railload_ros.nodes.heartbeat import HeartbeatPublisher
 from railload_ros.nodes.wheel_load_status import wheel_load_diagnostics
 from railload_ros.nodes.wire import WrenchPacker, wrench_from_cdr
 
-#: Why the load is unknown when the loads arrive as NaN.
-UNKNOWN_INPUT = "invalid input or rate filter not primed"
 #: Largest number of unpaired stamps kept per topic: twice the writers' history, since a
 #: reliable stream may run up to a whole history ahead of the other while the DDS repairs
 #: a loss on one of them.
@@ -99,9 +96,9 @@ class WheelLoadNode(Node):
     def __init__(self, node_name: str = "wheel_load_node", **kwargs):
         super().__init__(node_name, **kwargs)
         self.machine = MachineParameters.of(self, on_change=self._configure)
-        self.alarm = AlarmState(AlarmLimits.from_params(self.params))
-        self.forecast = LiftOffForecast(self.params)
-        self._configure(self.params)
+        #: Stage 3 of the live chain: the wheel model and the alarm decision.
+        self.stage = LiveWheels(WheelModel(self.params))
+        self.watchdog = None
         # Waiting inputs by stamp: (sec, nanosec, force, torque) of wire.wrench_from_cdr.
         self._totals: dict[tuple[int, int], list[tuple]] = {}
         self._statics: dict[tuple[int, int], list[tuple]] = {}
@@ -113,13 +110,10 @@ class WheelLoadNode(Node):
         self.sample_count = 0
         self.unknown_count = 0
         self.latest: Sample | None = None
-        self.alarm_reason = f"{alarm_rule.REASON_UNKNOWN}: no input yet"
+        self.alarm_reason = self.stage.decision.reason
         self.stale = True
         self.published_alarm: bool | None = None
-        #: Wheels (A..D) in pre-warning: below ``warn_load`` (left above + hysteresis).
-        self.low_wheels = (False,) * 4
         self.warning_count = 0
-        self.forecast_warning = False
         self.forecast_count = 0
         #: Called with each processed :class:`Sample` (for an in-process monitor).
         self.sample_listeners: list[Callable[[Sample], None]] = []
@@ -140,7 +134,6 @@ class WheelLoadNode(Node):
         # two inputs and eight outputs cost more than the wheel model.
         self.create_subscription(WrenchStamped, "load/total", self._on_total, qos, raw=True)
         self.create_subscription(WrenchStamped, "load/static", self._on_static, qos, raw=True)
-        self.watchdog = None
         self._start_watchdog()
         self.create_timer(self.params.diagnostics_period, self.publish_diagnostics)
         self.get_logger().info("wheel_load_node ready: load/total + load/static -> "
@@ -153,13 +146,24 @@ class WheelLoadNode(Node):
         return self.machine.params
 
     def _configure(self, params: MachineParams) -> None:
-        self.model = WheelModel(params)
-        self.alarm.limits = self.model.limits
-        #: Pre-warning: a wheel below this [N] (enter), above it + hysteresis (leave).
-        self.warn_load = params.warn_fraction * params.nominal_wheel_load
-        self.forecast.configure(params)
-        if getattr(self, "watchdog", None) is not None:
+        self.stage.configure(WheelModel(params))
+        if self.watchdog is not None:
             self._start_watchdog()
+
+    @property
+    def model(self) -> WheelModel:
+        """The stage's wheel model."""
+        return self.stage.model
+
+    @property
+    def alarm(self) -> AlarmState:
+        """The lift-off alarm's state (the stage's decision holds it)."""
+        return self.stage.decision.alarm
+
+    @property
+    def forecast_warning(self) -> bool:
+        """A lift-off forecast within the horizon while the alarm is clear."""
+        return self.stage.decision.forecast_warning
 
     def _start_watchdog(self) -> None:
         if self.watchdog is not None:
@@ -206,26 +210,18 @@ class WheelLoadNode(Node):
         self.meter.tick()
         self.sample_count += 1
         sec, nanosec, force, moment = total
-        static_force, static_moment = static[2], static[3]
         stamp = Time(sec=sec, nanosec=nanosec)
-        known = all_finite(force, moment, static_force, static_moment)
-        wheels = None
-        if known:
-            wheels = self.model.evaluate(force, moment, static_force, static_moment, SCALAR)
-            known = wheels.min_q == wheels.min_q
+        t = stamp_seconds(stamp)
+        decision = self.stage.decision
+        was_raised = decision.alarm.raised
+        wheels = self.stage.step(t, force, moment, static[2], static[3])
+        known = decision.known
         if not known:
             self.unknown_count += 1
-        min_q = wheels.min_q if known else math.nan
-        tipping = wheels.tipping if known else True
-        bad, good = alarm_rule.conditions(self.alarm.limits, min_q, tipping, known)
-        was_raised = self.alarm.raised
-        raised = self.alarm.update(stamp_seconds(stamp), bad, good)
-        reason = alarm_reason_of(self.alarm.limits, "" if known else UNKNOWN_INPUT, known,
-                                 wheels, raised)
-        self.alarm_reason = reason
+        raised = decision.alarm.raised
+        reason = self.alarm_reason = decision.reason
         self.stale = False
-        q = wheels.q if known else NAN4
-        forecast = self.forecast.update(stamp_seconds(stamp), q)
+        forecast = decision.forecast_now
         self.latest = Sample(stamp, known, wheels, reason, raised, forecast)
 
         for k, packer in enumerate(self._wheel_wrenches):
@@ -236,60 +232,41 @@ class WheelLoadNode(Node):
             else:
                 self.load_publishers[k].publish(packer.pack(sec, nanosec, NAN3))
                 self.static_publishers[k].publish(packer.pack(sec, nanosec, NAN3))
-        code = alarm_rule.reason_code(self.alarm.limits, known, q, tipping, raised)
         self.state_publisher.publish(stamp, state_values(
-            self.params, code, q, wheels.margin if known else math.nan, forecast, raised))
-        warned = self._update_warning(wheels if known else None, stamp)
-        warned = self._update_forecast(forecast, raised, stamp) or warned
+            self.params, decision.code, wheels.q if known else NAN4,
+            wheels.margin if known else math.nan, forecast, raised))
+        warned = self._log_warnings(wheels, t)
         changed = raised != was_raised or raised != self.published_alarm
         if changed:
-            self._log_alarm(raised, stamp_seconds(stamp), reason, wheels if known else None)
+            self._log_alarm(raised, t, reason, wheels if known else None)
         self._publish_alarm()
         if changed or warned:
             self.publish_diagnostics()
         for listener in self.sample_listeners:
             listener(self.latest)
 
-    def _update_warning(self, wheels: WheelResult | None, stamp) -> bool:
-        """Track the wheels in pre-warning; log a wheel entering it.  True if a wheel
-        entered it (the diagnostics then go out at once)."""
-        before = self.low_wheels
-        if wheels is None:
-            low = (False,) * 4
-        else:
-            enter = self.warn_load
-            leave = enter + self.alarm.limits.hysteresis
-            low = tuple((q < enter) if not was else not (q > leave)
-                        for q, was in zip(wheels.q, before))
-        if low == before:
-            return False
-        self.low_wheels = low
-        entered = [k for k in range(4) if low[k] and not before[k]]
-        if not entered:
-            return False
-        self.warning_count += 1
-        p = self.params
-        shown = ", ".join(f"wheel {WHEELS[k].upper()} Q = {wheels.q[k] / 1e3:.2f} kN"
-                          for k in entered)
-        self.get_logger().warn(
-            f"pre-warning at t = {stamp_seconds(stamp):.3f} s: {shown}, below "
-            f"{100 * p.warn_fraction:g} % of the nominal wheel load "
-            f"({self.warn_load / 1e3:.2f} kN; alarm at {p.min_wheel_load / 1e3:.2f} kN)")
-        return True
-
-    def _update_forecast(self, forecast: Forecast, raised: bool, stamp) -> bool:
-        """Log a lift-off forecast within the horizon while the alarm is clear; True when
-        one begins (the diagnostics then go out at once)."""
-        warning = forecast.warn and not raised
-        began = warning and not self.forecast_warning
-        self.forecast_warning = warning
-        if began:
+    def _log_warnings(self, wheels: WheelResult | None, t: float) -> bool:
+        """Log a wheel entering the pre-warning and a lift-off forecast beginning; True
+        if either happened (the diagnostics then go out at once)."""
+        decision = self.stage.decision
+        entered = decision.entered
+        if entered:
+            self.warning_count += 1
+            p = self.params
+            shown = ", ".join(f"wheel {WHEELS[k].upper()} Q = {wheels.q[k] / 1e3:.2f} kN"
+                              for k in entered)
+            self.get_logger().warn(
+                f"pre-warning at t = {t:.3f} s: {shown}, below "
+                f"{100 * p.warn_fraction:g} % of the nominal wheel load "
+                f"({decision.warn_load / 1e3:.2f} kN; alarm at "
+                f"{p.min_wheel_load / 1e3:.2f} kN)")
+        if decision.forecast_began:
             self.forecast_count += 1
             self.get_logger().warn(
-                f"lift-off forecast at t = {stamp_seconds(stamp):.3f} s: a wheel reaches "
-                f"the limit in {forecast.time_to_lift_off:.2f} s if its trend holds "
+                f"lift-off forecast at t = {t:.3f} s: a wheel reaches the limit in "
+                f"{decision.forecast_now.time_to_lift_off:.2f} s if its trend holds "
                 f"(alarm.forecast_horizon {self.params.forecast_horizon:g} s)")
-        return began
+        return bool(entered) or decision.forecast_began
 
     def _log_alarm(self, raised: bool, stamp: float, reason: str,
                    wheels: WheelResult | None) -> None:
@@ -311,9 +288,7 @@ class WheelLoadNode(Node):
         if self.stale or age <= self.params.input_timeout:
             return
         self.stale = True
-        self.alarm.reset()
-        self.forecast.reset()
-        self.forecast_warning = False
+        self.stage.decision.reset()
         self.alarm_reason = f"{alarm_rule.REASON_UNKNOWN}: no input for {age:.2f} s"
         if self.latest is not None:
             # The reason in the numbers too, at the stamp of the last sample (which the

@@ -25,7 +25,7 @@ def test_causal_equals_the_live_chain_sample_by_sample(demo_bag, params):
     analysis = analyze(demo_bag, params, causal=True)
     inputs = analysis.inputs
     live = Chain(params).live()
-    assert_decisions_clear(analysis.result, live.alarm.limits)
+    assert_decisions_clear(analysis.result, live.wheels.decision.alarm.limits)
     rows = range(0, 900)
     for row in rows:
         sample = live.step(float(inputs.stamps[row]), tuple(inputs.strokes[row]),

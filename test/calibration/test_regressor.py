@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from railload_ros.calibration.regressor import columns, regressor, standard_parameters
-from railload_ros.core.chain import LoadModel
+from railload_ros.core.stages import LoadModel
 from railload_ros.core.dynamics import Dynamics
 from railload_ros.core.hydraulics import friction_torques
 from railload_ros.core.kinematics import Geometry

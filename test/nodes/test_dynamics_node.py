@@ -12,7 +12,7 @@ pytest.importorskip("rclpy")
 from geometry_msgs.msg import WrenchStamped  # noqa: E402
 from sensor_msgs.msg import JointState  # noqa: E402
 
-from railload_ros.core.chain import Ingest, LoadModel  # noqa: E402
+from railload_ros.core.stages import Ingest, LoadModel  # noqa: E402
 from railload_ros.core.names import JOINT_NAMES, TRACK_FRAME  # noqa: E402
 from railload_ros.core.rates import CausalDerivatives, window_samples  # noqa: E402
 from railload_ros.core.xp import NUMPY, SCALAR  # noqa: E402

@@ -11,7 +11,7 @@ pytest.importorskip("rclpy")
 
 from sensor_msgs.msg import FluidPressure, JointState  # noqa: E402
 
-from railload_ros.core.chain import Ingest  # noqa: E402
+from railload_ros.core.stages import Ingest  # noqa: E402
 from railload_ros.core.names import JOINT_NAMES, PRESSURE_LINES, STROKE_NAMES  # noqa: E402
 from railload_ros.core.names import pressure_topic  # noqa: E402
 from railload_ros.core.rates import CausalDerivatives, window_samples  # noqa: E402

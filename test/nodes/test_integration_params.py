@@ -109,7 +109,7 @@ def test_every_published_frame_id_carries_the_prefix(harness, params):
     joints = harness.publisher(JointState, "joint_states")
     assert harness.spin_until(lambda: dynamics.total_publisher.get_subscription_count() >= 2)
     stamps, strokes, pressures = sensor_samples(params, duration=0.3)
-    from railload_ros.core.chain import Ingest
+    from railload_ros.core.stages import Ingest
     from railload_ros.core.xp import SCALAR
     ingest = Ingest(params)
     for t, s, p in zip(stamps, strokes, pressures):
