@@ -33,22 +33,16 @@ Fail-safe input handling:
   restarted clock) start a new epoch: the waiting samples are processed, the pressure
   readings of the old epoch are dropped, the rate filter restarts (core.rates).
 
-The join (core.join): each strokes sample takes, per line, the pressure reading nearest
-to its stamp within ``ingest.max_pressure_age`` (a = that age).  It waits, in order of
-arrival, until every line has a reading stamped at or after it, or until a strokes
-sample stamped more than a later than it arrives (no reading that could still join it
-is due then), or for a of wall time, whichever comes first.  So while the pressures
-arrive within a of their strokes, late or out of order, the live join equals the
-offline one (core.join.join_nearest).
+The join, and how long a sample waits for its pressures, is core.live_join's: while the
+pressures arrive within ``ingest.max_pressure_age`` of their strokes, late or out of
+order, the live join equals the offline one (core.join.join_nearest).
 """
 
 from __future__ import annotations
 
-import bisect
 import math
 import struct
 import time
-from collections import deque
 
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray
@@ -56,13 +50,12 @@ from rclpy.node import Node
 from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import FluidPressure, JointState
 
-from railload_ros.core.stages import Ingest
-from railload_ros.core.join import PressureJoin
-from railload_ros.core.kinematics import KinematicsError
+from railload_ros.core.live import causal_filter
+from railload_ros.core.live_join import LiveJoin
 from railload_ros.core.names import JOINT_NAMES, PRESSURE_LINES, STROKE_NAMES, pressure_topic
 from railload_ros.core.params import MachineParams
 from railload_ros.core.rates import CausalDerivatives
-from railload_ros.core.xp import SCALAR
+from railload_ros.core.stages import Ingest
 from railload_ros.nodes.common import (
     DIAGNOSTICS_TOPIC,
     ERROR,
@@ -92,8 +85,6 @@ _STROKE_INDEX = {name: index for index, name in enumerate(STROKE_NAMES)}
 #: velocities and efforts and a long frame id take well under 1 kB; anything beyond this
 #: is rejected from its length alone, before any element is converted.
 MAX_STROKES_BYTES = 16 * 1024
-#: Most samples waiting for their pressures (a bound for a flood of strokes messages).
-MAX_PENDING = 2000
 #: Fewest seconds between two diagnostics published at once on a change of state.
 CHANGE_PERIOD = 0.1
 #: Of a run of invalid samples the first is logged, then one every this many seconds.
@@ -188,59 +179,6 @@ class _JointStateView:
         self.effort = fields.effort
 
 
-class EpochJoin(PressureJoin):
-    """:class:`~railload_ros.core.join.PressureJoin` that survives stamps going back.
-
-    A reading stamped more than ``max_age`` before the newest of its line starts a new
-    epoch of that line (the line's older readings are dropped: kept, they would stay the
-    newest and push every new reading out of the bounded buffer); :meth:`forget_after`
-    drops readings of an old epoch that lie ahead of a restarted strokes clock.
-    """
-
-    def starts_epoch(self, line: int, stamp: float) -> bool:
-        """Whether a reading stamped ``stamp`` starts a new epoch of ``line``."""
-        stamps = self._stamps[line]
-        return bool(stamps) and stamp < stamps[-1] - self.max_age
-
-    def add(self, line: int, stamp: float, value: float) -> None:
-        """Store one reading (after dropping the line's old epoch if it starts one)."""
-        if self.starts_epoch(line, stamp):
-            self._stamps[line].clear()
-            self._values[line].clear()
-        super().add(line, stamp, value)
-
-    def forget_after(self, stamp: float) -> None:
-        """Drop every reading stamped after ``stamp``."""
-        for stamps, values in zip(self._stamps, self._values):
-            if stamps and stamps[-1] > stamp:
-                at = bisect.bisect_right(stamps, stamp)
-                del stamps[at:]
-                del values[at:]
-
-    def gap(self, line: int, stamp: float) -> float:
-        """Distance from ``stamp`` to the nearest reading of ``line`` [s] (inf: none)."""
-        stamps = self._stamps[line]
-        at = bisect.bisect_left(stamps, stamp)
-        before = stamp - stamps[at - 1] if at > 0 else math.inf
-        after = stamps[at] - stamp if at < len(stamps) else math.inf
-        return min(before, after)
-
-
-class _Sample:
-    """A strokes message waiting for its pressures."""
-
-    __slots__ = ("stamp", "t", "frame_id", "strokes", "reason", "arrived")
-
-    def __init__(self, stamp: Time | None, frame_id: str, strokes, reason: str,
-                 arrived: float):
-        self.stamp = stamp
-        self.t = stamp_seconds(stamp) if stamp is not None else None
-        self.frame_id = frame_id
-        self.strokes = strokes
-        self.reason = reason
-        self.arrived = arrived
-
-
 class IngestNode(Node):
     """Strokes + pressures -> joint_states; see the module docstring.
 
@@ -252,8 +190,7 @@ class IngestNode(Node):
     def __init__(self, node_name: str = "ingest_node", **kwargs):
         super().__init__(node_name, **kwargs)
         self.machine = MachineParameters.of(self, on_change=self._configure)
-        self._pending: deque[_Sample] = deque()
-        self.join: EpochJoin | None = None
+        self.join: LiveJoin | None = None
         self.rates: CausalDerivatives | None = None
         self._configure(self.machine.params)
 
@@ -264,7 +201,6 @@ class IngestNode(Node):
         self.last_reason = ""
         self.last_level = OK
         self.last_stamp = None
-        self._last_t: float | None = None
         self._strokes_stale = False
         self._published_state: tuple[bytes, str] = (OK, "")
         self._published_at = -math.inf
@@ -297,18 +233,17 @@ class IngestNode(Node):
         return self.machine.params
 
     def _configure(self, params: MachineParams) -> None:
-        """(Re)build the stages from the parameters (at start and after a change)."""
+        """(Re)build the stage from the parameters (at start and after a change)."""
         self.ingest = Ingest(params)
         if self.join is None:
-            self.join = EpochJoin(len(PRESSURE_LINES), params.max_pressure_age)
+            self.join = LiveJoin(params.max_pressure_age, self._process,
+                                 restarted=self._on_new_epoch)
         if self.join.max_age != params.max_pressure_age:
             self.join.max_age = params.max_pressure_age
             if getattr(self, "_wait_timer", None) is not None:
                 self._start_wait_timer()
-        if (self.rates is None or self.rates.window != params.causal_window
-                or self.rates.max_gap != params.max_gap):
-            self.rates = CausalDerivatives(len(JOINT_NAMES), window=params.causal_window,
-                                           max_gap=params.max_gap)
+        # The velocity of joint_states: the causal fit that dynamics_node runs too.
+        self.rates = causal_filter(params, self.rates)
 
     def _start_wait_timer(self) -> None:
         """The timer that ends a sample's wait for its pressures after
@@ -326,47 +261,27 @@ class IngestNode(Node):
             return  # undecodable: dropped, as a typed subscription drops it
         self.pressure_meters[index].tick()
         sec, nanosec, value = reading
-        stamp = sec + nanosec * 1e-9  # stamp_seconds
-        if self.join.starts_epoch(index, stamp):
-            # A new epoch of this line: the samples waiting now get what there is first.
-            self._drain(force=True)
-        self.join.add(index, stamp, value)
-        self._drain()
+        self.join.add_pressure(index, sec + nanosec * 1e-9, value)  # stamp_seconds
 
     def _on_strokes(self, raw: bytes) -> None:
         self.strokes_meter.tick()
         if self._strokes_stale:
             self._strokes_stale = False
             self.get_logger().info("strokes received again")
-        stamp, frame_id, strokes, reason = strokes_from_cdr(raw)
-        sample = _Sample(stamp, frame_id, strokes, reason, time.monotonic())
-        t = sample.t
-        if t is not None:
-            last = self._last_t
-            if last is not None and t < last - self.join.max_age:
-                self._new_epoch(t, last)
-            self._last_t = t
-        self._pending.append(sample)
-        if len(self._pending) > MAX_PENDING:
-            self._process(self._pending.popleft())
-        self._drain(stream=t)
+        sample = strokes_from_cdr(raw)
+        stamp, _, _, reason = sample
+        self.join.add_strokes(sample, stamp_seconds(stamp) if stamp is not None else None,
+                              time.monotonic(), needs_pressures=not reason)
 
-    def _new_epoch(self, t: float, last: float) -> None:
-        """Strokes stamps went back: finish the old epoch, drop its readings."""
-        self._drain(force=True)
-        self.join.forget_after(t + self.join.max_age)
+    def _on_new_epoch(self, back: float) -> None:
         self.time_resets += 1
         self.get_logger().warn(
-            f"strokes stamps went back by {last - t:.3f} s (a looping bag, a restarted "
+            f"strokes stamps went back by {back:.3f} s (a looping bag, a restarted "
             "clock): a new epoch, the rate filter restarts")
 
     def _on_wait_timer(self) -> None:
         now = time.monotonic()
-        if self._pending:
-            deadline = now - self.params.max_pressure_age
-            while self._pending and self._pending[0].arrived <= deadline:
-                self._process(self._pending.popleft())
-            self._drain()
+        self.join.expire(now)
         if not self._strokes_stale and self.strokes_meter.last is not None:
             age = self.strokes_meter.age(now)
             if age > self.params.input_timeout:
@@ -376,62 +291,24 @@ class IngestNode(Node):
                     f"{self.params.input_timeout:g} s): no joint_states, the load is unknown")
                 self.publish_diagnostics()
 
-    def _drain(self, *, force: bool = False, stream: float | None = None) -> None:
-        """Process the waiting samples, in order, whose pressures are complete (all if
-        ``force``; also those stamped more than max_pressure_age before ``stream``)."""
-        pending = self._pending
-        join = self.join
-        while pending:
-            head = pending[0]
-            t = head.t
-            if not (force or head.reason or t is None or join.ready(t)
-                    or (stream is not None and stream > t + join.max_age)):
-                return
-            pending.popleft()
-            self._process(head)
-
     # ------------------------------------------------------------------ one sample
-    def _stale_reason(self, t: float, pressures) -> str:
-        """Why the sample lacks pressures ('' if every line has a reading near it)."""
-        join = self.join
-        stale = []
-        for index, value in enumerate(pressures):
-            if value != value:
-                gap = join.gap(index, t)
-                if gap > join.max_age:
-                    stale.append((PRESSURE_LINES[index], gap))
-        if not stale:
-            return ""
-        lines = ", ".join(f"pressure/{line}" for line, _ in stale)
-        gap = min(gap for _, gap in stale)
-        where = ("no reading received" if math.isinf(gap)
-                 else f"nearest reading {gap:.3f} s from the sample")
-        return (f"{lines} stale: {where} (ingest.max_pressure_age "
-                f"{join.max_age:g} s)")
-
-    def _process(self, sample: _Sample) -> None:
-        stamp = sample.stamp if sample.stamp is not None else Time()
-        reason = sample.reason
+    def _process(self, sample, t: float | None, pressures, stale: str) -> None:
+        """One sample released by the join: (stamp, frame_id, strokes, reason) of
+        :func:`strokes_from_cdr`, its stamp [s], the joined pressures and why any are
+        stale (pressures None for a rejected message)."""
+        stamp, frame_id, strokes, reason = sample
+        if stamp is None:
+            stamp = Time()
         level = ERROR
         theta = torque = rate = NAN4
         if reason:
             self.rejected_count += 1
+        elif stale:
+            reason, level = stale, STALE
         else:
-            t = sample.t
-            pressures = self.join.join(t)
-            reason = self._stale_reason(t, pressures)
-            if reason:
-                level = STALE
-            else:
-                reason = self.ingest.check(sample.strokes, pressures)
-            if not reason:
-                try:
-                    theta, torque, _ = self.ingest.convert(sample.strokes, pressures, SCALAR)
-                except KinematicsError as error:
-                    reason = str(error)
-                    theta = torque = NAN4
+            reason, theta, torque, _ = self.ingest.sample(strokes, pressures)
         if not reason:
-            rate, _, primed = self.rates.update(sample.t, theta)
+            rate, _, primed = self.rates.update(t, theta)
             if not primed:
                 rate = NAN4
             level = OK
@@ -448,10 +325,10 @@ class IngestNode(Node):
             # Packed bytes (nodes.wire), the JointState rclpy would make of these values.
             self.held_theta = theta
             self.joint_publisher.publish(self._joint_state.pack(
-                stamp.sec, stamp.nanosec, sample.frame_id, theta, rate, torque))
+                stamp.sec, stamp.nanosec, frame_id, theta, rate, torque))
         else:
             self.joint_publisher.publish(self._partial_joint_state(
-                stamp, sample.frame_id, theta, rate, torque))
+                stamp, frame_id, theta, rate, torque))
         self.output_count += 1
         if (level, reason) != self._published_state:
             self._state_changed(level)
@@ -504,7 +381,7 @@ class IngestNode(Node):
             "samples published": self.output_count,
             "invalid samples": self.invalid_count,
             "rejected strokes messages": self.rejected_count,
-            "waiting samples": len(self._pending),
+            "waiting samples": self.join.waiting,
             "time resets": self.time_resets,
             "last reason": self.last_reason or "-",
         }
