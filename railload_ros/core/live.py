@@ -20,6 +20,7 @@ from typing import TYPE_CHECKING
 
 from railload_ros.core.decision import AlarmDecision
 from railload_ros.core.kinematics import KinematicsError
+from railload_ros.core.names import JOINT_NAMES
 from railload_ros.core.params import MachineParams
 from railload_ros.core.payload import PayloadFilter
 from railload_ros.core.rates import CausalDerivatives
@@ -46,7 +47,8 @@ def causal_filter(params: MachineParams,
     if (current is not None and current.window == params.causal_window
             and current.max_gap == params.max_gap):
         return current
-    return CausalDerivatives(4, window=params.causal_window, max_gap=params.max_gap)
+    return CausalDerivatives(len(JOINT_NAMES), window=params.causal_window,
+                             max_gap=params.max_gap)
 
 
 class LiveLoads:

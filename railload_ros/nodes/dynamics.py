@@ -16,8 +16,9 @@ Published (reliable), one of each per joint_states message, with its header stam
     ``machine_id``), and at once when the loads turn unknown or known again (at most
     ten times a second).
 
-Rates and accelerations come from the causal quadratic fit over ``rates.causal_window`` seconds
-samples (core.rates.CausalDerivatives) on the positions; until it is primed, and for an
+The work is stage 2 of the live chain (core.live.LiveLoads).  Rates and accelerations
+come from the causal quadratic fit over ``rates.causal_window`` seconds
+(core.rates.CausalDerivatives) on the positions; until it is primed, and for an
 invalid sample (NaN, or without efforts: unknown at ingest_node), the loads are NaN
 ("unknown").  The filter restarts by itself
 when the stamps jump by more than ``rates.max_gap`` or do not increase.

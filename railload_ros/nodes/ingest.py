@@ -35,7 +35,8 @@ Fail-safe input handling:
 
 The join, and how long a sample waits for its pressures, is core.live_join's: while the
 pressures arrive within ``ingest.max_pressure_age`` of their strokes, late or out of
-order, the live join equals the offline one (core.join.join_nearest).
+order, the live join equals the offline one (core.join.join_nearest).  A joined sample
+goes through stage 1 of the live chain (core.stages.Ingest.sample).
 """
 
 from __future__ import annotations

@@ -24,6 +24,9 @@ is logged (``/rosout``, which ``railload record`` records).
 
 Pairing: load/total and load/static of one sample carry the same stamp; two samples
 with the same stamp (a duplicated stamp) are paired in order of arrival.
+
+The work per pair is stage 3 of the live chain (core.live.LiveWheels): the wheel model,
+then the alarm decision of core.decision; this node publishes and logs its outcome.
 """
 
 from __future__ import annotations
