@@ -31,7 +31,6 @@ from railload_ros.core.alarm import Reason
 from railload_ros.core.names import TRACK_FRAME, WHEELS
 from railload_ros.core.params import MachineParams
 from railload_ros.core.risk import Forecast, utilisation, wheel_at_risk
-from railload_ros.cdr.single import JointStatePacker
 from railload_ros.nodes.qos import output_qos
 
 STATE_TOPIC = "alarm/state"
