@@ -31,6 +31,7 @@ from railload_ros.analysis import (
     write_csv,
 )
 from railload_ros.cli.main import CommandError
+from railload_ros.cli.options import add_namespace, add_params
 from railload_ros.core.params import load_params
 
 EXAMPLES = """\
@@ -65,10 +66,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--causal", action="store_true",
                         help="rates by the live causal filter, so the result equals what "
                         "the nodes publish (default: the centred offline filter)")
-    parser.add_argument("--params", metavar="FILE",
-                        help="parameter file (default: config/excavator_17t.yaml)")
-    parser.add_argument("--namespace", metavar="NS", default=None,
-                        help="namespace of the machine's topics (default: where strokes is)")
+    add_params(parser)
+    add_namespace(parser)
     parser.add_argument("--json", action="store_true",
                         help="print the summary as JSON (SI units) instead of the report")
     fleet = parser.add_argument_group("many bags (on Dask)")

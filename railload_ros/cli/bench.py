@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 
 from railload_ros.bench.figures import GROUPS, machine, measure
+from railload_ros.cli.options import add_params
 from railload_ros.core.params import load_params
 
 EXAMPLES = """examples:
@@ -24,7 +25,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="measure one group of figures")
     parser.add_argument("--samples", type=int, default=1_000_000,
                         help="samples of the batch throughput run (default 1,000,000)")
-    parser.add_argument("--params", default=None, help="parameter file (default: bundled)")
+    add_params(parser)
 
 
 def _line(name: str, value: float, unit: str, note: str = "") -> None:

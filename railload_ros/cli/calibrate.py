@@ -13,6 +13,7 @@ import argparse
 from pathlib import Path
 
 from railload_ros.cli.main import CommandError
+from railload_ros.cli.options import add_namespace, add_params
 
 EXAMPLES = """\
 examples:
@@ -32,8 +33,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="free-air recording, with its known test load [kg]")
     parser.add_argument("--out", required=True, metavar="FILE",
                         help="the fitted parameter file to write (must not exist)")
-    parser.add_argument("--params", default=None, metavar="FILE",
-                        help="nominal parameter file (default: config/excavator_17t.yaml)")
+    add_params(parser, what="nominal parameter file")
     parser.add_argument("--weighbridge", default=None, metavar="CSV",
                         help="wheel loads at rest poses (undercarriage and platform)")
     parser.add_argument("--total-mass", type=float, default=None, metavar="KG",
@@ -41,8 +41,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--ground-height", type=float, default=0.0, metavar="M",
                         help="samples with the edge below this may touch the soil: dropped "
                         "(default: 0, the top of rail)")
-    parser.add_argument("--namespace", default=None, metavar="NS",
-                        help="namespace of the machine's topics (default: where strokes is)")
+    add_namespace(parser)
 
 
 def _recording(text: str) -> tuple[str, float]:

@@ -14,6 +14,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from railload_ros.cli.options import add_params
 from railload_ros.core.chain import Chain
 from railload_ros.core.names import WHEELS
 from railload_ros.core.params import G, load_params
@@ -36,7 +37,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--bag", default=None, help="recording to replay (default: the "
                         "bundled bags/paper_cycle)")
     parser.add_argument("--out", default="out", help="folder for the figures (default out/)")
-    parser.add_argument("--params", default=None, help="parameter file (default: bundled)")
+    add_params(parser)
     parser.add_argument("--no-monitor", action="store_true", help="skip the live replay")
 
 

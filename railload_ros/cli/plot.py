@@ -26,6 +26,7 @@ import numpy as np
 
 from railload_ros.analysis import analyze, Analysis, AnalysisError, PHASES
 from railload_ros.cli.main import CommandError
+from railload_ros.cli.options import add_namespace, add_params
 from railload_ros.core.params import load_params
 
 EXAMPLES = """\
@@ -66,10 +67,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         "strokes and pressure/<line> topics")
     parser.add_argument("--out", metavar="DIR", required=True,
                         help="folder for the PNG files (created if missing)")
-    parser.add_argument("--params", metavar="FILE",
-                        help="parameter file (default: config/excavator_17t.yaml)")
-    parser.add_argument("--namespace", metavar="NS", default=None,
-                        help="namespace of the machine's topics (default: where strokes is)")
+    add_params(parser)
+    add_namespace(parser)
     parser.add_argument("--causal", action="store_true",
                         help="rates by the live causal filter (as the nodes)")
 

@@ -20,6 +20,7 @@ import time
 from pathlib import Path
 
 from railload_ros.cli.main import CommandError
+from railload_ros.cli.options import add_params, add_sensor_rate
 
 EXAMPLES = """\
 examples:
@@ -57,8 +58,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="rosbag2 folder to create (must not exist)")
     parser.add_argument("--scenario", default="paper", choices=sorted(SCENARIOS),
                         help="the task (default: paper)")
-    parser.add_argument("--rate", type=float, default=100.0, metavar="HZ",
-                        help="sampling rate of every sensor (default: 100 Hz)")
+    add_sensor_rate(parser)
     parser.add_argument("--cycles", type=int, default=1, metavar="N",
                         help="number of 25 s cycles back to back (default: 1)")
     parser.add_argument("--seed", type=int, default=0, metavar="S",
@@ -66,8 +66,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--storage", default="mcap", choices=("mcap", "sqlite3"),
                         help="rosbag2 storage (default: mcap)")
     machine = parser.add_mutually_exclusive_group()
-    machine.add_argument("--params", default=None, metavar="FILE",
-                         help="machine parameter file (default: config/excavator_17t.yaml)")
+    add_params(machine, what="machine parameter file")
     machine.add_argument("--truth", default=None, metavar="FILE",
                          help="simulate the machine in FILE, with the effects of its "
                               "truth: block (friction, cylinder and linkage inertia, "

@@ -7,6 +7,7 @@ import sys
 import time
 
 from railload_ros.cli.main import CommandError
+from railload_ros.cli.options import add_params, add_sensor_rate
 
 EXAMPLES = """\
 examples:
@@ -30,15 +31,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="bags per machine")
     parser.add_argument("--cycles", type=int, default=1, metavar="K",
                         help="25 s work cycles per bag (default: 1)")
-    parser.add_argument("--rate", type=float, default=100.0, metavar="HZ",
-                        help="sampling rate of every sensor (default: 100 Hz)")
+    add_sensor_rate(parser)
     parser.add_argument("--seed", type=int, default=0, metavar="S",
                         help="seed of the scenario and seed draws (default: 0)")
     parser.add_argument("--scenarios", nargs="+", choices=sorted(SCENARIOS), default=None,
                         help="scenarios to draw from (default: all)")
     parser.add_argument("--storage", default="mcap", choices=("mcap", "sqlite3"))
-    parser.add_argument("--params", default=None, metavar="FILE",
-                        help="machine parameter file (default: config/excavator_17t.yaml)")
+    add_params(parser, what="machine parameter file")
 
 
 def run(args: argparse.Namespace) -> int:

@@ -12,6 +12,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from railload_ros.cli.options import add_params
 from railload_ros.core.params import default_params_path, load_params
 from railload_ros.urdf import urdf_from_params
 
@@ -27,8 +28,7 @@ examples:
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """The options of ``railload urdf``."""
-    parser.add_argument("--params", metavar="FILE",
-                        help="parameter file (default: config/excavator_17t.yaml)")
+    add_params(parser)
     parser.add_argument("--out", metavar="FILE",
                         help="write the URDF to FILE instead of stdout")
 
