@@ -17,9 +17,9 @@ from .analysis import Analysis, analyze, analyze_arrays
 from .payload import estimate_payload, PayloadEstimate
 from .phases import detect_phases, PhaseInterval, Phases, PHASES
 from .recording import AnalysisError, arrays_from_recording, load_recording, SensorArrays
+from .report import format_report
 from .summary import (
     alarm_intervals,
-    format_report,
     Interval,
     summarize,
     Summary,

@@ -36,7 +36,8 @@ import time
 from railload_ros.analysis.analysis import analyze
 from railload_ros.analysis.phases import detect_phases
 from railload_ros.analysis.recording import arrays_from_recording
-from railload_ros.analysis.summary import format_report, summarize
+from railload_ros.analysis.report import format_report
+from railload_ros.analysis.summary import summarize
 from railload_ros.analysis.truth import compare, has_truth
 from railload_ros.bagio.reader import read_sensor_recording
 from railload_ros.core.chain import Chain
