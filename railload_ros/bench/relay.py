@@ -39,7 +39,8 @@ from rclpy.node import Node
 from railload_ros.cdr.layout import peek_stamp_ns
 from railload_ros.core.names import PRESSURE_LINES, pressure_topic
 from railload_ros.nodes.qos import output_qos, sensor_qos
-from railload_ros.nodes.replay import BagReplayNode, message_class
+from railload_ros.nodes.recorded_topics import message_class
+from railload_ros.nodes.replay import BagReplayNode
 from railload_ros.nodes.runtime import run_node
 
 #: The topics of the baseline chain: relay k publishes RELAY_TOPICS[k - 1].

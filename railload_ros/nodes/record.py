@@ -37,7 +37,7 @@ from railload_ros.bagio.messages import BOOL, FLUID_PRESSURE, JOINT_STATE, WRENC
 from railload_ros.bagio.writer import BagWriter
 from railload_ros.core.names import PRESSURE_LINES, WHEELS, pressure_topic
 from railload_ros.nodes.diagnostics import DIAGNOSTICS_TOPIC
-from railload_ros.nodes.replay import message_class
+from railload_ros.nodes.recorded_topics import message_class
 from railload_ros.nodes.runtime import EXIT_STARTUP, NodeStartupError, make_executor, spin
 
 DIAGNOSTIC_ARRAY = "diagnostic_msgs/msg/DiagnosticArray"
