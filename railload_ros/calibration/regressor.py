@@ -155,7 +155,7 @@ def regressor(params: MachineParams, theta: np.ndarray, rate: np.ndarray, accel:
 
     blocks = []
     for k in range(3):
-        rho, height = joints[k].real, joints[k].imag
+        rho = joints[k].real
         a_o = np.stack([accelerations[k].real - rho * w2 * w2,
                         2.0 * velocities[k].real * w2 + rho * a2,
                         accelerations[k].imag], axis=1)
