@@ -16,6 +16,20 @@ Fixtures:
     stale_install_files: files of install_space that are missing or differ from the sources.
     params_file_with: a factory, ``params_file_with(ingest__input_timeout=1.0)``: the
         bundled parameter file with those values changed, written to a temporary file.
+    params, flat_params: the bundled 17 t machine (MachineParams; flat ``{"boom.mass": ...}``).
+    harness: a fresh in-process ROS world for one test (support.ros_harness.Harness).
+    processes: installed executables started in process groups of their own
+        (railload_ros.bench.processes.Processes), all stopped by group at the end.
+    synthetic_bag, synthetic_safe_bag: 6 s of the small Chain-consistent motion
+        (support.synthetic) with and without the lifting digging force.
+    railload: ``railload(*args)`` runs ``python -m railload_ros.cli.main <args>`` in a
+        subprocess, the way a user does (this source tree first on PYTHONPATH); the
+        completed process (text output).
+    cycle_bag, broken_bags: one synthesized hard cycle, and bags that must be refused
+        (support.bags).
+
+Plain helpers shared by several folders are in the package test/support (``from
+support.bags import bundled_bag``), not in conftest files.
 
 Markers: ``ros`` (needs rclpy) and ``slow`` (deselect with ``-m "not slow"``).
 
@@ -215,7 +229,7 @@ def stale_install_files(repo_root: Path, install_space: Path) -> list[str]:
 def params_file_with(tmp_path_factory: pytest.TempPathFactory):
     """``make(**changes) -> Path``: the bundled parameter file (ROS 2 format) with
     ``changes`` applied, ``__`` separating the levels (``ingest__input_timeout=1.0`` is
-    ``ingest.input_timeout``, as failsafe_rig.flat_with spells them)."""
+    ``ingest.input_timeout``, as support.failsafe_rig.flat_with spells them)."""
     import yaml
 
     from railload_ros.core.params import default_params_path
@@ -236,3 +250,82 @@ def params_file_with(tmp_path_factory: pytest.TempPathFactory):
 
     return make
 
+
+
+@pytest.fixture(scope='session')
+def params():
+    """The bundled 17 t machine."""
+    from railload_ros.core.params import load_params
+    return load_params()
+
+
+@pytest.fixture(scope='session')
+def flat_params():
+    """The bundled parameter file, flat (``{"boom.mass": 1270.0, ...}``)."""
+    from railload_ros.core.params import default_params_path, read_yaml_parameters
+    return read_yaml_parameters(default_params_path())
+
+
+@pytest.fixture
+def harness():
+    """A fresh in-process ROS world for one test."""
+    from support.ros_harness import Harness
+
+    world = Harness()
+    try:
+        yield world
+    finally:
+        world.close()
+
+
+@pytest.fixture
+def processes(install_space, install_env, tmp_path):
+    """Start installed executables; all of them are stopped (by group) at the end."""
+    from railload_ros.bench.processes import Processes
+
+    started = Processes(install_space, install_env, tmp_path)
+    try:
+        yield started
+    finally:
+        started.stop_all()
+
+
+@pytest.fixture(scope='session')
+def synthetic_bag(tmp_path_factory) -> Path:
+    """6 s at 100 Hz: the alarm clears once primed, fires in the middle, clears again."""
+    from support.synthetic import write_sensor_bag
+    return write_sensor_bag(tmp_path_factory.mktemp('synthetic') / 'lift')
+
+
+@pytest.fixture(scope='session')
+def synthetic_safe_bag(tmp_path_factory) -> Path:
+    """The same motion without the lifting digging force: no lift-off once primed."""
+    from support.synthetic import write_sensor_bag
+    return write_sensor_bag(tmp_path_factory.mktemp('synthetic') / 'safe', lift_force=0.0)
+
+
+@pytest.fixture(scope='session')
+def railload():
+    """``railload(*args)``: the command in a subprocess (text output, no check)."""
+    def run(*args: str, timeout: float = 300.0) -> subprocess.CompletedProcess:
+        env = dict(os.environ)
+        _prepend_path('PYTHONPATH', str(REPO_ROOT), env)
+        env['MPLBACKEND'] = 'Agg'
+        return subprocess.run([sys.executable, '-m', 'railload_ros.cli.main', *map(str, args)],
+                              capture_output=True, text=True, env=env, timeout=timeout,
+                              stdin=subprocess.DEVNULL, check=False)
+    return run
+
+
+@pytest.fixture(scope='session')
+def cycle_bag(tmp_path_factory) -> Path:
+    """One synthesized hard cycle (``paper``, seed 1) at 100 Hz with truth (a wheel lifts)."""
+    from support.bags import write_cycle_bag
+    return write_cycle_bag(tmp_path_factory.mktemp('cli') / 'cycle')
+
+
+@pytest.fixture(scope='session')
+def broken_bags(tmp_path_factory, cycle_bag) -> dict[str, Path]:
+    """Bags that must be refused: name -> path."""
+    from support.bags import write_broken_bags
+    return write_broken_bags(tmp_path_factory.mktemp('broken'), cycle_bag)

@@ -152,7 +152,7 @@ def suite_nodes():
             node.destroy_node()
         rclpy.try_shutdown(context=context)
         del nodes
-        gc.collect()  # frees the DDS participant now (see test/nodes/conftest.py)
+        gc.collect()  # frees the DDS participant now (see test/support/ros_harness.py)
 
 
 @pytest.mark.ros

@@ -6,7 +6,7 @@ import numpy as np
 
 from railload_ros.analysis import analyze, load_recording
 from railload_ros.core.chain import Chain
-from alarm_margins import assert_decisions_clear
+from support.alarm_margins import assert_decisions_clear
 
 
 def test_causal_equals_chain_batch_causal(demo_bag, params):

@@ -16,9 +16,8 @@ from railload_ros.synth.truth import load_effects
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(REPO_ROOT / "tools"))
-sys.path.insert(0, str(REPO_ROOT / "test" / "synth"))
 import calibration_bags  # noqa: E402
-from same_bag import bag_differences, decode_bag  # noqa: E402
+from support.same_bag import bag_differences, decode_bag  # noqa: E402
 
 BAGS = REPO_ROOT / "bags" / "calibration"
 AS_BUILT = REPO_ROOT / "config" / "excavator_17t_as_built.yaml"

@@ -14,7 +14,7 @@ from railload_ros.core.params import load_params, params_from_flat
 from railload_ros.core.xp import NUMPY
 from railload_ros.synth import synthesize
 
-from .machines import as_built, free_air
+from support.machines import as_built, free_air
 
 FRICTION = {"swing.friction_coulomb": 1500.0, "swing.friction_viscous": 3000.0,
             "boom_cylinder.friction_coulomb": 6000.0, "boom_cylinder.friction_viscous": 20e3,

@@ -16,7 +16,7 @@ from railload_ros.core.support import WHEEL_SIGNS
 from railload_ros.core.xp import NUMPY
 from railload_ros.synth import synthesize
 
-from .machines import as_built, free_air
+from support.machines import as_built, free_air
 
 
 @pytest.fixture(scope="module")

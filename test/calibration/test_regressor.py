@@ -14,7 +14,7 @@ from railload_ros.core.kinematics import Geometry
 from railload_ros.core.params import load_params, params_from_flat
 from railload_ros.core.xp import NUMPY
 
-from .machines import as_built
+from support.machines import as_built
 
 #: Agreement asked of regressor x parameters with the core [share of the largest torque].
 TOLERANCE = 1e-9

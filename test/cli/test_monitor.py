@@ -33,11 +33,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "nodes"))
 
-from process_idle import wait_until_idle  # noqa: E402
-from monitor_harness import (  # noqa: E402
+from support.process_idle import wait_until_idle  # noqa: E402
+from support.monitor_harness import (  # noqa: E402
     Recorder,
     frame_time,
     railload_command,

@@ -10,7 +10,8 @@ from railload_ros.core.params import G, load_params
 from railload_ros.core.support import wheel_loads
 from railload_ros.core.xp import NUMPY, SCALAR
 
-from .helpers import bodies_at, smooth_trajectory, synthesize_inputs, total_center_of_mass
+from support.reference_kinematics import (
+    bodies_at, smooth_trajectory, synthesize_inputs, total_center_of_mass)
 
 PARAMS = load_params()
 CHAIN = Chain(PARAMS)

@@ -21,13 +21,11 @@ from __future__ import annotations
 
 import sys
 import time
-from pathlib import Path
 
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray
 from sensor_msgs.msg import JointState
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from railload_ros.core.names import STROKE_NAMES  # noqa: E402
 from railload_ros.nodes.messages import seconds_stamp  # noqa: E402

@@ -78,7 +78,7 @@ def output_lines(output: str, code: int) -> list[str]:
 @pytest.mark.slow
 @pytest.mark.parametrize("kind", list(EXPECTED))
 def test_case12_bag_replay(processes, bad_bags, kind):
-    from failsafe_rig import unique_namespace
+    from support.failsafe_rig import unique_namespace
 
     process = processes.start("bag_replay", "--ros-args", "-p",
                               f"bag_path:={bad_bags[kind]}", "-p", "wait_for_subscribers:=0.0",
@@ -105,7 +105,7 @@ def test_case12_bag_replay(processes, bad_bags, kind):
 @pytest.mark.parametrize("kind", ["wrong_type", "damaged_inside"])
 @pytest.mark.parametrize("command", ["analyze", "plot", "monitor"])
 def test_case12_railload_commands(railload, bad_bags, tmp_path, command, kind):
-    from failsafe_rig import unique_namespace
+    from support.failsafe_rig import unique_namespace
 
     args = {"analyze": [], "plot": ["--out", tmp_path / "figures"],
             "monitor": ["--no-view", "--namespace", unique_namespace()]}[command]

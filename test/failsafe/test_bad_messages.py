@@ -24,7 +24,7 @@ from diagnostic_msgs.msg import DiagnosticStatus  # noqa: E402
 from rclpy.serialization import deserialize_message, serialize_message  # noqa: E402
 from sensor_msgs.msg import JointState  # noqa: E402
 
-from failsafe_rig import fault_then_recover, rss_bytes  # noqa: E402
+from support.failsafe_rig import fault_then_recover, rss_bytes  # noqa: E402
 from railload_ros.core.names import STROKE_NAMES  # noqa: E402
 from railload_ros.nodes.ingest import MAX_STROKES_BYTES, strokes_from_cdr  # noqa: E402
 from railload_ros.nodes.messages import seconds_stamp  # noqa: E402
@@ -168,7 +168,7 @@ def test_case9_many_huge_messages_do_not_grow_the_node(processes, install_env, t
 
     from huge_publisher import BIG_SHM_PROFILE
 
-    from failsafe_rig import unique_namespace
+    from support.failsafe_rig import unique_namespace
 
     namespace = unique_namespace()   # other suites on the machine may share the domain
     node = processes.start("ingest_node", "--ros-args", "-r", f"__ns:={namespace}")

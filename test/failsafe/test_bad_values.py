@@ -15,7 +15,7 @@ pytest.importorskip("rclpy")
 
 from diagnostic_msgs.msg import DiagnosticStatus  # noqa: E402
 
-from failsafe_rig import fault_then_recover  # noqa: E402
+from support.failsafe_rig import fault_then_recover  # noqa: E402
 from railload_ros.core.kinematics import KinematicsError  # noqa: E402
 from railload_ros.core.names import PRESSURE_LINES, STROKE_NAMES  # noqa: E402
 

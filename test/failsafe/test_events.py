@@ -21,8 +21,9 @@ pytest.importorskip("rclpy")
 
 from diagnostic_msgs.msg import DiagnosticStatus  # noqa: E402
 
-from failsafe_rig import Suite, bundled_bag, flat_with, params_file  # noqa: E402
-from failsafe_rig import unique_namespace  # noqa: E402
+from support.bags import bundled_bag  # noqa: E402
+from support.failsafe_rig import Suite, flat_with, params_file  # noqa: E402
+from support.failsafe_rig import unique_namespace  # noqa: E402
 from railload_ros.nodes.messages import stamp_seconds  # noqa: E402
 
 pytestmark = pytest.mark.ros

@@ -30,7 +30,8 @@ import pytest
 
 pytest.importorskip("rclpy")
 
-from failsafe_rig import bundled_bag, unique_namespace  # noqa: E402
+from support.bags import bundled_bag  # noqa: E402
+from support.failsafe_rig import unique_namespace  # noqa: E402
 from railload_ros.bench.permit import KillRig  # noqa: E402
 from railload_ros.core.support import wheel_loads  # noqa: E402
 from railload_ros.core.xp import NUMPY  # noqa: E402

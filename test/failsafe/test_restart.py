@@ -37,7 +37,8 @@ from geometry_msgs.msg import WrenchStamped  # noqa: E402
 from sensor_msgs.msg import JointState  # noqa: E402
 from std_msgs.msg import Bool  # noqa: E402
 
-from failsafe_rig import bundled_bag, flat_with, params_file, unique_namespace  # noqa: E402
+from support.bags import bundled_bag  # noqa: E402
+from support.failsafe_rig import flat_with, params_file, unique_namespace  # noqa: E402
 from railload_ros.nodes.qos import latched_qos, output_qos  # noqa: E402
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]

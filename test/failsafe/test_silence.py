@@ -20,7 +20,7 @@ pytest.importorskip("rclpy")
 
 from diagnostic_msgs.msg import DiagnosticStatus  # noqa: E402
 
-from failsafe_rig import RATE  # noqa: E402
+from support.failsafe_rig import RATE  # noqa: E402
 from railload_ros.core.names import PRESSURE_LINES  # noqa: E402
 
 pytestmark = pytest.mark.ros
@@ -63,7 +63,7 @@ def test_case5_a_silent_pressure_transducer(suite, params, line):
 
 
 def test_case5_a_transducer_never_heard_of(harness, params):
-    from failsafe_rig import Suite
+    from support.failsafe_rig import Suite
 
     suite = Suite(harness)
     since = len(suite.diagnostics)

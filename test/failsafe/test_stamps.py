@@ -23,8 +23,8 @@ pytest.importorskip("rclpy")
 
 from diagnostic_msgs.msg import DiagnosticStatus  # noqa: E402
 
-from alarm_margins import assert_decisions_clear  # noqa: E402
-from failsafe_rig import FAST_CLEAR_DELAY, Suite, flat_with  # noqa: E402
+from support.alarm_margins import assert_decisions_clear  # noqa: E402
+from support.failsafe_rig import FAST_CLEAR_DELAY, Suite, flat_with  # noqa: E402
 from railload_ros.core.chain import Chain  # noqa: E402
 from railload_ros.core.join import join_nearest  # noqa: E402
 from railload_ros.core.names import PRESSURE_LINES  # noqa: E402

@@ -16,9 +16,8 @@ import time
 
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / 'cli'))
 
-from monitor_harness import railload_command, source_env, stop_group  # noqa: E402
+from support.monitor_harness import railload_command, source_env, stop_group  # noqa: E402
 
 from railload_ros.fleet import write_archive  # noqa: E402
 

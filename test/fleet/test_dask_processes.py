@@ -14,9 +14,8 @@ import pyarrow.parquet as pq
 
 from railload_ros.fleet.run import SUMMARY_NAME
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / 'cli'))
 
-from monitor_harness import railload_command, source_env, stop_group  # noqa: E402
+from support.monitor_harness import railload_command, source_env, stop_group  # noqa: E402
 
 
 def _tables(out):

@@ -17,7 +17,7 @@ from sensor_msgs.msg import FluidPressure, JointState  # noqa: E402
 from railload_ros.bagio.reader import iter_raw  # noqa: E402
 from railload_ros.core.names import PRESSURE_LINES, pressure_topic  # noqa: E402
 from railload_ros.nodes.replay import BagReplayNode  # noqa: E402
-from synthetic import write_sensor_bag  # noqa: E402
+from support.synthetic import write_sensor_bag  # noqa: E402
 
 pytestmark = pytest.mark.ros
 

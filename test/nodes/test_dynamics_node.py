@@ -18,7 +18,7 @@ from railload_ros.core.rates import CausalDerivatives, window_samples  # noqa: E
 from railload_ros.core.xp import NUMPY, SCALAR  # noqa: E402
 from railload_ros.nodes.dynamics import DynamicsNode  # noqa: E402
 from railload_ros.nodes.messages import seconds_stamp  # noqa: E402
-from synthetic import sensor_samples  # noqa: E402
+from support.synthetic import sensor_samples  # noqa: E402
 
 pytestmark = pytest.mark.ros
 

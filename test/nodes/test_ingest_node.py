@@ -19,7 +19,7 @@ from railload_ros.core.xp import SCALAR  # noqa: E402
 from railload_ros.nodes.ingest import IngestNode, strokes_from_message  # noqa: E402
 from railload_ros.nodes.messages import seconds_stamp  # noqa: E402
 from railload_ros.nodes.qos import sensor_qos  # noqa: E402
-from synthetic import sensor_samples  # noqa: E402
+from support.synthetic import sensor_samples  # noqa: E402
 
 pytestmark = pytest.mark.ros
 

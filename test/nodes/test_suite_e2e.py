@@ -22,8 +22,8 @@ import pytest
 
 pytest.importorskip("rclpy")
 
-from alarm_margins import assert_decisions_clear  # noqa: E402
-from process_idle import wait_until_idle  # noqa: E402
+from support.alarm_margins import assert_decisions_clear  # noqa: E402
+from support.process_idle import wait_until_idle  # noqa: E402
 from railload_ros.cdr.columns import decode_joint_states, decode_wrenches  # noqa: E402
 from railload_ros.bagio.messages import ns_seconds, typestore  # noqa: E402
 from railload_ros.bagio.reader import iter_raw, read_sensor_recording  # noqa: E402

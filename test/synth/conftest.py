@@ -39,8 +39,3 @@ def safe_ideal(params):
 @pytest.fixture(scope='session')
 def paper_noisy(params):
     return synthesize(params, scenario='paper', seed=0)
-
-
-def relative_time(synthesis):
-    """Seconds from t = 0 of the task."""
-    return synthesis.stamps - synthesis.start

@@ -19,7 +19,7 @@ from railload_ros.cli.main import main as railload
 from railload_ros.core.names import JOINT_NAMES, PRESSURE_LINES, pressure_topic
 from railload_ros.synth import message_count, TOPICS, write_bag
 
-from .same_bag import bag_differences, decode_bag, unquantised_readings
+from support.same_bag import bag_differences, decode_bag, unquantised_readings
 
 REPO = Path(__file__).resolve().parents[2]
 

@@ -3,7 +3,7 @@ README says, and were made by the command it documents: remade into a temporary 
 it holds the same recording: the same topics, message counts, bag times, stamps, names
 and frame ids exactly, every float value within 1e-6 of its quantity's scale and every quantised
 reading on the same level, or one step off where its underlying value sat at the
-rounding boundary (the rule and why: same_bag.py).  Not the same bytes: the ground truth
+rounding boundary (the rule and why: support/same_bag.py).  Not the same bytes: the ground truth
 goes through numpy's transcendental functions and SIMD reductions, whose last bits
 differ between CPUs."""
 
@@ -21,7 +21,7 @@ from railload_ros.bagio.info import bag_info
 from railload_ros.cli.main import main as railload
 from railload_ros.synth import SENSORS
 
-from .same_bag import RTOL, bag_differences, decode_bag, unquantised_readings
+from support.same_bag import RTOL, bag_differences, decode_bag, unquantised_readings
 
 BAGS = Path(__file__).resolve().parents[2] / 'bags'
 README = BAGS / 'README.md'
@@ -84,7 +84,7 @@ def moved(topics, name, field, row, column, by):
 
 
 def test_the_comparison_tells_physically_same_from_different(bundled_paper):
-    """The rule of same_bag.py on the bundled bag against copies of it with one value
+    """The rule of support/same_bag.py on the bundled bag against copies of it with one value
     moved: the truth within RTOL of its scale, a reading by one step at a boundary."""
     assert bag_differences(bundled_paper, bundled_paper) == []
     effort = np.array(bundled_paper['/truth/joint_states'].floats['effort'])

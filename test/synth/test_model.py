@@ -19,7 +19,7 @@ from railload_ros.core.xp import NUMPY
 from railload_ros.synth import ArmKey, PAPER, SAFE, SoilKey, Swing, synthesize, SynthesisError
 from railload_ros.synth.model import back_pressures, four_point_loads
 
-from .conftest import relative_time
+from support.synthesis import relative_time
 
 
 def _stage2_with_exact_rates(chain, synthesis):

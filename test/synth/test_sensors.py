@@ -7,7 +7,7 @@ import pytest
 
 from railload_ros.synth import SENSORS, synthesize
 
-from .conftest import relative_time
+from support.synthesis import relative_time
 
 
 def test_same_seed_same_numbers_other_seed_other_numbers(params, paper_noisy):

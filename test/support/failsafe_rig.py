@@ -1,13 +1,13 @@
 """The rig of the fail-safe suite: the live nodes under bad input, missing sensors, faults.
 
-Reused from test/nodes (its conftest, loaded as a module, not copied): ``harness`` (a private
+The fixtures it works with are those of test/conftest.py: ``harness`` (a private
 ``rclpy.context.Context`` with an EventsExecutor and a driver node), ``processes``
 (installed executables in process groups of their own, stopped by group), the
 synthetic bags and the parameter fixtures.
 
-New here: :class:`Suite`, the three computing nodes (ingest_node, dynamics_node,
+Here: :class:`Suite`, the three computing nodes (ingest_node, dynamics_node,
 wheel_load_node) in one private context, fed sample by sample by the driver with a
-smooth, safe motion (test/nodes/synthetic.py: sines through the inverse dynamics, the
+smooth, safe motion (support/synthetic.py: sines through the inverse dynamics, the
 hydraulics and the inverse kinematics, so the chain recovers it), and watched through
 their topics (``lift_off``, ``/diagnostics``, ``/rosout``, the loads) and wheel_load's
 in-process sample listener (one :class:`~railload_ros.nodes.wheel_load.Sample` per
@@ -21,58 +21,15 @@ still runs and computes).
 
 from __future__ import annotations
 
-import importlib.util
 import math
 import os
-import sys
 import time
 from pathlib import Path
 from typing import Callable
 
 import numpy as np
 
-HERE = Path(__file__).resolve().parent
-REPO_ROOT = HERE.parents[1]
-NODES_TESTS = REPO_ROOT / "test" / "nodes"
-
-
-def _load_nodes_conftest():
-    """test/nodes/conftest.py as a module of its own name (its fixtures are reused)."""
-    name = "railload_test_nodes_conftest"
-    if name in sys.modules:
-        return sys.modules[name]
-    spec = importlib.util.spec_from_file_location(name, NODES_TESTS / "conftest.py")
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[name] = module
-    spec.loader.exec_module(module)
-    return module
-
-
-def _load_cli_conftest():
-    """test/cli/conftest.py as a module of its own name (its bag fixtures are reused)."""
-    name = "railload_test_cli_conftest"
-    if name in sys.modules:
-        return sys.modules[name]
-    spec = importlib.util.spec_from_file_location(
-        name, REPO_ROOT / "test" / "cli" / "conftest.py")
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[name] = module
-    spec.loader.exec_module(module)
-    return module
-
-
-_nodes = _load_nodes_conftest()
-#: The fixtures of test/cli: ``railload`` (the command in a subprocess), ``cycle_bag``
-#: and ``broken_bags`` (missing, truncated, corrupt, not_a_bag, missing_topics,
-#: unknown_type).
-CLI_FIXTURES = _load_cli_conftest()
-Harness = _nodes.Harness
-bundled_bag = _nodes.bundled_bag
-
-#: The fixtures of test/nodes (conftest.py of test/failsafe offers them under these names).
-NODES_FIXTURES = _nodes
-
-from synthetic import motion  # noqa: E402  (test/nodes/synthetic.py, on sys.path now)
+from support.synthetic import motion
 
 #: The suite's alarm clears this long after the load is known and high again [s]; the
 #: bundled 0.5 s is shortened so that a test can clear the alarm between faults quickly
@@ -143,7 +100,7 @@ class Suite:
     """The three computing nodes in-process, a sensor driver and output collectors.
 
     Args:
-        harness: the private ROS world (test/nodes ``harness``).
+        harness: the private ROS world (the ``harness`` fixture).
         flat: machine parameters (flat mapping); default the bundled file with
             ``alarm.clear_delay`` = :data:`FAST_CLEAR_DELAY` and ``ingest.input_timeout``
             = :data:`LOADED_INPUT_TIMEOUT`.

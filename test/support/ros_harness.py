@@ -1,61 +1,16 @@
-"""Fixtures of the node tests.
-
-In-process (unit) tests: ``harness`` gives a private ``rclpy.context.Context`` (as
-ros2cli's ``test_echo_pub.py`` does), an EventsExecutor on it and a ``driver`` node that
-publishes inputs and collects outputs; ``harness.spin_until(predicate)`` spins.
-
-End-to-end tests: ``processes`` (railload_ros.bench.processes.Processes) starts
-installed executables (``install_space``, as ``ros2 run`` finds them) in process groups
-of their own and stops them by group (SIGTERM, then SIGKILL) in the fixture's
-``finally``.
-
-Bags: ``synthetic_bag`` is a small Chain-consistent recording (test/nodes/synthetic.py);
-``bundled_bag(name)`` is ``bags/<name>`` or a skip saying that it is not made yet.
+"""An in-process ROS world for one test: a private ``rclpy.context.Context`` (as ros2cli's
+``test_echo_pub.py`` does), an EventsExecutor on it and a ``driver`` node that publishes
+inputs and collects outputs; ``spin_until(predicate)`` spins.  The ``harness`` fixture
+(test/conftest.py) makes one per test and closes it.
 """
 
 from __future__ import annotations
 
 import gc
-import os
-import sys
 import time
-from pathlib import Path
 from typing import Callable
 
-import pytest
 
-from railload_ros.bench.processes import Processes
-
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-
-from synthetic import write_sensor_bag  # noqa: E402
-
-REPO_ROOT = Path(__file__).resolve().parents[2]
-BAGS = Path(os.environ.get("RAILLOAD_TEST_BAGS") or REPO_ROOT / "bags")
-
-
-def bundled_bag(name: str) -> Path:
-    """``bags/<name>``, or skip the test with the reason."""
-    path = BAGS / name
-    if not (path / "metadata.yaml").is_file():
-        pytest.skip(f"{path} does not exist yet (it is made with railload synth); "
-                    "this test runs once it does")
-    return path
-
-
-@pytest.fixture(scope="session")
-def synthetic_bag(tmp_path_factory) -> Path:
-    """6 s at 100 Hz: the alarm clears once primed, fires in the middle, clears again."""
-    return write_sensor_bag(tmp_path_factory.mktemp("synthetic") / "lift")
-
-
-@pytest.fixture(scope="session")
-def synthetic_safe_bag(tmp_path_factory) -> Path:
-    """The same motion without the lifting digging force: no lift-off once primed."""
-    return write_sensor_bag(tmp_path_factory.mktemp("synthetic") / "safe", lift_force=0.0)
-
-
-# ----------------------------------------------------------------------------- in-process
 class Harness:
     """A private context, an EventsExecutor and a driver node."""
 
@@ -128,38 +83,3 @@ class Harness:
         # discovery range of rmw_fastrtps (maxInitialPeersRange 32) and two such
         # processes never discover each other.
         gc.collect()
-
-
-@pytest.fixture
-def harness():
-    """A fresh in-process ROS world for one test."""
-    world = Harness()
-    try:
-        yield world
-    finally:
-        world.close()
-
-
-@pytest.fixture(scope="session")
-def params():
-    """The bundled 17 t machine."""
-    from railload_ros.core.params import load_params
-    return load_params()
-
-
-@pytest.fixture(scope="session")
-def flat_params():
-    """The bundled parameter file, flat (``{"boom.mass": 1270.0, ...}``)."""
-    from railload_ros.core.params import default_params_path, read_yaml_parameters
-    return read_yaml_parameters(default_params_path())
-
-
-# ----------------------------------------------------------------------------- processes
-@pytest.fixture
-def processes(install_space, install_env, tmp_path):
-    """Start installed executables; all of them are stopped (by group) at the end."""
-    started = Processes(install_space, install_env, tmp_path)
-    try:
-        yield started
-    finally:
-        started.stop_all()

@@ -1,49 +1,37 @@
-"""Fixtures of the command tests: bags (good and broken) and a way to run ``railload``.
+"""Bags for the tests: the bundled ones, one synthesized hard cycle and broken bags.
 
-``railload(*args)`` runs ``python -m railload_ros.cli.main <args>`` in a subprocess, the
-way a user does, with this source tree first on PYTHONPATH, and returns the completed
-process (text output).
+``bundled_bag(name)`` is ``bags/<name>`` (or ``$RAILLOAD_TEST_BAGS/<name>``), or a skip
+saying that it is not made yet.  ``write_cycle_bag`` and ``write_broken_bags`` make what
+the ``cycle_bag`` and ``broken_bags`` fixtures (test/conftest.py) hand out.
 """
 
 from __future__ import annotations
 
 import os
-from pathlib import Path
 import shutil
-import subprocess
-import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
-from rosbags.rosbag2 import StoragePlugin, Writer
-from rosbags.typesys import get_types_from_msg, get_typestore, Stores
 
-from railload_ros.bagio.messages import FLUID_PRESSURE
-from railload_ros.bagio.writer import BagWriter
-from railload_ros.core.names import PRESSURE_LINES, pressure_topic, STROKE_NAMES
-from railload_ros.core.params import load_params
-from railload_ros.synth import synthesize, write_bag
-
-SOURCE = Path(__file__).resolve().parents[2]
+REPO_ROOT = Path(__file__).resolve().parents[2]
+BAGS = Path(os.environ.get("RAILLOAD_TEST_BAGS") or REPO_ROOT / "bags")
 
 
-@pytest.fixture(scope='session')
-def railload():
-    def run(*args: str, timeout: float = 300.0) -> subprocess.CompletedProcess:
-        env = dict(os.environ)
-        env['PYTHONPATH'] = os.pathsep.join(
-            [str(SOURCE)] + [p for p in env.get('PYTHONPATH', '').split(os.pathsep) if p])
-        env['MPLBACKEND'] = 'Agg'
-        return subprocess.run([sys.executable, '-m', 'railload_ros.cli.main', *map(str, args)],
-                              capture_output=True, text=True, env=env, timeout=timeout,
-                              stdin=subprocess.DEVNULL, check=False)
-    return run
+def bundled_bag(name: str) -> Path:
+    """``bags/<name>``, or skip the test with the reason."""
+    path = BAGS / name
+    if not (path / "metadata.yaml").is_file():
+        pytest.skip(f"{path} does not exist yet (it is made with railload synth); "
+                    "this test runs once it does")
+    return path
 
 
-@pytest.fixture(scope='session')
-def cycle_bag(tmp_path_factory) -> Path:
+def write_cycle_bag(path: Path) -> Path:
     """One synthesized hard cycle (``paper``, seed 1) at 100 Hz with truth (a wheel lifts)."""
-    path = tmp_path_factory.mktemp('cli') / 'cycle'
+    from railload_ros.core.params import load_params
+    from railload_ros.synth import synthesize, write_bag
+
     write_bag(synthesize(load_params(), scenario='paper', rate=100.0, seed=1), path)
     return path
 
@@ -52,10 +40,16 @@ def _storage_file(bag: Path) -> Path:
     return next(p for p in bag.iterdir() if p.suffix in ('.mcap', '.db3'))
 
 
-@pytest.fixture(scope='session')
-def broken_bags(tmp_path_factory, cycle_bag) -> dict[str, Path]:
-    """Bags that must be refused: name -> path."""
-    base = tmp_path_factory.mktemp('broken')
+def write_broken_bags(base: Path, cycle_bag: Path) -> dict[str, Path]:
+    """Bags that must be refused, made under ``base``: name -> path (missing, truncated,
+    corrupt, not_a_bag, missing_topics, unknown_type)."""
+    from rosbags.rosbag2 import StoragePlugin, Writer
+    from rosbags.typesys import get_types_from_msg, get_typestore, Stores
+
+    from railload_ros.bagio.messages import FLUID_PRESSURE
+    from railload_ros.bagio.writer import BagWriter
+    from railload_ros.core.names import PRESSURE_LINES, pressure_topic, STROKE_NAMES
+
     bags = {'missing': base / 'no_such_bag'}
 
     truncated = base / 'truncated'

@@ -1,0 +1,17 @@
+"""Plain helpers shared by the tests (no fixtures: those live in the conftest.py files).
+
+Imported as ``from support.<module> import ...``: test/ is on sys.path because pytest
+puts the folder of the rootdir conftest (test/conftest.py, in a folder without
+__init__.py) there, both under ``python -m pytest`` and under ``colcon test``.
+
+    bags                 bundled bags, the synthesized cycle and the broken bags
+    ros_harness          an in-process ROS world (private context, executor, driver)
+    synthetic            a small Chain-consistent motion and its sensor bag
+    failsafe_rig         the in-process suite of the fail-safe tests and its helpers
+    alarm_margins        alarm decisions that no rounding could flip
+    process_idle         waiting until a process stops using the CPU
+    monitor_harness      railload monitor under a pseudo-terminal, subprocess helpers
+    same_bag             comparing a remade bag with a reference bag
+    machines             the as-built test machine and free-air recordings
+    reference_kinematics independent kinematics and dynamics for the core tests
+"""
