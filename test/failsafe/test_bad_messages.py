@@ -12,10 +12,8 @@ ingest.MAX_STROKES_BYTES is converted), and many of them do not make the process
 from __future__ import annotations
 
 import os
-import struct
 from pathlib import Path
 
-import numpy as np
 import pytest
 
 pytest.importorskip("rclpy")
@@ -25,9 +23,9 @@ from rclpy.serialization import deserialize_message, serialize_message  # noqa: 
 from sensor_msgs.msg import JointState  # noqa: E402
 
 from support.failsafe_rig import fault_then_recover, rss_bytes  # noqa: E402
+from support.huge_publisher import joint_state_cdr  # noqa: E402
 from railload_ros.core.names import STROKE_NAMES  # noqa: E402
 from railload_ros.nodes.ingest import MAX_STROKES_BYTES, strokes_from_cdr  # noqa: E402
-from railload_ros.nodes.messages import seconds_stamp  # noqa: E402
 from railload_ros.nodes.qos import sensor_qos  # noqa: E402
 
 pytestmark = pytest.mark.ros
@@ -84,23 +82,6 @@ def test_case4_undecodable_bytes(suite):
 
 
 # ----------------------------------------------------------------------------- case 9
-def joint_state_cdr(stamp: float, name_count: int, position_count: int) -> bytes:
-    """A serialized JointState (CDR, little endian) with ``name_count`` names ("x") and
-    ``position_count`` positions, built without per-element Python work."""
-    time_ = seconds_stamp(stamp)
-    parts = [b"\x00\x01\x00\x00", struct.pack("<iI", time_.sec, time_.nanosec),
-             struct.pack("<I", 1), b"\x00\x00\x00\x00",          # frame_id "" (+ pad)
-             struct.pack("<I", name_count),
-             (struct.pack("<I", 2) + b"x\x00\x00\x00") * name_count,
-             struct.pack("<I", position_count)]
-    offset = sum(len(p) for p in parts) - 4
-    if position_count:
-        parts.append(b"\x00" * (-offset % 8))
-        parts.append(np.arange(position_count, dtype="<f8").tobytes())
-    parts.append(struct.pack("<II", 0, 0))                         # velocity, effort
-    return b"".join(parts)
-
-
 def test_the_test_message_builder_is_valid_cdr():
     for names, positions in ((0, 0), (1, 1), (3, 5), (4, 4), (7, 2)):
         msg = deserialize_message(joint_state_cdr(12.5, names, positions), JointState)
@@ -148,6 +129,7 @@ def test_case9_a_huge_message_through_the_suite(suite, harness):
 
 
 @pytest.mark.slow
+@pytest.mark.timing
 def test_case9_many_huge_messages_do_not_grow_the_node(processes, install_env, tmp_path):
     """ingest_node as a process of its own: after ten huge messages (the allocator
     settles), fifty more leave its own memory (RssAnon: heap and anonymous maps) where it
@@ -157,7 +139,7 @@ def test_case9_many_huge_messages_do_not_grow_the_node(processes, install_env, t
     The bound: once the node has taken a message, nothing of it stays; while it lags, it
     holds the messages queued for it (at most ``SENSOR_DEPTH`` of them, each freed when
     taken).  The measurement is made after the node has reported processing a marker
-    sent after the last huge message (huge_publisher.py), so it does not depend on how
+    sent after the last huge message (support/huge_publisher.py), so it does not depend on how
     fast a busy machine lets the node catch up.  VmRSS is not the measure: it also counts
     the publisher's shared-memory segment while it is mapped into the node (the pages a
     16 MB message touched there, RssShmem), which Fast DDS unmaps a few seconds after the
@@ -166,19 +148,18 @@ def test_case9_many_huge_messages_do_not_grow_the_node(processes, install_env, t
     import sys
     import threading
 
-    from huge_publisher import BIG_SHM_PROFILE
-
     from support.failsafe_rig import unique_namespace
+    from support.huge_publisher import BIG_SHM_PROFILE
 
     namespace = unique_namespace()   # other suites on the machine may share the domain
     node = processes.start("ingest_node", "--ros-args", "-r", f"__ns:={namespace}")
     profile = tmp_path / "big_shm.xml"
     profile.write_text(BIG_SHM_PROFILE)
     env = dict(install_env, FASTRTPS_DEFAULT_PROFILES_FILE=str(profile))
-    env["PYTHONPATH"] = os.pathsep.join([str(HERE), env.get("PYTHONPATH", "")])
+    env["PYTHONPATH"] = os.pathsep.join([str(HERE.parent), env.get("PYTHONPATH", "")])
 
     def publish(count, start):
-        done = subprocess.run([sys.executable, str(HERE / "huge_publisher.py"), str(count),
+        done = subprocess.run([sys.executable, "-m", "support.huge_publisher", str(count),
                                str(start), namespace], env=env, capture_output=True,
                               text=True, timeout=300)
         assert done.returncode == 0, done.stderr[-2000:] + processes.summary()

@@ -14,7 +14,7 @@ pytest.importorskip("rclpy")
 
 from railload_ros.bagio.info import bag_info  # noqa: E402
 from railload_ros.bagio.reader import iter_raw, read_sensor_recording  # noqa: E402
-from test_suite_e2e import assert_sensor_subset  # noqa: E402
+from support.live_vs_batch import assert_sensor_subset  # noqa: E402
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
 

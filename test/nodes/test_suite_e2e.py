@@ -13,7 +13,6 @@ under the namespace /excavator_7.
 
 from __future__ import annotations
 
-import os
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -22,33 +21,23 @@ import pytest
 
 pytest.importorskip("rclpy")
 
-from support.alarm_margins import assert_decisions_clear  # noqa: E402
+from support.live_vs_batch import (  # noqa: E402
+    assert_rows_close, assert_sensor_subset, batch_of, required_bag)
 from support.process_idle import wait_until_idle  # noqa: E402
 from railload_ros.cdr.columns import decode_joint_states, decode_wrenches  # noqa: E402
 from railload_ros.bagio.messages import ns_seconds, typestore  # noqa: E402
 from railload_ros.bagio.reader import iter_raw, read_sensor_recording  # noqa: E402
-from railload_ros.core.chain import BatchResult, Chain  # noqa: E402
-from railload_ros.core.join import join_nearest  # noqa: E402
-from railload_ros.core.names import JOINT_NAMES, PRESSURE_LINES, WHEELS  # noqa: E402
+from railload_ros.core.chain import BatchResult  # noqa: E402
+from railload_ros.core.names import JOINT_NAMES, WHEELS  # noqa: E402
 from railload_ros.core.params import MachineParams  # noqa: E402
 from railload_ros.core.risk import LiftOffForecast  # noqa: E402
 from railload_ros.nodes.alarm_state import INDEX, STATE_NAMES  # noqa: E402
 
-pytestmark = [pytest.mark.ros, pytest.mark.slow]
+pytestmark = [pytest.mark.ros, pytest.mark.slow, pytest.mark.timing]
 
-REPO_ROOT = Path(__file__).resolve().parents[2]
-BAGS = Path(os.environ.get("RAILLOAD_TEST_BAGS") or REPO_ROOT / "bags")
 NAMESPACE = "/excavator_7"
-RTOL = 1e-6
 #: DiagnosticStatus levels as rosbags decodes them (uint8 as int).
 OK, WARN, ERROR, STALE = 0, 1, 2, 3
-
-
-def required_bag(name: str) -> Path:
-    """A bundled bag; they exist now (railload synth), so a missing one is a failure."""
-    path = BAGS / name
-    assert (path / "metadata.yaml").is_file(), f"{path} is missing (railload synth makes it)"
-    return path
 
 
 # ----------------------------------------------------------------------------- running
@@ -139,41 +128,6 @@ def read_outputs(out: Path, prefix: str) -> Recorded:
     state = decode_joint_states(payloads("alarm/state")[0], STATE_NAMES)
     return Recorded(inputs.stroke_stamp, inputs.stroke_recv, load_recv, joints, wrenches,
                     lift_off, diagnostics, state)
-
-
-def batch_of(bag: Path, params: MachineParams) -> BatchResult:
-    """The offline chain with the live (causal) filter and the live join rule."""
-    recording = read_sensor_recording(bag)
-    stamps = recording.stroke_stamp
-    pressures = np.stack([join_nearest(stamps, recording.pressures[line].stamp,
-                                       recording.pressures[line].value,
-                                       params.max_pressure_age)
-                          for line in PRESSURE_LINES], axis=1)
-    chain = Chain(params)
-    batch = chain.batch(stamps, recording.strokes, pressures, causal=True)
-    assert_decisions_clear(batch, chain.wheel_model.limits)   # lift_off is compared exactly
-    return batch
-
-
-def assert_rows_close(live: np.ndarray, batch: np.ndarray, rows: np.ndarray, what: str):
-    """Row by row (a vector per sample): |live - batch| <= 1e-6 |batch| (+ 1e-9)."""
-    live = live.reshape(len(live), -1)[rows]
-    batch = batch.reshape(len(batch), -1)[rows]
-    error = np.linalg.norm(live - batch, axis=1)
-    scale = np.linalg.norm(batch, axis=1)
-    worst = int(np.argmax(error - RTOL * scale))
-    assert np.all(error <= RTOL * scale + 1e-9), (
-        f"{what}: row {np.flatnonzero(rows)[worst]} live {live[worst]} batch {batch[worst]}")
-
-
-def assert_sensor_subset(recorded: np.ndarray, source: np.ndarray, what: str) -> None:
-    """Stamps a recorder heard on a best-effort sensor topic: each one of ``source``'s,
-    each once, in order (a starved recorder may miss samples, never invent or repeat
-    them; the suite's reliable outputs show that the suite itself got every one)."""
-    assert len(recorded), f"no {what} recorded"
-    assert np.all(np.diff(recorded) > 0), f"{what}: stamps repeated or out of order"
-    missing = recorded[~np.isin(recorded, source)]
-    assert not len(missing), f"{what}: {len(missing)} stamps not in the bag"
 
 
 def forecasts_of(params: MachineParams, batch: BatchResult, known: np.ndarray):

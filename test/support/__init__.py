@@ -7,10 +7,13 @@ __init__.py) there, both under ``python -m pytest`` and under ``colcon test``.
     bags                 bundled bags, the synthesized cycle and the broken bags
     ros_harness          an in-process ROS world (private context, executor, driver)
     synthetic            a small Chain-consistent motion and its sensor bag
+    synthesis            helpers for the tests of railload_ros.synth
     failsafe_rig         the in-process suite of the fail-safe tests and its helpers
     alarm_margins        alarm decisions that no rounding could flip
     process_idle         waiting until a process stops using the CPU
     monitor_harness      railload monitor under a pseudo-terminal, subprocess helpers
+    huge_publisher       a process publishing 16 MB strokes messages (python -m)
+    cli                  the railload command run in the test's process
     same_bag             comparing a remade bag with a reference bag
     machines             the as-built test machine and free-air recordings
     reference_kinematics independent kinematics and dynamics for the core tests

@@ -1,6 +1,6 @@
-"""Helper process of test_bad_messages: publishes huge strokes messages.
+"""Helper process of test/failsafe/test_bad_messages: publishes huge strokes messages.
 
-    python huge_publisher.py COUNT START NAMESPACE
+    PYTHONPATH=test python -m support.huge_publisher COUNT START NAMESPACE
 
 With FASTRTPS_DEFAULT_PROFILES_FILE naming a file of :data:`BIG_SHM_PROFILE`, publishes
 on NAMESPACE/strokes COUNT strokes messages of 10^6 names and 10^6 positions (16 MB,
@@ -19,17 +19,18 @@ fragment that does not fit), hence a process of its own with :data:`BIG_SHM_PROF
 
 from __future__ import annotations
 
+import struct
 import sys
 import time
 
+import numpy as np
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray
 from sensor_msgs.msg import JointState
 
-
-from railload_ros.core.names import STROKE_NAMES  # noqa: E402
-from railload_ros.nodes.messages import seconds_stamp  # noqa: E402
-from railload_ros.nodes.qos import output_qos, sensor_qos  # noqa: E402
+from railload_ros.core.names import STROKE_NAMES
+from railload_ros.nodes.messages import seconds_stamp
+from railload_ros.nodes.qos import output_qos, sensor_qos
 
 #: A Fast DDS profile with a 128 MB shared-memory segment for this process's writers.
 BIG_SHM_PROFILE = """\
@@ -54,9 +55,24 @@ BIG_SHM_PROFILE = """\
 """
 
 
-def main(argv: list[str]) -> int:
-    from test_bad_messages import joint_state_cdr
+def joint_state_cdr(stamp: float, name_count: int, position_count: int) -> bytes:
+    """A serialized JointState (CDR, little endian) with ``name_count`` names ("x") and
+    ``position_count`` positions, built without per-element Python work."""
+    time_ = seconds_stamp(stamp)
+    parts = [b"\x00\x01\x00\x00", struct.pack("<iI", time_.sec, time_.nanosec),
+             struct.pack("<I", 1), b"\x00\x00\x00\x00",          # frame_id "" (+ pad)
+             struct.pack("<I", name_count),
+             (struct.pack("<I", 2) + b"x\x00\x00\x00") * name_count,
+             struct.pack("<I", position_count)]
+    offset = sum(len(p) for p in parts) - 4
+    if position_count:
+        parts.append(b"\x00" * (-offset % 8))
+        parts.append(np.arange(position_count, dtype="<f8").tobytes())
+    parts.append(struct.pack("<II", 0, 0))                         # velocity, effort
+    return b"".join(parts)
 
+
+def main(argv: list[str]) -> int:
     count, start, namespace = int(argv[1]), float(argv[2]), argv[3]
     rclpy.init()
     node = rclpy.create_node("huge_publisher")
