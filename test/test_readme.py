@@ -12,10 +12,8 @@ work as written.
 from __future__ import annotations
 
 import gc
-import os
 import re
 import shlex
-import subprocess
 import sys
 from pathlib import Path
 
@@ -32,6 +30,8 @@ OFFLINE_DOC = (DOCS / "offline.md").read_text()
 README_LIMIT = 12 * 1024
 sys.path.insert(0, str(REPO / "tools"))
 import readme_tables  # noqa: E402
+
+from support.cli import run_in_process  # noqa: E402
 
 #: Topics and parameters every rclpy node has, not ours to document.
 ROS_OWN_TOPICS = {"/rosout", "/parameter_events"}
@@ -189,17 +189,16 @@ def _example_commands() -> list[str]:
 
 
 @pytest.mark.slow
-def test_the_readme_example_commands_work_as_written(tmp_path, install_space, install_env):
-    """Run the documented railload examples in order, as written, in a fresh folder that
-    holds the bundled bags (the commands' relative paths)."""
+def test_the_readme_example_commands_work_as_written(tmp_path, monkeypatch, capfd):
+    """Run the documented railload examples in order, as written (``main(argv)`` in this
+    process; the installed executable: test/cli/test_installed_commands.py), in a fresh
+    folder that holds the bundled bags (the commands' relative paths)."""
     (tmp_path / "bags").symlink_to(REPO / "bags")
-    env = dict(install_env)
-    env["PATH"] = os.pathsep.join([str(install_space / "lib" / "railload_ros"),
-                                   env.get("PATH", "")])
+    monkeypatch.chdir(tmp_path)
     for command in _example_commands():
-        assert shlex.split(command)[0] == "railload"
-        done = subprocess.run(command, shell=True, cwd=tmp_path, env=env,
-                              capture_output=True, text=True, timeout=300)
+        words = shlex.split(command)
+        assert words[0] == "railload"
+        done = run_in_process(capfd, *words[1:])
         assert done.returncode == 0, f"{command}\n{done.stderr[-2000:]}"
     assert (tmp_path / "out" / "paper_cycle.csv").stat().st_size > 100_000
     assert (tmp_path / "out" / "figures" / "cycle.png").is_file()

@@ -9,9 +9,6 @@ the moving machine puts on the track, and the two must agree.
 from __future__ import annotations
 
 import math
-import os
-import subprocess
-import sys
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -344,15 +341,9 @@ def test_other_parameters_move_the_frames_with_them():
 
 
 # ----------------------------------------------------------------------------- command line
-def _run_cli(*arguments: str, cwd: Path = REPO_ROOT) -> subprocess.CompletedProcess:
-    env = dict(os.environ)
-    env["PYTHONPATH"] = os.pathsep.join([str(REPO_ROOT), env.get("PYTHONPATH", "")])
-    return subprocess.run([sys.executable, "-m", "railload_ros.cli.main", "urdf", *arguments],
-                          cwd=cwd, env=env, capture_output=True, text=True, timeout=120)
-
-
-def test_cli_prints_the_urdf():
-    result = _run_cli()
+# ``railload urdf`` through main(argv) (the ``railload`` fixture).
+def test_cli_prints_the_urdf(railload):
+    result = railload("urdf")
     assert result.returncode == 0, result.stderr
     root = ET.fromstring(result.stdout)
     assert root.tag == "robot"
@@ -360,9 +351,9 @@ def test_cli_prints_the_urdf():
     assert result.stdout == urdf_from_params(PARAMS, source="excavator_17t.yaml")
 
 
-def test_cli_writes_out_file(tmp_path):
+def test_cli_writes_out_file(railload, tmp_path):
     out = tmp_path / "excavator.urdf"
-    result = _run_cli("--params", str(REPO_ROOT / "config" / "excavator_17t.yaml"),
+    result = railload("urdf", "--params", str(REPO_ROOT / "config" / "excavator_17t.yaml"),
                       "--out", str(out))
     assert result.returncode == 0, result.stderr
     assert result.stdout == ""
@@ -374,7 +365,7 @@ def test_cli_writes_out_file(tmp_path):
     "just_a_string\n",                                                  # no parameters
     None,                                                               # a bad value
 ])
-def test_cli_fails_in_one_line_on_a_bad_parameter_file(tmp_path, content):
+def test_cli_fails_in_one_line_on_a_bad_parameter_file(railload, tmp_path, content):
     path = tmp_path / "broken.yaml"
     if content is None:
         text = (REPO_ROOT / "config" / "excavator_17t.yaml").read_text()
@@ -384,21 +375,21 @@ def test_cli_fails_in_one_line_on_a_bad_parameter_file(tmp_path, content):
     path.write_text(content)
     with pytest.raises(ParameterError):
         load_params(path)
-    result = _run_cli("--params", str(path))
+    result = railload("urdf", "--params", str(path))
     assert result.returncode != 0
     assert result.stdout == ""
     lines = result.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("railload urdf: error:"), result.stderr
 
 
-def test_cli_fails_in_one_line_on_an_unwritable_out_file(tmp_path):
-    result = _run_cli("--out", str(tmp_path / "no_such_folder" / "excavator.urdf"))
+def test_cli_fails_in_one_line_on_an_unwritable_out_file(railload, tmp_path):
+    result = railload("urdf", "--out", str(tmp_path / "no_such_folder" / "excavator.urdf"))
     assert result.returncode == 2
     lines = result.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("railload urdf: error:"), result.stderr
 
 
-def test_cli_fails_in_one_line_on_a_missing_file(tmp_path):
-    result = _run_cli("--params", str(tmp_path / "nowhere.yaml"))
+def test_cli_fails_in_one_line_on_a_missing_file(railload, tmp_path):
+    result = railload("urdf", "--params", str(tmp_path / "nowhere.yaml"))
     assert result.returncode != 0
     assert len(result.stderr.strip().splitlines()) == 1

@@ -49,8 +49,9 @@ def _expected_errors() -> tuple[type[BaseException], ...]:
     return tuple(errors)
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The argument parser with every subcommand (their options load lazily)."""
+def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
+    """The argument parser with every subcommand; only the options of the subcommand that
+    ``argv`` (the arguments after ``railload``; None: none) names are loaded."""
     parser = argparse.ArgumentParser(
         prog="railload", description=__doc__.splitlines()[0],
         formatter_class=argparse.RawDescriptionHelpFormatter,
@@ -58,18 +59,13 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", metavar="<command>")
     sub.required = True
     for name, (module_name, help_text) in COMMANDS.items():
-        module = importlib.import_module(module_name) if _wants(name) else None
+        module = importlib.import_module(module_name) if argv and argv[0] == name else None
         epilog = getattr(module, "EXAMPLES", None) if module else None
         command = sub.add_parser(name, help=help_text, description=help_text, epilog=epilog,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
         if module is not None:
             module.add_arguments(command)
     return parser
-
-
-def _wants(name: str) -> bool:
-    """Import a subcommand's module only when that subcommand is on the command line."""
-    return name in sys.argv[1:2] or (len(sys.argv) > 1 and sys.argv[1] == name)
 
 
 #: Packages that rosdep cannot or need not install for the nodes, the commands that need
@@ -83,13 +79,13 @@ OPTIONAL_PACKAGES = {
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Entry point of the ``railload`` console script."""
-    if argv is not None:
-        sys.argv = [sys.argv[0]] + list(argv)
-    command = sys.argv[1] if len(sys.argv) > 1 else "railload"
+    """Entry point of the ``railload`` console script: ``argv`` are the arguments after
+    ``railload`` (None: ``sys.argv[1:]``, which is left as it is)."""
+    argv = sys.argv[1:] if argv is None else list(argv)
+    command = argv[0] if argv else "railload"
     try:
-        parser = build_parser()
-        args = parser.parse_args(sys.argv[1:])
+        parser = build_parser(argv)
+        args = parser.parse_args(argv)
         command = args.command
         module = importlib.import_module(COMMANDS[args.command][0])
         return int(module.run(args) or 0)

@@ -1,4 +1,5 @@
-"""``railload analyze`` and ``railload plot`` as a user runs them (subprocesses)."""
+"""``railload analyze`` and ``railload plot`` as a user runs them (``main(argv)`` in this
+process; the installed executable: test_installed_commands.py)."""
 
 from __future__ import annotations
 

@@ -109,7 +109,7 @@ def test_case12_railload_commands(railload, bad_bags, tmp_path, command, kind):
 
     args = {"analyze": [], "plot": ["--out", tmp_path / "figures"],
             "monitor": ["--no-view", "--namespace", unique_namespace()]}[command]
-    done = railload(command, bad_bags[kind], *args, timeout=120)
+    done = railload(command, bad_bags[kind], *args)
     lines = output_lines(done.stderr, done.returncode)
     assert len(lines) == 1, done.stderr
     assert lines[0].startswith(f"railload {command}: error: "), lines[0]

@@ -3,9 +3,6 @@ with the contract's topics, types and QoS; and the ``railload synth`` command.""
 
 from __future__ import annotations
 
-import subprocess
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -19,9 +16,8 @@ from railload_ros.cli.main import main as railload
 from railload_ros.core.names import JOINT_NAMES, PRESSURE_LINES, pressure_topic
 from railload_ros.synth import message_count, TOPICS, write_bag
 
+from support.cli import run_in_process
 from support.same_bag import bag_differences, decode_bag, unquantised_readings
-
-REPO = Path(__file__).resolve().parents[2]
 
 
 @pytest.mark.parametrize('storage', ['mcap', 'sqlite3'])
@@ -160,17 +156,13 @@ def test_cli_writes_and_refuses_to_overwrite(tmp_path, capsys):
                            lambda: unquantised_readings(words)) == []
 
 
-def test_cli_reports_progress_of_big_bags(tmp_path):
-    """A subprocess, as a user runs it; a 1 kHz cycle reports every 10 % on stderr."""
-    result = subprocess.run(
-        [sys.executable, '-m', 'railload_ros.cli.main', 'synth', '--out',
-         str(tmp_path / 'fast'), '--rate', '1000', '--scenario', 'safe'],
-        cwd=REPO, capture_output=True, text=True, timeout=300,
-        env={'PYTHONPATH': str(REPO), 'PATH': '/usr/bin:/bin'})
+def test_cli_reports_progress_of_big_bags(tmp_path, capsys):
+    """As a user runs it (``main(argv)``; the executable: test_installed_commands.py); a
+    1 kHz cycle reports every 10 % on stderr."""
+    result = run_in_process(capsys, 'synth', '--out', tmp_path / 'fast', '--rate', '1000',
+                            '--scenario', 'safe')
     assert result.returncode == 0, result.stderr
     progress = [line for line in result.stderr.splitlines() if line.endswith('samples)')]
     assert [line.split()[2] for line in progress] == [str(p) for p in range(10, 101, 10)]
-    help_text = subprocess.run(
-        [sys.executable, '-m', 'railload_ros.cli.main', 'synth', '--help'], cwd=REPO,
-        capture_output=True, text=True, timeout=120, env={'PYTHONPATH': str(REPO)}).stdout
+    help_text = run_in_process(capsys, 'synth', '--help').stdout
     assert 'examples:' in help_text and '--scenario' in help_text
