@@ -3,8 +3,9 @@
 #
 #   make venv     create .venv from requirements.txt (reused while requirements.txt is unchanged)
 #   make build    colcon build (build/ install/ log/ in the repository root)
-#   make test     build, then the whole test suite once through colcon test
-#                 (extra pytest arguments: make test PYTEST_ARGS='-k wheel -x')
+#   make test     build, then the whole test suite once through colcon test, in
+#                 PYTEST_WORKERS (3) pytest-xdist workers (make test PYTEST_WORKERS=0: in
+#                 one process; extra pytest arguments: make test PYTEST_ARGS='-k wheel -x')
 #   make demo     python -m railload_ros.cli.main demo
 #   make bench    python -m railload_ros.cli.main bench
 #   make accuracy python -m railload_ros.cli.main accuracy (the table of docs/accuracy.md)
@@ -20,6 +21,10 @@ VENV := .venv
 VENV_PY := $(VENV)/bin/python
 VENV_STAMP := $(VENV)/.railload-requirements.stamp
 PYTEST_ARGS ?=
+# Most tests wait (bags replayed in real time), so three workers keep two cores busy;
+# each worker has its own ROS domain, and the groups (timing, cpu_heavy, one per file)
+# are made in test/conftest.py and scheduled in the order it gives them.
+PYTEST_WORKERS ?= 3
 # colcon's console output: the build shows stderr only; the test streams pytest's output.
 COLCON_QUIET := console_cohesion- status- terminal_title-
 COLCON_EVENTS := console_direct+ $(COLCON_QUIET)
@@ -61,19 +66,17 @@ build: venv
 # The whole suite, exactly once, through colcon test.  It fails on a failing or erroring
 # test, on a pytest error exit (2, 3, 4), and on "no test ran": colcon's pytest step treats
 # pytest's exit code 5 (no tests collected) as success, so the junit xml is checked after.
-export PYTEST_ARGS
+export PYTEST_ARGS PYTEST_WORKERS
 test: venv
 	@exec 7<Makefile && flock 7 && $(ENV) && $(COLCON_BUILD) && \
 	export RAILLOAD_FRESH_DOMAIN=1 && source .ci/env.sh && \
 	echo "test: ROS_DOMAIN_ID=$$ROS_DOMAIN_ID" \
 	  "ROS_AUTOMATIC_DISCOVERY_RANGE=$$ROS_AUTOMATIC_DISCOVERY_RANGE" \
 	  "AMENT_PREFIX_PATH=$$AMENT_PREFIX_PATH" && \
-	eval "extra=($$PYTEST_ARGS)" && \
+	eval "extra=(-n $(PYTEST_WORKERS) --dist loadgroup --no-loadscope-reorder $$PYTEST_ARGS)" && \
 	args=(--paths . --return-code-on-test-failure --python-testing pytest \
 	      --event-handlers $(COLCON_EVENTS)) && \
-	if [ $${#extra[@]} -gt 0 ]; then \
-	  args+=(--pytest-args); for word in "$${extra[@]}"; do args+=(" $$word"); done; \
-	fi && \
+	args+=(--pytest-args); for word in "$${extra[@]}"; do args+=(" $$word"); done && \
 	status=0 && \
 	{ colcon test "$${args[@]}" || status=$$?; } && \
 	{ colcon test-result --all --verbose || status=$$(( status ? status : 1 )); } && \

@@ -22,9 +22,8 @@ Fixtures:
         (railload_ros.bench.processes.Processes), all stopped by group at the end.
     synthetic_bag, synthetic_safe_bag: 6 s of the small Chain-consistent motion
         (support.synthetic) with and without the lifting digging force.
-    railload: ``railload(*args)`` runs ``python -m railload_ros.cli.main <args>`` in a
-        subprocess, the way a user does (this source tree first on PYTHONPATH); the
-        completed process (text output).
+    railload: ``railload(*args)`` runs ``railload_ros.cli.main.main(args)`` in this
+        process (support.cli): a CompletedProcess with the exit code and the output.
     cycle_bag, broken_bags: one synthesized hard cycle, and bags that must be refused
         (support.bags).
 
@@ -35,7 +34,11 @@ Markers: ``ros`` (needs rclpy) and ``slow`` (deselect with ``-m "not slow"``).
 
 Every test session gets ROS_DOMAIN_ID (if unset: from the PID, 1..101),
 ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST and the venv prefix on AMENT_PREFIX_PATH before the
-first test is collected, so node tests of parallel runs never meet.
+first test is collected, so node tests of parallel runs never meet.  Under pytest-xdist
+(``-n 3``) each worker is a session of its own with a domain of its own: worker gw0 keeps
+the session's domain, worker gwK takes the first free domain from the session's + K on,
+held with the lock files of .ci/env.sh (``/tmp/railload_ros_domain_<id>.lock``) for the
+worker's life; domains 1..101 (those .ci/env.sh hands out) wrap around within 1..101.
 """
 
 from __future__ import annotations
@@ -62,9 +65,41 @@ def _prepend_path(name: str, entry: str, env: dict[str, str] | os._Environ = os.
     env[name] = os.pathsep.join([entry, *parts])
 
 
+#: The domain lock of this xdist worker, held open (locked) while the worker lives.
+_domain_lock = None
+#: The domains .ci/env.sh hands out; the highest a ROS domain may be on Linux.
+_SHELL_DOMAINS = 101
+_MAX_DOMAIN = 232
+
+
+def _worker_domain(base: int, worker: int) -> int:
+    """The first domain from ``base + worker`` on that no other run holds (flock)."""
+    import fcntl
+
+    global _domain_lock
+    top = _SHELL_DOMAINS if base <= _SHELL_DOMAINS else _MAX_DOMAIN
+    low = 1 if base <= _SHELL_DOMAINS else base
+    span = top - low + 1
+    for step in range(span):
+        domain = (base - low + worker + step) % span + low
+        lock = open(f'/tmp/railload_ros_domain_{domain}.lock', 'a')
+        try:
+            fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            lock.close()
+            continue
+        _domain_lock = lock
+        return domain
+    raise RuntimeError(f'no free ROS domain for xdist worker {worker} (base {base})')
+
+
 def _private_ros_environment() -> None:
     """Set the ROS variables that keep this test run to itself (unless already set)."""
     os.environ.setdefault('ROS_DOMAIN_ID', str(os.getpid() % 101 + 1))
+    worker = os.environ.get('PYTEST_XDIST_WORKER', '')
+    if worker.startswith('gw') and int(worker[2:]) > 0 and _domain_lock is None:
+        os.environ['ROS_DOMAIN_ID'] = str(
+            _worker_domain(int(os.environ['ROS_DOMAIN_ID']), int(worker[2:])))
     os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
     os.environ.setdefault('RMW_IMPLEMENTATION', 'rmw_fastrtps_cpp')
     os.environ.setdefault('ROS_LOG_DIR', str(REPO_ROOT / 'log' / 'ros'))
@@ -80,7 +115,36 @@ def pytest_configure(config: pytest.Config) -> None:
     config.addinivalue_line('markers', 'ros: needs rclpy (the ROS 2 Jazzy wheels)')
     config.addinivalue_line(
         'markers', 'slow: takes more than a few seconds (deselect with -m "not slow")')
+    config.addinivalue_line(
+        'markers', 'timing: asserts a latency, a rate or "no sample lost" of live '
+        'processes; under xdist these run one after another on one worker')
+    config.addinivalue_line(
+        'markers', 'cpu_heavy: keeps the cores busy for long (several processes flat '
+        'out); under xdist these run one after another on one worker')
     _private_ros_environment()
+
+
+#: The xdist group of the tests of each marker (``--dist loadgroup``).
+EXCLUSIVE_GROUPS = ('timing', 'cpu_heavy')
+
+
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    """On an xdist worker under ``--dist loadgroup``: the tests of each marker of
+    :data:`EXCLUSIVE_GROUPS` in one group, so that no two of them run at once, and every
+    other test in the group of its file, so that a module-scoped fixture is made once.
+    The groups of the markers go first, in that order (with ``--no-loadscope-reorder``
+    the first workers take them): theirs are the longest chains of one worker, and they
+    should not start last."""
+    if 'PYTEST_XDIST_WORKER' not in os.environ or config.getoption('dist') != 'loadgroup':
+        return
+    for item in items:
+        group = next((name for name in EXCLUSIVE_GROUPS if item.get_closest_marker(name)),
+                     None)
+        if item.get_closest_marker('xdist_group') is None:
+            item.add_marker(pytest.mark.xdist_group(group or item.nodeid.split('::')[0]))
+    items.sort(key=lambda item: next(
+        (rank for rank, name in enumerate(EXCLUSIVE_GROUPS) if item.get_closest_marker(name)),
+        len(EXCLUSIVE_GROUPS)))
 
 
 def console_script_names(setup_py: Path = REPO_ROOT / 'setup.py') -> list[str]:
@@ -304,16 +368,14 @@ def synthetic_safe_bag(tmp_path_factory) -> Path:
     return write_sensor_bag(tmp_path_factory.mktemp('synthetic') / 'safe', lift_force=0.0)
 
 
-@pytest.fixture(scope='session')
-def railload():
-    """``railload(*args)``: the command in a subprocess (text output, no check)."""
-    def run(*args: str, timeout: float = 300.0) -> subprocess.CompletedProcess:
-        env = dict(os.environ)
-        _prepend_path('PYTHONPATH', str(REPO_ROOT), env)
-        env['MPLBACKEND'] = 'Agg'
-        return subprocess.run([sys.executable, '-m', 'railload_ros.cli.main', *map(str, args)],
-                              capture_output=True, text=True, env=env, timeout=timeout,
-                              stdin=subprocess.DEVNULL, check=False)
+@pytest.fixture
+def railload(capfd):
+    """``railload(*args)``: the command in this process (support.cli); a
+    CompletedProcess with its exit code and text output."""
+    from support.cli import run_in_process
+
+    def run(*args: object) -> subprocess.CompletedProcess:
+        return run_in_process(capfd, *args)
     return run
 
 

@@ -73,6 +73,7 @@ def test_a_stamp_is_read_from_the_serialized_bytes():
 
 @pytest.mark.ros
 @pytest.mark.slow
+@pytest.mark.cpu_heavy
 def test_figures_on_a_tiny_run(install_space, tmp_path, params):
     pytest.importorskip("rclpy")
     from railload_ros.bench import pipeline

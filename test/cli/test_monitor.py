@@ -33,9 +33,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-
-from support.process_idle import wait_until_idle  # noqa: E402
-from support.monitor_harness import (  # noqa: E402
+from support.monitor_harness import (
     Recorder,
     frame_time,
     railload_command,
@@ -45,6 +43,7 @@ from support.monitor_harness import (  # noqa: E402
     stop_group,
     strip_ansi,
 )
+from support.process_idle import wait_until_idle
 
 NAMESPACE = "/excavator_7"
 RATE = 2.0
@@ -56,13 +55,6 @@ WRENCH_TOPICS = ["load/total", "load/static", "digging_force",
 RECORDED = ["strokes", "joint_states", *WRENCH_TOPICS, "lift_off", "/diagnostics"]
 BAD_BAGS = ("missing", "truncated", "corrupt", "not_a_bag", "missing_topics", "unknown_type")
 RED = "\x1b[1;37;41m"
-
-
-def _e2e():
-    """The helpers of the separate-process suite's test (batch, row comparison)."""
-    pytest.importorskip("rclpy")
-    import test_suite_e2e
-    return test_suite_e2e
 
 
 # ----------------------------------------------------------------------------- fixtures
@@ -85,13 +77,15 @@ def machine(monitor_params):
 
 @pytest.fixture(scope="module")
 def paper_bag() -> Path:
-    return _e2e().required_bag("paper_cycle")
+    from support.live_vs_batch import required_bag
+    return required_bag("paper_cycle")
 
 
 @pytest.fixture(scope="module")
 def batch(paper_bag, machine):
     """The offline chain on the bag, with the live (causal) filter and join rule."""
-    return _e2e().batch_of(paper_bag, machine)
+    from support.live_vs_batch import batch_of
+    return batch_of(paper_bag, machine)
 
 
 def monitor_run(base: Path, bag: Path, params_file: Path, namespace: str = ""):
@@ -197,7 +191,8 @@ def test_the_view_shows_the_wheels_the_alarm_and_the_summary(root_run, batch, pa
 # ----------------------------------------------------------------------------- (2), (3)
 def check_outputs(bag: Path, out: Path, machine, batch, namespace: str) -> None:
     """The recording of the monitor's outputs against the batch."""
-    e2e = _e2e()
+    from support.live_vs_batch import assert_rows_close, assert_sensor_subset
+
     from railload_ros.bagio.reader import read_sensor_recording
 
     prefix = f"{namespace.strip('/')}/" if namespace else ""
@@ -209,8 +204,8 @@ def check_outputs(bag: Path, out: Path, machine, batch, namespace: str) -> None:
     # The outputs are reliable: the recorder got one of each kind per sample of the bag,
     # with the sample's stamp, whatever the load.  The strokes it heard are best effort
     # (sensor data, as a driver publishes them): a starved recorder may miss some, so
-    # they are the bag's own samples, each once, in order (e2e.assert_sensor_subset).
-    e2e.assert_sensor_subset(live.stroke_stamp, source.stroke_stamp, "strokes")
+    # they are the bag's own samples, each once, in order (assert_sensor_subset).
+    assert_sensor_subset(live.stroke_stamp, source.stroke_stamp, "strokes")
     np.testing.assert_array_equal(live.joints.stamp, source.stroke_stamp)
     for topic, wrench in live.wrenches.items():
         assert len(wrench.stamp) == count, topic
@@ -220,10 +215,10 @@ def check_outputs(bag: Path, out: Path, machine, batch, namespace: str) -> None:
     total = live.wrenches["load/total"]
     assert np.array_equal(np.isfinite(total.force).all(axis=1), known)
     wheel_sum = sum(live.wrenches[f"wheel/{w}/load"].force for w in "abcd")
-    e2e.assert_rows_close(wheel_sum, total.force, known, "sum of the wheel forces")
+    assert_rows_close(wheel_sum, total.force, known, "sum of the wheel forces")
 
     # The values are the batch's.
-    close = e2e.assert_rows_close
+    close = assert_rows_close
     close(live.joints.position, batch.theta, batch.valid, "joint positions")
     close(live.joints.effort, batch.torque, batch.valid, "joint torques")
     close(live.joints.velocity, batch.rate, known, "joint rates")
@@ -371,7 +366,7 @@ def _one_line_error(done: subprocess.CompletedProcess) -> str:
 
 @pytest.mark.parametrize("name", BAD_BAGS)
 def test_a_bad_bag_is_one_line_and_a_non_zero_exit(railload, broken_bags, name):
-    line = _one_line_error(railload("monitor", broken_bags[name], "--no-view", timeout=60.0))
+    line = _one_line_error(railload("monitor", broken_bags[name], "--no-view"))
     assert "bag" in line
 
 

@@ -36,7 +36,7 @@ from railload_ros.bench.permit import KillRig  # noqa: E402
 from railload_ros.core.support import wheel_loads  # noqa: E402
 from railload_ros.core.xp import NUMPY  # noqa: E402
 
-pytestmark = [pytest.mark.ros, pytest.mark.slow]
+pytestmark = [pytest.mark.ros, pytest.mark.slow, pytest.mark.timing]
 
 #: The requirement: the permit drops within this of a fault [s].
 REQUIRED = 0.5

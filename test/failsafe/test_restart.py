@@ -41,7 +41,7 @@ from support.bags import bundled_bag  # noqa: E402
 from support.failsafe_rig import flat_with, params_file, unique_namespace  # noqa: E402
 from railload_ros.nodes.qos import latched_qos, output_qos  # noqa: E402
 
-pytestmark = [pytest.mark.ros, pytest.mark.slow]
+pytestmark = [pytest.mark.ros, pytest.mark.slow, pytest.mark.timing]
 
 NODES = ("ingest_node", "dynamics_node", "wheel_load_node")
 #: The causal window of the bundled parameters at 100 Hz [samples].

@@ -18,7 +18,7 @@ from pathlib import Path
 
 import pytest
 
-pytestmark = [pytest.mark.ros, pytest.mark.slow]
+pytestmark = [pytest.mark.ros, pytest.mark.slow, pytest.mark.timing]
 
 REPO = Path(__file__).resolve().parents[2]
 #: The rate of the CI version [Hz]: 200 Hz, not the soak's 1 kHz.  At 1 kHz the three

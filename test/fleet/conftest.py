@@ -16,10 +16,8 @@ import time
 
 import pytest
 
-
-from support.monitor_harness import railload_command, source_env, stop_group  # noqa: E402
-
-from railload_ros.fleet import write_archive  # noqa: E402
+from railload_ros.fleet import write_archive
+from support.monitor_harness import source_env, stop_group
 
 #: Seconds after which a test's scheduler and workers end even if the test hangs.
 LIFETIME = 300
@@ -31,16 +29,6 @@ def archive(tmp_path_factory) -> Path:
     folder = tmp_path_factory.mktemp('fleet') / 'archive'
     write_archive(folder, 3, 4, seed=5, scenarios=('paper', 'safe'))
     return folder
-
-
-@pytest.fixture(scope='session')
-def run_railload():
-    """``run_railload(*args)``: the ``railload`` command in a subprocess (text output)."""
-    def run(*args, timeout: float = 300.0) -> subprocess.CompletedProcess:
-        return subprocess.run(railload_command(*args), capture_output=True, text=True,
-                              env=source_env(), timeout=timeout, stdin=subprocess.DEVNULL,
-                              check=False)
-    return run
 
 
 def free_port() -> int:

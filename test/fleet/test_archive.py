@@ -18,6 +18,9 @@ from railload_ros.fleet.cycles import cycle_bounds
 from railload_ros.fleet.synth_archive import MANIFEST, plan_archive
 from railload_ros.synth import synthesize, write_bag
 
+#: Dask workers and the analysis of whole bags keep both cores busy.
+pytestmark = pytest.mark.cpu_heavy
+
 
 def test_a_tree_a_glob_and_a_list_file_name_the_same_bags(archive, tmp_path):
     tree = find_bags([str(archive)])

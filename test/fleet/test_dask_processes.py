@@ -11,11 +11,14 @@ import sys
 import time
 
 import pyarrow.parquet as pq
+import pytest
 
 from railload_ros.fleet.run import SUMMARY_NAME
 
+from support.monitor_harness import railload_command, source_env, stop_group
 
-from support.monitor_harness import railload_command, source_env, stop_group  # noqa: E402
+#: Dask workers and the analysis of whole bags keep both cores busy.
+pytestmark = pytest.mark.cpu_heavy
 
 
 def _tables(out):
@@ -40,11 +43,11 @@ def _check_complete(out, names: list[str]) -> None:
 
 
 def test_a_run_on_a_scheduler_and_a_worker_started_as_processes(
-        archive, dask_processes, run_railload, tmp_path):
+        archive, dask_processes, railload, tmp_path):
     dask_processes.add_worker()
     dask_processes.wait_for_workers(1)
     out = tmp_path / 'out'
-    done = run_railload('analyze', str(archive / 'machine_02' / 'shift_0[123]'), '--out',
+    done = railload('analyze', str(archive / 'machine_02' / 'shift_0[123]'), '--out',
                         out, '--scheduler', dask_processes.address)
     assert done.returncode == 0, done.stderr
     assert 'on 1 worker(s)' in done.stdout

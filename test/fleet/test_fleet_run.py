@@ -16,11 +16,15 @@ import tracemalloc
 
 import numpy as np
 import pyarrow.parquet as pq
+import pytest
 
 from railload_ros.analysis import COLUMNS
 from railload_ros.analysis.table import INTEGER_COLUMNS
 from railload_ros.fleet import find_bags
 from railload_ros.fleet.run import SUMMARY_NAME
+
+#: Dask workers and the analysis of whole bags keep both cores busy.
+pytestmark = pytest.mark.cpu_heavy
 
 
 def _printed_tolerance(name: str, csv_values: np.ndarray) -> np.ndarray:
@@ -64,7 +68,7 @@ def _bag_rows(summary: Path) -> dict[str, dict]:
 
 
 def test_tables_equal_the_csv_a_rerun_skips_and_a_corrupt_bag_is_reported(
-        archive, run_railload, tmp_path):
+        archive, railload, tmp_path):
     corrupt = tmp_path / 'damaged' / 'shift_99'
     shutil.copytree(archive / 'machine_02' / 'shift_01', corrupt)
     data = next(corrupt.glob('*.mcap'))
@@ -76,7 +80,7 @@ def test_tables_equal_the_csv_a_rerun_skips_and_a_corrupt_bag_is_reported(
     names = {bag.path: bag.name for bag in find_bags([str(listing)])}
     damaged = names[corrupt.resolve()]
 
-    first = run_railload('analyze', listing, '--out', out, '--workers', '2')
+    first = railload('analyze', listing, '--out', out, '--workers', '2')
     assert first.returncode == 1, first.stderr      # one bag failed, the others are done
     bags = _bag_rows(out / SUMMARY_NAME)
     good = [name for name in bags if name != damaged]
@@ -93,7 +97,7 @@ def test_tables_equal_the_csv_a_rerun_skips_and_a_corrupt_bag_is_reported(
     for relative in ('machine_01/shift_01', 'machine_01/shift_02'):
         name = names[(archive / relative).resolve()]
         csv_path = tmp_path / (relative.replace('/', '_') + '.csv')
-        done = run_railload('analyze', archive / relative, '--csv', csv_path)
+        done = railload('analyze', archive / relative, '--csv', csv_path)
         assert done.returncode == 0, done.stderr
         rows = assert_table_equals_csv(out / f'{name}.parquet', csv_path)
         assert rows == bags[name]['samples']
@@ -107,7 +111,7 @@ def test_tables_equal_the_csv_a_rerun_skips_and_a_corrupt_bag_is_reported(
     # is reported again.
     times = {path: path.stat().st_mtime_ns for path in out.rglob('*.parquet')
              if path.name != SUMMARY_NAME}
-    second = run_railload('analyze', listing, '--out', out, '--workers', '1', '--json')
+    second = railload('analyze', listing, '--out', out, '--workers', '1', '--json')
     assert second.returncode == 1
     report = json.loads(second.stdout)
     statuses = {row['bag']: row['status'] for row in report['rows'] if row['cycle'] is None}
@@ -125,11 +129,11 @@ def test_tables_equal_the_csv_a_rerun_skips_and_a_corrupt_bag_is_reported(
 
 
 def test_one_bag_without_out_is_the_one_bag_command_and_several_need_out(
-        archive, run_railload):
-    single = run_railload('analyze', archive / 'machine_01' / 'shift_01')
+        archive, railload):
+    single = railload('analyze', archive / 'machine_01' / 'shift_01')
     assert single.returncode == 0 and single.stdout.startswith('railload analyze ')
     assert 'wheel loads' in single.stdout
-    several = run_railload('analyze', archive / 'machine_01' / 'shift_01',
+    several = railload('analyze', archive / 'machine_01' / 'shift_01',
                            archive / 'machine_01' / 'shift_02')
     assert several.returncode == 2 and '--out' in several.stderr
 

@@ -26,7 +26,7 @@ from railload_ros.bagio.reader import read_sensor_recording  # noqa: E402
 from railload_ros.core.names import WHEELS  # noqa: E402
 from railload_ros.nodes.messages import stamp_key  # noqa: E402
 
-pytestmark = [pytest.mark.ros, pytest.mark.slow]
+pytestmark = [pytest.mark.ros, pytest.mark.slow, pytest.mark.timing]
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
 BAGS = Path(os.environ.get("RAILLOAD_TEST_BAGS") or REPO_ROOT / "bags")
