@@ -135,7 +135,7 @@ def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item
     The groups of the markers go first, in that order (with ``--no-loadscope-reorder``
     the first workers take them): theirs are the longest chains of one worker, and they
     should not start last."""
-    if 'PYTEST_XDIST_WORKER' not in os.environ or config.getoption('dist') != 'loadgroup':
+    if not getattr(config.option, 'loadgroup', False):   # set by xdist on its workers
         return
     for item in items:
         group = next((name for name in EXCLUSIVE_GROUPS if item.get_closest_marker(name)),

@@ -12,7 +12,6 @@ bag is not there.  ``RAILLOAD_TEST_BAGS=<folder>`` points them at another folder
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
 import pytest
@@ -20,22 +19,10 @@ import pytest
 from railload_ros.analysis import analyze
 from railload_ros.core.params import load_params
 from railload_ros.synth import synthesize, write_bag
+from support.bags import bundled_bag
 
 #: Seed of the demo bags' noise (the bundled bags have seed 0).
 DEMO_SEED = 1
-
-BAGS = Path(os.environ.get('RAILLOAD_TEST_BAGS')
-            or Path(__file__).resolve().parents[2] / 'bags')
-
-
-def bundled_bag(name: str) -> Path:
-    """``bags/<name>``, or skip the test with the reason."""
-    path = BAGS / name
-    if not (path / 'metadata.yaml').is_file():
-        pytest.skip(f'{path} does not exist yet (it is made with railload synth); '
-                    'this test runs once it does')
-    return path
-
 
 @pytest.fixture(scope='session')
 def params():
