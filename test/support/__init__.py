@@ -14,6 +14,7 @@ __init__.py) there, both under ``python -m pytest`` and under ``colcon test``.
     monitor_harness      railload monitor under a pseudo-terminal, subprocess helpers
     huge_publisher       a process publishing 16 MB strokes messages (python -m)
     cli                  the railload command run in the test's process
+    install_space        what the colcon install space holds; building one
     same_bag             comparing a remade bag with a reference bag
     machines             the as-built test machine and free-air recordings
     reference_kinematics independent kinematics and dynamics for the core tests
