@@ -16,41 +16,80 @@ Fixtures:
     stale_install_files: files of install_space that are missing or differ from the sources.
     params_file_with: a factory, ``params_file_with(ingest__input_timeout=1.0)``: the
         bundled parameter file with those values changed, written to a temporary file.
+    params, flat_params: the bundled 17 t machine (MachineParams; flat ``{"boom.mass": ...}``).
+    harness: a fresh in-process ROS world for one test (support.ros_harness.Harness).
+    processes: installed executables started in process groups of their own
+        (railload_ros.bench.processes.Processes), all stopped by group at the end.
+    synthetic_bag, synthetic_safe_bag: 6 s of the small Chain-consistent motion
+        (support.synthetic) with and without the lifting digging force.
+    railload: ``railload(*args)`` runs ``railload_ros.cli.main.main(args)`` in this
+        process (support.cli): a CompletedProcess with the exit code and the output.
+    cycle_bag, broken_bags: one synthesized hard cycle, and bags that must be refused
+        (support.bags).
 
-Markers: ``ros`` (needs rclpy) and ``slow`` (deselect with ``-m "not slow"``).
+Plain helpers shared by several folders are in the package test/support (``from
+support.bags import bundled_bag``), not in conftest files.
+
+Markers: ``ros`` (needs rclpy), ``slow`` (deselect with ``-m "not slow"``), and for
+pytest-xdist (``make test``: ``-n 3 --dist loadgroup``) ``timing`` and ``cpu_heavy``:
+the tests of each run one after another on one worker (see pytest_collection_modifyitems).
 
 Every test session gets ROS_DOMAIN_ID (if unset: from the PID, 1..101),
 ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST and the venv prefix on AMENT_PREFIX_PATH before the
-first test is collected, so node tests of parallel runs never meet.
+first test is collected, so node tests of parallel runs never meet.  Under pytest-xdist
+(``-n 3``) each worker is a session of its own with a domain of its own: worker gw0 keeps
+the session's domain, worker gwK takes the first free domain from the session's + K on,
+held with the lock files of .ci/env.sh (``/tmp/railload_ros_domain_<id>.lock``) for the
+worker's life; domains 1..101 (those .ci/env.sh hands out) wrap around within 1..101.
 """
 
 from __future__ import annotations
 
-import ast
 import os
-import shutil
 import subprocess
 import sys
-from glob import glob
 from pathlib import Path
 
 import pytest
 
 REPO_ROOT = Path(__file__).resolve().parent.parent
 PACKAGE = 'railload_ros'
-SITE_PACKAGES = Path('lib') / f'python{sys.version_info.major}.{sys.version_info.minor}' / \
-    'site-packages'
+
+#: The domain lock of this xdist worker, held open (locked) while the worker lives.
+_domain_lock = None
+#: The domains .ci/env.sh hands out; the highest a ROS domain may be on Linux.
+_SHELL_DOMAINS = 101
+_MAX_DOMAIN = 232
 
 
-def _prepend_path(name: str, entry: str, env: dict[str, str] | os._Environ = os.environ) -> None:
-    """Put ``entry`` first in the path list ``env[name]``, without duplicating it."""
-    parts = [part for part in env.get(name, '').split(os.pathsep) if part and part != entry]
-    env[name] = os.pathsep.join([entry, *parts])
+def _worker_domain(base: int, worker: int) -> int:
+    """The first domain from ``base + worker`` on that no other run holds (flock)."""
+    import fcntl
+
+    global _domain_lock
+    top = _SHELL_DOMAINS if base <= _SHELL_DOMAINS else _MAX_DOMAIN
+    low = 1 if base <= _SHELL_DOMAINS else base
+    span = top - low + 1
+    for step in range(span):
+        domain = (base - low + worker + step) % span + low
+        lock = open(f'/tmp/railload_ros_domain_{domain}.lock', 'a')
+        try:
+            fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            lock.close()
+            continue
+        _domain_lock = lock
+        return domain
+    raise RuntimeError(f'no free ROS domain for xdist worker {worker} (base {base})')
 
 
 def _private_ros_environment() -> None:
     """Set the ROS variables that keep this test run to itself (unless already set)."""
     os.environ.setdefault('ROS_DOMAIN_ID', str(os.getpid() % 101 + 1))
+    worker = os.environ.get('PYTEST_XDIST_WORKER', '')
+    if worker.startswith('gw') and int(worker[2:]) > 0 and _domain_lock is None:
+        os.environ['ROS_DOMAIN_ID'] = str(
+            _worker_domain(int(os.environ['ROS_DOMAIN_ID']), int(worker[2:])))
     os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
     os.environ.setdefault('RMW_IMPLEMENTATION', 'rmw_fastrtps_cpp')
     os.environ.setdefault('ROS_LOG_DIR', str(REPO_ROOT / 'log' / 'ros'))
@@ -66,94 +105,36 @@ def pytest_configure(config: pytest.Config) -> None:
     config.addinivalue_line('markers', 'ros: needs rclpy (the ROS 2 Jazzy wheels)')
     config.addinivalue_line(
         'markers', 'slow: takes more than a few seconds (deselect with -m "not slow")')
+    config.addinivalue_line(
+        'markers', 'timing: asserts a latency, a rate or "no sample lost" of live '
+        'processes; under xdist these run one after another on one worker')
+    config.addinivalue_line(
+        'markers', 'cpu_heavy: keeps the cores busy for long (several processes flat '
+        'out); under xdist these run one after another on one worker')
     _private_ros_environment()
 
 
-def console_script_names(setup_py: Path = REPO_ROOT / 'setup.py') -> list[str]:
-    """Names of the console_scripts entry points written in setup.py (read with ast)."""
-    tree = ast.parse(setup_py.read_text(encoding='utf-8'))
-    for node in ast.walk(tree):
-        if isinstance(node, ast.Dict):
-            for key, value in zip(node.keys, node.values):
-                if isinstance(key, ast.Constant) and key.value == 'console_scripts':
-                    specs = ast.literal_eval(value)
-                    return [spec.split('=', 1)[0].strip() for spec in specs]
-    return []
+#: The xdist group of the tests of each marker (``--dist loadgroup``).
+EXCLUSIVE_GROUPS = ('timing', 'cpu_heavy')
 
 
-def expected_install_files(repo_root: Path = REPO_ROOT) -> dict[Path, Path]:
-    """Map each file the install space must hold (relative path) to its source file.
-
-    Covers the Python modules of every package (a folder with __init__.py under
-    railload_ros/), the ament index marker, package.xml, config/*.yaml,
-    launch/*.launch.py, rviz/*.rviz and every file under bags/.  Executables are not listed (their
-    content is generated); see :func:`console_script_names`.
-    """
-    share = Path('share') / PACKAGE
-    files: dict[Path, Path] = {
-        Path('share/ament_index/resource_index/packages') / PACKAGE:
-            repo_root / 'resource' / PACKAGE,
-        share / 'package.xml': repo_root / 'package.xml',
-    }
-    for pattern, folder in (('config/*.yaml', 'config'), ('launch/*.launch.py', 'launch'),
-                            ('rviz/*.rviz', 'rviz')):
-        for source in glob(str(repo_root / pattern)):
-            files[share / folder / Path(source).name] = Path(source)
-    for directory, _subdirs, names in os.walk(repo_root / 'bags'):
-        for name in names:
-            source = Path(directory) / name
-            files[share / source.relative_to(repo_root)] = source
-    for init in (repo_root / PACKAGE).rglob('__init__.py'):
-        package_dir = init.parent
-        parents = package_dir.relative_to(repo_root).parents
-        if all((repo_root / parent / '__init__.py').is_file()
-               for parent in parents if parent != Path('.')):
-            for module in package_dir.glob('*.py'):
-                files[SITE_PACKAGES / module.relative_to(repo_root)] = module
-    return files
-
-
-def installed_files_out_of_date(install_prefix: Path, repo_root: Path = REPO_ROOT) -> list[str]:
-    """Installed files that are missing or differ from their sources (empty: up to date)."""
-    stale = []
-    for relative, source in sorted(expected_install_files(repo_root).items()):
-        installed = install_prefix / relative
-        if not installed.is_file() or installed.read_bytes() != source.read_bytes():
-            stale.append(str(relative))
-    for name in console_script_names(repo_root / 'setup.py'):
-        if not (install_prefix / 'lib' / PACKAGE / name).is_file():
-            stale.append(f'lib/{PACKAGE}/{name}')
-    return stale
-
-
-def _colcon_command() -> list[str]:
-    colcon = Path(sys.executable).parent / 'colcon'
-    if colcon.is_file():
-        return [str(colcon)]
-    found = shutil.which('colcon')
-    if found:
-        return [found]
-    return [sys.executable, '-c', 'import sys; from colcon_core.command import main; '
-            'sys.argv[0] = "colcon"; sys.exit(main())']
-
-
-def build_install_space(base: Path, repo_root: Path = REPO_ROOT) -> Path:
-    """``colcon build`` this package into ``base``/{build,install,log}; return its prefix."""
-    command = [
-        *_colcon_command(), '--log-base', str(base / 'log'), 'build',
-        '--paths', str(repo_root),
-        '--build-base', str(base / 'build'), '--install-base', str(base / 'install'),
-        '--event-handlers', 'console_cohesion-', 'status-', 'terminal_title-',
-    ]
-    env = dict(os.environ)
-    _prepend_path('PATH', str(Path(sys.executable).parent), env)
-    result = subprocess.run(
-        command, cwd=base, env=env, stdin=subprocess.DEVNULL,
-        stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=900)
-    if result.returncode != 0:
-        pytest.fail(f'colcon build into {base} failed ({result.returncode}):\n'
-                    f'{" ".join(command)}\n{result.stdout}', pytrace=False)
-    return base / 'install' / PACKAGE
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    """On an xdist worker under ``--dist loadgroup``: the tests of each marker of
+    :data:`EXCLUSIVE_GROUPS` in one group, so that no two of them run at once, and every
+    other test in the group of its file, so that a module-scoped fixture is made once.
+    The groups of the markers go first, in that order (with ``--no-loadscope-reorder``
+    the first workers take them): theirs are the longest chains of one worker, and they
+    should not start last."""
+    if not getattr(config.option, 'loadgroup', False):   # set by xdist on its workers
+        return
+    for item in items:
+        group = next((name for name in EXCLUSIVE_GROUPS if item.get_closest_marker(name)),
+                     None)
+        if item.get_closest_marker('xdist_group') is None:
+            item.add_marker(pytest.mark.xdist_group(group or item.nodeid.split('::')[0]))
+    items.sort(key=lambda item: next(
+        (rank for rank, name in enumerate(EXCLUSIVE_GROUPS) if item.get_closest_marker(name)),
+        len(EXCLUSIVE_GROUPS)))
 
 
 @pytest.fixture(scope='session', autouse=True)
@@ -173,6 +154,8 @@ def repo_root() -> Path:
 @pytest.fixture(scope='session')
 def install_space(repo_root: Path, tmp_path_factory: pytest.TempPathFactory) -> Path:
     """The colcon install prefix ``.../install/railload_ros`` (built if missing or stale)."""
+    from support.install_space import build_install_space, installed_files_out_of_date
+
     candidate = repo_root / 'install' / PACKAGE
     if candidate.is_dir():
         stale = installed_files_out_of_date(candidate, repo_root)
@@ -202,12 +185,16 @@ def install_env(install_space: Path) -> dict[str, str]:
 @pytest.fixture(scope='session')
 def console_scripts(repo_root: Path) -> list[str]:
     """Executable names declared as console_scripts in setup.py."""
+    from support.install_space import console_script_names
+
     return console_script_names(repo_root / 'setup.py')
 
 
 @pytest.fixture
 def stale_install_files(repo_root: Path, install_space: Path) -> list[str]:
     """Files of install_space that are missing or differ from their sources (empty: fresh)."""
+    from support.install_space import installed_files_out_of_date
+
     return installed_files_out_of_date(install_space, repo_root)
 
 
@@ -215,7 +202,7 @@ def stale_install_files(repo_root: Path, install_space: Path) -> list[str]:
 def params_file_with(tmp_path_factory: pytest.TempPathFactory):
     """``make(**changes) -> Path``: the bundled parameter file (ROS 2 format) with
     ``changes`` applied, ``__`` separating the levels (``ingest__input_timeout=1.0`` is
-    ``ingest.input_timeout``, as failsafe_rig.flat_with spells them)."""
+    ``ingest.input_timeout``, as support.failsafe_rig.flat_with spells them)."""
     import yaml
 
     from railload_ros.core.params import default_params_path
@@ -236,3 +223,80 @@ def params_file_with(tmp_path_factory: pytest.TempPathFactory):
 
     return make
 
+
+
+@pytest.fixture(scope='session')
+def params():
+    """The bundled 17 t machine."""
+    from railload_ros.core.params import load_params
+    return load_params()
+
+
+@pytest.fixture(scope='session')
+def flat_params():
+    """The bundled parameter file, flat (``{"boom.mass": 1270.0, ...}``)."""
+    from railload_ros.core.params import default_params_path, read_yaml_parameters
+    return read_yaml_parameters(default_params_path())
+
+
+@pytest.fixture
+def harness():
+    """A fresh in-process ROS world for one test."""
+    from support.ros_harness import Harness
+
+    world = Harness()
+    try:
+        yield world
+    finally:
+        world.close()
+
+
+@pytest.fixture
+def processes(install_space, install_env, tmp_path):
+    """Start installed executables; all of them are stopped (by group) at the end."""
+    from railload_ros.bench.processes import Processes
+
+    started = Processes(install_space, install_env, tmp_path)
+    try:
+        yield started
+    finally:
+        started.stop_all()
+
+
+@pytest.fixture(scope='session')
+def synthetic_bag(tmp_path_factory) -> Path:
+    """6 s at 100 Hz: the alarm clears once primed, fires in the middle, clears again."""
+    from support.synthetic import write_sensor_bag
+    return write_sensor_bag(tmp_path_factory.mktemp('synthetic') / 'lift')
+
+
+@pytest.fixture(scope='session')
+def synthetic_safe_bag(tmp_path_factory) -> Path:
+    """The same motion without the lifting digging force: no lift-off once primed."""
+    from support.synthetic import write_sensor_bag
+    return write_sensor_bag(tmp_path_factory.mktemp('synthetic') / 'safe', lift_force=0.0)
+
+
+@pytest.fixture
+def railload(capfd):
+    """``railload(*args)``: the command in this process (support.cli); a
+    CompletedProcess with its exit code and text output."""
+    from support.cli import run_in_process
+
+    def run(*args: object) -> subprocess.CompletedProcess:
+        return run_in_process(capfd, *args)
+    return run
+
+
+@pytest.fixture(scope='session')
+def cycle_bag(tmp_path_factory) -> Path:
+    """One synthesized hard cycle (``paper``, seed 1) at 100 Hz with truth (a wheel lifts)."""
+    from support.bags import write_cycle_bag
+    return write_cycle_bag(tmp_path_factory.mktemp('cli') / 'cycle')
+
+
+@pytest.fixture(scope='session')
+def broken_bags(tmp_path_factory, cycle_bag) -> dict[str, Path]:
+    """Bags that must be refused: name -> path."""
+    from support.bags import write_broken_bags
+    return write_broken_bags(tmp_path_factory.mktemp('broken'), cycle_bag)
