@@ -9,66 +9,15 @@ import pytest
 
 pytest.importorskip("rclpy")
 
-from sensor_msgs.msg import FluidPressure, JointState  # noqa: E402
-
-from railload_ros.core.stages import Ingest  # noqa: E402
-from railload_ros.core.names import JOINT_NAMES, PRESSURE_LINES, STROKE_NAMES  # noqa: E402
-from railload_ros.core.names import pressure_topic  # noqa: E402
+from railload_ros.core.names import JOINT_NAMES, STROKE_NAMES  # noqa: E402
 from railload_ros.core.rates import CausalDerivatives, window_samples  # noqa: E402
+from railload_ros.core.stages import Ingest  # noqa: E402
 from railload_ros.core.xp import SCALAR  # noqa: E402
-from railload_ros.nodes.ingest import IngestNode, strokes_from_message  # noqa: E402
-from railload_ros.nodes.messages import seconds_stamp  # noqa: E402
-from railload_ros.nodes.qos import sensor_qos  # noqa: E402
+from railload_ros.nodes.ingest import strokes_from_message  # noqa: E402
+from support.ingest_rig import Rig, strokes_msg  # noqa: E402
 from support.synthetic import sensor_samples  # noqa: E402
 
 pytestmark = pytest.mark.ros
-
-
-def strokes_msg(stamp, values, names=STROKE_NAMES):
-    msg = JointState()
-    msg.header.stamp = seconds_stamp(stamp) if isinstance(stamp, float) else stamp
-    msg.name = list(names)
-    by_name = dict(zip(STROKE_NAMES, values))
-    msg.position = [float(by_name.get(name, 0.0)) for name in names]
-    return msg
-
-
-def pressure_msg(stamp, value):
-    msg = FluidPressure()
-    msg.header.stamp = seconds_stamp(stamp)
-    msg.fluid_pressure = float(value)
-    return msg
-
-
-class Rig:
-    """ingest_node with publishers of its inputs and a collector of joint_states."""
-
-    def __init__(self, harness, max_pressure_age: float | None = None):
-        from railload_ros.core.params import default_params_path, read_yaml_parameters
-        from railload_ros.nodes.parameters import machine_parameter_overrides
-
-        self.harness = harness
-        overrides = []
-        if max_pressure_age is not None:
-            flat = read_yaml_parameters(default_params_path())
-            flat["ingest.max_pressure_age"] = max_pressure_age
-            overrides = machine_parameter_overrides(flat)
-        self.node = harness.add(IngestNode(context=harness.context,
-                                           parameter_overrides=overrides))
-        self.out = harness.collect(JointState, "joint_states")
-        self.strokes = harness.publisher(JointState, "strokes", sensor_qos())
-        self.lines = [harness.publisher(FluidPressure, pressure_topic(line), sensor_qos())
-                      for line in PRESSURE_LINES]
-        assert harness.spin_until(
-            lambda: self.node.joint_publisher.get_subscription_count() > 0)
-
-    def pressures(self, stamp, values):
-        for publisher, value in zip(self.lines, values):
-            publisher.publish(pressure_msg(stamp, value))
-
-    def wait(self, count, timeout=5.0):
-        assert self.harness.spin_until(lambda: len(self.out) >= count, timeout), \
-            f"{len(self.out)} of {count} joint_states"
 
 
 @pytest.fixture

@@ -30,7 +30,7 @@ from railload_ros.nodes.runtime import (  # noqa: E402
     use_fastdds_profile,
 )
 from railload_ros.nodes.wheel_load import WheelLoadNode  # noqa: E402
-from test_ingest_node import Rig, strokes_msg  # noqa: E402
+from support.ingest_rig import Rig, strokes_msg  # noqa: E402
 from support.synthetic import sensor_samples  # noqa: E402
 
 pytestmark = pytest.mark.ros

@@ -15,12 +15,14 @@ import pinocchio as pin
 import pytest
 from scipy.integrate import simpson
 
+from railload_ros.analysis.accuracy import as_built_path
 from railload_ros.core.params import load_params
 from railload_ros.synth import PAPER
 from railload_ros.synth.model import Task
 from railload_ros.synth.truth import load_effects, TruthEffects, TruthModel
 
-from .test_as_built import AS_BUILT
+AS_BUILT = as_built_path()
+
 
 
 def _energy(model: TruthModel, q: np.ndarray, v: np.ndarray) -> np.ndarray:
