@@ -54,6 +54,24 @@ def expected_stamps(bag: Path) -> np.ndarray:
     return stamps[stamps >= stamps[0] + START_OFFSET - 1e-6]
 
 
+def chain_on_graph(node, namespace: str) -> bool:
+    """Whether every stage of the machine's chain has its publishers and subscribers:
+    ingest_node, dynamics_node, wheel_load_node and markers_node, and this test's readers
+    of the outputs."""
+    def publishers(topic):
+        return node.count_publishers(f"{namespace}/{topic}")
+
+    def subscribers(topic):
+        return node.count_subscribers(f"{namespace}/{topic}")
+
+    return (subscribers("strokes") >= 1 and publishers("joint_states") >= 1
+            and subscribers("joint_states") >= 1 and publishers("load/total") >= 1
+            and subscribers("load/total") >= 3          # wheel_load, markers and the test
+            and all(publishers(topic) >= 1 and subscribers(topic) >= 1
+                    for topic in OUTPUTS[1:])
+            and publishers("markers") >= 1)
+
+
 def test_two_suites_do_not_mix(processes, harness, params_file_with):
     params_file = params_file_with(ingest__input_timeout=1.0)   # a busy machine stalls
     received = {m: {topic: [] for topic in OUTPUTS} for m in MACHINES}
@@ -69,6 +87,11 @@ def test_two_suites_do_not_mix(processes, harness, params_file_with):
                "-p", f"frame_prefix:={prefix}", "-p", f"machine_id:={machine_id(machine)}"]
         for name in ("ingest_node", "dynamics_node", "wheel_load_node", "markers_node"):
             processes.start(name, *ros, label=f"{machine}_{name}")
+    # bag_replay waits for ingest_node only; the rest of each chain (ten processes start
+    # at once) must be on the graph too, or a bag's first seconds go before it is.
+    assert harness.spin_until(lambda: all(chain_on_graph(harness.driver, namespace)
+                                          for namespace, _, _ in MACHINES.values()),
+                              timeout=120.0), processes.summary()
     players = []
     for machine, (namespace, _, bag) in MACHINES.items():
         players.append(processes.start(
