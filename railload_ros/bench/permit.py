@@ -48,6 +48,9 @@ from .processes import (
 SUITE = COMPUTE_NODES
 #: Kills measured by ``railload bench``.
 KILLS = 20
+#: Seconds the permit may take to come back before :meth:`KillRig.ensure_permitted`
+#: starts every process again.
+RESTART_WAIT = 30.0
 
 
 @dataclass
@@ -100,6 +103,9 @@ class KillRig:
         self.bag = Path(bag).resolve()
         self.running: dict[str, object] = {}
         self.restarts = 0
+        #: How often :meth:`ensure_permitted` started every process again.
+        self.full_restarts = 0
+        self.started_at = math.inf
         self.context = Context()
         rclpy.init(context=self.context)
         self.node = rclpy.create_node("permit_watcher", context=self.context)
@@ -144,18 +150,28 @@ class KillRig:
                  (m.wrench.torque.x, m.wrench.torque.y, m.wrench.torque.z))), output_qos())
 
     # ------------------------------------------------------------------ processes
-    def _start(self, name: str) -> None:
+    def _start(self, name: str, *args: str) -> None:
         label = name if name not in self.running else f"{name}_{self.restarts}"
         self.restarts += 1
-        self.running[name] = self.processes.start(name, *self.ros, label=label)
+        self.running[name] = self.processes.start(name, *self.ros, *args, label=label)
 
     def start(self) -> None:
         """The four nodes, then the replay of the bag in a loop with its truth."""
+        self.started_at = time.monotonic()
         for name in (*SUITE, "permit_node"):
             self._start(name)
-        self.processes.start("bag_replay", *self.ros, "-p", f"bag_path:={self.bag}",
-                             "-p", "loop:=true", "-p", "play_truth:=true",
-                             "-p", "wait_for_subscribers:=60.0")
+        self._start("bag_replay", "-p", f"bag_path:={self.bag}", "-p", "loop:=true",
+                    "-p", "play_truth:=true", "-p", "wait_for_subscribers:=60.0")
+
+    def restart_all(self) -> None:
+        """Every process of the rig stopped (SIGTERM) and started again."""
+        for process in self.running.values():
+            if process.poll() is None:
+                signal_group(process, signal.SIGCONT)
+        self.processes.stop_all(timeout=5.0)
+        self.spin_until(lambda: False, 1.0)   # what the stopped ones sent, taken before
+        self.full_restarts += 1
+        self.start()
 
     def close(self) -> None:
         """Stop every process and the watcher."""
@@ -182,17 +198,32 @@ class KillRig:
         return True
 
     def permitted_for(self, seconds: float) -> bool:
-        """Whether the permit is given and has been for ``seconds`` (by the watcher)."""
-        permit = self.seen.permit
-        if not permit or not permit[-1][1]:
-            return False
-        since = next((t for t, value in reversed(permit) if not value), -math.inf)
-        first = next(t for t, value in permit if value and t > since)
-        return time.monotonic() - first >= seconds
+        """Whether the permit is given and has been for ``seconds`` (by the watcher),
+        counting only what came since the processes were last started."""
+        first = None
+        for t, value in reversed(self.seen.permit):
+            if not value or t < self.started_at:
+                break
+            first = t
+        return first is not None and time.monotonic() - first >= seconds
 
     def wait_permitted(self, timeout: float = 60.0) -> bool:
         """Spin until the permit has been given for 0.3 s."""
         return self.spin_until(lambda: self.permitted_for(0.3), timeout)
+
+    def ensure_permitted(self, timeout: float = 90.0) -> bool:
+        """:meth:`wait_permitted`; if the permit has not come :data:`RESTART_WAIT` s on,
+        every process is started again once (:meth:`restart_all`) and waited for.
+
+        A node restarted after a SIGKILL can get nothing over Fast DDS 2.14's shared
+        memory from a writer that had served the killed process (eProsima/Fast-DDS#5053;
+        docs/what_happens_when.md): the permit then rightly stays false, and fresh
+        writers end it.
+        """
+        if self.wait_permitted(min(timeout, RESTART_WAIT)):
+            return True
+        self.restart_all()
+        return self.wait_permitted(timeout)
 
     # ------------------------------------------------------------------ faults
     def fault(self, name: str, kind: signal.Signals = signal.SIGKILL,
@@ -255,11 +286,11 @@ def figures(params: MachineParams, *, kills: int = KILLS
         delays, missed = [], 0
         try:
             rig.start()
-            if not rig.wait_permitted(90.0):
+            if not rig.ensure_permitted(90.0):
                 raise RuntimeError("the permit was never given\n" + rig.logs())
             for k in range(kills):
                 name = SUITE[k % len(SUITE)]
-                if not rig.wait_permitted(60.0):
+                if not rig.ensure_permitted(60.0):
                     raise RuntimeError(f"no permit before kill {k + 1}\n" + rig.logs())
                 result = rig.fault(name)
                 if math.isfinite(result.permit_drop):
