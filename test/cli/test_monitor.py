@@ -60,13 +60,10 @@ RED = "\x1b[1;37;41m"
 # ----------------------------------------------------------------------------- fixtures
 @pytest.fixture(scope="module")
 def monitor_params(params_file_with) -> Path:
-    """The bundled parameter file with a watchdog of 1 s instead of 0.2 s.
-
-    As in test_suite_e2e: on a loaded two-core machine a process can stall for more than
-    0.2 s, the watchdog then (rightly) makes the load unknown, and the live alarm parts
-    from the batch.  The watchdog itself is tested in test/nodes/test_wheel_load_node.py.
+    """The bundled parameter file with a watchdog of 1 s instead of 0.2 s and a join
+    that waits up to 0.5 s for a sample's pressures, as in test_suite_e2e (why: there).
     """
-    return params_file_with(ingest__input_timeout=1.0)
+    return params_file_with(ingest__input_timeout=1.0, ingest__max_pressure_age=0.5)
 
 
 @pytest.fixture(scope="module")
