@@ -19,11 +19,12 @@ BAGS = Path(os.environ.get("RAILLOAD_TEST_BAGS") or REPO_ROOT / "bags")
 
 
 def bundled_bag(name: str) -> Path:
-    """``bags/<name>``, or skip the test with the reason."""
+    """``bags/<name>``; a bundled bag that is missing fails the test (bags/README.md
+    gives the command that makes each)."""
     path = BAGS / name
     if not (path / "metadata.yaml").is_file():
-        pytest.skip(f"{path} does not exist yet (it is made with railload synth); "
-                    "this test runs once it does")
+        pytest.fail(f"{path} is missing (bags/README.md: the railload synth command "
+                    "that makes it)")
     return path
 
 
