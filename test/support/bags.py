@@ -1,7 +1,7 @@
 """Bags for the tests: the bundled ones, one synthesized hard cycle and broken bags.
 
-``bundled_bag(name)`` is ``bags/<name>`` (or ``$RAILLOAD_TEST_BAGS/<name>``), or a skip
-saying that it is not made yet.  ``write_cycle_bag`` and ``write_broken_bags`` make what
+``bundled_bag(name)`` is ``bags/<name>`` (or ``$RAILLOAD_TEST_BAGS/<name>``); a missing
+one fails the test.  ``write_cycle_bag`` and ``write_broken_bags`` make what
 the ``cycle_bag`` and ``broken_bags`` fixtures (test/conftest.py) hand out.
 """
 
