@@ -4,7 +4,7 @@
 #   make venv     create .venv from requirements.txt (reused while requirements.txt is unchanged)
 #   make build    colcon build (build/ install/ log/ in the repository root)
 #   make test     build, then the whole test suite once through colcon test, in
-#                 PYTEST_WORKERS (3) pytest-xdist workers (make test PYTEST_WORKERS=0: in
+#                 PYTEST_WORKERS (2) pytest-xdist workers (make test PYTEST_WORKERS=0: in
 #                 one process; extra pytest arguments: make test PYTEST_ARGS='-k wheel -x')
 #   make demo     python -m railload_ros.cli.main demo
 #   make bench    python -m railload_ros.cli.main bench
@@ -21,10 +21,11 @@ VENV := .venv
 VENV_PY := $(VENV)/bin/python
 VENV_STAMP := $(VENV)/.railload-requirements.stamp
 PYTEST_ARGS ?=
-# Most tests wait (bags replayed in real time), so three workers keep two cores busy;
+# Two workers, one a core: a third made the timing tests part from their bounds (a lost
+# sample, a late liveliness event) in one run of four on an idle two-core machine;
 # each worker has its own ROS domain, and the groups (timing, cpu_heavy, one per file)
 # are made in test/conftest.py and scheduled in the order it gives them.
-PYTEST_WORKERS ?= 3
+PYTEST_WORKERS ?= 2
 # colcon's console output: the build shows stderr only; the test streams pytest's output.
 COLCON_QUIET := console_cohesion- status- terminal_title-
 COLCON_EVENTS := console_direct+ $(COLCON_QUIET)

@@ -31,13 +31,13 @@ Plain helpers shared by several folders are in the package test/support (``from
 support.bags import bundled_bag``), not in conftest files.
 
 Markers: ``ros`` (needs rclpy), ``slow`` (deselect with ``-m "not slow"``), and for
-pytest-xdist (``make test``: ``-n 3 --dist loadgroup``) ``timing`` and ``cpu_heavy``:
+pytest-xdist (``make test``: ``-n 2 --dist loadgroup``) ``timing`` and ``cpu_heavy``:
 the tests of each run one after another on one worker (see pytest_collection_modifyitems).
 
 Every test session gets ROS_DOMAIN_ID (if unset: from the PID, 1..101),
 ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST and the venv prefix on AMENT_PREFIX_PATH before the
 first test is collected, so node tests of parallel runs never meet.  Under pytest-xdist
-(``-n 3``) each worker is a session of its own with a domain of its own: worker gw0 keeps
+(``-n 2``) each worker is a session of its own with a domain of its own: worker gw0 keeps
 the session's domain, worker gwK takes the first free domain from the session's + K on,
 held with the lock files of .ci/env.sh (``/tmp/railload_ros_domain_<id>.lock``) for the
 worker's life; domains 1..101 (those .ci/env.sh hands out) wrap around within 1..101.
