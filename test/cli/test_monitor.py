@@ -43,6 +43,7 @@ from support.monitor_harness import (
     stop_group,
     strip_ansi,
 )
+from support.failsafe_rig import LOADED_SUITE
 from support.process_idle import wait_until_idle
 
 NAMESPACE = "/excavator_7"
@@ -60,10 +61,9 @@ RED = "\x1b[1;37;41m"
 # ----------------------------------------------------------------------------- fixtures
 @pytest.fixture(scope="module")
 def monitor_params(params_file_with) -> Path:
-    """The bundled parameter file with a watchdog of 1 s instead of 0.2 s and a join
-    that waits up to 0.5 s for a sample's pressures, as in test_suite_e2e (why: there).
-    """
-    return params_file_with(ingest__input_timeout=1.0, ingest__max_pressure_age=0.5)
+    """The bundled parameter file with the watchdog and the join's wait of a loaded
+    machine (support.failsafe_rig.LOADED_SUITE says why)."""
+    return params_file_with(**LOADED_SUITE)
 
 
 @pytest.fixture(scope="module")

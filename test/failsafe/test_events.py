@@ -23,7 +23,7 @@ from diagnostic_msgs.msg import DiagnosticStatus  # noqa: E402
 
 from support.bags import bundled_bag  # noqa: E402
 from support.failsafe_rig import Suite, flat_with, params_file  # noqa: E402
-from support.failsafe_rig import unique_namespace  # noqa: E402
+from support.failsafe_rig import LOADED_SUITE, unique_namespace  # noqa: E402
 from railload_ros.nodes.messages import stamp_seconds  # noqa: E402
 
 pytestmark = pytest.mark.ros
@@ -96,7 +96,7 @@ def test_a_recording_of_paper_cycle_holds_the_alarm_events(processes, tmp_path,
     from railload_ros.core.params import params_from_flat
 
     bag = bundled_bag("paper_cycle")
-    flat = flat_with(flat_params, ingest__input_timeout=1.0)   # as test_suite_e2e
+    flat = flat_with(flat_params, **LOADED_SUITE)
     path = params_file(tmp_path / "params.yaml", flat)
     namespace = unique_namespace()   # other suites on the machine may share the domain
     ros = ["--ros-args", "--params-file", str(path), "-r", f"__ns:={namespace}"]

@@ -21,6 +21,7 @@ import pytest
 
 pytest.importorskip("rclpy")
 
+from support.failsafe_rig import LOADED_SUITE  # noqa: E402
 from support.live_vs_batch import (  # noqa: E402
     assert_rows_close, assert_sensor_subset, batch_of, required_bag)
 from support.process_idle import wait_until_idle  # noqa: E402
@@ -43,19 +44,9 @@ OK, WARN, ERROR, STALE = 0, 1, 2, 3
 # ----------------------------------------------------------------------------- running
 @pytest.fixture(scope="module")
 def suite_params(params_file_with) -> Path:
-    """The bundled parameter file with a watchdog of 1 s instead of 0.2 s, and a join
-    that waits up to 0.5 s instead of 0.05 s for a sample's pressures.
-
-    On a loaded two-core test machine a process can stall for more than 0.2 s; the
-    watchdog would then (rightly) make the load unknown, and the live alarm would part
-    from the batch.  A pressure delivered later than the join's wait (as long of wall
-    time as ``ingest.max_pressure_age``) would be joined with another reading, where the
-    batch takes the one stamped with the sample.  Every strokes sample of the bundled
-    bags has a reading of each line with its very stamp, so the longer age changes no
-    reading the batch joins.  The watchdog and the wait are tested in-process
-    (test_wheel_load_node, test_ingest_node, test/core/test_live_join.py).
-    """
-    return params_file_with(ingest__input_timeout=1.0, ingest__max_pressure_age=0.5)
+    """The bundled parameter file with the watchdog and the join's wait of a loaded
+    machine (support.failsafe_rig.LOADED_SUITE says why)."""
+    return params_file_with(**LOADED_SUITE)
 
 
 @pytest.fixture(scope="module")

@@ -9,7 +9,6 @@ a stamp twice or a stamp of the other bag), and every status on the shared absol
 
 from __future__ import annotations
 
-import os
 from collections import Counter
 from pathlib import Path
 
@@ -22,14 +21,14 @@ from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
 from geometry_msgs.msg import WrenchStamped  # noqa: E402
 from visualization_msgs.msg import MarkerArray  # noqa: E402
 
+from support.bags import bundled_bag  # noqa: E402
+from support.failsafe_rig import LOADED_SUITE  # noqa: E402
 from railload_ros.bagio.reader import read_sensor_recording  # noqa: E402
 from railload_ros.core.names import WHEELS  # noqa: E402
 from railload_ros.nodes.messages import stamp_key  # noqa: E402
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow, pytest.mark.timing]
 
-REPO_ROOT = Path(__file__).resolve().parents[2]
-BAGS = Path(os.environ.get("RAILLOAD_TEST_BAGS") or REPO_ROOT / "bags")
 #: Machine -> (namespace, frame prefix, bag).  Different bags, so that the stamps of one
 #: cannot be taken for the other's even where both bags start at the same time.
 MACHINES = {"m1": ("/railload_m1", "m1/", "paper_cycle"),
@@ -73,7 +72,7 @@ def chain_on_graph(node, namespace: str) -> bool:
 
 
 def test_two_suites_do_not_mix(processes, harness, params_file_with):
-    params_file = params_file_with(ingest__input_timeout=1.0)   # a busy machine stalls
+    params_file = params_file_with(**LOADED_SUITE)
     received = {m: {topic: [] for topic in OUTPUTS} for m in MACHINES}
     markers = {m: [] for m in MACHINES}
     statuses = []
@@ -96,7 +95,7 @@ def test_two_suites_do_not_mix(processes, harness, params_file_with):
     for machine, (namespace, _, bag) in MACHINES.items():
         players.append(processes.start(
             "bag_replay", "--ros-args", "-r", f"__ns:={namespace}",
-            "-p", f"bag_path:={BAGS / bag}", "-p", f"start_offset:={START_OFFSET}",
+            "-p", f"bag_path:={bundled_bag(bag)}", "-p", f"start_offset:={START_OFFSET}",
             "-p", "wait_for_subscribers:=30.0", label=f"{machine}_bag_replay"))
 
     for player in players:
@@ -106,7 +105,7 @@ def test_two_suites_do_not_mix(processes, harness, params_file_with):
     harness.spin_for(3.0)   # the last samples through the chain; anything stray arrives
 
     for machine, (namespace, prefix, bag) in MACHINES.items():
-        expected = expected_stamps(BAGS / bag)
+        expected = expected_stamps(bundled_bag(bag))
         for topic in OUTPUTS:
             messages = received[machine][topic]
             frame = prefix + ("track_center" if topic == "load/total"

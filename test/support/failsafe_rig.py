@@ -41,6 +41,19 @@ FAST_CLEAR_DELAY = 0.1
 #: unknown ("no strokes for 0.3 s") in the middle of a test about something else.  The
 #: watchdog's own test (test_silence case 6) runs with this value as well.
 LOADED_INPUT_TIMEOUT = 1.0
+#: How long the suite's live join waits for a sample's pressures (ingest.max_pressure_age,
+#: bundled 0.05 s) [s] in the tests that replay a whole bundled bag through node
+#: processes and hold the outputs to the offline chain: a pressure delivered later than
+#: the wait is joined with another reading, where the batch takes the one stamped with
+#: the sample, and on a busy machine a process stalls for longer than 0.05 s.  Every
+#: strokes sample of the bundled bags has a reading of each line with its very stamp,
+#: so the longer age changes no reading the batch joins.  The wait itself is tested
+#: in-process (test_ingest_node, test/core/test_live_join.py).
+LOADED_JOIN_WAIT = 0.5
+#: The parameter changes of those whole-bag tests, as ``flat_with`` and the
+#: ``params_file_with`` fixture take them.
+LOADED_SUITE = {"ingest__input_timeout": LOADED_INPUT_TIMEOUT,
+                "ingest__max_pressure_age": LOADED_JOIN_WAIT}
 #: Sampling rate of the synthetic motion [Hz].
 RATE = 100.0
 _NAMESPACES = iter(range(1, 1_000_000))
