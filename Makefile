@@ -23,8 +23,9 @@ VENV_STAMP := $(VENV)/.railload-requirements.stamp
 PYTEST_ARGS ?=
 # Two workers, one a core: a third made the timing tests part from their bounds (a lost
 # sample, a late liveliness event) in one run of four on an idle two-core machine;
-# each worker has its own ROS domain, and the groups (timing, cpu_heavy, one per file)
-# are made in test/conftest.py and scheduled in the order it gives them.
+# each worker has its own ROS domain, and the groups (the timing and cpu_heavy tests in
+# one, every other file in its own) are made in test/conftest.py and scheduled in the
+# order it gives them.
 PYTEST_WORKERS ?= 2
 # colcon's console output: the build shows stderr only; the test streams pytest's output.
 COLCON_QUIET := console_cohesion- status- terminal_title-

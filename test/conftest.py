@@ -32,7 +32,9 @@ support.bags import bundled_bag``), not in conftest files.
 
 Markers: ``ros`` (needs rclpy), ``slow`` (deselect with ``-m "not slow"``), and for
 pytest-xdist (``make test``: ``-n 2 --dist loadgroup``) ``timing`` and ``cpu_heavy``:
-the tests of each run one after another on one worker (see pytest_collection_modifyitems).
+the tests of both run one after another on one worker, so that no test that keeps the
+cores busy runs beside one that holds live processes to a latency or a rate (see
+pytest_collection_modifyitems).
 
 Every test session gets ROS_DOMAIN_ID (if unset: from the PID, 1..101),
 ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST and the venv prefix on AMENT_PREFIX_PATH before the
@@ -107,34 +109,39 @@ def pytest_configure(config: pytest.Config) -> None:
         'markers', 'slow: takes more than a few seconds (deselect with -m "not slow")')
     config.addinivalue_line(
         'markers', 'timing: asserts a latency, a rate or "no sample lost" of live '
-        'processes; under xdist these run one after another on one worker')
+        'processes; under xdist these and the cpu_heavy ones run one after another on one '
+        'worker')
     config.addinivalue_line(
         'markers', 'cpu_heavy: keeps the cores busy for long (several processes flat '
-        'out); under xdist these run one after another on one worker')
+        'out); under xdist these and the timing ones run one after another on one worker')
     _private_ros_environment()
 
 
-#: The xdist group of the tests of each marker (``--dist loadgroup``).
-EXCLUSIVE_GROUPS = ('timing', 'cpu_heavy')
+#: The markers whose tests share one xdist group (``--dist loadgroup``), in the order
+#: they run in it: the timing tests first, while the other worker runs light tests.
+ONE_AT_A_TIME = ('timing', 'cpu_heavy')
 
 
 def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
-    """On an xdist worker under ``--dist loadgroup``: the tests of each marker of
-    :data:`EXCLUSIVE_GROUPS` in one group, so that no two of them run at once, and every
+    """On an xdist worker under ``--dist loadgroup``: the tests of the markers of
+    :data:`ONE_AT_A_TIME` in one group, so that no two of them run at once, and every
     other test in the group of its file, so that a module-scoped fixture is made once.
-    The groups of the markers go first, in that order (with ``--no-loadscope-reorder``
-    the first workers take them): theirs are the longest chains of one worker, and they
+
+    That group goes first (with ``--no-loadscope-reorder`` the first worker takes it):
+    it is the longest chain of one worker (about half of the suite's test time), and it
     should not start last."""
     if not getattr(config.option, 'loadgroup', False):   # set by xdist on its workers
         return
+
+    def rank(item: pytest.Item) -> int:
+        return next((rank for rank, name in enumerate(ONE_AT_A_TIME)
+                     if item.get_closest_marker(name)), len(ONE_AT_A_TIME))
+
     for item in items:
-        group = next((name for name in EXCLUSIVE_GROUPS if item.get_closest_marker(name)),
-                     None)
         if item.get_closest_marker('xdist_group') is None:
+            group = 'one_at_a_time' if rank(item) < len(ONE_AT_A_TIME) else None
             item.add_marker(pytest.mark.xdist_group(group or item.nodeid.split('::')[0]))
-    items.sort(key=lambda item: next(
-        (rank for rank, name in enumerate(EXCLUSIVE_GROUPS) if item.get_closest_marker(name)),
-        len(EXCLUSIVE_GROUPS)))
+    items.sort(key=rank)
 
 
 @pytest.fixture(scope='session', autouse=True)
