@@ -22,11 +22,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from railload_ros.bagio.reader import read_sensor_recording  # noqa: E402
+from railload_ros.analysis.recording import load_recording  # noqa: E402
 from railload_ros.core.chain import Chain  # noqa: E402
-from railload_ros.core.join import join_nearest  # noqa: E402
 from railload_ros.core.markers import scene  # noqa: E402
-from railload_ros.core.names import PRESSURE_LINES  # noqa: E402
 from railload_ros.core.params import MachineParams, load_params  # noqa: E402
 
 REPO_ROOT = Path(__file__).resolve().parent.parent
@@ -36,13 +34,8 @@ BACKGROUND = (48 / 255, 48 / 255, 48 / 255, 1.0)
 
 def batch(bag: Path, params: MachineParams):
     """The live (causal) chain over the whole bag, as the nodes compute it."""
-    recording = read_sensor_recording(bag)
-    stamps = recording.stroke_stamp
-    pressures = np.stack([join_nearest(stamps, recording.pressures[line].stamp,
-                                       recording.pressures[line].value,
-                                       params.max_pressure_age)
-                          for line in PRESSURE_LINES], axis=1)
-    return Chain(params).batch(stamps, recording.strokes, pressures, causal=True)
+    stamps, strokes, pressures = load_recording(bag, params)
+    return Chain(params).batch(stamps, strokes, pressures, causal=True)
 
 
 def draw(ax, params: MachineParams, force, moment, title: str) -> None:

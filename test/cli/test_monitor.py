@@ -43,6 +43,7 @@ from support.monitor_harness import (
     stop_group,
     strip_ansi,
 )
+from support.bags import bundled_bag
 from support.failsafe_rig import LOADED_SUITE
 from support.process_idle import wait_until_idle
 
@@ -74,8 +75,7 @@ def machine(monitor_params):
 
 @pytest.fixture(scope="module")
 def paper_bag() -> Path:
-    from support.live_vs_batch import required_bag
-    return required_bag("paper_cycle")
+    return bundled_bag("paper_cycle")
 
 
 @pytest.fixture(scope="module")

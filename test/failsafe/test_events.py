@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import re
 
-import numpy as np
 import pytest
 
 pytest.importorskip("rclpy")
@@ -88,11 +87,10 @@ def test_a_wheel_below_the_warn_fraction_is_warned_before_the_alarm(harness):
 @pytest.mark.slow
 def test_a_recording_of_paper_cycle_holds_the_alarm_events(processes, tmp_path,
                                                           flat_params):
+    from railload_ros.analysis.recording import load_recording
     from railload_ros.bagio.messages import typestore
-    from railload_ros.bagio.reader import iter_raw, read_sensor_recording
+    from railload_ros.bagio.reader import iter_raw
     from railload_ros.core.chain import Chain
-    from railload_ros.core.join import join_nearest
-    from railload_ros.core.names import PRESSURE_LINES
     from railload_ros.core.params import params_from_flat
 
     bag = bundled_bag("paper_cycle")
@@ -124,14 +122,9 @@ def test_a_recording_of_paper_cycle_holds_the_alarm_events(processes, tmp_path,
     live = [(msg.startswith("LIFT-OFF"), float(msg.split(" at t = ")[1].split(" s")[0]))
             for msg in events]
 
-    recording = read_sensor_recording(bag)
     params = params_from_flat(flat)
-    stamps = recording.stroke_stamp
-    pressures = np.stack([join_nearest(stamps, recording.pressures[line].stamp,
-                                       recording.pressures[line].value,
-                                       params.max_pressure_age)
-                          for line in PRESSURE_LINES], axis=1)
-    batch = Chain(params).batch(stamps, recording.strokes, pressures, causal=True)
+    stamps, strokes, pressures = load_recording(bag, params)
+    batch = Chain(params).batch(stamps, strokes, pressures, causal=True)
     expected = [(bool(batch.lift_off[i]), float(stamps[i])) for i in range(1, len(stamps))
                 if batch.lift_off[i] != batch.lift_off[i - 1]]
     assert any(raised for raised, _ in expected), "paper_cycle must raise the alarm"

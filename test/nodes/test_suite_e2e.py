@@ -21,9 +21,10 @@ import pytest
 
 pytest.importorskip("rclpy")
 
+from support.bags import bundled_bag  # noqa: E402
 from support.failsafe_rig import LOADED_SUITE  # noqa: E402
 from support.live_vs_batch import (  # noqa: E402
-    assert_rows_close, assert_sensor_subset, batch_of, required_bag)
+    assert_rows_close, assert_sensor_subset, batch_of)
 from support.process_idle import wait_until_idle  # noqa: E402
 from railload_ros.cdr.columns import decode_joint_states, decode_wrenches  # noqa: E402
 from railload_ros.bagio.messages import ns_seconds, typestore  # noqa: E402
@@ -267,7 +268,7 @@ def check_run(bag: Path, out: Path, params: MachineParams, namespace: str | None
 
 # ----------------------------------------------------------------------------- runs
 def test_paper_cycle(processes, tmp_path, params, suite_params):
-    bag = required_bag("paper_cycle")
+    bag = bundled_bag("paper_cycle")
     run_suite(processes, bag, tmp_path / "out", suite_params)
     result = check_run(bag, tmp_path / "out", params, None)
     raised = [i for i, value in result["changes"] if value]
@@ -275,7 +276,7 @@ def test_paper_cycle(processes, tmp_path, params, suite_params):
 
 
 def test_safe_cycle(processes, tmp_path, params, suite_params):
-    bag = required_bag("safe_cycle")
+    bag = bundled_bag("safe_cycle")
     run_suite(processes, bag, tmp_path / "out", suite_params)
     result = check_run(bag, tmp_path / "out", params, None)
     # Once primed the alarm clears, and it stays clear to the end of the bag.
@@ -283,7 +284,7 @@ def test_safe_cycle(processes, tmp_path, params, suite_params):
 
 
 def test_paper_cycle_in_a_namespace(processes, tmp_path, params, suite_params):
-    bag = required_bag("paper_cycle")
+    bag = bundled_bag("paper_cycle")
     run_suite(processes, bag, tmp_path / "out", suite_params, namespace=NAMESPACE)
     check_run(bag, tmp_path / "out", params, NAMESPACE)
 

@@ -1,45 +1,29 @@
-"""The live suite's outputs against the offline chain: the bundled bag, the batch the
-live nodes must equal (causal filter, live join rule) and the row comparisons.  Used by
+"""The live suite's outputs against the offline chain: the batch the live nodes must
+equal (causal filter, live join rule) and the row comparisons.  Used by
 test/nodes/test_suite_e2e.py (separate processes), test/cli/test_monitor.py (the
 in-process suite) and test/nodes/test_record.py.
 """
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
 import numpy as np
 
-from railload_ros.bagio.reader import read_sensor_recording
+from railload_ros.analysis.recording import load_recording
 from railload_ros.core.chain import BatchResult, Chain
-from railload_ros.core.join import join_nearest
-from railload_ros.core.names import PRESSURE_LINES
 from railload_ros.core.params import MachineParams
 from support.alarm_margins import assert_decisions_clear
 
-BAGS = Path(os.environ.get("RAILLOAD_TEST_BAGS") or Path(__file__).resolve().parents[2] / "bags")
 #: Live against batch: relative tolerance of each row.
 RTOL = 1e-6
 
 
-def required_bag(name: str) -> Path:
-    """A bundled bag; they exist now (railload synth), so a missing one is a failure."""
-    path = BAGS / name
-    assert (path / "metadata.yaml").is_file(), f"{path} is missing (railload synth makes it)"
-    return path
-
-
 def batch_of(bag: Path, params: MachineParams) -> BatchResult:
     """The offline chain with the live (causal) filter and the live join rule."""
-    recording = read_sensor_recording(bag)
-    stamps = recording.stroke_stamp
-    pressures = np.stack([join_nearest(stamps, recording.pressures[line].stamp,
-                                       recording.pressures[line].value,
-                                       params.max_pressure_age)
-                          for line in PRESSURE_LINES], axis=1)
+    stamps, strokes, pressures = load_recording(bag, params)
     chain = Chain(params)
-    batch = chain.batch(stamps, recording.strokes, pressures, causal=True)
+    batch = chain.batch(stamps, strokes, pressures, causal=True)
     assert_decisions_clear(batch, chain.wheel_model.limits)   # lift_off is compared exactly
     return batch
 
