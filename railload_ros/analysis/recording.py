@@ -60,7 +60,7 @@ def arrays_from_recording(recording: SensorRecording, params: MachineParams) -> 
     pressures = np.empty((stamps.size, len(PRESSURE_LINES)))
     for column, line in enumerate(PRESSURE_LINES):
         series = recording.pressures[line]
-        pressures[:, column] = join_nearest(stamps, series.stamp, series.value,
+        pressures[:, column] = join_nearest(stamps, series.stamp, series.fluid_pressure,
                                             params.max_pressure_age)
     return SensorArrays(stamps, strokes, pressures)
 

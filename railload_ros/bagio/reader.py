@@ -202,8 +202,7 @@ def read_sensor_recording(path: BagPath, *, namespace: str | None = None) -> Sen
         name = pressure_topic(line)
         line_payloads, line_times = raw[name]
         decoded = _decode(path, '/' + prefix + name, decode_fluid_pressures, line_payloads)
-        pressures[line] = PressureSeries(decoded.stamp, ns_seconds(line_times),
-                                         decoded.fluid_pressure)
+        pressures[line] = PressureSeries(**vars(decoded), recv=ns_seconds(line_times))
     recording = SensorRecording(
         path=str(path),
         namespace=prefix,
@@ -219,16 +218,15 @@ def read_sensor_recording(path: BagPath, *, namespace: str | None = None) -> Sen
         truth_payloads, truth_times = raw[TRUTH_JOINT_STATES_TOPIC]
         joints = _decode(path, '/' + prefix + TRUTH_JOINT_STATES_TOPIC, decode_joint_states,
                          truth_payloads, JOINT_NAMES)
-        recording.truth_joint_states = JointStateSeries(
-            joints.stamp, ns_seconds(truth_times), joints.position, joints.velocity,
-            joints.effort, joints.valid)
+        recording.truth_joint_states = JointStateSeries(**vars(joints),
+                                                        recv=ns_seconds(truth_times))
     for name, attr in ((TRUTH_DIGGING_FORCE_TOPIC, 'truth_digging_force'),
                        (TRUTH_LOAD_TOTAL_TOPIC, 'truth_load_total')):
         if name in raw:
             wrench_payloads, wrench_times = raw[name]
             wrenches = _decode(path, '/' + prefix + name, decode_wrenches, wrench_payloads)
-            setattr(recording, attr, WrenchSeries(
-                wrenches.stamp, ns_seconds(wrench_times), wrenches.force, wrenches.torque))
+            setattr(recording, attr, WrenchSeries(**vars(wrenches),
+                                                  recv=ns_seconds(wrench_times)))
     return recording
 
 

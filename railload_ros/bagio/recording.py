@@ -4,53 +4,41 @@ of one bag as numpy arrays."""
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import NamedTuple, TYPE_CHECKING
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+from railload_ros.cdr.columns import FluidPressures, JointStates, Wrenches
 
 if TYPE_CHECKING:
     from numpy.typing import NDArray
 
 
-class PressureSeries(NamedTuple):
+# A topic as recorded: its messages decoded (railload_ros.cdr.columns) and the time the
+# bag received each.
+
+@dataclass(frozen=True)
+class PressureSeries(FluidPressures):
     """One pressure line as recorded."""
 
-    stamp: NDArray[np.float64]
-    """Header stamps (s), shape (M,)."""
     recv: NDArray[np.float64]
     """Bag receive times (s), shape (M,)."""
-    value: NDArray[np.float64]
-    """Pressure (Pa), shape (M,)."""
 
 
-class JointStateSeries(NamedTuple):
-    """A JointState topic with its entries in a fixed column order."""
+@dataclass(frozen=True)
+class JointStateSeries(JointStates):
+    """A JointState topic as recorded, its entries in a fixed column order."""
 
-    stamp: NDArray[np.float64]
-    """Header stamps (s), shape (K,)."""
     recv: NDArray[np.float64]
     """Bag receive times (s), shape (K,)."""
-    position: NDArray[np.float64]
-    """Shape (K, 4), NaN in invalid rows."""
-    velocity: NDArray[np.float64]
-    """Shape (K, 4), NaN in invalid rows or where the message had no velocities."""
-    effort: NDArray[np.float64]
-    """Shape (K, 4), NaN in invalid rows or where the message had no efforts."""
-    valid: NDArray[np.bool_]
-    """Shape (K,): names exactly the expected ones and array lengths consistent."""
 
 
-class WrenchSeries(NamedTuple):
-    """A WrenchStamped topic."""
+@dataclass(frozen=True)
+class WrenchSeries(Wrenches):
+    """A WrenchStamped topic as recorded."""
 
-    stamp: NDArray[np.float64]
-    """Header stamps (s), shape (K,)."""
     recv: NDArray[np.float64]
     """Bag receive times (s), shape (K,)."""
-    force: NDArray[np.float64]
-    """Shape (K, 3), N."""
-    torque: NDArray[np.float64]
-    """Shape (K, 3), N m."""
 
 
 @dataclass

@@ -10,7 +10,8 @@ sliced out at its CDR offset for all messages at once; the rest go through
 from __future__ import annotations
 
 import struct
-from typing import Any, NamedTuple, TYPE_CHECKING
+from dataclasses import dataclass
+from typing import Any, TYPE_CHECKING
 
 import numpy as np
 from rosbags.serde import SerdeError
@@ -73,30 +74,50 @@ def _decode_singly(
     stamps[single] = stamp_seconds(secs, nsecs)
 
 
-class FluidPressures(NamedTuple):
-    """Decoded FluidPressure messages."""
+@dataclass(frozen=True)
+class FluidPressures:
+    """Decoded FluidPressure messages, a row each."""
 
     stamp: NDArray[np.float64]
+    """Header stamps (s), shape (K,)."""
     fluid_pressure: NDArray[np.float64]
+    """Pressure (Pa), shape (K,)."""
     variance: NDArray[np.float64]
+    """As sent (Pa²; 0 = unknown), shape (K,)."""
 
 
-class Wrenches(NamedTuple):
-    """Decoded WrenchStamped messages."""
+@dataclass(frozen=True)
+class Wrenches:
+    """Decoded WrenchStamped messages, a row each."""
 
     stamp: NDArray[np.float64]
+    """Header stamps (s), shape (K,)."""
     force: NDArray[np.float64]
+    """Shape (K, 3), N."""
     torque: NDArray[np.float64]
+    """Shape (K, 3), N m."""
 
 
-class JointStates(NamedTuple):
-    """Decoded JointState messages, columns mapped by name."""
+@dataclass(frozen=True)
+class JointStates:
+    """Decoded JointState messages, a row each, the entries in a fixed column order
+    (mapped by name, see :func:`joint_columns`)."""
 
     stamp: NDArray[np.float64]
+    """Header stamps (s), shape (K,); filled in for invalid rows too."""
     position: NDArray[np.float64]
+    """Shape (K, columns), NaN in invalid rows."""
     velocity: NDArray[np.float64]
+    """Shape (K, columns), NaN in invalid rows or where the message had no velocities."""
     effort: NDArray[np.float64]
+    """Shape (K, columns), NaN in invalid rows or where the message had no efforts."""
     valid: NDArray[np.bool_]
+    """Shape (K,): names exactly the wanted ones and array lengths consistent."""
+
+    @property
+    def entries(self) -> tuple[NDArray[np.float64], ...]:
+        """position, velocity and effort, in the order of a JointState's arrays."""
+        return self.position, self.velocity, self.effort
 
 
 def decode_fluid_pressures(payloads: Sequence[bytes]) -> FluidPressures:
@@ -221,7 +242,7 @@ def decode_joint_states(payloads: Sequence[bytes], wanted: Sequence[str]) -> Joi
         if columns is None:
             continue
         out.valid[group.index] = True
-        for name, target in zip(('position', 'velocity', 'effort'), out[1:4]):
+        for name, target in zip(('position', 'velocity', 'effort'), out.entries):
             if fields[name].count:
                 target[np.ix_(group.index, columns)] = _column_f64(group.rows, fields[name])
 
@@ -231,7 +252,7 @@ def decode_joint_states(payloads: Sequence[bytes], wanted: Sequence[str]) -> Joi
         if columns is None:
             return
         out.valid[i] = True
-        for values, target in zip(arrays, out[1:4]):
+        for values, target in zip(arrays, out.entries):
             if len(values):
                 target[i, list(columns)] = values
 

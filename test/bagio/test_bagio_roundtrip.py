@@ -39,10 +39,10 @@ def test_round_trip_of_a_small_recording(small_bag, storage):
     for line in PRESSURE_LINES:
         stamps, recv_ns, pa = written.pressures[line]
         series = rec.pressures[line]
-        np.testing.assert_array_equal(series.value, pa)
+        np.testing.assert_array_equal(series.fluid_pressure, pa)
         np.testing.assert_array_equal(series.stamp, _ns_rounded(stamps))
         np.testing.assert_array_equal(series.recv, ns_seconds(recv_ns))
-    assert rec.pressures['boom_rod'].value.size == 150
+    assert rec.pressures['boom_rod'].fluid_pressure.size == 150
 
     truth = rec.truth_joint_states
     assert truth is not None and truth.valid.all()

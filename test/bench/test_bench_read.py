@@ -27,5 +27,5 @@ def test_the_benchmark_times_raw_iteration_and_the_sensor_read(tmp_path, capsys,
 
     rec = read_sensor_recording(bag)
     assert rec.n_strokes == 5_000 and rec.stroke_valid.all()
-    assert all(series.value.size == 5_000 for series in rec.pressures.values())
+    assert all(series.fluid_pressure.size == 5_000 for series in rec.pressures.values())
     assert np.all(np.diff(rec.stroke_stamp) > 0)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import astuple
+
 import numpy as np
 import pytest
 
@@ -89,7 +91,7 @@ def test_bulk_joint_states_equal_per_message_decoding():
     assert sum(g.index.size for g in groups) > 550  # the bulk path does the work
     bulk = columns.decode_joint_states(payloads, STROKE_NAMES)
     reference = _reference_joint_states(payloads, list(STROKE_NAMES))
-    for got, want in zip(bulk, reference):
+    for got, want in zip(astuple(bulk), reference):
         np.testing.assert_array_equal(got, want)
     assert 0 < bulk.valid.sum() < len(payloads)
 
@@ -100,7 +102,7 @@ def test_bulk_with_too_many_layouts_still_decodes_everything():
     groups, single = plan(payloads, JOINT_STATE, max_layouts=2)
     assert len(single) > 0
     bulk = columns.decode_joint_states(payloads, STROKE_NAMES)
-    for got, want in zip(bulk, _reference_joint_states(payloads, list(STROKE_NAMES))):
+    for got, want in zip(astuple(bulk), _reference_joint_states(payloads, list(STROKE_NAMES))):
         np.testing.assert_array_equal(got, want)
 
 
@@ -162,7 +164,7 @@ def test_read_sensor_recording_equals_per_message_decoding_of_the_bag(tmp_path):
     for line in PRESSURE_LINES:
         msgs = [typestore().deserialize_cdr(raw, FLUID_PRESSURE)
                 for raw in by_topic['/' + pressure_topic(line)]]
-        np.testing.assert_array_equal(rec.pressures[line].value,
+        np.testing.assert_array_equal(rec.pressures[line].fluid_pressure,
                                       [m.fluid_pressure for m in msgs])
         np.testing.assert_array_equal(rec.pressures[line].stamp, [_stamp(m) for m in msgs])
 

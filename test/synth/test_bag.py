@@ -34,7 +34,7 @@ def test_bag_round_trip(tmp_path, paper_noisy, storage):
     for column, line in enumerate(PRESSURE_LINES):
         series = recording.pressures[line]
         np.testing.assert_array_equal(series.stamp, stamps)  # the strokes' stamp
-        np.testing.assert_array_equal(series.value, paper_noisy.pressures[:, column])
+        np.testing.assert_array_equal(series.fluid_pressure, paper_noisy.pressures[:, column])
         np.testing.assert_array_equal(series.recv,
                                       ns_seconds(paper_noisy.pressure_recv_ns[:, column]))
     truth = paper_noisy.truth
@@ -101,7 +101,7 @@ def test_namespace_and_no_truth(tmp_path, paper_noisy, namespace):
     assert recording.truth_joint_states is None and recording.truth_load_total is None
     np.testing.assert_array_equal(recording.strokes, paper_noisy.strokes)
     for column, line in enumerate(PRESSURE_LINES):
-        np.testing.assert_array_equal(recording.pressures[line].value,
+        np.testing.assert_array_equal(recording.pressures[line].fluid_pressure,
                                       paper_noisy.pressures[:, column])
     # The same payloads and bag times as the root bag's sensor topics.
     root = tmp_path / 'root'
