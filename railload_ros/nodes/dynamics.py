@@ -32,7 +32,6 @@ import time
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import InertiaStamped, WrenchStamped
-from rclpy.node import Node
 from sensor_msgs.msg import JointState
 
 from railload_ros.cdr.single import WrenchPacker
@@ -51,7 +50,7 @@ from railload_ros.nodes.diagnostics import (
     status_prefix,
 )
 from railload_ros.nodes.messages import NAN3, NAN4, all_finite
-from railload_ros.nodes.parameters import MachineParameters
+from railload_ros.nodes.parameters import MachineNode, MachineParameters
 from railload_ros.nodes.qos import output_qos
 from railload_ros.nodes.runtime import run_node
 from railload_ros.nodes.wire import joint_state_from_cdr
@@ -112,7 +111,7 @@ def joints_from_fields(fields) -> tuple[tuple, tuple, str]:
 _SORTED_NAMES = sorted(JOINT_NAMES)
 
 
-class DynamicsNode(Node):
+class DynamicsNode(MachineNode):
     """joint_states -> loads on the track and W; see the module docstring."""
 
     def __init__(self, node_name: str = "dynamics_node", **kwargs):
@@ -144,11 +143,6 @@ class DynamicsNode(Node):
         self.create_timer(self.params.diagnostics_period, self.publish_diagnostics)
         self.get_logger().info("dynamics_node ready: joint_states -> load/total, "
                                "load/static, digging_force")
-
-    @property
-    def params(self) -> MachineParams:
-        """The current machine parameters."""
-        return self.machine.params
 
     def _configure(self, params: MachineParams) -> None:
         self.stage.configure(LoadModel(params))

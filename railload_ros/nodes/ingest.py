@@ -46,7 +46,6 @@ import time
 
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray
-from rclpy.node import Node
 from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import FluidPressure, JointState
 
@@ -69,7 +68,7 @@ from railload_ros.nodes.diagnostics import (
     status_prefix,
 )
 from railload_ros.nodes.messages import NAN4, all_finite, stamp_seconds
-from railload_ros.nodes.parameters import MachineParameters
+from railload_ros.nodes.parameters import MachineNode, MachineParameters
 from railload_ros.nodes.qos import output_qos, sensor_qos
 from railload_ros.nodes.runtime import run_node
 from railload_ros.nodes.wire import (
@@ -144,7 +143,7 @@ def strokes_from_cdr(raw: bytes) -> tuple[Time | None, str, tuple[float, ...] | 
 
 
 
-class IngestNode(Node):
+class IngestNode(MachineNode):
     """Strokes + pressures -> joint_states; see the module docstring.
 
     Constructible in-process (e.g. by the monitor) with a shared ``context``, a
@@ -192,11 +191,6 @@ class IngestNode(Node):
         self.get_logger().info("ingest_node ready: strokes + pressure/* -> joint_states")
 
     # ------------------------------------------------------------------ parameters
-    @property
-    def params(self) -> MachineParams:
-        """The current machine parameters."""
-        return self.machine.params
-
     def _configure(self, params: MachineParams) -> None:
         """(Re)build the stage from the parameters (at start and after a change)."""
         self.ingest = Ingest(params)

@@ -21,16 +21,14 @@ from __future__ import annotations
 from builtin_interfaces.msg import Time
 from geometry_msgs.msg import Point, WrenchStamped
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
-from rclpy.node import Node
 from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
 
 from railload_ros.core.markers import Shape, scene
 from railload_ros.core.names import TRACK_FRAME
-from railload_ros.core.params import MachineParams
 from railload_ros.nodes.diagnostics import RateMeter
 from railload_ros.nodes.messages import NAN3
-from railload_ros.nodes.parameters import MachineParameters
+from railload_ros.nodes.parameters import MachineNode, MachineParameters
 from railload_ros.nodes.qos import output_qos
 from railload_ros.nodes.runtime import run_node
 from railload_ros.nodes.wire import wrench_from_cdr
@@ -67,7 +65,7 @@ def marker_of(shape: Shape, frame_id: str, stamp) -> Marker:
     return marker
 
 
-class MarkersNode(Node):
+class MarkersNode(MachineNode):
     """The RViz markers of the load on the track; see the module docstring."""
 
     def __init__(self, node_name: str = "markers_node", **kwargs):
@@ -88,11 +86,6 @@ class MarkersNode(Node):
         self.create_timer(1.0 / rate, self._on_timer)
         self.get_logger().info(f"markers_node ready: load/total -> markers ({rate:g} Hz, "
                                f"frame {self.frame_id})")
-
-    @property
-    def params(self) -> MachineParams:
-        """The current machine parameters."""
-        return self.machine.params
 
     def _on_total(self, raw: bytes) -> None:
         msg = wrench_from_cdr(raw)

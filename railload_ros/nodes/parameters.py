@@ -136,6 +136,18 @@ def machine_parameter_overrides(source: str | Mapping[str, Any] | None = None
             if name in SPECS]
 
 
+class MachineNode(Node):
+    """A node of the suite: an rclpy Node with the machine parameters, ``self.machine``
+    (made by the subclass with :meth:`MachineParameters.of` before any publisher)."""
+
+    machine: MachineParameters
+
+    @property
+    def params(self) -> MachineParams:
+        """The current machine parameters."""
+        return self.machine.params
+
+
 class MachineParameters:
     """The machine parameters of one node: declared, validated, tunable at run time.
 

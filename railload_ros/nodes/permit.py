@@ -25,7 +25,6 @@ import time
 
 from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.event_handler import SubscriptionEventCallbacks
-from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Bool
 
@@ -42,7 +41,7 @@ from railload_ros.nodes.diagnostics import (
 )
 from railload_ros.nodes.heartbeat import HeartbeatPublisher, heartbeat_qos
 from railload_ros.nodes.messages import stamp_seconds
-from railload_ros.nodes.parameters import MachineParameters
+from railload_ros.nodes.parameters import MachineNode, MachineParameters
 from railload_ros.nodes.qos import output_qos
 from railload_ros.nodes.runtime import LATCHED_READER_PROFILE, run_node
 
@@ -52,7 +51,7 @@ def qualified_name(namespace: str, name: str) -> str:
     return f"{namespace.rstrip('/')}/{name}"
 
 
-class PermitNode(Node):
+class PermitNode(MachineNode):
     """motion_permit from lift_off; see the module docstring."""
 
     def __init__(self, node_name: str = "permit_node", **kwargs):
@@ -79,11 +78,6 @@ class PermitNode(Node):
         self.create_timer(p.diagnostics_period, self.publish_diagnostics)
         self.get_logger().info(f"permit_node ready: lift_off of {self.rule.source} -> "
                                "motion_permit (false until a fresh lift_off = false)")
-
-    @property
-    def params(self) -> MachineParams:
-        """The current machine parameters."""
-        return self.machine.params
 
     def _configure(self, params: MachineParams) -> None:
         # The rule follows the current parameters; the heartbeat QoS is fixed at start.

@@ -38,7 +38,6 @@ from typing import Callable
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import WrenchStamped
-from rclpy.node import Node
 
 from railload_ros.cdr.single import WrenchPacker
 from railload_ros.core import alarm as alarm_rule
@@ -53,7 +52,7 @@ from railload_ros.nodes.alarm_state import AlarmStatePublisher, state_values
 from railload_ros.nodes.diagnostics import DIAGNOSTICS_TOPIC, RateMeter
 from railload_ros.nodes.heartbeat import HeartbeatPublisher
 from railload_ros.nodes.messages import NAN3, NAN4, stamp_seconds
-from railload_ros.nodes.parameters import MachineParameters
+from railload_ros.nodes.parameters import MachineNode, MachineParameters
 from railload_ros.nodes.qos import OUTPUT_DEPTH, output_qos
 from railload_ros.nodes.runtime import run_node
 from railload_ros.nodes.wheel_load_status import wheel_load_diagnostics
@@ -88,7 +87,7 @@ class Sample:
     forecast: Forecast = FORECAST_UNKNOWN  #: the time-to-lift-off forecast after it
 
 
-class WheelLoadNode(Node):
+class WheelLoadNode(MachineNode):
     """Wheel loads, the lift-off alarm and /diagnostics; see the module docstring."""
 
     def __init__(self, node_name: str = "wheel_load_node", **kwargs):
@@ -138,11 +137,6 @@ class WheelLoadNode(Node):
                                "wheel/*/load, lift_off (raised until the load is known)")
 
     # ------------------------------------------------------------------ parameters
-    @property
-    def params(self) -> MachineParams:
-        """The current machine parameters."""
-        return self.machine.params
-
     def _configure(self, params: MachineParams) -> None:
         self.stage.configure(WheelModel(params))
         if self.watchdog is not None:
