@@ -190,12 +190,8 @@ class KillRig:
     # ------------------------------------------------------------------ watching
     def spin_until(self, predicate: Callable[[], bool], timeout: float) -> bool:
         """Spin the watcher until ``predicate()`` or ``timeout`` s; the predicate."""
-        deadline = time.monotonic() + timeout
-        while not predicate():
-            if time.monotonic() > deadline:
-                return bool(predicate())
-            self.executor.spin_once(timeout_sec=0.005)
-        return True
+        from railload_ros.nodes.runtime import spin_until
+        return spin_until(self.executor, predicate, timeout, step=0.005)
 
     def permitted_for(self, seconds: float) -> bool:
         """Whether the permit is given and has been for ``seconds`` (by the watcher),

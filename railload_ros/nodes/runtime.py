@@ -14,6 +14,7 @@ import hashlib
 import os
 import sys
 import tempfile
+import time
 from typing import Any, Callable
 
 import rclpy
@@ -49,6 +50,18 @@ def spin(executor: Any, context: Any, *, until: Callable[[], bool] | None = None
             return
         executor.spin_once(timeout_sec=period)
     raise ExternalShutdownException()
+
+
+def spin_until(executor: Any, predicate: Callable[[], bool], timeout: float, *,
+               step: float = 0.01) -> bool:
+    """Spin ``executor`` in steps of at most ``step`` s until ``predicate()`` holds or
+    ``timeout`` s (monotonic) have passed; the predicate's last value."""
+    deadline = time.monotonic() + timeout
+    while not predicate():
+        if time.monotonic() > deadline:
+            return bool(predicate())
+        executor.spin_once(timeout_sec=step)
+    return True
 
 
 def make_executor(context: Any) -> Any:

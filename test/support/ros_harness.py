@@ -35,12 +35,8 @@ class Harness:
 
     def spin_until(self, predicate: Callable[[], bool], timeout: float = 5.0) -> bool:
         """Spin until ``predicate()`` is true or ``timeout`` s passed; the predicate."""
-        deadline = time.monotonic() + timeout
-        while not predicate():
-            if time.monotonic() > deadline:
-                return bool(predicate())
-            self.executor.spin_once(timeout_sec=0.01)
-        return True
+        from railload_ros.nodes.runtime import spin_until
+        return spin_until(self.executor, predicate, timeout)
 
     def spin_for(self, seconds: float) -> None:
         """Spin for ``seconds``."""
