@@ -65,10 +65,17 @@ class BagJob:
     name: str
     """Its name in the archive (the table is ``<out>/<name>.parquet``)."""
     out: str
+    """The archive folder."""
     params_path: str
+    """The machine's parameter file."""
     params_digest: str
+    """The SHA-256 of that file's bytes (:func:`railload_ros.fleet.archive.file_digest`):
+    part of the content key, so a changed file makes every table stale."""
     causal: bool = False
+    """Rates by the live causal filter (what the nodes publish) instead of the centred
+    offline one."""
     namespace: str | None = None
+    """Of the machine's topics in the bag; None: the one under which ``strokes`` is."""
 
     @property
     def options(self) -> str:
