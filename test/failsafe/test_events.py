@@ -105,7 +105,8 @@ def test_a_recording_of_paper_cycle_holds_the_alarm_events(processes, tmp_path,
                                label="record")
     assert processes.wait_for_line("record", "every output topic has a publisher",
                                    timeout=60.0), processes.summary()
-    player = processes.start("bag_replay", *ros, "-p", f"bag_path:={bag}",
+    # At twice the recorded speed, as test_monitor: the alarm works on header stamps.
+    player = processes.start("bag_replay", *ros, "-p", f"bag_path:={bag}", "-p", "rate:=2.0",
                              "-p", "min_subscribers:=2", "-p", "wait_for_subscribers:=30.0")
     player.wait(timeout=120.0)
     assert player.returncode == 0, processes.summary()
