@@ -37,7 +37,6 @@ from support.monitor_harness import (
     Recorder,
     frame_time,
     railload_command,
-    read_outputs,
     run_in_pty,
     source_env,
     stop_group,
@@ -45,15 +44,13 @@ from support.monitor_harness import (
 )
 from support.bags import bundled_bag
 from support.failsafe_rig import LOADED_SUITE
+from support.live_vs_batch import WRENCH_TOPICS, read_outputs
 from support.process_idle import wait_until_idle
 
 NAMESPACE = "/excavator_7"
 RATE = 2.0
 RTOL = 1e-6
 #: What the recorder records: the strokes the suite was fed and every output of it.
-WRENCH_TOPICS = ["load/total", "load/static", "digging_force",
-                 *[f"wheel/{w}/load" for w in "abcd"],
-                 *[f"wheel/{w}/static_load" for w in "abcd"]]
 RECORDED = ["strokes", "joint_states", *WRENCH_TOPICS, "lift_off", "/diagnostics"]
 BAD_BAGS = ("missing", "truncated", "corrupt", "not_a_bag", "missing_topics", "unknown_type")
 RED = "\x1b[1;37;41m"
@@ -194,7 +191,7 @@ def check_outputs(bag: Path, out: Path, machine, batch, namespace: str) -> None:
 
     prefix = f"{namespace.strip('/')}/" if namespace else ""
     source = read_sensor_recording(bag)
-    live = read_outputs(out, prefix, WRENCH_TOPICS)
+    live = read_outputs(out, prefix, alarm_state=False)
     count = source.n_strokes
     known = batch.valid & batch.primed
 

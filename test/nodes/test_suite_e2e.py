@@ -13,7 +13,6 @@ under the namespace /excavator_7.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -24,16 +23,14 @@ pytest.importorskip("rclpy")
 from support.bags import bundled_bag  # noqa: E402
 from support.failsafe_rig import LOADED_SUITE  # noqa: E402
 from support.live_vs_batch import (  # noqa: E402
-    assert_rows_close, assert_sensor_subset, batch_of)
+    assert_rows_close, assert_sensor_subset, batch_of, read_outputs)
 from support.process_idle import wait_until_idle  # noqa: E402
-from railload_ros.cdr.columns import decode_joint_states, decode_wrenches  # noqa: E402
-from railload_ros.bagio.messages import ns_seconds, typestore  # noqa: E402
-from railload_ros.bagio.reader import iter_raw, read_sensor_recording  # noqa: E402
+from railload_ros.bagio.reader import read_sensor_recording  # noqa: E402
 from railload_ros.core.chain import BatchResult  # noqa: E402
-from railload_ros.core.names import JOINT_NAMES, WHEELS  # noqa: E402
+from railload_ros.core.names import WHEELS  # noqa: E402
 from railload_ros.core.params import MachineParams  # noqa: E402
 from railload_ros.core.risk import LiftOffForecast  # noqa: E402
-from railload_ros.nodes.alarm_state import INDEX, STATE_NAMES  # noqa: E402
+from railload_ros.nodes.alarm_state import INDEX  # noqa: E402
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow, pytest.mark.timing]
 
@@ -83,49 +80,6 @@ def run_suite(processes, bag: Path, out: Path, params_file: Path, *,
     assert processes.stop(recorder, timeout=60.0) == 0, processes.summary()
     for process in nodes:
         assert processes.stop(process) == 0, processes.summary()  # SIGTERM: a clean exit
-
-
-# ----------------------------------------------------------------------------- reading
-@dataclass
-class Recorded:
-    """What the recorder got."""
-
-    stroke_stamp: np.ndarray
-    stroke_recv: np.ndarray
-    load_recv: np.ndarray      # receive times of wheel/a/load, one per sample
-    joints: object
-    wrenches: dict[str, object]
-    lift_off: list[tuple[float, bool]]
-    diagnostics: list[object]
-    state: object              # alarm/state (decode_joint_states by STATE_NAMES)
-
-
-def read_outputs(out: Path, prefix: str) -> Recorded:
-    inputs = read_sensor_recording(out)
-    assert inputs.namespace == prefix
-
-    def payloads(topic):
-        messages = list(iter_raw(out, [f"/{prefix}{topic}"]))
-        return [m.raw for m in messages], ns_seconds([m.timestamp_ns for m in messages])
-
-    joints = decode_joint_states(payloads("joint_states")[0], JOINT_NAMES)
-    wrench_topics = ["load/total", "load/static", "digging_force",
-                     *[f"wheel/{w}/load" for w in WHEELS],
-                     *[f"wheel/{w}/static_load" for w in WHEELS]]
-    wrenches = {topic: decode_wrenches(payloads(topic)[0]) for topic in wrench_topics}
-    load_recv = payloads("wheel/a/load")[1]
-    raw, recv = payloads("lift_off")
-    store = typestore()
-    values = [(float(t), bool(store.deserialize_cdr(r, "std_msgs/msg/Bool").data))
-              for r, t in zip(raw, recv)]
-    # Each change once: lift_off repeats its value with every sample and at the
-    # heartbeat rate (nodes.heartbeat).
-    lift_off = [item for k, item in enumerate(values) if k == 0 or item[1] != values[k - 1][1]]
-    diagnostics = [store.deserialize_cdr(m.raw, "diagnostic_msgs/msg/DiagnosticArray")
-                   for m in iter_raw(out, ["/diagnostics"])]
-    state = decode_joint_states(payloads("alarm/state")[0], STATE_NAMES)
-    return Recorded(inputs.stroke_stamp, inputs.stroke_recv, load_recv, joints, wrenches,
-                    lift_off, diagnostics, state)
 
 
 def forecasts_of(params: MachineParams, batch: BatchResult, known: np.ndarray):

@@ -1,11 +1,12 @@
-"""The live suite's outputs against the offline chain: the batch the live nodes must
-equal (causal filter, live join rule) and the row comparisons.  Used by
-test/nodes/test_suite_e2e.py (separate processes), test/cli/test_monitor.py (the
-in-process suite) and test/nodes/test_record.py.
+"""The live suite's outputs against the offline chain: what a recorder got of the
+suite, the batch the live nodes must equal (causal filter, live join rule) and the row
+comparisons.  Used by test/nodes/test_suite_e2e.py (separate processes),
+test/cli/test_monitor.py (the in-process suite) and test/nodes/test_record.py.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -17,6 +18,60 @@ from support.alarm_margins import assert_decisions_clear
 
 #: Live against batch: relative tolerance of each row.
 RTOL = 1e-6
+#: The suite's WrenchStamped outputs.
+WRENCH_TOPICS = ["load/total", "load/static", "digging_force",
+                 *[f"wheel/{w}/load" for w in "abcd"],
+                 *[f"wheel/{w}/static_load" for w in "abcd"]]
+
+
+@dataclass
+class Recorded:
+    """What a recorder got of the suite: its outputs, and the strokes it was fed."""
+
+    stroke_stamp: np.ndarray
+    stroke_recv: np.ndarray
+    load_recv: np.ndarray      # receive times of wheel/a/load, one per sample
+    joints: object
+    wrenches: dict[str, object]
+    lift_off: list[tuple[float, bool]]
+    diagnostics: list[object]
+    state: object | None       # alarm/state (decode_joint_states by STATE_NAMES)
+
+
+def read_outputs(out: Path, prefix: str, *, alarm_state: bool = True) -> Recorded:
+    """Read a recording of ``strokes``, ``joint_states``, :data:`WRENCH_TOPICS`,
+    ``lift_off``, ``alarm/state`` if ``alarm_state`` (under the topic prefix ``prefix``:
+    ``''`` or ``excavator_7/``) and ``/diagnostics``."""
+    from railload_ros.bagio.messages import ns_seconds, typestore
+    from railload_ros.bagio.reader import iter_raw
+    from railload_ros.cdr.columns import decode_joint_states, decode_wrenches
+    from railload_ros.core.names import JOINT_NAMES, STROKE_NAMES
+
+    def payloads(topic: str) -> tuple[list[bytes], np.ndarray]:
+        messages = list(iter_raw(out, [f"/{prefix}{topic}"]))
+        return [m.raw for m in messages], ns_seconds([m.timestamp_ns for m in messages])
+
+    raw, recv = payloads("strokes")
+    assert raw, f"no /{prefix}strokes recorded"
+    strokes = decode_joint_states(raw, STROKE_NAMES)
+    joints = decode_joint_states(payloads("joint_states")[0], JOINT_NAMES)
+    wrenches = {topic: decode_wrenches(payloads(topic)[0]) for topic in WRENCH_TOPICS}
+    store = typestore()
+    raw_alarm, recv_alarm = payloads("lift_off")
+    values = [(float(t), bool(store.deserialize_cdr(r, "std_msgs/msg/Bool").data))
+              for r, t in zip(raw_alarm, recv_alarm)]
+    # Each change once: lift_off repeats its value with every sample and at the
+    # heartbeat rate (nodes.heartbeat).
+    lift_off = [item for k, item in enumerate(values) if k == 0 or item[1] != values[k - 1][1]]
+    diagnostics = [store.deserialize_cdr(m.raw, "diagnostic_msgs/msg/DiagnosticArray")
+                   for m in iter_raw(out, ["/diagnostics"])]
+    load_recv = payloads("wheel/a/load")[1]
+    state = None
+    if alarm_state:
+        from railload_ros.nodes.alarm_state import STATE_NAMES
+        state = decode_joint_states(payloads("alarm/state")[0], STATE_NAMES)
+    return Recorded(strokes.stamp, recv, load_recv, joints, wrenches, lift_off, diagnostics,
+                    state)
 
 
 def batch_of(bag: Path, params: MachineParams) -> BatchResult:

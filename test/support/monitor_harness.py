@@ -4,7 +4,8 @@
 as its stdin and stdout (so it draws its view, with colours, as on a real terminal),
 stderr in a file, in a process group of its own; it reads the terminal until the
 process ends and kills the group if it outlives its timeout.  ``Recorder`` runs
-``railload record`` as another process.  ``read_outputs`` reads what it recorded.
+``railload record`` as another process (support.live_vs_batch.read_outputs reads
+what it recorded).
 """
 
 from __future__ import annotations
@@ -24,7 +25,6 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
 
-import numpy as np
 
 SOURCE = Path(__file__).resolve().parents[2]
 HOME = "\x1b[H"
@@ -162,47 +162,3 @@ class Recorder:
 
     def output(self) -> str:
         return self.log.read_text(errors="replace")
-
-
-# ----------------------------------------------------------------------------- reading
-@dataclass
-class Outputs:
-    """What the recorder got (the suite's outputs, and the strokes it was fed)."""
-
-    stroke_stamp: np.ndarray
-    stroke_recv: np.ndarray
-    load_recv: np.ndarray      # receive times of wheel/a/load, one per sample
-    joints: object
-    wrenches: dict[str, object]
-    lift_off: list[tuple[float, bool]]
-    diagnostics: list[object]
-
-
-def read_outputs(out: Path, prefix: str, wrench_topics: list[str]) -> Outputs:
-    """Read a recording of ``strokes``, ``joint_states``, ``wrench_topics``,
-    ``lift_off`` (under the topic prefix ``prefix``: ``''`` or ``excavator_7/``) and
-    ``/diagnostics``."""
-    from railload_ros.cdr.columns import decode_joint_states, decode_wrenches
-    from railload_ros.bagio.messages import ns_seconds, typestore
-    from railload_ros.bagio.reader import iter_raw
-    from railload_ros.core.names import JOINT_NAMES, STROKE_NAMES
-
-    def payloads(topic: str) -> tuple[list[bytes], np.ndarray]:
-        messages = list(iter_raw(out, [f"/{prefix}{topic}"]))
-        return [m.raw for m in messages], ns_seconds([m.timestamp_ns for m in messages])
-
-    raw, recv = payloads("strokes")
-    strokes = decode_joint_states(raw, STROKE_NAMES)
-    joints = decode_joint_states(payloads("joint_states")[0], JOINT_NAMES)
-    wrenches = {topic: decode_wrenches(payloads(topic)[0]) for topic in wrench_topics}
-    store = typestore()
-    raw_alarm, recv_alarm = payloads("lift_off")
-    values = [(float(t), bool(store.deserialize_cdr(r, "std_msgs/msg/Bool").data))
-              for r, t in zip(raw_alarm, recv_alarm)]
-    # Each change once: lift_off repeats its value with every sample and at the
-    # heartbeat rate (nodes.heartbeat).
-    lift_off = [item for k, item in enumerate(values) if k == 0 or item[1] != values[k - 1][1]]
-    diagnostics = [store.deserialize_cdr(m.raw, "diagnostic_msgs/msg/DiagnosticArray")
-                   for m in iter_raw(out, ["/diagnostics"])]
-    load_recv = payloads("wheel/a/load")[1]
-    return Outputs(strokes.stamp, recv, load_recv, joints, wrenches, lift_off, diagnostics)
