@@ -16,6 +16,8 @@ Fixtures:
     stale_install_files: files of install_space that are missing or differ from the sources.
     params_file_with: a factory, ``params_file_with(ingest__input_timeout=1.0)``: the
         bundled parameter file with those values changed, written to a temporary file.
+    loaded_params_file, loaded_params: the bundled file with the watchdog and the join's
+        wait of a loaded machine (support.failsafe_rig.LOADED_SUITE), and its machine.
     params, flat_params: the bundled 17 t machine (MachineParams; flat ``{"boom.mass": ...}``).
     harness: a fresh in-process ROS world for one test (support.ros_harness.Harness).
     processes: installed executables started in process groups of their own
@@ -230,6 +232,21 @@ def params_file_with(tmp_path_factory: pytest.TempPathFactory):
 
     return make
 
+
+@pytest.fixture(scope='session')
+def loaded_params_file(params_file_with) -> Path:
+    """The bundled parameter file with the watchdog and the join's wait of a loaded
+    machine, for the tests that hold whole-bag node runs to the offline chain
+    (support.failsafe_rig.LOADED_SUITE says why)."""
+    from support.failsafe_rig import LOADED_SUITE
+    return params_file_with(**LOADED_SUITE)
+
+
+@pytest.fixture(scope='session')
+def loaded_params(loaded_params_file: Path):
+    """The machine of ``loaded_params_file``."""
+    from railload_ros.core.params import load_params
+    return load_params(loaded_params_file)
 
 
 @pytest.fixture(scope='session')

@@ -43,7 +43,6 @@ from support.monitor_harness import (
     strip_ansi,
 )
 from support.bags import bundled_bag
-from support.failsafe_rig import LOADED_SUITE
 from support.live_vs_batch import WRENCH_TOPICS, read_outputs
 from support.process_idle import wait_until_idle
 
@@ -58,28 +57,15 @@ RED = "\x1b[1;37;41m"
 
 # ----------------------------------------------------------------------------- fixtures
 @pytest.fixture(scope="module")
-def monitor_params(params_file_with) -> Path:
-    """The bundled parameter file with the watchdog and the join's wait of a loaded
-    machine (support.failsafe_rig.LOADED_SUITE says why)."""
-    return params_file_with(**LOADED_SUITE)
-
-
-@pytest.fixture(scope="module")
-def machine(monitor_params):
-    from railload_ros.core.params import load_params
-    return load_params(monitor_params)
-
-
-@pytest.fixture(scope="module")
 def paper_bag() -> Path:
     return bundled_bag("paper_cycle")
 
 
 @pytest.fixture(scope="module")
-def batch(paper_bag, machine):
+def batch(paper_bag, loaded_params):
     """The offline chain on the bag, with the live (causal) filter and join rule."""
     from support.live_vs_batch import batch_of
-    return batch_of(paper_bag, machine)
+    return batch_of(paper_bag, loaded_params)
 
 
 def monitor_run(base: Path, bag: Path, params_file: Path, namespace: str = ""):
@@ -101,13 +87,13 @@ def monitor_run(base: Path, bag: Path, params_file: Path, namespace: str = ""):
 
 
 @pytest.fixture(scope="module")
-def root_run(tmp_path_factory, paper_bag, monitor_params):
-    return monitor_run(tmp_path_factory.mktemp("monitor"), paper_bag, monitor_params)
+def root_run(tmp_path_factory, paper_bag, loaded_params_file):
+    return monitor_run(tmp_path_factory.mktemp("monitor"), paper_bag, loaded_params_file)
 
 
 @pytest.fixture(scope="module")
-def namespace_run(tmp_path_factory, paper_bag, monitor_params):
-    return monitor_run(tmp_path_factory.mktemp("monitor_ns"), paper_bag, monitor_params,
+def namespace_run(tmp_path_factory, paper_bag, loaded_params_file):
+    return monitor_run(tmp_path_factory.mktemp("monitor_ns"), paper_bag, loaded_params_file,
                        NAMESPACE)
 
 
@@ -137,8 +123,7 @@ def first_alarm(batch) -> tuple[int, int]:
 
 @pytest.mark.ros
 @pytest.mark.slow
-def test_the_view_shows_the_wheels_the_alarm_and_the_summary(root_run, batch, paper_bag,
-                                                             machine):
+def test_the_view_shows_the_wheels_the_alarm_and_the_summary(root_run, batch, paper_bag):
     run, _ = root_run
     assert "Traceback" not in run.stderr and not run.stderr.strip(), run.stderr
     text = run.text
@@ -183,7 +168,7 @@ def test_the_view_shows_the_wheels_the_alarm_and_the_summary(root_run, batch, pa
 
 
 # ----------------------------------------------------------------------------- (2), (3)
-def check_outputs(bag: Path, out: Path, machine, batch, namespace: str) -> None:
+def check_outputs(bag: Path, out: Path, batch, namespace: str) -> None:
     """The recording of the monitor's outputs against the batch."""
     from support.live_vs_batch import assert_rows_close, assert_sensor_subset
 
@@ -272,25 +257,24 @@ def check_outputs(bag: Path, out: Path, machine, batch, namespace: str) -> None:
 
 @pytest.mark.ros
 @pytest.mark.slow
-def test_the_outputs_are_the_batch_chain_for_every_sample(root_run, paper_bag, machine,
-                                                          batch):
+def test_the_outputs_are_the_batch_chain_for_every_sample(root_run, paper_bag, batch):
     _, out = root_run
-    check_outputs(paper_bag, out, machine, batch, "")
+    check_outputs(paper_bag, out, batch, "")
 
 
 @pytest.mark.ros
 @pytest.mark.slow
-def test_in_a_namespace(namespace_run, paper_bag, machine, batch):
+def test_in_a_namespace(namespace_run, paper_bag, batch):
     run, out = namespace_run
     assert f"-> {NAMESPACE}]" in run.frames()[-1][0]
     assert f"railload monitor: {len(batch.stamps)}/{len(batch.stamps)} samples" in run.text
-    check_outputs(paper_bag, out, machine, batch, NAMESPACE)
+    check_outputs(paper_bag, out, batch, NAMESPACE)
 
 
 # ----------------------------------------------------------------------------- live topics
 @pytest.mark.ros
 @pytest.mark.slow
-def test_on_live_topics_until_the_input_ends(tmp_path, paper_bag, monitor_params):
+def test_on_live_topics_until_the_input_ends(tmp_path, paper_bag, loaded_params_file):
     """Without BAG: the suite on the topics a bag_replay process publishes in the
     namespace; --until-end ends it once they stop, every sample processed."""
     from railload_ros.bagio.info import bag_info
@@ -309,7 +293,7 @@ def test_on_live_topics_until_the_input_ends(tmp_path, paper_bag, monitor_params
             start_new_session=True)
     try:
         run = run_in_pty(["monitor", "--namespace", namespace, "--until-end",
-                          "--params", monitor_params], stderr_path=tmp_path / "stderr",
+                          "--params", loaded_params_file], stderr_path=tmp_path / "stderr",
                          timeout=90.0)
         assert player.wait(timeout=30.0) == 0, (tmp_path / "replay.log").read_text()
     finally:

@@ -21,7 +21,6 @@ import pytest
 pytest.importorskip("rclpy")
 
 from support.bags import bundled_bag  # noqa: E402
-from support.failsafe_rig import LOADED_SUITE  # noqa: E402
 from support.live_vs_batch import (  # noqa: E402
     assert_rows_close, assert_sensor_subset, batch_of, read_outputs)
 from support.process_idle import wait_until_idle  # noqa: E402
@@ -40,19 +39,6 @@ OK, WARN, ERROR, STALE = 0, 1, 2, 3
 
 
 # ----------------------------------------------------------------------------- running
-@pytest.fixture(scope="module")
-def suite_params(params_file_with) -> Path:
-    """The bundled parameter file with the watchdog and the join's wait of a loaded
-    machine (support.failsafe_rig.LOADED_SUITE says why)."""
-    return params_file_with(**LOADED_SUITE)
-
-
-@pytest.fixture(scope="module")
-def params(suite_params):
-    from railload_ros.core.params import load_params
-    return load_params(suite_params)
-
-
 def run_suite(processes, bag: Path, out: Path, params_file: Path, *,
               namespace: str | None = None) -> None:
     """The three nodes and the recorder, then the replay of ``bag`` to its end."""
@@ -221,26 +207,26 @@ def check_run(bag: Path, out: Path, params: MachineParams, namespace: str | None
 
 
 # ----------------------------------------------------------------------------- runs
-def test_paper_cycle(processes, tmp_path, params, suite_params):
+def test_paper_cycle(processes, tmp_path, loaded_params, loaded_params_file):
     bag = bundled_bag("paper_cycle")
-    run_suite(processes, bag, tmp_path / "out", suite_params)
-    result = check_run(bag, tmp_path / "out", params, None)
+    run_suite(processes, bag, tmp_path / "out", loaded_params_file)
+    result = check_run(bag, tmp_path / "out", loaded_params, None)
     raised = [i for i, value in result["changes"] if value]
     assert raised, "the paper cycle must raise the lift-off alarm"
 
 
-def test_safe_cycle(processes, tmp_path, params, suite_params):
+def test_safe_cycle(processes, tmp_path, loaded_params, loaded_params_file):
     bag = bundled_bag("safe_cycle")
-    run_suite(processes, bag, tmp_path / "out", suite_params)
-    result = check_run(bag, tmp_path / "out", params, None)
+    run_suite(processes, bag, tmp_path / "out", loaded_params_file)
+    result = check_run(bag, tmp_path / "out", loaded_params, None)
     # Once primed the alarm clears, and it stays clear to the end of the bag.
     assert [value for _, value in result["changes"]] == [False]
 
 
-def test_paper_cycle_in_a_namespace(processes, tmp_path, params, suite_params):
+def test_paper_cycle_in_a_namespace(processes, tmp_path, loaded_params, loaded_params_file):
     bag = bundled_bag("paper_cycle")
-    run_suite(processes, bag, tmp_path / "out", suite_params, namespace=NAMESPACE)
-    check_run(bag, tmp_path / "out", params, NAMESPACE)
+    run_suite(processes, bag, tmp_path / "out", loaded_params_file, namespace=NAMESPACE)
+    check_run(bag, tmp_path / "out", loaded_params, NAMESPACE)
 
 
 @pytest.mark.parametrize("node", ["ingest_node", "dynamics_node", "wheel_load_node"])
