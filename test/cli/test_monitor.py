@@ -43,7 +43,7 @@ from support.monitor_harness import (
     strip_ansi,
 )
 from support.bags import bundled_bag
-from support.live_vs_batch import WRENCH_TOPICS, read_outputs
+from support.live_vs_batch import WRENCH_TOPICS, assert_outputs_are_the_batch, read_outputs
 from support.process_idle import wait_until_idle
 
 NAMESPACE = "/excavator_7"
@@ -170,49 +170,12 @@ def test_the_view_shows_the_wheels_the_alarm_and_the_summary(root_run, batch, pa
 # ----------------------------------------------------------------------------- (2), (3)
 def check_outputs(bag: Path, out: Path, batch, namespace: str) -> None:
     """The recording of the monitor's outputs against the batch."""
-    from support.live_vs_batch import assert_rows_close, assert_sensor_subset
-
     from railload_ros.bagio.reader import read_sensor_recording
 
     prefix = f"{namespace.strip('/')}/" if namespace else ""
     source = read_sensor_recording(bag)
     live = read_outputs(out, prefix, alarm_state=False)
-    count = source.n_strokes
-    known = batch.valid & batch.primed
-
-    # The outputs are reliable: the recorder got one of each kind per sample of the bag,
-    # with the sample's stamp, whatever the load.  The strokes it heard are best effort
-    # (sensor data, as a driver publishes them): a starved recorder may miss some, so
-    # they are the bag's own samples, each once, in order (assert_sensor_subset).
-    assert_sensor_subset(live.stroke_stamp, source.stroke_stamp, "strokes")
-    np.testing.assert_array_equal(live.joints.stamp, source.stroke_stamp)
-    for topic, wrench in live.wrenches.items():
-        assert len(wrench.stamp) == count, topic
-        np.testing.assert_array_equal(wrench.stamp, source.stroke_stamp, err_msg=topic)
-
-    # Unknown travels as NaN exactly where the batch does not know.
-    total = live.wrenches["load/total"]
-    assert np.array_equal(np.isfinite(total.force).all(axis=1), known)
-    wheel_sum = sum(live.wrenches[f"wheel/{w}/load"].force for w in "abcd")
-    assert_rows_close(wheel_sum, total.force, known, "sum of the wheel forces")
-
-    # The values are the batch's.
-    close = assert_rows_close
-    close(live.joints.position, batch.theta, batch.valid, "joint positions")
-    close(live.joints.effort, batch.torque, batch.valid, "joint torques")
-    close(live.joints.velocity, batch.rate, known, "joint rates")
-    close(total.force, batch.force, known, "load/total force")
-    close(total.torque, batch.moment, known, "load/total moment")
-    close(live.wrenches["load/static"].force, batch.static_force, known, "load/static")
-    close(live.wrenches["load/static"].torque, batch.static_moment, known, "load/static")
-    close(live.wrenches["digging_force"].force, batch.digging_force, known, "digging_force")
-    for k, w in enumerate("abcd"):
-        load = live.wrenches[f"wheel/{w}/load"]
-        close(load.force, batch.wheel_force[:, k], known, f"wheel/{w}/load")
-        close(live.wrenches[f"wheel/{w}/static_load"].force, batch.wheel_static_force[:, k],
-              known, f"wheel/{w}/static_load")
-        assert np.isnan(load.force[~known]).all()
-        assert not load.torque[known].any()
+    assert_outputs_are_the_batch(live, source.stroke_stamp, batch)
 
     # The alarm changes at the samples where the batch's does: wheel_load_node publishes
     # /diagnostics at once on each change, stamped with the sample that made it, and at

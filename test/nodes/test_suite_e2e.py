@@ -22,7 +22,7 @@ pytest.importorskip("rclpy")
 
 from support.bags import bundled_bag  # noqa: E402
 from support.live_vs_batch import (  # noqa: E402
-    assert_rows_close, assert_sensor_subset, batch_of, read_outputs)
+    assert_outputs_are_the_batch, assert_rows_close, batch_of, read_outputs)
 from support.process_idle import wait_until_idle  # noqa: E402
 from railload_ros.bagio.reader import read_sensor_recording  # noqa: E402
 from railload_ros.core.chain import BatchResult  # noqa: E402
@@ -104,48 +104,7 @@ def check_run(bag: Path, out: Path, params: MachineParams, namespace: str | None
     batch = batch_of(bag, params)
     count = source.n_strokes
     known = batch.valid & batch.primed
-
-    # The recorder's strokes are best effort (see assert_sensor_subset).
-    assert_sensor_subset(live.stroke_stamp, source.stroke_stamp, "strokes")
-
-    # One output of each kind per input sample, with the input's stamp: the outputs are
-    # reliable, so the recorder has every one however busy the machine.
-    assert len(live.joints.stamp) == count
-    np.testing.assert_array_equal(live.joints.stamp, source.stroke_stamp)
-    for topic, wrench in live.wrenches.items():
-        assert len(wrench.stamp) == count, topic
-        np.testing.assert_array_equal(wrench.stamp, source.stroke_stamp, err_msg=topic)
-
-    # Unknown travels as NaN in the loads, exactly where the batch does not know; in
-    # joint_states as left-out efforts (decoded as NaN), never as a NaN sent.
-    total = live.wrenches["load/total"]
-    assert np.array_equal(np.isfinite(total.force).all(axis=1), known)
-    assert np.array_equal(np.isfinite(live.joints.effort).all(axis=1), batch.valid)
-
-    # Equilibrium: the four wheel forces sum to the total load.
-    wheel_sum = sum(live.wrenches[f"wheel/{w}/load"].force for w in WHEELS)
-    assert_rows_close(wheel_sum, total.force, known, "sum of the wheel forces")
-
-    # The live values are the batch values.
-    valid = batch.valid
-    assert_rows_close(live.joints.position, batch.theta, valid, "joint positions")
-    assert_rows_close(live.joints.effort, batch.torque, valid, "joint torques")
-    assert_rows_close(live.joints.velocity, batch.rate, known, "joint rates")
-    assert np.isnan(live.joints.velocity[~known]).all()
-    assert_rows_close(total.force, batch.force, known, "load/total force")
-    assert_rows_close(total.torque, batch.moment, known, "load/total moment")
-    static = live.wrenches["load/static"]
-    assert_rows_close(static.force, batch.static_force, known, "load/static force")
-    assert_rows_close(static.torque, batch.static_moment, known, "load/static moment")
-    digging = live.wrenches["digging_force"]
-    assert_rows_close(digging.force, batch.digging_force, known, "digging_force")
-    assert not digging.torque.any()
-    for k, w in enumerate(WHEELS):
-        assert_rows_close(live.wrenches[f"wheel/{w}/load"].force, batch.wheel_force[:, k],
-                          known, f"wheel/{w}/load")
-        assert_rows_close(live.wrenches[f"wheel/{w}/static_load"].force,
-                          batch.wheel_static_force[:, k], known, f"wheel/{w}/static_load")
-        assert np.isnan(live.wrenches[f"wheel/{w}/load"].force[~known]).all()
+    assert_outputs_are_the_batch(live, source.stroke_stamp, batch)
 
     # lift_off: latched True at the start, then the batch's changes within two samples.
     # The sample a change belongs to is counted in wheel_load_node's own output stream

@@ -102,3 +102,55 @@ def assert_sensor_subset(recorded: np.ndarray, source: np.ndarray, what: str) ->
     assert np.all(np.diff(recorded) > 0), f"{what}: stamps repeated or out of order"
     missing = recorded[~np.isin(recorded, source)]
     assert not len(missing), f"{what}: {len(missing)} stamps not in the bag"
+
+
+def assert_outputs_are_the_batch(live: Recorded, stamps: np.ndarray,
+                                 batch: BatchResult) -> None:
+    """A recording of the suite against the batch of its input (``stamps``: the bag's
+    strokes stamps): one output of each kind per sample with the sample's stamp, unknown
+    exactly where the batch does not know, and every value the batch's."""
+    known = batch.valid & batch.primed
+    count = len(stamps)
+
+    # The recorder's strokes are best effort (see assert_sensor_subset).
+    assert_sensor_subset(live.stroke_stamp, stamps, "strokes")
+
+    # One output of each kind per input sample, with the input's stamp: the outputs are
+    # reliable, so the recorder has every one however busy the machine.
+    assert len(live.joints.stamp) == count
+    np.testing.assert_array_equal(live.joints.stamp, stamps)
+    for topic, wrench in live.wrenches.items():
+        assert len(wrench.stamp) == count, topic
+        np.testing.assert_array_equal(wrench.stamp, stamps, err_msg=topic)
+
+    # Unknown travels as NaN in the loads, exactly where the batch does not know; in
+    # joint_states as left-out efforts (decoded as NaN), never as a NaN sent.
+    total = live.wrenches["load/total"]
+    assert np.array_equal(np.isfinite(total.force).all(axis=1), known)
+    assert np.array_equal(np.isfinite(live.joints.effort).all(axis=1), batch.valid)
+
+    # Equilibrium: the four wheel forces sum to the total load.
+    wheel_sum = sum(live.wrenches[f"wheel/{w}/load"].force for w in "abcd")
+    assert_rows_close(wheel_sum, total.force, known, "sum of the wheel forces")
+
+    # The live values are the batch values.
+    close = assert_rows_close
+    close(live.joints.position, batch.theta, batch.valid, "joint positions")
+    close(live.joints.effort, batch.torque, batch.valid, "joint torques")
+    close(live.joints.velocity, batch.rate, known, "joint rates")
+    assert np.isnan(live.joints.velocity[~known]).all()
+    close(total.force, batch.force, known, "load/total force")
+    close(total.torque, batch.moment, known, "load/total moment")
+    static = live.wrenches["load/static"]
+    close(static.force, batch.static_force, known, "load/static force")
+    close(static.torque, batch.static_moment, known, "load/static moment")
+    digging = live.wrenches["digging_force"]
+    close(digging.force, batch.digging_force, known, "digging_force")
+    assert not digging.torque.any()
+    for k, w in enumerate("abcd"):
+        load = live.wrenches[f"wheel/{w}/load"]
+        close(load.force, batch.wheel_force[:, k], known, f"wheel/{w}/load")
+        close(live.wrenches[f"wheel/{w}/static_load"].force, batch.wheel_static_force[:, k],
+              known, f"wheel/{w}/static_load")
+        assert np.isnan(load.force[~known]).all()
+        assert not load.torque[known].any()
