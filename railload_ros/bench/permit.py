@@ -298,6 +298,8 @@ def figures(params: MachineParams, *, kills: int = KILLS
             rig.close()
     bound = 1e3 * (max(params.deadline, params.input_timeout) + params.deadline / 10.0)
     note = (f"{len(delays)} kills of {', '.join(SUITE)} in turn, paper cycle; QoS bound "
-            f"{bound:.0f} ms, requirement 500 ms; {missed} without a drop within 2 s")
+            f"{bound:.0f} ms, requirement 500 ms; {missed} without a drop within 2 s; "
+            f"every process started again {rig.full_restarts} time(s) for a restarted "
+            "node that got no input (eProsima/Fast-DDS#5053)")
     return [("permit_drop_after_kill_ms_p50", percentile_ms(delays, 50), "ms", note),
             ("permit_drop_after_kill_ms_p99", percentile_ms(delays, 99), "ms", "")]
