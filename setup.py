@@ -56,7 +56,7 @@ setup(
             'ingest_node = railload_ros.nodes.ingest:main',
             'dynamics_node = railload_ros.nodes.dynamics:main',
             'wheel_load_node = railload_ros.nodes.wheel_load:main',
-            'permit_node = railload_ros.nodes.permit:main',
+            'permit_node = railload_ros.nodes.permit_node:main',
             'markers_node = railload_ros.nodes.markers:main',
             'bag_replay = railload_ros.nodes.replay:main',
             'railload = railload_ros.cli.main:main',

@@ -51,7 +51,7 @@ import numpy as np
 from railload_ros.core.kinematics import Geometry
 from railload_ros.core.names import JOINT_NAMES, TRACK_FRAME, WHEELS, wheel_frame
 from railload_ros.core.params import MachineParams
-from railload_ros.core.xp import NUMPY
+from railload_ros.core.math_namespace import NUMPY
 
 #: The robot's name in the URDF.
 ROBOT_NAME = "railload_excavator"

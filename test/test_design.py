@@ -1,17 +1,21 @@
 """docs/design.md is the map of the code: its layout lists every module of the package
-and of tools/, nothing that is not there, and names each module over ~400 lines."""
+and of tools/, nothing that is not there, each with its one concern; module names are
+unique outside cli/ and nodes/ (the rule of its "One concern per module")."""
 
 from __future__ import annotations
 
-import re
+import ast
+from collections import Counter
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 DESIGN = ROOT / "docs" / "design.md"
 #: The trees the layout covers.
 MAPPED = ("railload_ros", "tools")
-#: Longer than this, a module needs its reason in the design notes.
-LONG = 400
+#: The longest line the layout gives a module's concern.
+CONCERN_WIDTH = 80
+#: Folders whose module names repeat others' on purpose: a subcommand, a node.
+NAMED_AFTER_WHAT_THEY_RUN = ("railload_ros/cli", "railload_ros/nodes")
 
 
 def _section(title: str) -> str:
@@ -21,22 +25,28 @@ def _section(title: str) -> str:
     return text[start:end if end >= 0 else None]
 
 
-def layout_paths() -> list[str]:
-    """The paths of the layout block, from its indentation (two spaces a level)."""
+def layout_entries() -> list[tuple[str, str]]:
+    """(path, concern) of each module of the layout block, from its indentation (two
+    spaces a level)."""
     block = _section("## Layout").split("```")[1]
-    paths, folders = [], []
+    entries, folders = [], []
     for line in block.splitlines():
         if not line.strip():
             continue
         depth = (len(line) - len(line.lstrip(" "))) // 2
-        name = line.split()[0]
+        name, _, concern = line.strip().partition(" ")
         del folders[depth:]
         assert len(folders) == depth, f"layout line indented too far: {line!r}"
         if name.endswith("/"):
             folders.append(name.rstrip("/"))
         else:
-            paths.append("/".join([*folders, name]))
-    return paths
+            entries.append(("/".join([*folders, name]), concern.strip()))
+    return entries
+
+
+def layout_paths() -> list[str]:
+    """The paths of the layout block, in its order."""
+    return [path for path, _ in layout_entries()]
 
 
 def tree_paths() -> set[str]:
@@ -66,16 +76,23 @@ def test_every_package_folder_of_the_layout_is_a_package():
             assert (folder / "__init__.py").is_file(), folder
 
 
-def test_the_modules_over_400_lines_are_named_with_their_reason():
-    named = set(re.findall(r"^- `([\w/]+\.py)`: \S", _section("### Modules over 400 lines"),
-                           flags=re.M))
-    long = set()
-    for path in tree_paths():
-        lines = len((ROOT / path).read_text().splitlines())
-        if lines > LONG:
-            long.add(path.removeprefix("railload_ros/"))
-    assert sorted(long - named) == [], "over 400 lines without a reason in docs/design.md"
-    assert sorted(named - long) == [], "named as long in docs/design.md but not over 400"
+def test_every_module_of_the_layout_has_its_one_concern_in_a_line():
+    for path, concern in layout_entries():
+        assert concern, f"{path}: no concern in docs/design.md"
+        assert len(concern) <= CONCERN_WIDTH, f"{path}: concern longer than one line"
+
+
+def test_every_module_opens_with_a_docstring_saying_what_it_holds():
+    for path in sorted(tree_paths()):
+        if path.endswith(".py"):
+            doc = ast.get_docstring(ast.parse((ROOT / path).read_text(encoding="utf-8")))
+            assert doc and doc.splitlines()[0].strip(), f"{path}: no module docstring"
+
+
+def test_module_names_are_unique_outside_the_subcommands_and_the_nodes():
+    names = Counter(Path(path).name for path in tree_paths()
+                    if not path.startswith(NAMED_AFTER_WHAT_THEY_RUN))
+    assert sorted(name for name, count in names.items() if count > 1) == []
 
 
 def test_the_layout_parser_reads_nesting():
@@ -84,3 +101,5 @@ def test_the_layout_parser_reads_nesting():
     assert "railload_ros/synth/truth/closure.py" in listed
     assert "railload_ros/urdf.py" in listed
     assert "tools/soak.py" in listed
+    concerns = dict(layout_entries())
+    assert concerns["railload_ros/core/names.py"].startswith("joint, line, wheel")

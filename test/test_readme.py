@@ -131,7 +131,7 @@ def suite_nodes():
     from railload_ros.nodes.dynamics import DynamicsNode
     from railload_ros.nodes.ingest import IngestNode
     from railload_ros.nodes.markers import MarkersNode
-    from railload_ros.nodes.permit import PermitNode
+    from railload_ros.nodes.permit_node import PermitNode
     from railload_ros.nodes.replay import BagReplayNode
     from railload_ros.nodes.wheel_load import WheelLoadNode
 

@@ -18,9 +18,9 @@ import pytest
 from railload_ros.core.dynamics import Dynamics
 from railload_ros.core.kinematics import Geometry
 from railload_ros.core.names import JOINT_NAMES, TRACK_FRAME, WHEELS, wheel_frame
-from railload_ros.core.param_schema import ParameterError
+from railload_ros.core.params import ParameterError
 from railload_ros.core.params import load_params, params_from_flat
-from railload_ros.core.xp import SCALAR
+from railload_ros.core.math_namespace import SCALAR
 from railload_ros.urdf import urdf_from_params
 
 REPO_ROOT = Path(__file__).resolve().parent.parent

@@ -23,7 +23,7 @@ from matplotlib.patches import Arc, Circle, FancyArrowPatch, Rectangle  # noqa: 
 
 from railload_ros.core.kinematics import Geometry  # noqa: E402
 from railload_ros.core.params import load_params, MachineParams  # noqa: E402
-from railload_ros.core.xp import SCALAR  # noqa: E402
+from railload_ros.core.math_namespace import SCALAR  # noqa: E402
 
 REPO_ROOT = Path(__file__).resolve().parent.parent
 #: The digging pose of the side view [rad]: boom a little down, stick and bucket in.

@@ -22,7 +22,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from railload_ros.analysis.recording import load_recording  # noqa: E402
+from railload_ros.analysis.sensor_arrays import load_recording  # noqa: E402
 from railload_ros.core.chain import Chain  # noqa: E402
 from railload_ros.core.markers import scene  # noqa: E402
 from railload_ros.core.params import MachineParams, load_params  # noqa: E402

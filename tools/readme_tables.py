@@ -16,7 +16,7 @@ import sys
 from pathlib import Path
 from typing import Any, Mapping, Sequence
 
-from railload_ros.core.param_schema import ParamSpec
+from railload_ros.core.params import ParamSpec
 from railload_ros.core.params import (
     SCHEMA,
     SUITE_WIDE,

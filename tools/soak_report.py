@@ -11,7 +11,7 @@ from pathlib import Path
 def offline_chain(bag: Path, params):
     """(stamps, lift_off) of the bag by the offline chain (Chain.batch causal on the
     offline join), from its first sample and from ``start`` on (see below)."""
-    from railload_ros.analysis.recording import arrays_from_recording
+    from railload_ros.analysis.sensor_arrays import arrays_from_recording
     from railload_ros.bagio.reader import read_sensor_recording
     from railload_ros.core.chain import Chain
 

@@ -13,10 +13,10 @@ tests use it.  The public API:
 * :func:`compare` (against a synthesized bag's ground truth).
 """
 
-from .analysis import Analysis, analyze, analyze_arrays
-from .payload import estimate_payload, PayloadEstimate
+from .bag_analysis import Analysis, analyze, analyze_arrays
+from .cycle_payload import estimate_payload, PayloadEstimate
 from .phases import detect_phases, PhaseInterval, Phases, PHASES
-from .recording import AnalysisError, arrays_from_recording, load_recording, SensorArrays
+from .sensor_arrays import AnalysisError, arrays_from_recording, load_recording, SensorArrays
 from .report import format_report
 from .summary import (
     alarm_intervals,

@@ -53,7 +53,7 @@ from railload_ros.core.rates import (
     causal_period, offline_period, PERIOD_SAMPLES, segment_starts, window_samples)
 
 from .phases import detect_phases, Phases
-from .recording import AnalysisError, SensorArrays
+from .sensor_arrays import AnalysisError, SensorArrays
 from .summary import Interval, result_intervals
 
 #: Samples per piece of the chain's output.
@@ -182,7 +182,7 @@ class StreamedAnalysis:
 
 def joined_batches(path: str, params: MachineParams, *, namespace: str | None = None,
                    batch: int = CHUNK) -> Iterator[SensorArrays]:
-    """The bag's samples joined (the rule of :mod:`railload_ros.analysis.recording`), in
+    """The bag's samples joined (the rule of :mod:`railload_ros.analysis.sensor_arrays`), in
     batches of about ``batch`` samples (module docstring: :data:`ARRIVAL_LAG`)."""
     age = params.max_pressure_age
     held: list[tuple[np.ndarray, np.ndarray]] = []

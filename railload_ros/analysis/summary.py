@@ -29,9 +29,9 @@ import numpy as np
 from railload_ros.core.chain import BatchResult
 from railload_ros.core.names import WHEELS
 from railload_ros.core.params import MachineParams
-from railload_ros.core.support import nadal_limit
+from railload_ros.core.wheel_split import nadal_limit
 
-from .payload import estimate_payload
+from .cycle_payload import estimate_payload
 from .phases import PhaseInterval, Phases
 
 @dataclass

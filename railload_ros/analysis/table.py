@@ -25,7 +25,7 @@ import numpy as np
 
 from railload_ros.core.names import WHEELS
 
-from .analysis import Analysis
+from .bag_analysis import Analysis
 
 _JOINTS = ("2", "3", "4", "5")
 _XYZ = ("x", "y", "z")

@@ -20,10 +20,10 @@ import numpy as np
 from railload_ros.core import alarm as alarm_rule
 from railload_ros.core.join import join_nearest
 from railload_ros.core.params import MachineParams
-from railload_ros.core.support import wheel_loads
-from railload_ros.core.xp import NUMPY
+from railload_ros.core.wheel_split import wheel_loads
+from railload_ros.core.math_namespace import NUMPY
 
-from .analysis import Analysis
+from .bag_analysis import Analysis
 from .summary import alarm_intervals, Interval
 
 

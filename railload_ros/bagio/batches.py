@@ -7,7 +7,7 @@ from typing import Any, NamedTuple, TYPE_CHECKING
 
 import numpy as np
 
-from .messages import stamp_ns
+from railload_ros.cdr.typestore import stamp_ns
 from ..cdr.encode import encode_fluid_pressures, encode_joint_states, encode_wrenches
 
 if TYPE_CHECKING:

@@ -20,8 +20,8 @@ from rosbags.rosbag2 import Reader, ReaderError
 from rosbags.serde import SerdeError
 
 from .errors import BagError, one_line
-from .messages import ns_seconds
-from .recording import JointStateSeries, PressureSeries, SensorRecording, WrenchSeries
+from railload_ros.cdr.typestore import ns_seconds
+from .sensor_series import JointStateSeries, PressureSeries, SensorRecording, WrenchSeries
 from .topics import (
     relative_topic,
     sensor_connections,

@@ -6,7 +6,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 from .errors import BagError
-from .messages import FLUID_PRESSURE, JOINT_STATE, typestore, WRENCH_STAMPED
+from railload_ros.cdr.typestore import FLUID_PRESSURE, JOINT_STATE, typestore, WRENCH_STAMPED
 from ..core.names import PRESSURE_LINES, pressure_topic
 
 if TYPE_CHECKING:

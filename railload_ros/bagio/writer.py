@@ -21,7 +21,7 @@ from rosbags.rosbag2 import StoragePlugin, Writer
 
 from .batches import fluid_pressure_batch, joint_state_batch, wrench_batch
 from .errors import BagError, one_line
-from .messages import FLUID_PRESSURE, JOINT_STATE, typestore, WRENCH_STAMPED
+from railload_ros.cdr.typestore import FLUID_PRESSURE, JOINT_STATE, typestore, WRENCH_STAMPED
 from .qos import qos_profile, QosName
 from .topics import absolute_topic
 

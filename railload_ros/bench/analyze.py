@@ -33,9 +33,9 @@ import sys
 import tempfile
 import time
 
-from railload_ros.analysis.analysis import analyze
+from railload_ros.analysis.bag_analysis import analyze
 from railload_ros.analysis.phases import detect_phases
-from railload_ros.analysis.recording import arrays_from_recording
+from railload_ros.analysis.sensor_arrays import arrays_from_recording
 from railload_ros.analysis.report import format_report
 from railload_ros.analysis.summary import summarize
 from railload_ros.analysis.truth import compare, has_truth

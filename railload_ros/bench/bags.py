@@ -25,7 +25,7 @@ def make_bench_bag(path: str | PathLike[str], params: MachineParams, *,
         The number of samples written.
     """
     from railload_ros.bagio.batches import fluid_pressure_batch, joint_state_batch
-    from railload_ros.bagio.messages import FLUID_PRESSURE, JOINT_STATE
+    from railload_ros.cdr.typestore import FLUID_PRESSURE, JOINT_STATE
     from railload_ros.bagio.writer import BagWriter
     from railload_ros.core.names import PRESSURE_LINES, STROKE_NAMES, pressure_topic
     from railload_ros.synth import synthesize

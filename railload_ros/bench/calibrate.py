@@ -13,7 +13,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from railload_ros.analysis.recording import load_recording
+from railload_ros.analysis.sensor_arrays import load_recording
 from railload_ros.calibration.run import calibrate
 from railload_ros.core.params import MachineParams
 from railload_ros.synth import START_TIME, synthesize, write_bag

@@ -14,8 +14,8 @@ holds the baseline measured in the same run:
     pipeline_p50/p99_latency_1khz, cpu_per_node_100hz
     permit_drop_after_kill_ms_p50/p99   SIGKILL of a node -> motion_permit False
 
-(:mod:`.core`, :mod:`.analyze`, :mod:`.calibrate`, :mod:`.fleet`, :mod:`.pipeline`,
-:mod:`.permit`).
+(:mod:`.core_speed`, :mod:`.analyze`, :mod:`.calibrate`, :mod:`.fleet`, :mod:`.pipeline`,
+:mod:`.permit_drop`).
 """
 
 from __future__ import annotations
@@ -38,7 +38,7 @@ def measure(group: str, params: MachineParams, *, samples: int = 1_000_000) -> l
         ValueError: no such group.
     """
     if group == "core":
-        from .core import figures
+        from .core_speed import figures
         return figures(params, samples)
     if group == "analyze":
         from .analyze import figures
@@ -53,7 +53,7 @@ def measure(group: str, params: MachineParams, *, samples: int = 1_000_000) -> l
         from .pipeline import figures
         return figures(params)
     if group == "permit":
-        from .permit import figures
+        from .permit_drop import figures
         return figures(params)
     raise ValueError(f"no figures {group!r}: one of {', '.join(GROUPS)}")
 

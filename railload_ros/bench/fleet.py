@@ -21,7 +21,7 @@ import tempfile
 import time
 
 from railload_ros.fleet.archive import find_bags
-from railload_ros.fleet.run import local_client, run_fleet
+from railload_ros.fleet.archive_run import local_client, run_fleet
 from railload_ros.fleet.synth_archive import write_archive
 from railload_ros.fleet.task import analyse_bag, BagJob
 

@@ -18,12 +18,12 @@ from os import PathLike
 
 import numpy as np
 
-from railload_ros.analysis.recording import load_recording, SensorArrays
+from railload_ros.analysis.sensor_arrays import load_recording, SensorArrays
 from railload_ros.core.chain import Chain
 from railload_ros.core.params import MachineParams
 from railload_ros.core.payload import edge_acceleration
 from railload_ros.core.rates import offline_derivatives, segment_starts
-from railload_ros.core.xp import NUMPY
+from railload_ros.core.math_namespace import NUMPY
 
 
 class CalibrationError(ValueError):
@@ -94,7 +94,7 @@ def samples_from_arrays(inputs: SensorArrays, params: MachineParams, *, name: st
     """The usable samples of one recording's joined inputs (module docstring).
 
     Args:
-        inputs: stamps, strokes, pressures (``analysis.recording``).
+        inputs: stamps, strokes, pressures (``analysis.sensor_arrays``).
         params: the machine (geometry, hydraulics, filter settings).
         name: the recording's name in the messages.
         test_load: mass of the known load in the bucket [kg] (0: empty).

@@ -39,7 +39,7 @@ import numpy as np
 from railload_ros.core.hydraulics import cylinder_levers
 from railload_ros.core.kinematics import Geometry
 from railload_ros.core.params import MachineParams
-from railload_ros.core.xp import NUMPY
+from railload_ros.core.math_namespace import NUMPY
 
 MEMBERS = ("boom", "stick", "bucket")
 MEMBER_COLUMNS = ("m", "s_u", "s_w", "I_uu", "I_ww", "I_nn", "I_uw")

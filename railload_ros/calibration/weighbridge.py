@@ -1,7 +1,7 @@
 """Undercarriage and platform from rest poses on a four-wheel weighbridge.
 
 At rest the load on the track is the machine's weight.  The four wheel loads Q_A..Q_D
-(wheel k at (x_k, y_k) = (xi_k L/2, eta_k H/2), core.support) give, whatever the
+(wheel k at (x_k, y_k) = (xi_k L/2, eta_k H/2), core.wheel_split) give, whatever the
 split between them, the total vertical force and the two tilting moments
 
     F_z = -sum Q_k,    M_x = -sum y_k Q_k,    M_y = sum x_k Q_k
@@ -33,8 +33,8 @@ from railload_ros.calibration.fit import COM_SCATTER, EXCITED_RATIO, FitResult, 
 from railload_ros.calibration.recordings import CalibrationError
 from railload_ros.core.dynamics import Dynamics
 from railload_ros.core.params import G, MachineParams
-from railload_ros.core.support import WHEEL_SIGNS
-from railload_ros.core.xp import NUMPY
+from railload_ros.core.wheel_split import WHEEL_SIGNS
+from railload_ros.core.math_namespace import NUMPY
 
 #: Accuracy of one wheel's reading on the weighbridge, as a share of a quarter of the
 #: machine's weight (0.5 %: a class-III road weighbridge over the machine's range).

@@ -13,6 +13,9 @@ stamp (``int32`` sec, ``uint32`` nanosec) lies right after the encapsulation hea
 - :mod:`.single`: one message at a time with ``struct``, for the nodes (packers and
   parsers of plain little-endian payloads).
 - :mod:`.columns` and :mod:`.encode`: many messages at once with numpy, for bags.
+- :mod:`.typestore`: rosbags' Jazzy typestore, time conversion and the message builders
+  (the reference the bulk codecs are checked against; bagio builds on it, never the
+  other way round).
 
 Pure: no ROS import (the nodes keep rclpy's deserialization for payloads read here as
 "not mine", :mod:`railload_ros.nodes.wire`).

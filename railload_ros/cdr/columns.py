@@ -16,7 +16,7 @@ from typing import Any, TYPE_CHECKING
 import numpy as np
 from rosbags.serde import SerdeError
 
-from railload_ros.bagio.messages import stamp_seconds, typestore
+from railload_ros.cdr.typestore import stamp_seconds, typestore
 from railload_ros.cdr.groups import plan
 from railload_ros.cdr.layout import Field, FLUID_PRESSURE, HDR, JOINT_STATE, WRENCH_STAMPED
 

@@ -11,7 +11,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from railload_ros.bagio.messages import (
+from railload_ros.cdr.typestore import (
     fluid_pressure_msg,
     joint_state_msg,
     split_stamps,

@@ -19,7 +19,7 @@ from typing import NamedTuple, TYPE_CHECKING
 import numpy as np
 from rosbags.serde import SerdeError
 
-from railload_ros.bagio.messages import typestore
+from railload_ros.cdr.typestore import typestore
 from railload_ros.cdr.layout import (
     FLUID_PRESSURE,
     HDR,

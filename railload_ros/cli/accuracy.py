@@ -35,7 +35,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Evaluate every case and print the tables."""
-    from railload_ros.analysis.accuracy import accuracy_table
+    from railload_ros.calibration.accuracy_table import accuracy_table
     from railload_ros.synth import SynthesisError
 
     from railload_ros.cli.main import CommandError

@@ -59,7 +59,7 @@ def run(args: argparse.Namespace) -> int:
     """Calibrate, print the report, write the file."""
     from railload_ros.calibration.recordings import CalibrationError
     from railload_ros.calibration.run import calibrate, write
-    from railload_ros.core.param_schema import ParameterError
+    from railload_ros.core.params import ParameterError
     from railload_ros.core.params import default_params_path, load_params
 
     out = Path(args.out)

@@ -18,8 +18,8 @@ from railload_ros.cli.options import add_params
 from railload_ros.core.chain import Chain
 from railload_ros.core.names import WHEELS
 from railload_ros.core.params import G, load_params
-from railload_ros.core.support import wheel_loads
-from railload_ros.core.xp import SCALAR
+from railload_ros.core.wheel_split import wheel_loads
+from railload_ros.core.math_namespace import SCALAR
 
 EXAMPLES = """examples:
   railload demo                      # example, monitor replay, summary, figures in out/

@@ -37,7 +37,7 @@ class CommandError(Exception):
 
 def _expected_errors() -> tuple[type[BaseException], ...]:
     from railload_ros.core.kinematics import KinematicsError
-    from railload_ros.core.param_schema import ParameterError
+    from railload_ros.core.params import ParameterError
     errors: list[type[BaseException]] = [CommandError, ParameterError, KinematicsError,
                                          FileNotFoundError, NotADirectoryError,
                                          PermissionError]

@@ -8,6 +8,7 @@ every message received up to the stop.
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 
 EXAMPLES = """\
@@ -50,3 +51,13 @@ def run(args: argparse.Namespace) -> int:
                             duration=args.duration, namespace=args.namespace or None)
 
     return run_recorder(factory)
+
+
+def main(args: list[str] | None = None) -> int:
+    """``railload record`` as a plain entry point: ``python -m railload_ros.cli.record``."""
+    from railload_ros.cli.main import main as railload_main
+    return railload_main(["record", *(sys.argv[1:] if args is None else args)])
+
+
+if __name__ == "__main__":
+    sys.exit(main())

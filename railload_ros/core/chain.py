@@ -22,7 +22,7 @@ from railload_ros.core.params import MachineParams
 from railload_ros.core.payload import payload_series
 from railload_ros.core.rates import causal_derivatives, offline_derivatives
 from railload_ros.core.stages import Ingest, LoadModel, WheelModel
-from railload_ros.core.xp import NUMPY
+from railload_ros.core.math_namespace import NUMPY
 
 
 @dataclass

@@ -39,7 +39,7 @@ from dataclasses import dataclass
 
 from railload_ros.core.kinematics import Geometry
 from railload_ros.core.params import MachineParams
-from railload_ros.core.xp import SCALAR, expi
+from railload_ros.core.math_namespace import SCALAR, expi
 
 
 @dataclass

@@ -15,7 +15,8 @@ so its velocity and acceleration follow term by term (paper eq. 2: e_i, s_i, t_i
 
 Strokes give the angles through the triangle of each cylinder's pins (boom, stick) and
 through the backhoe four-bar linkage (bucket).  Every function takes the ``xp``
-namespace of :mod:`railload_ros.core.xp` so it runs on arrays (batch) and floats (live).
+namespace of :mod:`railload_ros.core.math_namespace` so it runs on arrays (batch) and
+floats (live).
 """
 
 from __future__ import annotations
@@ -25,9 +26,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from railload_ros.core.param_schema import ParameterError
+from railload_ros.core.params import ParameterError
 from railload_ros.core.params import MachineParams
-from railload_ros.core.xp import NUMPY, SCALAR, expi
+from railload_ros.core.math_namespace import NUMPY, SCALAR, expi
 
 
 class KinematicsError(ValueError):

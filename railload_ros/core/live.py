@@ -27,7 +27,7 @@ from railload_ros.core.rates import CausalDerivatives
 from railload_ros.core.risk import UNKNOWN as FORECAST_UNKNOWN
 from railload_ros.core.risk import Forecast
 from railload_ros.core.stages import NAN3, NAN4, LoadModel, LoadResult, WheelModel, WheelResult
-from railload_ros.core.xp import SCALAR
+from railload_ros.core.math_namespace import SCALAR
 
 if TYPE_CHECKING:
     from railload_ros.core.chain import Chain

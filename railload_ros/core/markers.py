@@ -1,7 +1,7 @@
 """What RViz shows of the load on the track: the marker geometry, without ROS.
 
 From one total load (F_I, M_I about O in ``track_center``) this computes, with the same
-split the alarm uses (:func:`railload_ros.core.support.wheel_loads`):
+split the alarm uses (:func:`railload_ros.core.wheel_split.wheel_loads`):
 
 * the **support rectangle** A-C-D-B through the four wheel-rail contacts, on the
   top-of-rail plane; red while the machine tips, white otherwise;
@@ -26,8 +26,8 @@ from typing import Sequence
 
 from railload_ros.core.names import WHEELS
 from railload_ros.core.params import MachineParams
-from railload_ros.core.support import WHEEL_SIGNS, wheel_loads
-from railload_ros.core.xp import SCALAR
+from railload_ros.core.wheel_split import WHEEL_SIGNS, wheel_loads
+from railload_ros.core.math_namespace import SCALAR
 
 Point3 = tuple[float, float, float]
 RGBA = tuple[float, float, float, float]

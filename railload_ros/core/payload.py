@@ -24,7 +24,7 @@ from collections import deque
 
 import numpy as np
 
-from railload_ros.core.xp import expi
+from railload_ros.core.math_namespace import expi
 
 
 def edge_acceleration(geometry, theta, rate, accel, xp):

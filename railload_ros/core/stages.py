@@ -25,8 +25,8 @@ from railload_ros.core.kinematics import Geometry, KinematicsError
 from railload_ros.core.names import PRESSURE_LINES, STROKE_NAMES
 from railload_ros.core.params import MachineParams
 from railload_ros.core.payload import edge_acceleration, sample_mass
-from railload_ros.core.support import nadal_limit, unloading, wheel_loads, y_over_q
-from railload_ros.core.xp import SCALAR
+from railload_ros.core.wheel_split import nadal_limit, unloading, wheel_loads, y_over_q
+from railload_ros.core.math_namespace import SCALAR
 
 NAN3 = (math.nan, math.nan, math.nan)
 NAN4 = (math.nan,) * 4

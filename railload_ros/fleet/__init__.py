@@ -11,13 +11,13 @@ Public API:
 * :func:`cycle_rows` (per bag and per work cycle);
 * :func:`write_archive` (a test archive: machines x shifts from ``railload synth``).
 
-Modules: :mod:`.archive`, :mod:`.task`, :mod:`.cycles`, :mod:`.run`, :mod:`.synth_archive`
+Modules: :mod:`.archive`, :mod:`.task`, :mod:`.cycles`, :mod:`.archive_run`, :mod:`.synth_archive`
 (``make bench``'s figure: :mod:`railload_ros.bench.fleet`).
 """
 
 from .archive import BagSource, content_key, find_bags, FleetInputError
 from .cycles import cycle_rows, SUMMARY_COLUMNS
-from .run import format_fleet, FleetResult, run_fleet
+from .archive_run import format_fleet, FleetResult, run_fleet
 from .synth_archive import write_archive
 from .task import analyse_bag, BagJob, BagOutcome
 

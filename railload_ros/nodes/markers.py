@@ -10,7 +10,7 @@ alarm (the geometry is :mod:`railload_ros.core.markers`).  With no sample for
 
 A display, not a safety output: the alarm is ``lift_off`` of wheel_load_node.  The wheel
 loads are split from ``load/total`` by the same core function as there
-(``core.support.wheel_loads``), with this node's copy of the parameter file.
+(``core.wheel_split.wheel_loads``), with this node's copy of the parameter file.
 
 Parameters: the machine's (the bundled file, as every node), ``frame_prefix`` and
 ``publish_rate`` [Hz] (default 10).

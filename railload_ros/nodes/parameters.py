@@ -29,7 +29,7 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 
 from railload_ros.core.names import frame_prefix_problem
-from railload_ros.core.param_schema import ParameterError, ParamSpec
+from railload_ros.core.params import ParameterError, ParamSpec
 from railload_ros.core.params import (
     SCHEMA,
     SPECS,

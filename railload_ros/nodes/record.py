@@ -33,7 +33,7 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from rclpy.signals import SignalHandlerOptions
 
 from railload_ros.bagio.errors import BagError
-from railload_ros.bagio.messages import BOOL, FLUID_PRESSURE, JOINT_STATE, WRENCH_STAMPED
+from railload_ros.cdr.typestore import BOOL, FLUID_PRESSURE, JOINT_STATE, WRENCH_STAMPED
 from railload_ros.bagio.writer import BagWriter
 from railload_ros.core.names import PRESSURE_LINES, WHEELS, pressure_topic
 from railload_ros.nodes.diagnostics import DIAGNOSTICS_TOPIC
@@ -325,13 +325,3 @@ def run_recorder(factory: Callable[[], RecorderNode]) -> int:
         rclpy.try_shutdown()
         for sig, handler in previous.items():
             signal.signal(sig, handler)
-
-
-def main(args: list[str] | None = None) -> int:
-    """``railload record`` as a plain entry point: ``python -m railload_ros.nodes.record``."""
-    from railload_ros.cli.main import main as railload_main
-    return railload_main(["record", *(sys.argv[1:] if args is None else args)])
-
-
-if __name__ == "__main__":
-    sys.exit(main())

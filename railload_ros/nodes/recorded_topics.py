@@ -9,7 +9,7 @@ from typing import Any
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from railload_ros.bagio.errors import BagError
-from railload_ros.bagio.messages import FLUID_PRESSURE, JOINT_STATE
+from railload_ros.cdr.typestore import FLUID_PRESSURE, JOINT_STATE
 from railload_ros.bagio.qos import replay_qos, topic_qos
 from railload_ros.bagio.topics import detect_namespace
 from railload_ros.core.names import PRESSURE_LINES, pressure_topic

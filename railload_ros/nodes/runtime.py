@@ -21,7 +21,7 @@ import rclpy
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 
-from railload_ros.core.param_schema import ParameterError
+from railload_ros.core.params import ParameterError
 from railload_ros.nodes.parameters import params_file_problem, remember_command_line
 
 

@@ -28,7 +28,7 @@ from os import PathLike
 from typing import Callable, Literal
 
 from railload_ros.bagio.batches import fluid_pressure_batch, joint_state_batch, wrench_batch
-from railload_ros.bagio.messages import FLUID_PRESSURE, JOINT_STATE, WRENCH_STAMPED
+from railload_ros.cdr.typestore import FLUID_PRESSURE, JOINT_STATE, WRENCH_STAMPED
 from railload_ros.bagio.writer import BagWriter
 from railload_ros.core.names import (
     JOINT_NAMES,

@@ -27,7 +27,7 @@ import numpy as np
 
 from railload_ros.core.hydraulics import pressures_for_force, swing_pressures_for_torque
 from railload_ros.core.params import MachineParams
-from railload_ros.core.xp import NUMPY
+from railload_ros.core.math_namespace import NUMPY
 from railload_ros.synth.scenario import TaskSpec
 from railload_ros.synth.trajectory import Knot, Profile, ramp_knots
 from railload_ros.synth.truth import ClosureError, TruthEffects, TruthModel

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from railload_ros.core.params import MachineParams, load_params
-from railload_ros.bagio.messages import stamp_ns
+from railload_ros.cdr.typestore import stamp_ns
 from railload_ros.synth.model import SynthesisError, Task, Truth
 from railload_ros.synth.scenario import SCENARIOS, TaskSpec
 from railload_ros.synth.sensors import SENSORS, SensorModel, measure, receive_delays, sample_times

@@ -15,7 +15,7 @@ from typing import Callable
 import numpy as np
 import pytest
 
-from railload_ros.bagio.messages import (
+from railload_ros.cdr.typestore import (
     FLUID_PRESSURE,
     fluid_pressure_msg,
     JOINT_STATE,

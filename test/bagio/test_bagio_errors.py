@@ -14,7 +14,7 @@ from rosbags.rosbag2 import StoragePlugin, Writer
 from rosbags.typesys import get_types_from_msg, get_typestore, Stores
 
 from railload_ros.bagio.errors import BagError
-from railload_ros.bagio.messages import bool_msg, FLUID_PRESSURE, JOINT_STATE
+from railload_ros.cdr.typestore import bool_msg, FLUID_PRESSURE, JOINT_STATE
 from railload_ros.bagio.info import bag_duration, bag_info
 from railload_ros.bagio.reader import iter_raw, open_bag
 from railload_ros.bagio.reader import read_sensor_recording

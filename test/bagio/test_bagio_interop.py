@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 import yaml
 
-from railload_ros.bagio.messages import (
+from railload_ros.cdr.typestore import (
     BOOL,
     bool_msg,
     FLUID_PRESSURE,

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from railload_ros.bagio.errors import BagError
-from railload_ros.bagio.messages import ns_seconds, split_stamps, stamp_seconds
+from railload_ros.cdr.typestore import ns_seconds, split_stamps, stamp_seconds
 from railload_ros.bagio.reader import read_sensor_recording
 from railload_ros.bagio.topics import detect_namespace
 from railload_ros.core.names import PRESSURE_LINES, pressure_topic

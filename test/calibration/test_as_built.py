@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from railload_ros.analysis import analyze_arrays, SensorArrays
-from railload_ros.calibration.accuracy import cycle_accuracy
+from railload_ros.calibration.cycle_accuracy import cycle_accuracy
 from railload_ros.cli.main import main
 from railload_ros.core.chain import Chain
 from railload_ros.core.params import load_params

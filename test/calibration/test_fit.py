@@ -11,7 +11,7 @@ from railload_ros.calibration.regressor import regressor, standard_parameters
 from railload_ros.core.hydraulics import friction_torques
 from railload_ros.core.kinematics import Geometry
 from railload_ros.core.params import load_params, params_from_flat
-from railload_ros.core.xp import NUMPY
+from railload_ros.core.math_namespace import NUMPY
 from railload_ros.synth import synthesize
 
 from support.machines import as_built, free_air

@@ -12,8 +12,8 @@ from railload_ros.calibration.recordings import CalibrationError, samples_from_a
 from railload_ros.calibration.weighbridge import fit_base, RestPose, total_weight_pose
 from railload_ros.core.dynamics import Dynamics
 from railload_ros.core.params import default_params_path, G, load_params
-from railload_ros.core.support import WHEEL_SIGNS
-from railload_ros.core.xp import NUMPY
+from railload_ros.core.wheel_split import WHEEL_SIGNS
+from railload_ros.core.math_namespace import NUMPY
 from railload_ros.synth import synthesize
 
 from support.machines import as_built, free_air

@@ -12,7 +12,7 @@ from railload_ros.core.dynamics import Dynamics
 from railload_ros.core.hydraulics import friction_torques
 from railload_ros.core.kinematics import Geometry
 from railload_ros.core.params import load_params, params_from_flat
-from railload_ros.core.xp import NUMPY
+from railload_ros.core.math_namespace import NUMPY
 
 from support.machines import as_built
 
@@ -108,7 +108,7 @@ def test_the_w_estimate_takes_the_friction_off_live_and_batch():
         tuple(theta.T), tuple(rate.T), tuple(accel.T), measured, NUMPY).digging_force, axis=1)
     assert np.abs(naive - w_true).max() > 500.0      # the friction matters without the fit
     live_model = LoadModel(with_friction)
-    from railload_ros.core.xp import SCALAR
+    from railload_ros.core.math_namespace import SCALAR
     for k in range(0, 50, 7):
         one = live_model.evaluate(tuple(theta[k]), tuple(rate[k]), tuple(accel[k]),
                                   tuple(m[k] for m in measured), SCALAR)

@@ -7,7 +7,7 @@ from dataclasses import astuple
 import numpy as np
 import pytest
 
-from railload_ros.bagio.messages import (
+from railload_ros.cdr.typestore import (
     FLUID_PRESSURE,
     fluid_pressure_msg,
     JOINT_STATE,

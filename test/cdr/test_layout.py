@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import pytest
 
-from railload_ros.bagio.messages import (
+from railload_ros.cdr.typestore import (
     fluid_pressure_msg,
     joint_state_msg,
     typestore,

@@ -7,8 +7,8 @@ import pytest
 
 from railload_ros.core.chain import Chain
 from railload_ros.core.params import G, load_params
-from railload_ros.core.support import wheel_loads
-from railload_ros.core.xp import NUMPY, SCALAR
+from railload_ros.core.wheel_split import wheel_loads
+from railload_ros.core.math_namespace import NUMPY, SCALAR
 
 from support.reference_kinematics import (
     bodies_at, smooth_trajectory, synthesize_inputs, total_center_of_mass)

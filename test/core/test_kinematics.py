@@ -9,7 +9,7 @@ import pytest
 
 from railload_ros.core.kinematics import Geometry, KinematicsError
 from railload_ros.core.params import load_params
-from railload_ros.core.xp import NUMPY, SCALAR
+from railload_ros.core.math_namespace import NUMPY, SCALAR
 
 PARAMS = load_params()
 GEO = Geometry(PARAMS)

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 import yaml
 
-from railload_ros.core.param_schema import ParameterError
+from railload_ros.core.params import ParameterError
 from railload_ros.core.params import (SCHEMA, default_params_path, load_params, params_from_flat,
                                       read_yaml_parameters)
 

@@ -10,7 +10,7 @@ from railload_ros.core.kinematics import Geometry
 from railload_ros.core.params import load_params
 from railload_ros.core.payload import (edge_acceleration, PayloadFilter, payload_series,
                                        sample_mass)
-from railload_ros.core.xp import NUMPY, SCALAR
+from railload_ros.core.math_namespace import NUMPY, SCALAR
 
 
 def test_the_mass_of_a_load_at_the_edge_is_recovered_from_its_force():

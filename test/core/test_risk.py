@@ -5,7 +5,7 @@ time; the forecast restarts on unknown load and on gaps.  On the bags (the live 
 chain through ``analyze(..., causal=True)``, the forecast fed sample by sample as
 wheel_load_node feeds it): on the paper cycle the forecast WARN comes at least 0.5 s
 before the alarm, on the safe cycle never once primed; and the alarm is raised at every
-sample whose true wheel load (the bag's truth/load/total split by core.support) is at or
+sample whose true wheel load (the bag's truth/load/total split by core.wheel_split) is at or
 below the limit, so a permit that follows it is never true then.
 """
 
@@ -22,8 +22,8 @@ from railload_ros.analysis import analyze
 from railload_ros.core.alarm import AlarmLimits, Reason, reason_code
 from railload_ros.core.params import load_params
 from railload_ros.core.risk import LiftOffForecast, utilisation, wheel_at_risk
-from railload_ros.core.support import wheel_loads
-from railload_ros.core.xp import NUMPY
+from railload_ros.core.wheel_split import wheel_loads
+from railload_ros.core.math_namespace import NUMPY
 
 BAGS = Path(os.environ.get("RAILLOAD_TEST_BAGS") or Path(__file__).resolve().parents[2]
             / "bags")

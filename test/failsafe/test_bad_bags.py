@@ -42,7 +42,7 @@ def bad_bags(broken_bags, cycle_bag, tmp_path_factory) -> dict[str, Path]:
     from rosbags.rosbag2 import StoragePlugin, Writer
     from rosbags.typesys import Stores, get_typestore
 
-    from railload_ros.bagio.messages import FLUID_PRESSURE
+    from railload_ros.cdr.typestore import FLUID_PRESSURE
     from railload_ros.core.names import PRESSURE_LINES, pressure_topic
 
     base = tmp_path_factory.mktemp("failsafe_bags")

@@ -87,8 +87,8 @@ def test_a_wheel_below_the_warn_fraction_is_warned_before_the_alarm(harness):
 @pytest.mark.slow
 def test_a_recording_of_paper_cycle_holds_the_alarm_events(processes, tmp_path,
                                                           flat_params):
-    from railload_ros.analysis.recording import load_recording
-    from railload_ros.bagio.messages import typestore
+    from railload_ros.analysis.sensor_arrays import load_recording
+    from railload_ros.cdr.typestore import typestore
     from railload_ros.bagio.reader import iter_raw
     from railload_ros.core.chain import Chain
     from railload_ros.core.params import params_from_flat

@@ -25,7 +25,7 @@ from rclpy.parameter import Parameter  # noqa: E402
 
 from support.failsafe_rig import flat_with, params_file, status_prefix  # noqa: E402
 from support.failsafe_rig import unique_namespace  # noqa: E402
-from railload_ros.core.param_schema import ParameterError  # noqa: E402
+from railload_ros.core.params import ParameterError  # noqa: E402
 from railload_ros.nodes.dynamics import DynamicsNode  # noqa: E402
 from railload_ros.nodes.ingest import IngestNode  # noqa: E402
 from railload_ros.nodes.parameters import machine_parameter_overrides  # noqa: E402

@@ -2,7 +2,7 @@
 
 The suite and permit_node run as processes from the install space with the bundled
 parameters, bag_replay plays bags/paper_cycle in a loop with its ground truth, and a
-watcher in this process (railload_ros.bench.permit.KillRig) holds a subscriber of
+watcher in this process (railload_ros.bench.permit_drop.KillRig) holds a subscriber of
 ``motion_permit`` and a plain subscriber of ``lift_off`` with the documented QoS.
 While the permit is given, each of ingest_node, dynamics_node and wheel_load_node is
 killed (SIGKILL) and started again, and wheel_load_node is stopped (SIGSTOP) and
@@ -16,7 +16,7 @@ continued.  Every time:
   "liveliness changed" to no live publisher, both within 0.5 s.
 
 Over the whole run, the permit is never True while the truth (``truth/load/total``,
-split onto the wheels by core.support) has a wheel at or below ``alarm.min_wheel_load``:
+split onto the wheels by core.wheel_split) has a wheel at or below ``alarm.min_wheel_load``:
 for every such sample, the permit the watcher held when that sample's ``alarm/state``
 arrived was False.
 """
@@ -32,9 +32,9 @@ pytest.importorskip("rclpy")
 
 from support.bags import bundled_bag  # noqa: E402
 from support.failsafe_rig import unique_namespace  # noqa: E402
-from railload_ros.bench.permit import KillRig  # noqa: E402
-from railload_ros.core.support import wheel_loads  # noqa: E402
-from railload_ros.core.xp import NUMPY  # noqa: E402
+from railload_ros.bench.permit_drop import KillRig  # noqa: E402
+from railload_ros.core.wheel_split import wheel_loads  # noqa: E402
+from railload_ros.core.math_namespace import NUMPY  # noqa: E402
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow, pytest.mark.timing]
 

@@ -13,7 +13,7 @@ import time
 import pyarrow.parquet as pq
 import pytest
 
-from railload_ros.fleet.run import SUMMARY_NAME
+from railload_ros.fleet.archive_run import SUMMARY_NAME
 
 from support.monitor_harness import railload_command, source_env, stop_group
 

@@ -21,7 +21,7 @@ import pytest
 from railload_ros.analysis import COLUMNS
 from railload_ros.analysis.table import INTEGER_COLUMNS
 from railload_ros.fleet import find_bags
-from railload_ros.fleet.run import SUMMARY_NAME
+from railload_ros.fleet.archive_run import SUMMARY_NAME
 
 #: Dask workers and the analysis of whole bags keep both cores busy.
 pytestmark = pytest.mark.cpu_heavy

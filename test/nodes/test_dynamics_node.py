@@ -15,7 +15,7 @@ from sensor_msgs.msg import JointState  # noqa: E402
 from railload_ros.core.stages import Ingest, LoadModel  # noqa: E402
 from railload_ros.core.names import JOINT_NAMES, TRACK_FRAME  # noqa: E402
 from railload_ros.core.rates import CausalDerivatives, window_samples  # noqa: E402
-from railload_ros.core.xp import NUMPY, SCALAR  # noqa: E402
+from railload_ros.core.math_namespace import NUMPY, SCALAR  # noqa: E402
 from railload_ros.nodes.dynamics import DynamicsNode  # noqa: E402
 from railload_ros.nodes.messages import seconds_stamp  # noqa: E402
 from support.synthetic import sensor_samples  # noqa: E402

@@ -12,7 +12,7 @@ pytest.importorskip("rclpy")
 from railload_ros.core.names import JOINT_NAMES, STROKE_NAMES  # noqa: E402
 from railload_ros.core.rates import CausalDerivatives, window_samples  # noqa: E402
 from railload_ros.core.stages import Ingest  # noqa: E402
-from railload_ros.core.xp import SCALAR  # noqa: E402
+from railload_ros.core.math_namespace import SCALAR  # noqa: E402
 from railload_ros.nodes.ingest import strokes_from_message  # noqa: E402
 from support.ingest_rig import Rig, strokes_msg  # noqa: E402
 from support.synthetic import sensor_samples  # noqa: E402

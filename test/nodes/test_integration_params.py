@@ -14,7 +14,7 @@ from rclpy.parameter import Parameter  # noqa: E402
 from sensor_msgs.msg import JointState  # noqa: E402
 
 from railload_ros.core.names import JOINT_NAMES, WHEELS, frame_prefix_problem  # noqa: E402
-from railload_ros.core.param_schema import ParameterError  # noqa: E402
+from railload_ros.core.params import ParameterError  # noqa: E402
 from railload_ros.core.params import SUITE_WIDE  # noqa: E402
 from railload_ros.nodes import parameters  # noqa: E402
 from railload_ros.nodes.dynamics import DynamicsNode, joints_from_message  # noqa: E402
@@ -115,7 +115,7 @@ def test_every_published_frame_id_carries_the_prefix(harness, params):
     assert harness.spin_until(lambda: dynamics.total_publisher.get_subscription_count() >= 2)
     stamps, strokes, pressures = sensor_samples(params, duration=0.3)
     from railload_ros.core.stages import Ingest
-    from railload_ros.core.xp import SCALAR
+    from railload_ros.core.math_namespace import SCALAR
     ingest = Ingest(params)
     for t, s, p in zip(stamps, strokes, pressures):
         theta, torque, _ = ingest.convert(tuple(s), tuple(p), SCALAR)

@@ -11,7 +11,7 @@ pytest.importorskip("rclpy")
 
 from rclpy.qos import DurabilityPolicy, ReliabilityPolicy  # noqa: E402
 
-from railload_ros.bagio.messages import split_stamps, stamp_seconds as bag_stamp_seconds  # noqa
+from railload_ros.cdr.typestore import split_stamps, stamp_seconds as bag_stamp_seconds  # noqa
 from railload_ros.nodes.diagnostics import Throttle  # noqa: E402
 from railload_ros.nodes.messages import seconds_stamp, stamp_key, stamp_seconds  # noqa: E402
 from railload_ros.nodes.qos import latched_qos, output_qos, sensor_qos  # noqa: E402

@@ -9,7 +9,7 @@ pytest.importorskip("rclpy")
 
 from rclpy.parameter import Parameter  # noqa: E402
 
-from railload_ros.core.param_schema import ParameterError  # noqa: E402
+from railload_ros.core.params import ParameterError  # noqa: E402
 from railload_ros.core.params import SCHEMA, SUITE_WIDE, default_params_path  # noqa: E402
 from railload_ros.nodes.dynamics import DynamicsNode  # noqa: E402
 from railload_ros.nodes.ingest import IngestNode  # noqa: E402

@@ -12,7 +12,7 @@ import pytest
 
 pytest.importorskip("rclpy")
 
-from railload_ros.core.param_schema import ParameterError, param, schema_of  # noqa: E402
+from railload_ros.core.params import ParameterError, param, schema_of  # noqa: E402
 from railload_ros.core.params import (  # noqa: E402
     SCHEMA,
     MachineParams,

@@ -21,7 +21,7 @@ from std_msgs.msg import Bool  # noqa: E402
 from railload_ros.core.names import TRACK_FRAME  # noqa: E402
 from railload_ros.nodes.heartbeat import heartbeat_qos  # noqa: E402
 from railload_ros.nodes.messages import seconds_stamp, wrench_msg  # noqa: E402
-from railload_ros.nodes.permit import PermitNode  # noqa: E402
+from railload_ros.nodes.permit_node import PermitNode  # noqa: E402
 from railload_ros.nodes.wheel_load import WheelLoadNode  # noqa: E402
 
 pytestmark = pytest.mark.ros

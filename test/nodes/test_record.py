@@ -101,7 +101,7 @@ def test_ready_waits_for_the_latched_state_not_only_for_a_publisher(harness, tmp
     from geometry_msgs.msg import WrenchStamped
     from std_msgs.msg import Bool
 
-    from railload_ros.bagio.messages import typestore
+    from railload_ros.cdr.typestore import typestore
     from railload_ros.nodes.qos import latched_qos
     from railload_ros.nodes.record import RecorderNode
 
@@ -133,7 +133,7 @@ def test_a_latched_state_lost_in_discovery_is_fetched_by_subscribing_again(
     from rclpy.qos import DurabilityPolicy
     from std_msgs.msg import Bool
 
-    from railload_ros.bagio.messages import typestore
+    from railload_ros.cdr.typestore import typestore
     from railload_ros.nodes import record
     from railload_ros.nodes.qos import latched_qos
 

@@ -47,7 +47,7 @@ def write_broken_bags(base: Path, cycle_bag: Path) -> dict[str, Path]:
     from rosbags.rosbag2 import StoragePlugin, Writer
     from rosbags.typesys import get_types_from_msg, get_typestore, Stores
 
-    from railload_ros.bagio.messages import FLUID_PRESSURE
+    from railload_ros.cdr.typestore import FLUID_PRESSURE
     from railload_ros.bagio.writer import BagWriter
     from railload_ros.core.names import PRESSURE_LINES, pressure_topic, STROKE_NAMES
 

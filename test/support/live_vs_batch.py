@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from railload_ros.analysis.recording import load_recording
+from railload_ros.analysis.sensor_arrays import load_recording
 from railload_ros.core.chain import BatchResult, Chain
 from railload_ros.core.params import MachineParams
 from support.alarm_margins import assert_decisions_clear
@@ -42,7 +42,7 @@ def read_outputs(out: Path, prefix: str, *, alarm_state: bool = True) -> Recorde
     """Read a recording of ``strokes``, ``joint_states``, :data:`WRENCH_TOPICS`,
     ``lift_off``, ``alarm/state`` if ``alarm_state`` (under the topic prefix ``prefix``:
     ``''`` or ``excavator_7/``) and ``/diagnostics``."""
-    from railload_ros.bagio.messages import ns_seconds, typestore
+    from railload_ros.cdr.typestore import ns_seconds, typestore
     from railload_ros.bagio.reader import iter_raw
     from railload_ros.cdr.columns import decode_joint_states, decode_wrenches
     from railload_ros.core.names import JOINT_NAMES, STROKE_NAMES

@@ -12,7 +12,7 @@ import numpy as np
 from railload_ros.core.chain import Chain
 from railload_ros.core.hydraulics import pressures_for_force, swing_pressures_for_torque
 from railload_ros.core.params import MachineParams
-from railload_ros.core.xp import NUMPY, SCALAR
+from railload_ros.core.math_namespace import NUMPY, SCALAR
 
 
 def rot2(angle: float) -> np.ndarray:

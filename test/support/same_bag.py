@@ -37,7 +37,7 @@ from pathlib import Path
 
 import numpy as np
 
-from railload_ros.bagio.messages import typestore
+from railload_ros.cdr.typestore import typestore
 from railload_ros.bagio.reader import iter_raw
 from railload_ros.core.names import PRESSURE_LINES, pressure_topic
 from railload_ros.synth import SENSORS

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from railload_ros.bagio.messages import FLUID_PRESSURE, JOINT_STATE, WRENCH_STAMPED
+from railload_ros.cdr.typestore import FLUID_PRESSURE, JOINT_STATE, WRENCH_STAMPED
 from railload_ros.bagio.batches import fluid_pressure_batch, joint_state_batch, wrench_batch
 from railload_ros.bagio.writer import BagWriter
 from railload_ros.core.dynamics import Dynamics
@@ -28,7 +28,7 @@ from railload_ros.core.names import (
     pressure_topic,
 )
 from railload_ros.core.params import MachineParams, load_params
-from railload_ros.core.xp import NUMPY
+from railload_ros.core.math_namespace import NUMPY
 
 #: Stamps of the pressure lines relative to the strokes [s] (the join must cope).
 LINE_OFFSETS = (0.0, 0.001, -0.002, 0.0, 0.003, -0.001, 0.002, 0.0)

@@ -9,7 +9,7 @@ import pytest
 import yaml
 from rosbags.interfaces import QosDurability, QosReliability
 
-from railload_ros.bagio.messages import ns_seconds, split_stamps, stamp_seconds
+from railload_ros.cdr.typestore import ns_seconds, split_stamps, stamp_seconds
 from railload_ros.bagio.info import bag_info
 from railload_ros.bagio.reader import iter_raw, read_sensor_recording
 from railload_ros.cli.main import main as railload
@@ -74,7 +74,7 @@ def test_topics_types_qos_and_metadata(tmp_path, paper_noisy):
     first = {}
     for message in iter_raw(path, ['truth/joint_states', 'truth/digging_force']):
         first.setdefault(message.topic, message)
-    from railload_ros.bagio.messages import typestore
+    from railload_ros.cdr.typestore import typestore
     joints = typestore().deserialize_cdr(first['/truth/joint_states'].raw,
                                          'sensor_msgs/msg/JointState')
     assert tuple(joints.name) == JOINT_NAMES

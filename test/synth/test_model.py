@@ -15,7 +15,7 @@ import pytest
 
 from railload_ros.core.hydraulics import swing_torque_per_pascal
 from railload_ros.core.params import G
-from railload_ros.core.xp import NUMPY
+from railload_ros.core.math_namespace import NUMPY
 from railload_ros.synth import ArmKey, PAPER, SAFE, SoilKey, Swing, synthesize, SynthesisError
 from railload_ros.synth.model import back_pressures, four_point_loads
 

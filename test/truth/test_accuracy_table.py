@@ -1,4 +1,4 @@
-"""railload_ros.analysis.accuracy: the cases of the table, and two of them evaluated.
+"""railload_ros.calibration.accuracy_table: the cases of the table, and two of them evaluated.
 
 The nominal machine without effects is the monitor's own assumption: its errors are
 noise and filtering only, and its alarm meets the truth's within a few samples.  A
@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from railload_ros.analysis.accuracy import cases, evaluate, format_tables
+from railload_ros.calibration.accuracy_table import cases, evaluate, format_tables
 from railload_ros.cli.main import main as railload
 from railload_ros.core.params import load_params
 from railload_ros.synth.truth import EFFECTS
@@ -70,7 +70,7 @@ def test_the_calibrated_file_brings_the_as_built_machine_to_the_nominal_figures(
     alarm.  (W's 5 % target is for the offline filter of ``railload analyze``:
     test/calibration/test_as_built.py; the live filter's lag alone costs ~4.5 % of the
     peak on the nominal machine, so W is printed here, not held to it.)"""
-    from railload_ros.analysis.accuracy import calibrated_row
+    from railload_ros.calibration.accuracy_table import calibrated_row
 
     params = load_params()
     row = calibrated_row(table_cases['as_built'], params)

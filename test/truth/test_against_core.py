@@ -14,7 +14,7 @@ import pytest
 from railload_ros.core.dynamics import Dynamics
 from railload_ros.core.kinematics import Geometry
 from railload_ros.core.params import G, load_params
-from railload_ros.core.xp import NUMPY
+from railload_ros.core.math_namespace import NUMPY
 from railload_ros.synth.truth import TruthModel
 
 STATES = 1000

@@ -11,7 +11,7 @@ import pytest
 
 from railload_ros.bagio.reader import read_sensor_recording
 from railload_ros.cli.main import main as railload
-from railload_ros.core.param_schema import ParameterError
+from railload_ros.core.params import ParameterError
 from railload_ros.core.params import load_params
 from railload_ros.synth import synthesize
 from railload_ros.synth.truth import effects_from_flat, load_effects, TruthEffects

@@ -15,7 +15,7 @@ import pinocchio as pin
 import pytest
 from scipy.integrate import simpson
 
-from railload_ros.analysis.accuracy import as_built_path
+from railload_ros.calibration.accuracy_table import as_built_path
 from railload_ros.core.params import load_params
 from railload_ros.synth import PAPER
 from railload_ros.synth.model import Task

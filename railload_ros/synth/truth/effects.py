@@ -32,7 +32,7 @@ from typing import Any, Mapping
 import numpy as np
 
 from railload_ros.core.names import PRESSURE_LINES, STROKE_NAMES
-from railload_ros.core.param_schema import ParameterError
+from railload_ros.core.params import ParameterError
 from railload_ros.core.params import read_yaml_parameters
 
 #: The drives with cylinders, in the core's order.

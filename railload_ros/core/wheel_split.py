@@ -32,7 +32,7 @@ import math
 from dataclasses import dataclass
 
 from railload_ros.core.params import MachineParams
-from railload_ros.core.xp import SCALAR
+from railload_ros.core.math_namespace import SCALAR
 
 #: Wheel contact signs (xi_k, eta_k): x_k = xi_k L/2, y_k = eta_k H/2.
 WHEEL_SIGNS = ((-1.0, 1.0), (-1.0, -1.0), (1.0, 1.0), (1.0, -1.0))

@@ -5,7 +5,7 @@ Subscribed: ``lift_off`` (std_msgs/Bool) with the QoS its publisher offers
 "requested deadline missed", "liveliness changed" and "matched"; ``alarm/state``
 (sensor_msgs/JointState, reliable) for the stamp of the latest sample.
 Published: ``motion_permit`` (std_msgs/Bool, the same heartbeat QoS): True only while
-core.permit's rule holds (a fresh ``lift_off`` = False from wheel_load_node, alive,
+core.motion_permit's rule holds (a fresh ``lift_off`` = False from wheel_load_node, alive,
 within the deadline, with an advancing stamp), False from the start and on every
 fault; sent on every change, on every lift_off sample and at ``alarm.heartbeat_rate``.
 The rule is evaluated on every event and every tenth of the deadline (20 ms at 10 Hz).
@@ -29,7 +29,7 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Bool
 
 from railload_ros.core.params import MachineParams
-from railload_ros.core.permit import SOURCE_NODE, Permit
+from railload_ros.core.motion_permit import SOURCE_NODE, Permit
 from railload_ros.nodes.alarm_state import STATE_TOPIC
 from railload_ros.nodes.diagnostics import (
     DIAGNOSTICS_TOPIC,

@@ -21,7 +21,7 @@ from railload_ros.core.chain import BatchResult
 from railload_ros.core.kinematics import Geometry
 from railload_ros.core.params import MachineParams
 from railload_ros.core.payload import edge_acceleration
-from railload_ros.core.xp import NUMPY
+from railload_ros.core.math_namespace import NUMPY
 
 from .phases import Phases
 

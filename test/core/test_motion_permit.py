@@ -1,10 +1,10 @@
-"""core.permit: the permit is true only while every condition holds, false on each fault."""
+"""core.motion_permit: the permit is true only while every condition holds, false on each fault."""
 
 from __future__ import annotations
 
 import pytest
 
-from railload_ros.core.permit import Permit
+from railload_ros.core.motion_permit import Permit
 
 SOURCE = "/excavator_7/wheel_load_node"
 DEADLINE = 0.2

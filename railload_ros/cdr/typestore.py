@@ -12,7 +12,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from rosbags.typesys import get_typestore, Stores
 
-from ..cdr.layout import FLUID_PRESSURE, JOINT_STATE, WRENCH_STAMPED
+from railload_ros.cdr.layout import FLUID_PRESSURE, JOINT_STATE, WRENCH_STAMPED
 
 if TYPE_CHECKING:
     from collections.abc import Sequence

@@ -1,6 +1,6 @@
 """One recorded cycle through the core chain: :func:`analyze`.
 
-bag -> :func:`~railload_ros.analysis.recording.load_recording` (the live join) ->
+bag -> :func:`~railload_ros.analysis.sensor_arrays.load_recording` (the live join) ->
 :meth:`railload_ros.core.chain.Chain.batch` (the same chain the nodes run; ``causal``
 selects the live causal rate filter, so that the result equals what the nodes
 publish) -> phases and summary.
@@ -14,12 +14,12 @@ from os import PathLike
 import numpy as np
 
 from railload_ros.bagio.reader import read_sensor_recording
-from railload_ros.bagio.recording import SensorRecording
+from railload_ros.bagio.sensor_series import SensorRecording
 from railload_ros.core.chain import BatchResult, Chain
 from railload_ros.core.params import MachineParams
 
 from .phases import detect_phases, Phases
-from .recording import AnalysisError, arrays_from_recording, SensorArrays
+from .sensor_arrays import AnalysisError, arrays_from_recording, SensorArrays
 from .summary import summarize, Summary
 
 

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from railload_ros.core.params import load_params
-from railload_ros.core.support import WHEEL_SIGNS, nadal_limit, wheel_loads, y_over_q
-from railload_ros.core.xp import NUMPY, SCALAR
+from railload_ros.core.wheel_split import WHEEL_SIGNS, nadal_limit, wheel_loads, y_over_q
+from railload_ros.core.math_namespace import NUMPY, SCALAR
 
 PARAMS = load_params()
 L, H = PARAMS.wheelbase, PARAMS.gauge

@@ -11,7 +11,7 @@ that machine would, and holds the result against the truth at every sample:
   in per cent of the nominal wheel load m*g/4 of the nominal file;
 * the alarm: start and end of each lift-off interval of the truth, and of the
   estimate's nearest one.  The truth's wheel loads and alarm come from the true load
-  by the same documented wheel split and alarm rule (core.support, core.alarm: the
+  by the same documented wheel split and alarm rule (core.wheel_split, core.alarm: the
   statics of the support, not the dynamics under test).
 
 :func:`cases` lists the truth machines of the table: the nominal machine without any
@@ -36,8 +36,8 @@ from railload_ros.core.params import default_params_path, load_params, MachinePa
 from railload_ros.synth import synthesize
 from railload_ros.synth.truth import EFFECTS, load_effects, TruthEffects
 
-from .summary import alarm_intervals, Interval
-from .truth import truth_alarm
+from railload_ros.analysis.summary import alarm_intervals, Interval
+from railload_ros.analysis.truth import truth_alarm
 
 #: The as-built machine that ships with the package.
 AS_BUILT_FILE = "excavator_17t_as_built.yaml"
@@ -180,7 +180,7 @@ def format_tables(rows: list[CaseAccuracy], nominal: MachineParams) -> str:
 def calibrated_row(case: Case, nominal: MachineParams, **options) -> CaseAccuracy:
     """The as-built ``case`` analysed with the file fitted to bags/calibration (recorded
     on the bundled as-built machine) in place of the nominal one."""
-    from railload_ros.calibration.accuracy import bundled_calibration
+    from railload_ros.calibration.cycle_accuracy import bundled_calibration
     row = evaluate(case, bundled_calibration(nominal), **options)
     row.case = replace(case, name=f"{case.name}_calibrated",
                        label=f"{case.label}, **calibrated** file")

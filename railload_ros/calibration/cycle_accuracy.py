@@ -8,7 +8,7 @@ config/excavator_17t.yaml, the same scale for every file), the alarm's start and
 against the truth's, and the per-cycle payload.  :func:`bundled_calibration` is the
 machine ``railload calibrate`` fits to the bundled calibration bags: the
 "calibrated" column of the truth issue's accuracy table is
-``analysis.accuracy.evaluate(case, bundled_calibration())``.
+``calibration.accuracy_table.evaluate(case, bundled_calibration())``.
 """
 
 from __future__ import annotations

@@ -18,7 +18,7 @@ from typing import NamedTuple
 import numpy as np
 
 from railload_ros.bagio.reader import read_sensor_recording
-from railload_ros.bagio.recording import SensorRecording
+from railload_ros.bagio.sensor_series import SensorRecording
 from railload_ros.core.join import join_nearest
 from railload_ros.core.names import PRESSURE_LINES
 from railload_ros.core.params import MachineParams
