@@ -8,57 +8,12 @@ import ast
 from collections import Counter
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
-DESIGN = ROOT / "docs" / "design.md"
-#: The trees the layout covers.
-MAPPED = ("railload_ros", "tools")
+from support.design_map import layout_entries, layout_paths, ROOT, tree_paths
+
 #: The longest line the layout gives a module's concern.
 CONCERN_WIDTH = 80
 #: Folders whose module names repeat others' on purpose: a subcommand, a node.
 NAMED_AFTER_WHAT_THEY_RUN = ("railload_ros/cli", "railload_ros/nodes")
-
-
-def _section(title: str) -> str:
-    text = DESIGN.read_text()
-    start = text.index(f"\n{title}\n")
-    end = text.find("\n## ", start + 1)
-    return text[start:end if end >= 0 else None]
-
-
-def layout_entries() -> list[tuple[str, str]]:
-    """(path, concern) of each module of the layout block, from its indentation (two
-    spaces a level)."""
-    block = _section("## Layout").split("```")[1]
-    entries, folders = [], []
-    for line in block.splitlines():
-        if not line.strip():
-            continue
-        depth = (len(line) - len(line.lstrip(" "))) // 2
-        name, _, concern = line.strip().partition(" ")
-        del folders[depth:]
-        assert len(folders) == depth, f"layout line indented too far: {line!r}"
-        if name.endswith("/"):
-            folders.append(name.rstrip("/"))
-        else:
-            entries.append(("/".join([*folders, name]), concern.strip()))
-    return entries
-
-
-def layout_paths() -> list[str]:
-    """The paths of the layout block, in its order."""
-    return [path for path, _ in layout_entries()]
-
-
-def tree_paths() -> set[str]:
-    found = set()
-    for top in MAPPED:
-        for path in (ROOT / top).rglob("*"):
-            if path.suffix not in (".py", ".sh") or path.name == "__init__.py":
-                continue
-            if "__pycache__" in path.parts:
-                continue
-            found.add(path.relative_to(ROOT).as_posix())
-    return found
 
 
 def test_the_layout_lists_every_module_once_and_only_modules_that_exist():
