@@ -134,7 +134,8 @@ def format_report(report: dict) -> str:
     for name, value in report["messages"].items():
         lines.append(f"  {name:38s} {value:9d}   short of bag_replay's by "
                      f"{report['lost'][name]}")
-    lines.append(f"  wheel_load_node unpaired inputs dropped {report['unpaired inputs dropped']:7d}")
+    dropped = report['unpaired inputs dropped']
+    lines.append(f"  wheel_load_node unpaired inputs dropped {dropped:7d}")
     came = report["through the suite"]
     lines.append(f"through the suite (wheel/a/load stamps): {came.get('seen', 0)} samples; "
                  f"{came.get('before the suite listened', 0)} sent before it listened "

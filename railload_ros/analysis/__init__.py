@@ -30,7 +30,8 @@ from .truth import compare, has_truth, interval_offsets, TruthComparison, Vector
 
 __all__ = [
     'Analysis', 'AnalysisError', 'COLUMNS', 'CONTRACT_COLUMNS', 'EXTRA_COLUMNS', 'Interval',
-    'PHASES', 'PayloadEstimate', 'PhaseInterval', 'Phases', 'SensorArrays', 'Summary', 'TruthComparison',
+    'PHASES', 'PayloadEstimate', 'PhaseInterval', 'Phases', 'SensorArrays', 'Summary',
+    'TruthComparison',
     'VectorError', 'WheelSummary', 'alarm_intervals', 'analyze', 'analyze_arrays',
     'arrays_from_recording', 'compare', 'detect_phases', 'estimate_payload', 'format_report',
     'has_truth', 'interval_offsets', 'load_recording', 'summarize', 'table', 'write_csv',

@@ -6,5 +6,6 @@ and platform from rest poses), :mod:`.recordings` (free-air bags -> samples, ref
 digging, NaNs and gaps), :mod:`.output` (the fitted parameter file), :mod:`.run` (all
 of it, as ``railload calibrate`` runs it), :mod:`.cycle_accuracy` (the figures on a
 synthesized cycle); ``make bench``'s line is :mod:`railload_ros.bench.calibrate`.
-No ROS import: the CLI only parses arguments.  docs/calibration.md describes the routine and the model.
+No ROS import: the CLI only parses arguments.  docs/calibration.md describes the routine
+and the model.
 """

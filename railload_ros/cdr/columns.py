@@ -244,11 +244,11 @@ def decode_joint_states(payloads: Sequence[bytes], wanted: Sequence[str]) -> Joi
         out.valid[group.index] = True
         for name, target in zip(('position', 'velocity', 'effort'), out.entries):
             if fields[name].count:
-                target[np.ix_(group.index, columns)] = _column_f64(group.rows, fields[name])
+                target[np.ix_(group.index, columns)] = _column_f64(group.rows, fields[name])  # type: ignore[arg-type]
 
     def fill(i: int, msg: Any) -> None:
         arrays = (msg.position, msg.velocity, msg.effort)
-        columns = joint_columns(msg.name, tuple(len(a) for a in arrays), wanted)
+        columns = joint_columns(msg.name, tuple(len(a) for a in arrays), wanted)  # type: ignore[arg-type]
         if columns is None:
             return
         out.valid[i] = True

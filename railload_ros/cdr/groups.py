@@ -70,7 +70,7 @@ def _agrees(msgtype: str, raw: bytes, layout: Layout) -> bool:
 class Group(NamedTuple):
     """Payloads of one layout: their indices, their bytes as rows, the layout."""
 
-    index: NDArray[np.intp]
+    index: NDArray[np.intp]  # type: ignore[assignment]
     rows: NDArray[np.uint8]
     layout: Layout
 

@@ -91,7 +91,7 @@ class Field(NamedTuple):
 
     offset: int
     """Byte offset in the payload, counting the 4-byte encapsulation header."""
-    count: int
+    count: int  # type: ignore[assignment]
     """Number of float64 values."""
 
 

@@ -127,10 +127,10 @@ class JointStatePacker:
         """The serialized message (each sequence has one value per name)."""
         entry = self._structs.get(frame_id)
         if entry is None:
-            entry = self._compile(frame_id)
+            entry = self._compile(frame_id)  # type: ignore[assignment]
             if len(self._structs) < self.MAX_FRAMES:
-                self._structs[frame_id] = entry
-        compiled, (frame_length, frame, name_count, names) = entry
+                self._structs[frame_id] = entry  # type: ignore[assignment]
+        compiled, (frame_length, frame, name_count, names) = entry  # type: ignore[misc]
         count = len(self.names)
         if self.position_only:
             return compiled.pack(CDR_LE_HEADER, sec, nanosec, frame_length, frame,

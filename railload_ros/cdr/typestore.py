@@ -94,7 +94,7 @@ def time_msg(stamp_s: float) -> object:
 def header_msg(stamp_s: float, frame_id: str = '') -> object:
     """``std_msgs/msg/Header`` with a stamp from float seconds."""
     header_cls = typestore().types['std_msgs/msg/Header']
-    return header_cls(stamp=time_msg(stamp_s), frame_id=frame_id)
+    return header_cls(stamp=time_msg(stamp_s), frame_id=frame_id)  # type: ignore[arg-type]
 
 
 def _float_array(values: ArrayLike) -> NDArray[np.float64]:
@@ -126,7 +126,7 @@ def joint_state_msg(
     """
     cls = typestore().types[JOINT_STATE]
     return cls(
-        header=header_msg(stamp_s, frame_id),
+        header=header_msg(stamp_s, frame_id),  # type: ignore[arg-type]
         name=list(names),
         position=_float_array(position),
         velocity=_float_array(velocity),
@@ -142,7 +142,7 @@ def fluid_pressure_msg(
 ) -> object:
     """``sensor_msgs/msg/FluidPressure`` of a pressure in Pa."""
     cls = typestore().types[FLUID_PRESSURE]
-    return cls(header=header_msg(stamp_s, frame_id), fluid_pressure=float(pa),
+    return cls(header=header_msg(stamp_s, frame_id), fluid_pressure=float(pa),  # type: ignore[arg-type]
                variance=float(variance))
 
 
@@ -159,7 +159,7 @@ def wrench_stamped_msg(
     tx, ty, tz = (float(v) for v in np.asarray(torque, dtype=np.float64).reshape(3))
     wrench = types['geometry_msgs/msg/Wrench'](
         force=vector(x=fx, y=fy, z=fz), torque=vector(x=tx, y=ty, z=tz))
-    return types[WRENCH_STAMPED](header=header_msg(stamp_s, frame_id), wrench=wrench)
+    return types[WRENCH_STAMPED](header=header_msg(stamp_s, frame_id), wrench=wrench)  # type: ignore[arg-type]
 
 
 def bool_msg(value: bool) -> object:

@@ -100,7 +100,7 @@ class AlarmDecision:
         else:
             enter = self.warn_load
             leave = enter + self.alarm.limits.hysteresis
-            low = tuple((value < enter) if not was else not (value > leave)
+            low = tuple((value < enter) if not was else not (value > leave)  # type: ignore[assignment]
                         for value, was in zip(q, before))
         if low == before:
             if self.entered:

@@ -137,7 +137,7 @@ class Geometry:
                        (p.boom_cylinder, p.stick_cylinder, p.bucket_cylinder)]
             strokes[index] = lengths
             try:
-                angles = self.angles_from_strokes(*strokes, NUMPY)[index]
+                angles = self.angles_from_strokes(*strokes, NUMPY)[index]  # type: ignore[call-arg]
             except KinematicsError as error:
                 raise ParameterError(f"parameter '{name}.min_length'/'max_length' = "
                                      f"{cylinder.min_length}..{cylinder.max_length}: {error}"

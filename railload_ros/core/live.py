@@ -70,8 +70,8 @@ class LiveLoads:
 
     def reset(self) -> None:
         """Restart both filters."""
-        self.rates.reset()
-        self.payload.reset()
+        self.rates.reset()  # type: ignore[union-attr]
+        self.payload.reset()  # type: ignore[union-attr]
 
     def step(self, stamp: float, theta, torque, linkage=None
              ) -> tuple[LoadResult | None, tuple, tuple, bool, str]:
@@ -80,14 +80,14 @@ class LiveLoads:
         The loads are NaN until the filter is primed (rate and accel NaN then); None,
         with the reason, if the load model fails on the sample.
         """
-        rate, accel, primed = self.rates.update(stamp, theta)
+        rate, accel, primed = self.rates.update(stamp, theta)  # type: ignore[union-attr]
         if not primed:
             rate = accel = NAN4
         try:
             loads = self.model.evaluate(theta, rate, accel, torque, SCALAR, linkage)
         except LOAD_MODEL_ERRORS as error:
             return None, rate, accel, primed, f"load model: {error}"
-        self.payload.update(stamp, loads.payload_sample, loads.edge[2])
+        self.payload.update(stamp, loads.payload_sample, loads.edge[2])  # type: ignore[arg-type, union-attr]
         return loads, rate, accel, primed, ""
 
 
@@ -177,4 +177,4 @@ class LiveChain:
         decision = self.wheels.decision
         return SampleResult(stamp, not reason, primed, reason, theta, rate, accel, torque,
                             loads, wheels, decision.alarm.raised, decision.reason,
-                            self.loads.payload.value, decision.forecast_now)
+                            self.loads.payload.value, decision.forecast_now)  # type: ignore[union-attr]

@@ -110,7 +110,7 @@ def scene(params: MachineParams, force: Sequence[float], moment: Sequence[float]
     shapes = [Shape(SUPPORT, 0, "line_strip", support_outline(params), (0.03, 0.0, 0.0),
                     outline)]
     shapes.append(Shape(CENTRE_OF_PRESSURE, 0, "sphere", ((cop[0], cop[1], 0.0),),
-                        (0.15, 0.15, 0.15), margin_color(margin, tipping),
+                        (0.15, 0.15, 0.15), margin_color(margin, tipping),  # type: ignore[arg-type]
                         visible=known))
     nominal = params.nominal_wheel_load
     for k, (wheel, contact) in enumerate(zip(WHEELS, contacts)):

@@ -566,7 +566,7 @@ def params_from_flat(flat: Mapping[str, Any],
     Raises:
         ParameterError: naming the first offending parameter and its value.
     """
-    values = validated(schema_of(record_type), flat)
+    values = validated(schema_of(record_type), flat)  # type: ignore[arg-type]
     check_values(values)
     params = build(record_type, values, flat=dict(values))
     check_machine(params)

@@ -7,7 +7,8 @@ Live (causal): a least-squares quadratic through the samples of the last
 ``rates.causal_window`` seconds at their real stamps, evaluated at the newest sample.
 The window is a fixed number of samples n = max(5, round(window / period)), the period
 being the median spacing of the first five samples after each (re)start, so a 100 Hz
-and a 1 kHz machine get the same filter in time (9 samples at 100 Hz for 0.09 s).  The rate of a signal
+and a 1 kHz machine get the same filter in time (9 samples at 100 Hz for 0.09 s).  The
+rate of a signal
 that is locally quadratic comes out without lag; the acceleration is the fit's
 constant second derivative, i.e. the mean acceleration over the window, so it lags
 by about (n - 1)/2 samples (40 ms for 0.09 s at 100 Hz; measured in
@@ -260,7 +261,7 @@ class CausalDerivatives:
             self._add(sums, stamp - self._t_ref, values, self._y_ref, 1.0)
         # Moments about the newest stamp (tau = u - c).
         c = stamp - self._t_ref
-        p0, p1, p2, p3, p4 = sums[0:5]
+        p0, p1, p2, p3, p4 = sums[0:5]  # type: ignore[index]
         c2 = c * c
         s1 = p1 - c * p0
         s2 = p2 - 2.0 * c * p1 + c2 * p0
@@ -271,7 +272,7 @@ class CausalDerivatives:
         rates = []
         accels = []
         for k in range(5, 5 + 3 * self.size, 3):
-            q0, q1, q2 = sums[k], sums[k + 1], sums[k + 2]
+            q0, q1, q2 = sums[k], sums[k + 1], sums[k + 2]  # type: ignore[index]
             n1 = q1 - c * q0
             n2 = q2 - 2.0 * c * q1 + c2 * q0
             rates.append((a10 * q0 + a11 * n1 + a12 * n2) * inv)

@@ -132,7 +132,7 @@ class LoadModel:
         The drives' friction (params, fitted by ``railload calibrate``) is taken off the
         measured torques first (:func:`~railload_ros.core.hydraulics.friction_torques`).
         """
-        if self.params.has_friction:
+        if self.params.has_friction():
             if linkage is None:
                 linkage = self.geometry.linkage_velocity(theta[3], xp)
             lost = friction_torques(self.params, self.geometry, theta, rate, linkage, xp)

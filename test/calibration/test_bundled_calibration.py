@@ -7,8 +7,6 @@ import dataclasses
 import sys
 from pathlib import Path
 
-import numpy as np
-
 from railload_ros.core.names import PRESSURE_LINES, pressure_topic
 from railload_ros.core.params import G, load_params
 from railload_ros.synth import SENSORS, START_TIME, synthesize

@@ -54,7 +54,8 @@ def test_paper_split_is_equations_13_and_14():
     # lever L), M_Iz = -M_x mapped so that eq. 13-14 read Q/4 + x_k M_y/L^2 - y_k M_x/H^2.
     q = -force[:, 2]
     for k, (sx, sy) in enumerate(WHEEL_SIGNS):
-        expected = q / 4 + (sx * L / 2) * moment[:, 1] / L ** 2 - (sy * H / 2) * moment[:, 0] / H ** 2
+        expected = (q / 4 + (sx * L / 2) * moment[:, 1] / L ** 2
+                    - (sy * H / 2) * moment[:, 0] / H ** 2)
         assert np.allclose(wheels.q_paper[k], expected, rtol=1e-12)
 
 
@@ -81,7 +82,8 @@ def test_three_point_split_is_in_equilibrium_after_lift_off():
 def test_tipping_is_flagged_when_the_centre_of_pressure_leaves_the_rectangle():
     weight = 1.7e5
     for x_p, y_p, tipping in ((0.0, 0.70, False), (0.0, 0.73, True), (2.3, 0.0, False),
-                              (2.31, 0.0, True), (-2.0, -0.5, False), (-2.0, -0.75, True), (1.0, -0.3, False)):
+                              (2.31, 0.0, True), (-2.0, -0.5, False), (-2.0, -0.75, True),
+                              (1.0, -0.3, False)):
         force = (0.0, 0.0, -weight)
         moment = (-weight * y_p, weight * x_p, 0.0)
         wheels = wheel_loads(PARAMS, force, moment, SCALAR)

@@ -4,10 +4,8 @@ processes (``dask scheduler``, ``dask worker``), and a worker killed in the midd
 
 from __future__ import annotations
 
-from pathlib import Path
 import signal
 import subprocess
-import sys
 import time
 
 import pyarrow.parquet as pq

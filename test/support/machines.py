@@ -8,8 +8,6 @@ synthesizes a calibration recording of that machine straight into the fit's samp
 
 from __future__ import annotations
 
-import numpy as np
-
 from railload_ros.calibration.recordings import Samples, samples_from_arrays
 from railload_ros.analysis.sensor_arrays import SensorArrays
 from railload_ros.core.params import load_params, MachineParams, params_from_flat
