@@ -3,8 +3,10 @@
 #
 #   make venv     create .venv from requirements.txt (reused while requirements.txt is unchanged)
 #   make build    colcon build (build/ install/ log/ in the repository root)
-#   make test     build, then the whole test suite once through colcon test, in
-#                 PYTEST_WORKERS (2) pytest-xdist workers (make test PYTEST_WORKERS=0: in
+#   make check    ruff, mypy and the check tier (test/check_tier.txt: no colcon build, no
+#                 DDS) in PYTEST_WORKERS workers: under a minute
+#   make test     make check, then build, then every other test once through colcon test,
+#                 in PYTEST_WORKERS (2) pytest-xdist workers (make test PYTEST_WORKERS=0: in
 #                 one process; extra pytest arguments: make test PYTEST_ARGS='-k wheel -x')
 #   make demo     python -m railload_ros.cli.main demo
 #   make bench    python -m railload_ros.cli.main bench
@@ -34,7 +36,11 @@ ENV := source .ci/env.sh
 COLCON_BUILD := start=$$(date +%s) && colcon build --paths . --event-handlers $(COLCON_QUIET) \
 	&& echo "build: colcon build took $$(( $$(date +%s) - start )) s"
 
-.PHONY: venv build test demo bench accuracy clean distclean
+# The check tier's paths; make test leaves them out, make check runs them.
+CHECK_TIER := $(shell grep -v '^\#' test/check_tier.txt)
+CHECK_XDIST := $(if $(filter 0,$(PYTEST_WORKERS)),,-n $(PYTEST_WORKERS))
+
+.PHONY: venv build check test demo bench accuracy clean distclean
 
 venv: $(VENV_STAMP)
 
@@ -65,17 +71,25 @@ $(VENV_STAMP): requirements.txt
 build: venv
 	@exec 7<Makefile && flock 7 && $(ENV) && $(COLCON_BUILD)
 
-# The whole suite, exactly once, through colcon test.  It fails on a failing or erroring
+# The fast gate: the linter, the type check and the tests that need no build and no DDS
+# (the conftest refuses rclpy and the install space to them: RAILLOAD_CHECK_TIER=1).
+check: venv
+	@start=$$(date +%s) && export RAILLOAD_NO_INSTALL=1 && $(ENV) && ruff check . && mypy && \
+	RAILLOAD_CHECK_TIER=1 python -m pytest -q -p no:cacheprovider $(CHECK_XDIST) $(CHECK_TIER) && \
+	echo "check: passed in $$(( $$(date +%s) - start )) s"
+
+# make check, then the rest of the suite, exactly once, through colcon test.  It fails on a failing or erroring
 # test, on a pytest error exit (2, 3, 4), and on "no test ran": colcon's pytest step treats
 # pytest's exit code 5 (no tests collected) as success, so the junit xml is checked after.
 export PYTEST_ARGS PYTEST_WORKERS
-test: venv
+test: check
 	@exec 7<Makefile && flock 7 && $(ENV) && $(COLCON_BUILD) && \
 	export RAILLOAD_FRESH_DOMAIN=1 && source .ci/env.sh && \
 	echo "test: ROS_DOMAIN_ID=$$ROS_DOMAIN_ID" \
 	  "ROS_AUTOMATIC_DISCOVERY_RANGE=$$ROS_AUTOMATIC_DISCOVERY_RANGE" \
 	  "AMENT_PREFIX_PATH=$$AMENT_PREFIX_PATH" && \
 	eval "extra=(-n $(PYTEST_WORKERS) --dist loadgroup --no-loadscope-reorder $$PYTEST_ARGS)" && \
+	for path in $(CHECK_TIER); do extra+=("--ignore=$$path"); done && \
 	args=(--paths . --return-code-on-test-failure --python-testing pytest \
 	      --event-handlers $(COLCON_EVENTS)) && \
 	args+=(--pytest-args); for word in "$${extra[@]}"; do args+=(" $$word"); done && \

@@ -58,6 +58,10 @@ import pytest
 
 REPO_ROOT = Path(__file__).resolve().parent.parent
 PACKAGE = 'railload_ros'
+#: Set by ``make check``: the run holds only the check tier (test/check_tier.txt), which
+#: needs no rclpy and no install space; either is refused in it, so that a test that
+#: needs them fails there instead of slowing the tier or passing by luck.
+CHECK_TIER = os.environ.get('RAILLOAD_CHECK_TIER') == '1'
 
 #: The domain lock of this xdist worker, held open (locked) while the worker lives.
 _domain_lock = None
@@ -106,6 +110,8 @@ def _private_ros_environment() -> None:
 
 def pytest_configure(config: pytest.Config) -> None:
     """Register the markers and set the private ROS environment before collection."""
+    if CHECK_TIER:
+        sys.modules['rclpy'] = None     # `import rclpy` raises ImportError in the tier
     config.addinivalue_line('markers', 'ros: needs rclpy (the ROS 2 Jazzy wheels)')
     config.addinivalue_line(
         'markers', 'slow: takes more than a few seconds (deselect with -m "not slow")')
@@ -165,6 +171,9 @@ def install_space(repo_root: Path, tmp_path_factory: pytest.TempPathFactory) -> 
     """The colcon install prefix ``.../install/railload_ros`` (built if missing or stale)."""
     from support.install_space import build_install_space, installed_files_out_of_date
 
+    if CHECK_TIER:
+        pytest.fail('the check tier builds nothing: this test belongs out of '
+                    'test/check_tier.txt')
     candidate = repo_root / 'install' / PACKAGE
     if candidate.is_dir():
         stale = installed_files_out_of_date(candidate, repo_root)
