@@ -50,6 +50,14 @@ def test_module_names_are_unique_outside_the_subcommands_and_the_nodes():
     assert sorted(name for name, count in names.items() if count > 1) == []
 
 
+def test_the_test_helper_package_lists_each_of_its_modules_once():
+    support = ROOT / "test" / "support"
+    doc = ast.get_docstring(ast.parse((support / "__init__.py").read_text(encoding="utf-8")))
+    listed = [line.split()[0] for line in doc.splitlines() if line.startswith("    ")]
+    modules = sorted(path.stem for path in support.glob("*.py") if path.stem != "__init__")
+    assert sorted(listed) == modules
+
+
 def test_the_layout_parser_reads_nesting():
     # The check above rests on the parser; a folder's files must land in the folder.
     listed = layout_paths()

@@ -18,4 +18,8 @@ __init__.py) there, both under ``python -m pytest`` and under ``colcon test``.
     same_bag             comparing a remade bag with a reference bag
     machines             the as-built test machine and free-air recordings
     reference_kinematics independent kinematics and dynamics for the core tests
+    ingest_rig           ingest_node in-process, publishers of its inputs, its output
+    live_vs_batch        a recording of the suite read back and held against the batch
+    imports              the project's import graph from the syntax trees
+    design_map           the layout of docs/design.md read as data
 """
