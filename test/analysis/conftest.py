@@ -6,8 +6,9 @@ topics) with seed 1, another noise realisation than the bundled bags' seed 0, fo
 plumbing tests.  ``paper_analysis`` /
 ``safe_analysis``: the bundled bags ``bags/paper_cycle`` and ``bags/safe_cycle`` (made
 with ``railload synth``) analysed; a missing bundled bag fails the tests that need it
-(support.bags.bundled_bag names the command that makes it).  ``RAILLOAD_TEST_BAGS=<folder>`` points them at another folder holding
-``paper_cycle`` and ``safe_cycle`` (bags made with ``railload synth``, say).
+(support.bags.bundled_bag names the command that makes it).  ``RAILLOAD_TEST_BAGS=<folder>``
+points them at another folder holding ``paper_cycle`` and ``safe_cycle`` (bags made with
+``railload synth``, say).
 """
 
 from __future__ import annotations
