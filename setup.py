@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Build and install railload_ros (ament_python)."""
 
 from __future__ import annotations

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Read pytest's junit xml and fail unless at least one test ran (and none failed).
 
 Usage: python .ci/junit_summary.py build/railload_ros/pytest.xml

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Launch the railload_ros suite for one machine.
 
 Starts ingest_node, dynamics_node, wheel_load_node, permit_node and markers_node with

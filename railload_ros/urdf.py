@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """A URDF of the machine, made from the parameter file (``railload urdf``).
 
 Pure: :class:`~railload_ros.core.params.MachineParams` in, URDF XML text out, no rclpy.

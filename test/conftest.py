@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Fixtures shared by all railload_ros tests.
 
 Fixtures:

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The check tier (test/check_tier.txt, make check) is what it claims: its paths exist,
 its tests reach no rclpy through their imports (the project's, test/support's and the
 folder conftests'), and make check and make test read the list (make test leaves it out).

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """package.xml declares every dependency the package imports or launches.
 
 rosdep installs what package.xml names and nothing else, so an import without a

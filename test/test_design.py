@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """docs/design.md is the map of the code: its layout lists every module of the package
 and of tools/, nothing that is not there, each with its one concern; module names are
 unique outside cli/ and nodes/ (the rule of its "One concern per module")."""

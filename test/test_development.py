@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """docs/development.md stays true where a test can hold it: every repository file it
 names in backticks exists, and each task it promises has its recipe."""
 

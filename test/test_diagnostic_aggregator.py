@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """config/diagnostic_aggregator.yaml groups every status the suite publishes.
 
 The regular expressions are applied to the names the nodes build (with the same

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """One direction of imports: a package of railload_ros imports only itself and the
 packages listed above it in the layout of docs/design.md (imports inside functions
 included), so the layers read top-down are the order in which the code builds up."""

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """launch/railload.launch.py: read with ast (launch is not needed), built if launch is there.
 
 The static checks follow what the launch file hands to launch_ros: which executables of

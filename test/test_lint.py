@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """ruff (rules in ruff.toml) passes on the whole tree and mypy (setup.cfg [mypy]) on the
 ROS-free packages core and cdr; each check is shown to fail on a seeded violation, a
 copy of a project module with one fault added, checked in a temporary folder."""

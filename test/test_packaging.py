@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Facts about the package and its install layout, the way ``ros2 run`` and ament find it."""
 
 from __future__ import annotations

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The README and the docs against the code: topics, parameters, tables and commands.
 
 The README is the landing page (at most :data:`README_LIMIT` bytes); the tables it does

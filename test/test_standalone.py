@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The repository stands alone: no file refers to a path outside it.
 
 A fresh clone has nothing beside it, so a reference to ``../something`` that leaves the

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The generated URDF against the parameter file and the core's kinematics and dynamics.
 
 The forward kinematics here composes the URDF's own joint transforms (origin xyz/rpy,

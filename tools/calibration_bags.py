@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Synthesize the bundled calibration recordings and their weighbridge file.
 
     PYTHONPATH=. python tools/calibration_bags.py --out bags/calibration \

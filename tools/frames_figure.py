@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Draw docs/frames.png: the frames and sign conventions of railload_ros.
 
 Left: the track seen from above, to scale from the parameter file (rails, wheels A-D

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Draw docs/rviz_markers.png: what markers_node shows in RViz, drawn with matplotlib.
 
 RViz is not available where the docs are built, so this draws the very shapes that

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Generate the machine-parameter table of docs/parameters.md from the YAML and the schema.
 
     PYTHONPATH=. python tools/readme_tables.py            # print the table

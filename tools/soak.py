@@ -1,4 +1,6 @@
 #!/usr/bin/env python3
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Soak test of the live suite: hours-long behaviour in minutes, at the machine's rate.
 
     python tools/soak.py [--duration 600] [--rate 1000] [--cycles 4] [--json OUT]

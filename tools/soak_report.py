@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The figures of a soak run (tools/soak.py): the offline chain's alarm transitions it is
 held against, which samples came through the suite, py-spy's busiest functions, and the
 text report."""

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Offline analysis of a recorded cycle: bag -> input arrays -> the core chain -> summary.
 
 Pure numpy (no rclpy): the ``railload analyze`` and ``railload plot`` commands and the

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """One recorded cycle through the core chain: :func:`analyze`.
 
 bag -> :func:`~railload_ros.analysis.sensor_arrays.load_recording` (the live join) ->

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """A bag through the chain in pieces, so that memory does not grow ~3.5 kB per sample.
 
 :func:`analyze_in_chunks` gives the rows :func:`railload_ros.analysis.analyze` gives,

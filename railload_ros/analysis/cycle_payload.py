@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The payload of each cycle from a whole recording (the live rule is core.payload).
 
 Each sample's mass in the bucket, m = W.(g - u_edge) / |g - u_edge|^2, comes from the

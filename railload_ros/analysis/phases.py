@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Phases of the manipulation task from the joint states (for shading the figures).
 
 The paper's task (section 3): digging (capture) in the digging plane, the lift out of

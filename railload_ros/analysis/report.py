@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The summary of a recorded cycle as the text ``railload analyze`` prints.
 
 Forces in kN, moments in kN*m, times in s; an unknown value is shown as ``-``.

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """A recorded bag -> the chain's input arrays (the join rule of the live ingest).
 
 Every ``strokes`` message is one sample, stamped with its header stamp, in bag order.

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The summary of a recorded cycle: peaks, lift-off intervals, stability, payload.
 
 Everything here is computed from a :class:`railload_ros.core.chain.BatchResult` (the

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The CSV of ``railload analyze --csv``: one row per ``strokes`` sample.
 
 The leading columns are the contract's (docs/interfaces.md), in its order:

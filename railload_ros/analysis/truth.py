@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The analysis held against a synthesized bag's ground truth.
 
 Bags made by the cycle synthesizer carry ``truth/digging_force`` (W),

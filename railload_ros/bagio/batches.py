@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Many messages of one topic serialized at once (:mod:`railload_ros.cdr.encode`), with
 their bag times: what ``BagWriter.write_batches`` interleaves into a bag."""
 

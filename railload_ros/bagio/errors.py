@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The one exception type of bagio: every failure to open, read or write a bag."""
 
 from __future__ import annotations

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Summary of a bag: storage, times, and its topics with types, counts and QoS."""
 
 from __future__ import annotations

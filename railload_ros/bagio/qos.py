@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """QoS in bags: the offered profile stored for a topic written, and the one to offer when
 a recorded topic is played (as ``ros2 bag play`` chooses it)."""
 

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Reading rosbag2 bags (MCAP or sqlite3) with rosbags; the sensor recording in bulk.
 
 ``read_sensor_recording`` collects the raw CDR payloads of the sensor topics in one pass

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """What :func:`railload_ros.bagio.reader.read_sensor_recording` gives: the sensor series
 of one bag as numpy arrays."""
 

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The sensor topics of a bag in batches, for an analysis whose memory must not grow
 with the bag's length.
 

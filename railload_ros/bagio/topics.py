@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The topics of a recording: names relative and absolute, the machine's namespace, and
 the sensor connections of an open bag (checked for presence and type)."""
 

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Writing rosbag2 bags (version 9, MCAP or sqlite3) with rosbags.
 
 Example::

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The speed figures of ``railload bench`` (``make bench``), and the process runner.
 
 :mod:`.figures` is the table: which module measures which figures, in the order they

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """How fast ``railload analyze`` reads: its time against rosbags' raw iteration.
 
 The issue's limit: analysing a 1 kHz, 4-cycle synthesized bag must take at most 1.5

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The sensor bag the read and pipeline benchmarks play: strokes and eight pressures."""
 
 from __future__ import annotations

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """``make bench``'s calibration figure: ``calibrate`` on 5 minutes of 100 Hz recordings.
 
 Six recordings of the calibration routine (48 s each, 100 Hz, alternately empty and

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The core's speed figures: the whole chain on arrays, and the live path per sample.
 
 ``core_batch_throughput`` [samples/s]

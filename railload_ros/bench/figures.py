@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The figure table of ``railload bench``: which module measures which figures, in order.
 
 Each group gives ``(name, value, unit, note)`` rows, measured in this run; where a limit

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """How the archive analysis scales: 2 Dask workers against 1 on the same archive.
 
 ``archive_speedup_2_workers`` (``make bench``): a synthesized archive of 40 bags (8

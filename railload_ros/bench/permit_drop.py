@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """How fast the motion permit drops when a node of the suite dies: the rig and the figure.
 
 :class:`KillRig` runs the suite as ``ros2 run`` starts it (ingest_node, dynamics_node,

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The live suite's speed figures of ``railload bench``: rate, latency and CPU of the nodes.
 
 :func:`figures` runs the three nodes (``ingest_node``, ``dynamics_node``,

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Processes started from the colcon install space, as ``ros2 run`` starts them.
 
 One runner for everything that starts the suite's executables in processes of their

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """How fast the sensor read is: rosbags' raw message iteration against
 ``read_sensor_recording``.
 

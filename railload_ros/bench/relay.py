@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The helper processes of the pipeline benchmark (:mod:`railload_ros.bench.pipeline`).
 
 Started as ``python -m railload_ros.bench.relay <role> ... [--ros-args ...]``:

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """One trial of the pipeline benchmark: a chain of processes fed by a replay at one rate.
 
 :func:`run_trial` starts the processes of a :class:`ProcessChain` (the three nodes, or

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Calibration of the model to the machine: inertial parameters, friction, base mass.
 
 :mod:`.regressor` (the joint torques linear in the parameters), :mod:`.fit` (Bayesian

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """How wrong the monitor is on a machine that is not its parameter file.
 
 For the paper's task, :func:`evaluate` synthesizes what the sensors of a *truth*

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """How right the analysis of a synthesized cycle is with one parameter file: the figures
 the calibration must meet (docs/calibration.md), for the truth issue's accuracy table.
 

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The fit: linear least squares on the regressor with a prior toward the nominal file.
 
 With the regressor Y (:mod:`.regressor`), the measured torques tau and the known part

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The fitted parameters -> a parameter file every node loads, saying what was fitted.
 
 The fit's standard parameters (about the joints) go back to the file's form: a

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Free-air recordings -> the samples the fit uses, with what was dropped and why.
 
 A calibration recording is the machine moving in free air, the bucket empty or

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The joint torques as a linear function of the inertial and friction parameters.
 
 The equations of motion are linear in each body's standard inertial parameters

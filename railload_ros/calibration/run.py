@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Recordings (+ weighbridge) -> fitted parameters and the file: :func:`calibrate`."""
 
 from __future__ import annotations

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Undercarriage and platform from rest poses on a four-wheel weighbridge.
 
 At rest the load on the track is the machine's weight.  The four wheel loads Q_A..Q_D

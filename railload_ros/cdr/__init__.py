@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The CDR wire format of the suite's messages, read and written in one place.
 
 CDR rules used (XCDR1 plain CDR, as written by ROS 2 and rosbags): a payload starts with a

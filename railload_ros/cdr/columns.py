@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Sensor messages decoded many at a time into numpy columns.
 
 Decoding the fixed-layout sensor messages one by one with ``typestore.deserialize_cdr`` is

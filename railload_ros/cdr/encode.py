@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Sensor messages serialized many at a time: one template message, its rows tiled.
 
 The template is serialized by rosbags; its layout (:func:`railload_ros.cdr.layout.layout_of`)

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Payloads of one message type sorted into groups that share one byte layout.
 
 Messages of one topic almost always share one layout (same ``frame_id`` length, same

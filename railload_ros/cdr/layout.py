@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """CDR primitives and the byte layout of one sensor message.
 
 A layout lists where the float64 fields of a payload lie and which bytes determine that

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """One message at a time with ``struct``: the nodes' packers and parsers.
 
 Why: rclpy converts a message between Python and C field by field.  Building a

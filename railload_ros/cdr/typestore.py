@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The Jazzy typestore, time conversion and builders of the messages railload_ros uses.
 
 The builders take plain numbers and return rosbags message objects of the ROS 2 Jazzy

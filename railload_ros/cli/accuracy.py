@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """``railload accuracy``: how wrong the monitor is on a machine that is not its file.
 
 For the paper's task, the monitor's chain (nominal config/excavator_17t.yaml) against

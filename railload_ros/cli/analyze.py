@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """``railload analyze``: the summary of a recorded cycle, and its CSV; or of an archive.
 
 Runs the bag through the same core chain as the nodes (railload_ros.analysis) and

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """``railload bench`` (``make bench``): the suite measured against its speed limits.
 
 Prints one line per figure, ``name: value unit    # note``, each measured in this run

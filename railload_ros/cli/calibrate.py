@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """``railload calibrate``: fit the parameter file to the machine from its own motion.
 
 Free-air recordings (no digging) of the calibration routine (docs/calibration.md),

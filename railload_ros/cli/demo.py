@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """``railload demo``: what ``make demo`` shows.
 
 1. The load model on a built-in example: the machine at its digging pose, at rest and

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The ``railload`` command: offline analysis, figures, synthesis, monitor and tools.
 
 Each subcommand lives in its own module ``railload_ros.cli.<name>`` with

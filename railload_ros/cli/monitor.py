@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """``railload monitor``: the whole live suite in one process, with a terminal view.
 
 The suite is :class:`railload_ros.nodes.composed_suite.ComposedSuite`: ingest_node,

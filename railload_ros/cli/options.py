@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Command-line options that several ``railload`` subcommands share, written once."""
 
 from __future__ import annotations

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """``railload plot``: the paper's Figures 6-9 of a recorded cycle, and an overview.
 
 PNG files (matplotlib, Agg) in ``--out``:

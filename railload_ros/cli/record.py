@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """``railload record``: record the suite's inputs and outputs to a rosbag2 bag.
 
 The messages are recorded as received (raw CDR bytes), stamped with their receive time.

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """``railload synth``: write a bag of what the 17 t machine's sensors record during a task.
 
 The task is synthesized (railload_ros.synth), not measured: a prescribed C2-smooth

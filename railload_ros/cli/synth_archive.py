@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """``railload synth-archive``: a test archive of N machines x M shifts of synthesized bags."""
 
 from __future__ import annotations

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """``railload urdf``: the machine's URDF from the parameter file, for robot_state_publisher.
 
 Prints the URDF (railload_ros/urdf.py) on stdout, or writes it to ``--out``.  With the

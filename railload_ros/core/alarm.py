@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The fail-safe lift-off alarm of docs/interfaces.md.
 
 ``lift_off`` is false only while fresh, valid input shows every wheel's Q above

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The whole computation on a recording: strokes + pressures -> loads -> wheels -> alarm.
 
 :meth:`Chain.batch` runs the three stages of :mod:`.stages` on numpy arrays, with the

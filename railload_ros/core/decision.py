@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The one alarm decision of a live sample: the lift-off alarm, why, and the warnings.
 
 wheel_load_node and :class:`~railload_ros.core.live.LiveChain` decide through the same

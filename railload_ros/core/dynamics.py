@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Newton-Euler loads of the excavator on the track, and the digging resistance W.
 
 Paper eq. 4-6 with correction 1 of docs/interfaces.md (d'Alembert force -m*u):

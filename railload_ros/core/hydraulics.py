@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Hydraulics: line pressures -> actuator forces -> joint torques, and back.
 
 Cylinders (paper eq. 3, d_i1 / d_i2 piston / rod diameters):

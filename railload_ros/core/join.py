@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Joining each strokes sample with the line pressures (one topic per transducer).
 
 Rule (live and offline alike): for every line, the pressure reading whose header stamp

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Kinematics of the manipulator: strokes <-> joint angles, positions, rates of points.
 
 The manipulator (boom L3, stick L4, bucket L5) moves in a vertical plane through the

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The chain sample by sample: the stages the three nodes run, and their composition.
 
 * ingest_node: :meth:`.stages.Ingest.sample` (check, strokes -> theta, tau);

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The live join of ingest_node: strokes samples waiting for their line pressures.
 
 The rule is :mod:`.join`'s: each strokes sample takes, per line, the pressure reading

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """What RViz shows of the load on the track: the marker geometry, without ROS.
 
 From one total load (F_I, M_I about O in ``track_center``) this computes, with the same

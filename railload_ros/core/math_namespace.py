@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """One source for the batch (numpy) and the live (plain Python) path.
 
 Every function of the core is written component-wise and takes an ``xp`` namespace:

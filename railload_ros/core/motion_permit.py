@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The motion permit: a positive, expiring "healthy and safe" a relay can mirror.
 
 Rail rated-capacity indicators permit motion only while a fresh "healthy and safe"

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Names shared by the core, the nodes, the bags and the CSV (see docs/interfaces.md)."""
 
 from __future__ import annotations

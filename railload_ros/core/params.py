@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The machine's parameters: each declared once, the record the core computes with.
 
 One YAML file in ROS 2 format (``/**: ros__parameters:``) serves every node and every

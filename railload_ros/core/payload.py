@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The mass of the material in the bucket, weighed live from W while it is carried.
 
 The core's W (paper eq. 4-6, :mod:`.dynamics`) is everything the bucket feels at the

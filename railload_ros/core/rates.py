@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Joint rates and accelerations from sampled angles.
 
 Offline (non-causal): scipy's Savitzky-Golay filter (quadratic, centred window of

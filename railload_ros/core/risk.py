@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The state behind the lift-off alarm: utilisation and the forecast time to lift-off.
 
 Utilisation.  A rail rated-capacity indicator shows how much of its limit a machine

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The three stages of the computation, each one arithmetic for batch and live.
 
 1. :class:`Ingest`  strokes + line pressures -> theta2..theta5, actuator torques

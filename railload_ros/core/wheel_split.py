@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The load on the track split onto the four rail wheels A-D, and stability.
 
 Axes and wheels per docs/interfaces.md: A (-L/2, +H/2), B (-L/2, -H/2),

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """A fleet's recordings analysed on a Dask cluster: one task per bag.
 
 Public API:

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Which bags an archive holds, where their results go, and when a result is reusable.
 
 An archive is given as any mix of: a bag folder (a rosbag2 folder with ``metadata.yaml``),

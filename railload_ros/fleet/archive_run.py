@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """A whole archive on Dask: one task per bag, the summary table at the end.
 
 Without a scheduler address :func:`run_fleet` starts a ``distributed.LocalCluster`` on

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The summary rows of one analysed bag: one for the whole bag, one per work cycle.
 
 A work cycle begins where the task enters ``digging`` after any other phase (the

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """A test archive: N machines x M shifts of synthesized recordings.
 
 Each shift is one bag written by the synthesizer of ``railload synth``

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The task a worker runs for one bag: analyse it, write its Parquet table atomically.
 
 The table holds every sample with the columns of ``railload analyze --csv``

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """``alarm/state``: the numbers behind the lift-off alarm, one stamped message a sample.
 
 A ``sensor_msgs/JointState`` used as a stamped, named vector: ``header.stamp`` is the

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The live suite composed in one process: its nodes on one context and one executor.
 
 ingest_node, dynamics_node, wheel_load_node (and bag_replay when a bag is given) are

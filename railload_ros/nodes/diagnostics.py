@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The nodes' status on ``/diagnostics``, the rate meter behind it, and the throttle of
 their warnings."""
 

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """dynamics_node: joint_states -> load/total, load/static, digging_force (stage 2).
 
 Subscribed (reliable): ``joint_states`` (sensor_msgs/JointState, as ingest_node

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Safety signals a relay can trust: a Bool sent with every sample and at a fixed rate.
 
 ``lift_off`` (wheel_load_node) and ``motion_permit`` (permit_node) are published with

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """ingest_node: strokes and line pressures -> joint_states (stage 1 of the chain).
 
 Subscribed (sensor-data QoS):

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """markers_node: load/total -> visualization_msgs/MarkerArray ``markers`` for RViz.
 
 Subscribed (reliable): ``load/total`` (geometry_msgs/WrenchStamped in ``track_center``).

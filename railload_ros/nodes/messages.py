@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Message helpers of the nodes: header stamps, WrenchStamped, finiteness.
 
 Outputs carry the very ``builtin_interfaces/Time`` object of the input sample (so the

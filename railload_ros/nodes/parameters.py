@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The machine parameters on a ROS node: descriptors, sources, validation, run-time changes.
 
 Every node that computes declares all of ``core.params.SCHEMA`` with a

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """permit_node: the reference consumer of ``lift_off``; publishes ``motion_permit``.
 
 Subscribed: ``lift_off`` (std_msgs/Bool) with the QoS its publisher offers

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The QoS profiles of the suite's topics, and their queue depths.
 
 Sensor inputs: ``qos_profile_sensor_data`` (best effort, volatile) with a deeper queue

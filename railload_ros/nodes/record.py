@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The recorder behind ``railload record``: the suite's topics into a rosbag2 bag.
 
 Every topic is subscribed with ``raw=True`` and its CDR bytes go into the bag (bagio's

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The topics of a recording as bag_replay plays them: which are sensors and which
 truth, whether a bag can feed the suite, and the message class and QoS of each."""
 

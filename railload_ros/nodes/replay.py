@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """bag_replay: play a rosbag2 recording (MCAP or sqlite3) into the live suite.
 
 Parameters:

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """How a node's process runs: ``run_node`` (the body of every ``main``), the executor,
 the Fast DDS profile and the memory settings.
 

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """wheel_load_node: load/total + load/static -> wheel loads and the lift-off alarm (stage 3).
 
 Subscribed (reliable): ``load/total`` and ``load/static`` (geometry_msgs/WrenchStamped

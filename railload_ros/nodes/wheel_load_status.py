@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The ``/diagnostics`` of wheel_load_node: a status per wheel and one for the node.
 
 Per wheel (``railload: wheel A`` ...): Q, Y, Y/Q, dQ/Q, static Q, the stability margin,

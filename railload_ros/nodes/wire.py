@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Serialized messages of the nodes' raw subscriptions: the CDR read by
 :mod:`railload_ros.cdr.single`, rclpy only for what that does not read.
 

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Forward model of a manipulation task that synthesizes sensor bags.
 
 Public API::

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """A :class:`~railload_ros.synth.synthesize.Synthesis` as a rosbag2 bag.
 
 Topics (stored with absolute names, as ``ros2 bag record`` stores them in the root

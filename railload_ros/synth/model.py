@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The forward model: task -> joint motion, W -> actuator torques -> strokes and pressures.
 
 For every sample time t (the jittered stamps of the sensors):

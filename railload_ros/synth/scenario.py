@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The manipulation tasks: key poses, swing timing, soil resistance and payload.
 
 A task (paper section 3-4) is one cycle of ``period`` seconds, repeated back to back:

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """What the transducers and the clock make of the true signals: noise, steps, jitter.
 
 * Strokes: Gaussian noise (0.1 mm on the cylinders, 1e-4 rad on the swing encoder),

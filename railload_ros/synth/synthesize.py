@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """One call from a task to a recording: :func:`synthesize`.
 
 The result, :class:`Synthesis`, holds what the sensors recorded (stamps, strokes,

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """C2-smooth prescribed motions: piecewise quintic (minimum-jerk) Hermite profiles.
 
 A :class:`Profile` passes through knots ``(t_i, q_i, v_i, a_i)``; between two knots it

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Fixtures of the analysis tests.
 
 ``demo_bag`` / ``demo_safe_bag``: one 25 s cycle of the ``paper`` / ``safe`` task at

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The analysis against the synthesizer's ground truth, and the alarm on the bundled bags.
 
 Limits (project issue "Recorded excavator cycles"): the RMS error of W within 5 %, of

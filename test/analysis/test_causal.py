@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """--causal: the analysis equals the live chain's batch form (what the nodes publish)."""
 
 from __future__ import annotations

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """A bag analysed in pieces (analysis/chunked.py) gives the whole-bag analysis.
 
 The reference is :func:`railload_ros.analysis.analyze` (the whole bag at once, the

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The paper's findings (section 4, Figures 6-9) on the bundled bags/paper_cycle.
 
 Names are the contract's: Q_a..Q_d vertical, Y_a..Y_d lateral; the paper's F_Ay is Q_a

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Bag -> the chain's input arrays: the live join rule, invalid rows kept as unknown."""
 
 from __future__ import annotations

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The summary: alarm intervals (priming apart), payload, phases, peaks."""
 
 from __future__ import annotations

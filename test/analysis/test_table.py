@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The CSV: the contract's leading columns, one row per strokes sample, the values."""
 
 from __future__ import annotations

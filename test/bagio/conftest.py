@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Fixtures of the bagio tests: a small synthetic sensor recording written to a bag.
 
 ``small_bag(path, storage=..., namespace=...)`` writes 300 samples at 100 Hz of strokes

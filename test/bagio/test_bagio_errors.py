@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Every failure to open or read a bag is a BagError with a one-line message.
 
 ``pytest.raises(BagError)`` lets any other exception type through, so these tests also

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """What other tools see in our bags: the mcap reader, metadata.yaml QoS, raw replay."""
 
 from __future__ import annotations

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Round trip: what BagWriter writes, read_sensor_recording reads back (MCAP and sqlite3)."""
 
 from __future__ import annotations

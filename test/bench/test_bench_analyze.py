@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The analysis benchmark's machinery (the figure itself is `make bench`'s job: a timed
 assertion would flake on a shared machine, so none is made here)."""
 

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The machinery of the node figures of ``railload bench`` (railload_ros.bench.pipeline)
 on a tiny run: the rate search, the bags, the trials of both chains, the rows.
 

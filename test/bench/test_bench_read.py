@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The read benchmark's machinery on a sensor bag of 5,000 samples (the ratio itself is
 reported by `make bench`; a timed assertion would flake on a shared machine, so none is
 made here)."""

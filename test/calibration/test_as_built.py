@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The calibration's "done when", on the as-built machine simulated by the synthesizer's
 own model (config/excavator_17t_as_built.yaml with its truth: block), with sensor
 noise: ``railload calibrate`` on the bundled calibration bags, then the paper's task."""

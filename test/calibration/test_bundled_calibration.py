@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """bags/calibration is what tools/calibration_bags.py makes on the as-built machine."""
 
 from __future__ import annotations

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The fit on recordings of a machine that is not its file."""
 
 from __future__ import annotations

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """What the calibration refuses or drops, the weighbridge fit and the written file."""
 
 from __future__ import annotations

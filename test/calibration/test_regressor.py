@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The regressor against the core's own inverse dynamics, and its friction and offset
 columns against the virtual power of a force on the cylinder speed."""
 

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Bulk (numpy) CDR decoding and encoding agree with rosbags' per-message serde."""
 
 from __future__ import annotations

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """cdr.layout: the stamp and the name count are peeked from the bytes rosbags serializes,
 in either byte order, and a payload too short for them gives None."""
 

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """``railload analyze`` and ``railload plot`` as a user runs them (``main(argv)`` in this
 process; the installed executable: test_installed_commands.py)."""
 

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The installed ``railload`` executable (install/railload_ros/lib/railload_ros/railload),
 one subprocess per command: it starts, loads the command and exits as documented.  What
 each command does is tested in this process (``main(argv)``, the ``railload`` fixture)."""

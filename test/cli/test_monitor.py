@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """``railload monitor``: the whole suite in one process, as a user runs it.
 
 The required runs use a pseudo-terminal (python's pty module), so they need nothing

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The fail-safe alarm rule: start raised, raise at once, clear with hysteresis + delay."""
 
 from __future__ import annotations

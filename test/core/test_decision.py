@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """core.decision: the one alarm decision (alarm, reason, pre-warning, forecast)."""
 
 from __future__ import annotations

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Facts of the Newton-Euler model (paper eq. 4-8 with the contract's corrections)."""
 
 from __future__ import annotations

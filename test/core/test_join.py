@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The strokes/pressures join: nearest reading within the age limit, batch = live."""
 
 from __future__ import annotations

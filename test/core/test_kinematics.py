@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Strokes <-> joint angles through the cylinder triangles and the bucket four-bar."""
 
 from __future__ import annotations

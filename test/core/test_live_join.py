@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The live join (core.live_join) picks, per sample, the readings the offline join picks.
 
 Each test plays a stream of strokes samples and line readings in order of arrival on a

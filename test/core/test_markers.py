@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """core/markers.py: the RViz geometry against statics worked out by hand.
 
 A weight W standing at a point p of the top-of-rail plane loads the track with

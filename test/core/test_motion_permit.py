@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """core.motion_permit: the permit is true only while every condition holds, false on each fault."""
 
 from __future__ import annotations

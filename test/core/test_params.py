@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The parameter file and its validation: every error names the parameter."""
 
 from __future__ import annotations

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The live payload rule: the projection of W, the window, the hold, live == batch."""
 
 from __future__ import annotations

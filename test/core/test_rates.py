@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Rates and accelerations: the causal fit (live) and Savitzky-Golay (offline)."""
 
 from __future__ import annotations

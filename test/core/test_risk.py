@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """core.risk: utilisation, the time-to-lift-off forecast, and both on the bundled bags.
 
 Analytic cases: a margin falling at a known constant rate reaches the limit at a known

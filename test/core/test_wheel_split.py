@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The wheel split (eq. 9-14), the rigid three-point split, stability and Nadal."""
 
 from __future__ import annotations

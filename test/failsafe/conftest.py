@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Fixtures of the fail-safe suite (see test/support/failsafe_rig.py for the rig and the
 pattern): ``suite`` is the in-process suite.  ``harness``, ``processes``, the bags and the
 parameters are those of test/conftest.py.

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Case 12: corrupt, truncated or incomplete bags, unknown message types.
 
 bag_replay, ``railload analyze``, ``railload plot`` and ``railload monitor`` exit

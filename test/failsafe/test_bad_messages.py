@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Cases 4 and 9: malformed strokes messages, and huge ones.
 
 Case 4: a strokes message with missing, duplicated or unknown names, or arrays of

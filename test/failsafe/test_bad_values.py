@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Cases 1-3: NaN / inf, strokes out of range or unreachable, implausible pressures.
 
 Each faulty reading makes its sample unknown: lift_off is raised at that sample,

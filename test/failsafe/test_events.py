@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The pre-warning and the alarm events.
 
 * A wheel falling below alarm.warn_fraction x the nominal wheel load

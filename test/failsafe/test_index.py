@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """docs/what_happens_when.md against the tests: every case has a test, and every test it
 names exists.
 

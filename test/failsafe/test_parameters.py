@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Case 11: a bad parameter file; setting a read-only parameter at run time.
 
 A parameter file with a missing key, a value of the wrong type, a negative mass, a rod

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The motion permit under node faults while the paper cycle plays (docs/permit.md).
 
 The suite and permit_node run as processes from the install space with the bundled

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Case 10: a node killed (SIGKILL) mid-cycle and started again while bag_replay plays.
 
 The three nodes run as processes from the install space, bag_replay plays

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Cases 5 and 6: a silent pressure transducer, silent strokes.
 
 Case 5: one line without a reading for longer than ingest.max_pressure_age: the samples

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The 20-second version of tools/soak.py at 200 Hz (the full one, 600 s at 1 kHz, is
 not run in CI; see SOAK_RATE for why the rate is lower here).
 

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Cases 7 and 8: stamps that go back, repeat or jump; pressures late or out of order.
 
 Case 7: a duplicated stamp, a stamp a little back, a looping bag (stamps and values go

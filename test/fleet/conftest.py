@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Fixtures of the fleet tests: a small synthesized archive and Dask as separate processes.
 
 ``archive`` is 3 machines x 4 shifts of one 25 s cycle at 100 Hz (``write_archive``,

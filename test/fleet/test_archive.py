@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Which bags an archive holds, the content key, the test archive and the work cycles."""
 
 from __future__ import annotations

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """``railload analyze --out --scheduler tcp://...`` against Dask started as separate
 processes (``dask scheduler``, ``dask worker``), and a worker killed in the middle.
 """

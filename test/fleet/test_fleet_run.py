@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """``railload analyze --out`` on a local Dask cluster: the tables, resuming, bad bags.
 
 The Parquet table of each bag must hold what ``railload analyze BAG --csv`` writes for

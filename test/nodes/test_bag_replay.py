@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """bag_replay: the recorded bytes, timing and QoS; namespaces; errors in one line."""
 
 from __future__ import annotations

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """nodes/composed_suite.py: the suite's nodes in one process, fed by a bag's sensors."""
 
 from __future__ import annotations

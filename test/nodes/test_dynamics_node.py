@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """dynamics_node in-process: loads from joint_states, causal rates, unknown as NaN."""
 
 from __future__ import annotations

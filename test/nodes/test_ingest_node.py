@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """ingest_node in-process: the join, the conversion, one output per strokes message."""
 
 from __future__ import annotations

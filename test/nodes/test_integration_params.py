@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """What an integrator meets first: -p without a parameter file, suite-wide parameters,
 frame_prefix, the Fast DDS profile switch and joint_states without NaN."""
 

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """markers_node in-process: load/total in, visualization_msgs/MarkerArray out."""
 
 from __future__ import annotations

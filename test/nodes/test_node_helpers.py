@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """nodes/messages.py, nodes/qos.py, nodes/diagnostics.py: stamps, QoS, the throttle."""
 
 from __future__ import annotations

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """nodes/parameters.py: the machine parameters on a node (descriptors, sources,
 validation, run-time changes)."""
 

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """nodes/runtime.py: the Fast DDS profile of the nodes (none for the recorder), and the
 DDS participant of an in-process test."""
 

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """One declaration per parameter: a field declared with ``param`` is, with nothing else
 written, a field of the record, a validated parameter, a ROS descriptor and a row of
 docs/parameters.md's table."""

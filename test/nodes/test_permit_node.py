@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """permit_node in-process beside wheel_load_node: false at start, true on a fresh clear
 lift_off, false when the samples stop (stale stamp, then the watchdog), and a plain
 subscriber of ``motion_permit`` with the documented QoS reads it.

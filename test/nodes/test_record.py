@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """``railload record``: raw messages into a bag that survives SIGTERM / SIGINT."""
 
 from __future__ import annotations

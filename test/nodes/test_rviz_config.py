@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """rviz/railload.rviz reads what the suite publishes.
 
 The config is parsed as YAML (as rviz2 reads it); every display's topic must be one a

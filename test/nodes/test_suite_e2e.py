@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The live suite end to end: ingest_node, dynamics_node and wheel_load_node as separate
 processes from the install space, a bundled bag played by bag_replay, the outputs
 recorded by ``railload record``, and the recording held against the offline chain

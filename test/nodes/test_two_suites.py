@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Two machines side by side: two suites in their own namespaces and frame prefixes,
 each fed by its own bag through bag_replay, all as separate processes on one domain.
 

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """wheel_load_node in-process: equilibrium of the wheel forces, the alarm, diagnostics."""
 
 from __future__ import annotations

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """cdr.single and nodes.wire: the bytes packed are the messages rclpy would send, and the
 fields read from serialized messages are those rclpy deserializes (round trips, no ROS
 graph)."""

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Plain helpers shared by the tests (no fixtures: those live in the conftest.py files).
 
 Imported as ``from support.<module> import ...``: test/ is on sys.path because pytest

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Whether the lift_off series of two computations of the chain may be compared exactly.
 
 Two computations of the same input (the live nodes and ``Chain.batch``, two processes)

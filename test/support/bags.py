@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Bags for the tests: the bundled ones, one synthesized hard cycle and broken bags.
 
 ``bundled_bag(name)`` is ``bags/<name>`` (or ``$RAILLOAD_TEST_BAGS/<name>``); a missing

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The ``railload`` command run in this process: ``main(argv)`` as the console script
 calls it, its output taken with pytest's capture fixture (``capfd``: file descriptors,
 so that what a library or a child process writes is taken too).

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The layout of docs/design.md read as data: the modules it lists with their concerns,
 and the modules of the tree it covers."""
 

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The rig of the fail-safe suite: the live nodes under bad input, missing sensors, faults.
 
 The fixtures it works with are those of test/conftest.py: ``harness`` (a private

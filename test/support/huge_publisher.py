@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Helper process of test/failsafe/test_bad_messages: publishes huge strokes messages.
 
     PYTHONPATH=test python -m support.huge_publisher COUNT START NAMESPACE

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The project's import graph from the syntax trees: every ``import`` and ``from ...
 import`` of a module (inside functions too), and the modules reached from a set of files."""
 

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """ingest_node in-process with publishers of its inputs and a collector of its output."""
 
 from __future__ import annotations

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The colcon install space of this package for the tests: what it must hold, whether it
 is up to date with the sources, and building one into a temporary folder (the
 ``install_space`` fixture of test/conftest.py uses these).

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The live suite's outputs against the offline chain: what a recorder got of the
 suite, the batch the live nodes must equal (causal filter, live join rule) and the row
 comparisons.  Used by test/nodes/test_suite_e2e.py (separate processes),

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """A machine that is not its file, for the calibration tests.
 
 :func:`as_built` perturbs the nominal file the way an as-built machine differs from

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Running ``railload monitor`` for the tests: under a pseudo-terminal, with a recorder.
 
 ``run_in_pty`` starts ``python -m railload_ros.cli.main <args>`` with a pseudo-terminal

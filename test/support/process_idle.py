@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Waiting for a process to have worked through what was sent to it.
 
 A recorder stopped "a moment" after its input ended loses what it has not taken yet: on

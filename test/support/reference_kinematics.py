@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Independent reference computations for the core tests.
 
 The forward kinematics here is written again with rotation matrices, from the

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """An in-process ROS world for one test: a private ``rclpy.context.Context`` (as ros2cli's
 ``test_echo_pub.py`` does), an EventsExecutor on it and a ``driver`` node that publishes
 inputs and collects outputs; ``spin_until(predicate)`` spins.  The ``harness`` fixture

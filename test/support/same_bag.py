@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Whether two synthesized bags hold physically the same recording.
 
 Two runs of ``railload synth`` with the same arguments draw the same random numbers

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """A small Chain-consistent sensor bag for the node tests (until bags/ is filled).
 
 The joints follow sines; the actuator torques are the inverse dynamics of that motion

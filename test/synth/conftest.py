@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Fixtures of the synthesizer tests: the two tasks synthesized once per session.
 
 ``paper_ideal`` / ``safe_ideal``: one cycle at 100 Hz with ideal sensors

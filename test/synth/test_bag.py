@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Synthesized bags: what is written is what the readers (bagio, mcap, rosbags) get back,
 with the contract's topics, types and QoS; and the ``railload synth`` command."""
 

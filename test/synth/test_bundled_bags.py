@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """bags/paper_cycle, bags/safe_cycle and bags/paper_cycle_as_built exist, are what their
 README says, and were made by the command it documents: remade into a temporary folder,
 it holds the same recording: the same topics, message counts, bag times, stamps, names

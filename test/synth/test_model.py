@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The forward model against the core chain run backwards, and against physics.
 
 The synthesizer goes theta(t), W(t) -> inverse dynamics -> hydraulics -> strokes and

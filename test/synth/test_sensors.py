@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The sensor model: reproducible noise, the stated noise and steps, the clock."""
 
 from __future__ import annotations

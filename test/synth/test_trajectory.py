@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Quintic Hermite profiles: they pass their knots, are C2, and their derivatives are
 the exact derivatives of their values."""
 

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """railload_ros.calibration.accuracy_table: the cases of the table, and two of them evaluated.
 
 The nominal machine without effects is the monitor's own assumption: its errors are

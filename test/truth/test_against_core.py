@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The independent truth model against the core's model where both assume the same
 machine: the nominal parameter file, no friction, the cylinders reduced to the core's
 point weights and the linkage massless.  At 1000 random states (angles over the joint

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """config/excavator_17t_as_built.yaml: a machine that is not its nominal file, within
 the stated magnitudes; read by the core's loader unharmed, its truth: block by the
 synthesizer; and ``railload synth --truth`` simulates it."""

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Conservation of energy on the truth model, frictionless: over a smooth trajectory
 the work of the actuators and of the digging force W equals the change of the
 machine's kinetic plus potential energy (Pinocchio's computeKineticEnergy /

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The synthesizer's truth shares no dynamics code with the estimating model, and the
 core and the nodes do not need Pinocchio: both checked on the import graph, by
 walking every module's syntax tree (imports inside functions included) transitively

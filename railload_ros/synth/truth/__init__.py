@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The synthesizer's own forward model: the machine as a Pinocchio rigid-body tree.
 
 It shares no dynamics code with :mod:`railload_ros.core` (a test walks the imports):

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The closed loops of the linkage: dependent coordinates, velocities, accelerations.
 
 The tree of :mod:`.machine` has twelve coordinates; theta2..theta5 are independent and

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """What the truth model adds to the estimating model: the effects the core leaves out.
 
 The core (paper section 2) treats the cylinders as point weights without inertia, lumps

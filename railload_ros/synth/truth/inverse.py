@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """Inverse dynamics of the closed-loop machine: actuator forces and the load on the track.
 
 For each sample (the closed tree of :mod:`.closure` and the digging force W at the

@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The machine as a Pinocchio rigid-body tree, built from a parameter file.
 
 Bodies and joints (the tree; the four closed loops are cut and closed again by the

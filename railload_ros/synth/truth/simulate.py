@@ -1,3 +1,5 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
 """The truth model over many samples: motion -> closed tree -> edge, strokes -> forces.
 
 :class:`TruthModel` works in two passes, because the digging force W depends on the
