@@ -16,8 +16,8 @@ that machine would, and holds the result against the truth at every sample:
 
 :func:`cases` lists the truth machines of the table: the nominal machine without any
 effect (the setup of every earlier figure: it measures noise and filtering only),
-the as-built machine with every effect, its parameters alone, and each effect alone
-on the nominal machine.  For the bundled as-built machine one more row runs the chain
+the as-built machine with every effect, its parameters alone, and each effect the
+file switches on, alone on the nominal machine.  For the bundled as-built machine one more row runs the chain
 with the file ``railload calibrate`` fits to the bundled calibration bags (recorded on
 that machine) instead of the nominal one: the "calibrated" row.  The chain runs with the live causal rate filter, as the nodes
 do, so the alarm is the one the monitor raises (``causal=False``: the offline filter of
@@ -48,6 +48,12 @@ EFFECT_LABELS = {
     "linkage_inertia": "rocker and link inertia alone",
     "pressure_errors": "pressure offsets and gains alone",
     "stroke_offsets": "stroke-sensor offsets alone",
+    "load_body": "the load a body in the bucket alone",
+    "seals": "seal friction with stiction and pressure alone",
+    "line_loss": "line losses to the transducers alone",
+    "swing_power_flow": "swing efficiency by power flow alone",
+    "pin_offsets": "pin tolerances alone",
+    "attachment": "the attachment on the bucket alone",
 }
 
 
@@ -92,7 +98,8 @@ def cases(as_built: str | Path | None = None) -> list[Case]:
             Case("as_built", "as-built machine, every effect", built, effects),
             Case("as_built_params", "as-built masses, centres, inertias alone", built,
                  TruthEffects())]
-    rows += [Case(name, EFFECT_LABELS[name], nominal, effects.only(name)) for name in EFFECTS]
+    rows += [Case(name, EFFECT_LABELS[name], nominal, effects.only(name)) for name in EFFECTS
+             if effects.only(name).any]
     return rows
 
 

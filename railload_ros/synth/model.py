@@ -6,14 +6,17 @@ For every sample time t (the jittered stamps of the sensors):
    (piecewise quintic profiles through the task's key poses, :mod:`.trajectory`);
 2. the external force on the bucket at the cutting edge, in track_center,
    W = W_soil + m(t) (g - u_edge): the soil's resistance while digging plus the weight
-   and d'Alembert force of the carried material (docs/interfaces.md);
+   and d'Alembert force of the carried material (docs/interfaces.md).  With the truth's
+   ``load_body`` the material is a body in the bucket instead (Pinocchio computes its
+   gravity and inertia) and W = W_soil + the resultant of its wrench on the bucket; the
+   wrench's moment about the edge is not in W;
 3. the synthesizer's own inverse dynamics (:mod:`.truth`, Pinocchio; no code shared
-   with the core's model): the swing torque and the cylinder forces the oil must give
-   (with friction, if the truth has it) and the load on the track (F_I, M_I, the
-   ground truth);
-4. the hydraulics: line pressures with a slowly varying back pressure on the unloaded
-   side (``pressures_for_force``, ``swing_pressures_for_torque``), strokes as the
-   pin-to-pin distances of the truth model (the swing "stroke" is theta2 itself).
+   with the core's model): the swing torque and the cylinder forces that move the
+   machine and the load on the track (F_I, M_I, the ground truth);
+4. the synthesizer's own hydraulics (:mod:`.truth.hydraulics`): friction, chamber
+   pressures with a slowly varying back pressure on the unloaded side, line losses to
+   the transducers; strokes as the pin-to-pin distances of the truth model (the swing
+   "stroke" is theta2 itself).
 
 :mod:`.sensors` then adds transducer noise, quantisation and clock jitter.
 """
@@ -25,12 +28,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from railload_ros.core.hydraulics import pressures_for_force, swing_pressures_for_torque
+from scipy.interpolate import CubicSpline
+
 from railload_ros.core.params import MachineParams
-from railload_ros.core.xp import NUMPY
 from railload_ros.synth.scenario import TaskSpec
 from railload_ros.synth.trajectory import Knot, Profile, ramp_knots
 from railload_ros.synth.truth import ClosureError, TruthEffects, TruthModel
+from railload_ros.synth.truth.hydraulics import seal_grid
 
 #: Margin kept from the ends of every cylinder's stroke [m] and every joint range [rad].
 STROKE_MARGIN = 0.010
@@ -67,6 +71,11 @@ class Truth:
     strokes: np.ndarray        # (N, 4) ideal sensor readings (STROKE_NAMES order)
     pressures: np.ndarray      # (N, 8) ideal line pressures [Pa] (PRESSURE_LINES order)
     cylinder_force: np.ndarray  # (N, 3) boom, stick, bucket drive forces [N] (hydraulic)
+    net_force: np.ndarray | None = None         # (N, 4) what moves the machine (no friction)
+    friction: np.ndarray | None = None          # (N, 4) the drives' friction
+    chamber_pressures: np.ndarray | None = None  # (N, 8) before the line losses [Pa]
+    flows: np.ndarray | None = None             # (N, 8) into each chamber [m^3/s]
+    swing_loss: np.ndarray | None = None        # (N,) the swing drive's efficiency loss [W]
 
 
 class Task:
@@ -90,6 +99,7 @@ class Task:
         self._build_motion()
         self.tip_up_forces = [self._calibrate(k) for k in range(cycles)]
         self._build_soil()
+        self._seals = None
 
     # ------------------------------------------------------------------ motion
     def dig_plane(self, cycle: int) -> float:
@@ -218,14 +228,12 @@ class Task:
             raise SynthesisError(f"task '{spec.name}': no soil key at tip_time "
                                  f"{spec.tip_time} s")
         psi = self.params.zero_yaw + theta[0, 0]
-        gravity = np.array(self.params.gravity)
-        payload = mass * (gravity - motion.edge_accel[0])
         base = np.array([key.along * math.cos(psi) - key.across * math.sin(psi),
                          key.along * math.sin(psi) + key.across * math.cos(psi), 0.0])
         loads = []
         for up in (0.0, 1.0e4):
-            force = base + payload + np.array([0.0, 0.0, up])
-            total = self.model.forces(motion, force[None, :]).dynamic
+            soil = (base + np.array([0.0, 0.0, up]))[None, :]
+            total = self._forces(motion, soil, np.atleast_1d(mass))[0].dynamic
             loads.append(four_point_loads(self.params, total[:, :3].T, total[:, 3:].T))
         target = spec.tip_fraction * self.params.nominal_wheel_load
         candidates = []
@@ -246,6 +254,40 @@ class Task:
         except ClosureError as error:
             raise SynthesisError(str(error)) from None
 
+    def _forces(self, motion, soil: np.ndarray, mass: np.ndarray):
+        """The truth's forces and W (N, 3) for the soil's force and the carried mass."""
+        if self.model.effects.load_body:
+            forces = self.model.forces(motion, soil, mass)
+            return forces, soil + forces.load
+        gravity = np.array(self.params.gravity)
+        digging = soil + mass[:, None] * (gravity - motion.edge_accel)
+        return self.model.forces(motion, digging), digging
+
+    def _state(self, t: np.ndarray):
+        theta, rate, accel = self.motion(t)
+        motion = self._kinematics(theta, rate, accel)
+        forces, digging = self._forces(motion, self.soil_force(t, theta[:, 0]),
+                                       self.mass(t)[0])
+        return theta, motion, forces, digging
+
+    def seal_friction(self, t: np.ndarray) -> np.ndarray | None:
+        """The cylinders' friction (N, 3) at ``t`` when the seals have stiction (their
+        bristles integrated once over the whole task, :meth:`.Hydraulics.seal_history`),
+        else None."""
+        hydraulics = self.model.hydraulics
+        if not hydraulics.stateful:
+            return None
+        if self._seals is None:
+            coarse, fine = seal_grid(self.duration)
+            _, motion, forces, _ = self._state(coarse)
+            rates = self.model.drive_rates(motion)[:, 1:]
+            velocity = CubicSpline(coarse, rates)(fine)
+            net = CubicSpline(coarse, forces.net[:, 1:])(fine)
+            history = hydraulics.seal_history(fine, velocity, net, back_pressures(fine)[:, 1:])
+            self._seals = (fine, history)
+        fine, history = self._seals
+        return np.stack([np.interp(t, fine, history[:, j]) for j in range(3)], axis=1)
+
     def evaluate(self, t: np.ndarray) -> Truth:
         """The noiseless machine state at the times ``t`` [s] (array of N)."""
         p = self.params
@@ -257,26 +299,21 @@ class Task:
         strokes = motion.strokes
         _check_strokes(p, strokes)
         soil = self.soil_force(t, theta[:, 0])
-        gravity = np.array(p.gravity)
-        digging = soil + mass[:, None] * (gravity - motion.edge_accel)
-        forces = self.model.forces(motion, digging)
-        back = back_pressures(t)
-        line_a, line_b = swing_pressures_for_torque(p, forces.hydraulic[:, 0], back[:, 0],
-                                                    NUMPY)
-        columns = [line_a, line_b]
-        for index, cylinder in enumerate((p.boom_cylinder, p.stick_cylinder,
-                                          p.bucket_cylinder)):
-            columns += pressures_for_force(cylinder, forces.hydraulic[:, index + 1],
-                                           back[:, index + 1], NUMPY)
-        pressures = np.stack(columns, axis=1)
+        forces, digging = self._forces(motion, soil, mass)
+        actuation = self.model.actuation(motion, forces, back_pressures(t),
+                                         self.seal_friction(t))
+        pressures = actuation.lines
         _check_pressures(p, pressures)
+        hydraulic = actuation.hydraulic
         return Truth(
-            t=t, theta=theta, rate=rate, accel=accel, torque=forces.torque,
+            t=t, theta=theta, rate=rate, accel=accel, torque=hydraulic * forces.levers,
             edge=motion.edge, edge_accel=motion.edge_accel, soil_force=soil,
             payload_mass=mass, digging_force=digging, force=forces.dynamic[:, :3],
             moment=forces.dynamic[:, 3:], static_force=forces.static[:, :3],
             static_moment=forces.static[:, 3:], strokes=strokes, pressures=pressures,
-            cylinder_force=forces.hydraulic[:, 1:])
+            cylinder_force=hydraulic[:, 1:], net_force=forces.net,
+            friction=actuation.friction, chamber_pressures=actuation.chamber,
+            flows=actuation.flows, swing_loss=actuation.swing_loss)
 
 
 def four_point_loads(params: MachineParams, force, moment) -> tuple:

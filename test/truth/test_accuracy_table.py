@@ -10,10 +10,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from railload_ros.analysis.accuracy import cases, evaluate, format_tables
+from railload_ros.analysis.accuracy import as_built_path, cases, evaluate, format_tables
 from railload_ros.cli.main import main as railload
 from railload_ros.core.params import load_params
-from railload_ros.synth.truth import EFFECTS
+from railload_ros.synth.truth import EFFECTS, load_effects
 
 
 @pytest.fixture(scope='module')
@@ -29,12 +29,18 @@ def nominal_and_pressure(table_cases):
 
 
 def test_cases_are_nominal_as_built_and_each_effect_alone(table_cases):
-    assert set(table_cases) == {'nominal', 'as_built', 'as_built_params', *EFFECTS}
+    """Each effect the as-built file switches on has its row (the bundled file: the six
+    of the calibration's machine; the others are off in it)."""
+    built = load_effects(as_built_path())
+    on = {name for name in EFFECTS if built.only(name).any}
+    assert {'cylinder_friction', 'swing_friction', 'cylinder_inertia', 'linkage_inertia',
+            'pressure_errors', 'stroke_offsets'} <= on
+    assert set(table_cases) == {'nominal', 'as_built', 'as_built_params', *on}
     assert not table_cases['nominal'].effects.any
     assert table_cases['as_built'].effects.any
     nominal_mass = table_cases['nominal'].params.total_mass
     assert table_cases['as_built'].params.total_mass > nominal_mass
-    for name in EFFECTS:
+    for name in on:
         assert table_cases[name].params.total_mass == nominal_mass
         assert table_cases[name].effects.any
 

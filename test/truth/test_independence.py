@@ -75,20 +75,37 @@ def imports_of(roots: list[Path]) -> set[str]:
     return seen
 
 
-def test_no_synthesizer_module_reaches_the_core_dynamics():
+#: Core modules whose model the synthesizer must not share (issue #20).
+CORE_MODEL = ('hydraulics', 'support', 'alarm', 'dynamics', 'kinematics', 'chain')
+
+
+def test_no_synthesizer_module_reaches_the_core_model():
     roots = sorted((PACKAGE / 'synth').rglob('*.py'))
     assert len(roots) >= 10
     reached = imports_of(roots)
     assert 'pinocchio' in reached                      # the walk does see imports
     assert 'railload_ros.core.params' in reached
-    assert 'railload_ros.core.dynamics' not in reached
-    assert 'railload_ros.core.kinematics' not in reached
-    assert 'railload_ros.core.chain' not in reached
+    for name in CORE_MODEL:
+        assert f'railload_ros.core.{name}' not in reached, name
 
 
-def test_the_walk_finds_the_dynamics_where_it_is_imported():
-    """The check is not blind: from the core chain the walk reaches the dynamics."""
-    assert 'railload_ros.core.dynamics' in imports_of([PACKAGE / 'core' / 'chain.py'])
+def test_the_synthesizer_takes_only_names_and_parameters_from_the_core():
+    """Not even the numeric helpers (core.xp): of the core, the synthesizer reaches the
+    parameter file's loader (params, its schema and checks) and the shared names only."""
+    reached = imports_of(sorted((PACKAGE / 'synth').rglob('*.py')))
+    core = {name for name in reached
+            if name.startswith('railload_ros.core.') and _module_file(name) is not None}
+    assert 'railload_ros.core.names' in core
+    assert core <= {'railload_ros.core.params', 'railload_ros.core.param_schema',
+                    'railload_ros.core.param_checks', 'railload_ros.core.names'}, sorted(core)
+
+
+def test_the_walk_finds_the_core_model_where_it_is_imported():
+    """The check is not blind: from the core chain the walk reaches every module of
+    the model."""
+    reached = imports_of([PACKAGE / 'core' / 'chain.py'])
+    for name in CORE_MODEL:
+        assert f'railload_ros.core.{name}' in reached, name
 
 
 def test_core_and_nodes_run_without_pinocchio():

@@ -18,6 +18,21 @@ default truth is the machine exactly as the core assumes it:
   taken out of the bucket's.  Off: massless (lumped into the bucket, as in the core).
 * ``pressure_offset`` / ``pressure_gain``: reading = (1 + gain) * true + offset, per line.
 * ``stroke_offset``: reading = true + offset, per stroke sensor (swing in rad).
+* ``load_body``: the carried material as a body of its own in the bucket (mass from the
+  task's payload profile, centre of mass and radii of gyration in the bucket frame), in
+  the Pinocchio tree.  Off: its weight and d'Alembert force act at the cutting edge.
+* ``seals``: the cylinders' seal friction as a Stribeck curve with stiction (a LuGre
+  bristle state: at rest the seal holds part of the load, up to its breakaway force,
+  on the side of the last motion) whose Coulomb and breakaway levels grow with the
+  chamber pressures (:mod:`.hydraulics`).  Off: the tanh law above.
+* ``line_loss``: a pressure drop between each chamber and its transducer, laminar plus
+  orifice in the flow, of its own size into and out of the chamber.
+* ``swing_power_flow``: the swing drive's efficiency by the direction of the power:
+  motoring tau = dp V i eta / (2 pi), braking tau = dp V i / (2 pi eta).  Off: eta
+  applies the same way whichever way the power flows (the core's assumption).
+* ``pin_offsets``: the as-built pins' offsets [du, dw] from the drawing.
+* ``attachment``: a quick coupler or tiltrotator on the bucket pins, a body of its own
+  (mass, centre of mass, principal inertias in the bucket frame).
 
 The values come from the ``truth:`` block of a parameter file (only the synthesizer
 reads it; the core's loader ignores it): see config/excavator_17t_as_built.yaml.
@@ -39,7 +54,12 @@ from railload_ros.core.params import read_yaml_parameters
 CYLINDER_DRIVES = ("boom_cylinder", "stick_cylinder", "bucket_cylinder")
 #: The effects one can switch on one at a time (:meth:`TruthEffects.only`).
 EFFECTS = ("cylinder_friction", "swing_friction", "cylinder_inertia", "linkage_inertia",
-           "pressure_errors", "stroke_offsets")
+           "pressure_errors", "stroke_offsets", "load_body", "seals", "line_loss",
+           "swing_power_flow", "pin_offsets", "attachment")
+#: The as-built pins that ``truth.pin_offsets`` may move: parameter -> key.
+PINS = ("boom.pivot", "boom_cylinder.base_pin", "boom_cylinder.rod_pin",
+        "stick_cylinder.base_pin", "stick_cylinder.rod_pin", "bucket_cylinder.base_pin",
+        "bucket_linkage.rocker_pivot", "bucket_linkage.bucket_pin")
 
 
 @dataclass(frozen=True)
@@ -54,6 +74,81 @@ class Friction:
     def force(self, velocity):
         """Friction force against ``velocity`` (its sign is that of the velocity)."""
         return self.coulomb * np.tanh(velocity / self.smoothing) + self.viscous * velocity
+
+
+@dataclass(frozen=True)
+class Seal:
+    """A drive's seal friction beyond the tanh law (the ``seals`` effect, :mod:`.hydraulics`).
+
+    Attributes:
+        pressure_area: growth of the Coulomb and the breakaway level with the sum of
+            the two chamber pressures [N/Pa = m^2]: the lips' contact load times their
+            friction coefficient, per pascal.
+        breakaway: breakaway force at zero pressure [N] (0: no stiction, the tanh law
+            with the pressure-dependent level); at least the drive's Coulomb force.
+        stribeck_velocity: speed over which the level falls from breakaway to Coulomb,
+            ``exp(-(v / v_s)^2)`` [m/s].
+        presliding: the rod's elastic travel in the seal before it slides at the
+            breakaway force [m] (the bristle stiffness is breakaway / presliding).
+    """
+
+    pressure_area: float = 0.0
+    breakaway: float = 0.0
+    stribeck_velocity: float = 0.01
+    presliding: float = 1.0e-4
+
+    @property
+    def any(self) -> bool:
+        """True if the seal adds anything to the tanh law."""
+        return self.pressure_area != 0.0 or self.breakaway != 0.0
+
+
+@dataclass(frozen=True)
+class LineLoss:
+    """Pressure drop between a chamber and its transducer (hoses, pipes, valve block).
+
+    ``dp = sign(Q) * loss * (f |Q|/Q_r + (1 - f) (Q/Q_r)^2)`` with ``loss`` the drop at
+    the rated flow ``Q_r`` into (``into_chamber``) or out of (``out_of_chamber``) the
+    chamber and ``f`` its laminar share; the transducer reads ``p_chamber + dp`` (flow
+    into the chamber comes from the valve, where the transducer sits).
+    """
+
+    rated_flow: float = 2.5e-3
+    into_chamber: float = 0.0
+    out_of_chamber: float = 0.0
+    laminar_fraction: float = 0.3
+
+    @property
+    def any(self) -> bool:
+        """True if there is a drop."""
+        return self.into_chamber != 0.0 or self.out_of_chamber != 0.0
+
+    def drop(self, flow):
+        """Transducer minus chamber pressure [Pa] at ``flow`` into the chamber [m^3/s]."""
+        ratio = np.asarray(flow, dtype=float) / self.rated_flow
+        size = np.where(ratio >= 0.0, self.into_chamber, self.out_of_chamber)
+        return size * (self.laminar_fraction * ratio
+                       + (1.0 - self.laminar_fraction) * ratio * np.abs(ratio))
+
+
+@dataclass(frozen=True)
+class LoadBody:
+    """The carried material as a body in the bucket: its centre of mass [u, w] from O5
+    in the bucket's plane frame [m] and its radii of gyration about it [m] (principal
+    inertias = mass * radius^2, along u, w, n)."""
+
+    com: tuple[float, float] = (0.0, 0.0)
+    gyration: tuple[float, float, float] = (0.0, 0.0, 0.0)
+
+
+@dataclass(frozen=True)
+class Attachment:
+    """A quick coupler or tiltrotator fixed to the bucket: mass [kg], centre of mass
+    [u, w] from O5 in the bucket frame [m], principal inertias [kg*m^2]."""
+
+    mass: float = 0.0
+    com: tuple[float, float] = (0.0, 0.0)
+    inertia: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
 
 @dataclass(frozen=True)
@@ -89,6 +184,13 @@ class TruthEffects:
     pressure_offset: tuple[float, ...] = (0.0,) * len(PRESSURE_LINES)
     pressure_gain: tuple[float, ...] = (0.0,) * len(PRESSURE_LINES)
     stroke_offset: tuple[float, ...] = (0.0,) * len(STROKE_NAMES)
+    load_body: bool = False
+    load: LoadBody = LoadBody()
+    seals: tuple[Seal, Seal, Seal] = (Seal(),) * 3
+    line_loss: LineLoss = LineLoss()
+    swing_power_flow: bool = False
+    pin_offsets: tuple[tuple[float, float], ...] = ((0.0, 0.0),) * len(PINS)
+    attachment: Attachment = Attachment()
     source: str = field(default="", compare=False)
 
     @property
@@ -104,7 +206,13 @@ class TruthEffects:
                 "cylinder_inertia": ("cylinder_inertia", "cylinder_bodies"),
                 "linkage_inertia": ("linkage_inertia", "rocker_mass", "link_mass"),
                 "pressure_errors": ("pressure_offset", "pressure_gain"),
-                "stroke_offsets": ("stroke_offset",)}
+                "stroke_offsets": ("stroke_offset",),
+                "load_body": ("load_body", "load"),
+                "seals": ("cylinder_friction", "seals"),
+                "line_loss": ("line_loss",),
+                "swing_power_flow": ("swing_power_flow",),
+                "pin_offsets": ("pin_offsets",),
+                "attachment": ("attachment",)}
         if effect not in keep:
             raise ValueError(f"unknown truth effect {effect!r}; choose one of "
                              f"{', '.join(EFFECTS)}")
@@ -151,6 +259,9 @@ def effects_from_flat(flat: Mapping[str, Any], source: str = "") -> TruthEffects
                                  f"{size} numbers")
         return tuple(float(v) for v in value)
 
+    def pair(key: str, size: int = 2) -> tuple[float, ...]:
+        return numbers(key, size)
+
     def friction(prefix: str, smoothing: float) -> Friction:
         return Friction(number(f"{prefix}.coulomb", 0.0), number(f"{prefix}.viscous", 0.0),
                         number(f"{prefix}.smoothing", smoothing))
@@ -168,17 +279,58 @@ def effects_from_flat(flat: Mapping[str, Any], source: str = "") -> TruthEffects
         link_mass=number("bucket_linkage.link_mass", 0.0),
         pressure_offset=numbers("pressure_offset", len(PRESSURE_LINES)),
         pressure_gain=numbers("pressure_gain", len(PRESSURE_LINES)),
-        stroke_offset=numbers("stroke_offset", len(STROKE_NAMES)), source=source)
+        stroke_offset=numbers("stroke_offset", len(STROKE_NAMES)),
+        load_body=flag("load_body.enabled"),
+        load=LoadBody(com=pair("load_body.com"), gyration=pair("load_body.gyration", 3)),
+        seals=tuple(Seal(number(f"{drive}.pressure_area", 0.0),
+                         number(f"{drive}.breakaway", 0.0),
+                         number(f"{drive}.stribeck_velocity", Seal.stribeck_velocity),
+                         number(f"{drive}.presliding", Seal.presliding))
+                    for drive in CYLINDER_DRIVES),
+        line_loss=LineLoss(number("line_loss.rated_flow", LineLoss.rated_flow),
+                           number("line_loss.into_chamber", 0.0),
+                           number("line_loss.out_of_chamber", 0.0),
+                           number("line_loss.laminar_fraction", LineLoss.laminar_fraction)),
+        swing_power_flow=flag("swing.power_flow_efficiency"),
+        pin_offsets=tuple(pair(f"pin_offsets.{pin.replace('.', '_')}") for pin in PINS),
+        attachment=Attachment(number("attachment.mass", 0.0), pair("attachment.com"),
+                              pair("attachment.inertia", 3)),
+        source=source)
     unknown = sorted(set(values) - used)
     if unknown:
         names = ", ".join("truth." + key for key in unknown)
         raise ParameterError(f"unknown truth parameter(s) {names} in "
                              f"{source or 'the parameter file'}")
+    _check_new_effects(effects)
     for index, body in enumerate(bodies):
         if not 0.0 < body.rod_fraction < 1.0:
             raise ParameterError(f"parameter 'truth.{CYLINDER_DRIVES[index]}.rod_fraction' = "
                                  f"{body.rod_fraction}: must be within (0, 1)")
     return effects
+
+
+def _check_new_effects(effects: TruthEffects) -> None:
+    """Values the hydraulics and the tree cannot use, named (ParameterError)."""
+    for drive, seal, friction in zip(CYLINDER_DRIVES, effects.seals,
+                                     effects.cylinder_friction):
+        if seal.pressure_area < 0.0:
+            raise ParameterError(f"parameter 'truth.{drive}.pressure_area' = "
+                                 f"{seal.pressure_area}: must be >= 0")
+        if seal.breakaway and seal.breakaway < friction.coulomb:
+            raise ParameterError(f"parameter 'truth.{drive}.breakaway' = {seal.breakaway}: "
+                                 f"must be 0 or at least its coulomb ({friction.coulomb})")
+        if seal.stribeck_velocity <= 0.0 or seal.presliding <= 0.0:
+            raise ParameterError(f"parameters 'truth.{drive}.stribeck_velocity' and "
+                                 f"'.presliding' must be > 0")
+    loss = effects.line_loss
+    if loss.rated_flow <= 0.0 or loss.into_chamber < 0.0 or loss.out_of_chamber < 0.0 \
+            or not 0.0 <= loss.laminar_fraction <= 1.0:
+        raise ParameterError("parameters 'truth.line_loss.*': rated_flow > 0, losses >= 0 "
+                             "and laminar_fraction within 0..1")
+    if effects.attachment.mass < 0.0 or min(effects.attachment.inertia) < 0.0:
+        raise ParameterError("parameters 'truth.attachment.mass' and '.inertia' must be >= 0")
+    if min(effects.load.gyration) < 0.0:
+        raise ParameterError("parameter 'truth.load_body.gyration' must be >= 0")
 
 
 def load_effects(path) -> TruthEffects:

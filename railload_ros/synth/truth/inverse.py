@@ -10,7 +10,17 @@ forces lambda at the four cuts:
 
 with S selecting the actuated coordinates (the swing and the three rods).  The twelve
 equations give the four actuator forces u (net of friction) and the eight lambda; the
-hydraulic forces are u plus the friction against the drives' motion.
+hydraulic forces, u plus the friction against the drives' motion, are
+:mod:`.hydraulics`' business.
+
+The carried material, with ``load_body`` on, is a body of its own: at each sample its
+inertia (:meth:`.Machine.load_inertia`, of that sample's mass) is added to the bucket's
+in the model, so RNEA computes its gravity and inertia.  Its wrench on the bucket,
+``-(Y a_gf + v x* Y v)`` (Y its spatial inertia, a_gf the bucket's spatial acceleration
+less gravity, v its spatial velocity: gravity and d'Alembert force together), is what
+the truth reports in W: W's force is the soil's plus this wrench's resultant; the
+wrench's moment about the edge is left out of W (the contract places W at the edge),
+and the static load carries the wrench whole, as it carries W.
 
 The load on the track is what the machine puts on it: the wrench the swing joint
 passes from the undercarriage to the platform (RNEA's ``data.f`` of the swing joint,
@@ -44,6 +54,8 @@ class Forces:
         levers: d(actuated coordinate)/d(theta_j) (N, 4): 1, then dc/dtheta [m/rad].
         constraint: the constraint forces lambda at the cuts (N, 8) [N].
         dynamic, static: the load on the track, F [N] and M about O [N*m] (N, 6).
+        load: the carried material's force on the bucket, gravity and d'Alembert, in
+            track_center (N, 3) [N] (zeros without ``load_body``).
     """
 
     net: np.ndarray
@@ -52,6 +64,7 @@ class Forces:
     constraint: np.ndarray
     dynamic: np.ndarray
     static: np.ndarray
+    load: np.ndarray
 
     @property
     def torque(self) -> np.ndarray:
@@ -105,7 +118,8 @@ class InverseDynamics:
 
     def solve(self, q: np.ndarray, v: np.ndarray, a: np.ndarray, jacobian: np.ndarray,
               rates_of: np.ndarray, bucket_rotation: np.ndarray,
-              weight_forces: np.ndarray, digging_force: np.ndarray) -> Forces:
+              weight_forces: np.ndarray, digging_force: np.ndarray,
+              load_mass: np.ndarray | None = None) -> Forces:
         """Forces of N samples.
 
         Args:
@@ -113,7 +127,10 @@ class InverseDynamics:
             jacobian: J_c (N, 8, 12); rates_of: dq/dtheta (N, 12, 4).
             bucket_rotation: world-from-bucket-joint rotations (N, 3, 3).
             weight_forces: the point weights in their joints' frames (N, W, 3).
-            digging_force: W at the cutting edge in track_center (N, 3).
+            digging_force: the external force at the cutting edge in track_center
+                (N, 3): W, or the soil's part of it with ``load_body``.
+            load_mass: the carried material [kg] (N,), a body in the bucket with
+                ``load_body`` (ignored without it).
         """
         model, data = self.machine.model, self.data
         count = len(q)
@@ -127,17 +144,33 @@ class InverseDynamics:
         for _ in range(model.njoints):
             fext.append(pin.Force.Zero())
         no_moment = np.zeros(3)
-        for k in range(count):
-            # Every joint carries at most one external force: W on the bucket, a point
-            # weight on a cylinder's barrel or rod (the others stay zero).
-            fext[self.bucket] = pin.Force(w_local[k], w_moment[k])
-            for index, joint in enumerate(weight_joints):
-                fext[joint] = pin.Force(weight_forces[k, index], no_moment)
-            tau[k] = pin.rnea(model, data, q[k], v[k], a[k], fext)
-            dynamic[k] = data.f[self.swing].vector
-            pin.rnea(model, data, q[k], zero, zero, fext)
-            static[k] = data.f[self.swing].vector
+        carried = load_mass is not None and self.machine.effects.load_body
+        load = np.zeros((count, 6))
+        bucket_inertia = model.inertias[self.bucket].copy()
+        try:
+            for k in range(count):
+                # Every joint carries at most one external force: W on the bucket, a point
+                # weight on a cylinder's barrel or rod (the others stay zero).
+                fext[self.bucket] = pin.Force(w_local[k], w_moment[k])
+                for index, joint in enumerate(weight_joints):
+                    fext[joint] = pin.Force(weight_forces[k, index], no_moment)
+                if carried:
+                    body = self.machine.load_inertia(float(load_mass[k]))
+                    model.inertias[self.bucket] = bucket_inertia + body
+                tau[k] = pin.rnea(model, data, q[k], v[k], a[k], fext)
+                dynamic[k] = data.f[self.swing].vector
+                if carried:
+                    motion = data.v[self.bucket]
+                    wrench = -(body * data.a_gf[self.bucket] + motion.cross(body * motion))
+                    load[k] = wrench.vector
+                    model.inertias[self.bucket] = bucket_inertia
+                    fext[self.bucket] = fext[self.bucket] + wrench
+                pin.rnea(model, data, q[k], zero, zero, fext)
+                static[k] = data.f[self.swing].vector
+        finally:
+            model.inertias[self.bucket] = bucket_inertia
         dynamic, static = self._track_load(dynamic, q), self._track_load(static, q)
+        load_force = np.einsum("nij,nj->ni", bucket_rotation, load[:, :3])
         system = np.concatenate([np.broadcast_to(self.selection, (count,) + self.selection.shape),
                                  np.transpose(jacobian, (0, 2, 1))], axis=2)
         solution = np.linalg.solve(system, tau[..., None])[..., 0]
@@ -147,12 +180,5 @@ class InverseDynamics:
             raise ArithmeticError("actuator / constraint forces do not balance the RNEA")
         net = solution[:, :len(ACTUATED)]
         levers = rates_of[:, _ACTUATED, range(len(ACTUATED))]
-        hydraulic = net + self.friction(v)
-        return Forces(net, hydraulic, levers, solution[:, len(ACTUATED):], dynamic, static)
-
-    def friction(self, v: np.ndarray) -> np.ndarray:
-        """Friction of the swing drive and the cylinders at the tree's rates (N, 4)."""
-        effects = self.machine.effects
-        drives = (effects.swing_friction, *effects.cylinder_friction)
-        return np.stack([drive.force(v[:, index]) for drive, index in zip(drives, ACTUATED)],
-                        axis=1)
+        return Forces(net, net.copy(), levers, solution[:, len(ACTUATED):], dynamic, static,
+                      load_force)

@@ -25,17 +25,24 @@ plane, +90 deg from u), z along n = d x z, so every planar joint is a revolute a
 its local z and a positive angle turns u towards z (the parameter file's convention).
 A cylinder's barrel frame has x from the base pin towards the rod pin; the rod's
 prismatic coordinate is the pin-to-pin length itself.
+
+The tree is the machine as built: the pins moved by ``pin_offsets`` (:func:`as_built`)
+and, on the bucket, the attachment (a quick coupler or tiltrotator) as part of its body.
+The carried material (``load_body``) is not in the tree's inertias: its mass changes
+with every sample, so :mod:`.inverse` adds it to the bucket's inertia sample by sample
+(:meth:`Machine.load_inertia`).
 """
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
 
 from railload_ros.core.params import MachineParams
-from railload_ros.synth.truth.effects import CYLINDER_DRIVES, TruthEffects
+from railload_ros.synth.truth.effects import CYLINDER_DRIVES, PINS, TruthEffects
 
 #: Rotation from a plane frame (u, w, n) to the swing frame (d, e, z): w = z, n = -e.
 PLANE = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]])
@@ -75,6 +82,26 @@ def _slender(mass: float, com_x: float, length: float) -> pin.Inertia:
     return _inertia(mass, np.array([com_x, 0.0, 0.0]), (0.0, transverse, transverse))
 
 
+def as_built(params: MachineParams, effects: TruthEffects) -> MachineParams:
+    """``params`` with every pin of :data:`PINS` moved by its ``pin_offsets`` [du, dw]
+    (the platform's boom foot by [drho, dh]); the same object when none moves."""
+    if not any(any(offset) for offset in effects.pin_offsets):
+        return params
+    moved = {name: complex(*offset) for name, offset in zip(PINS, effects.pin_offsets)}
+    records = {"boom_cylinder": params.boom_cylinder, "stick_cylinder": params.stick_cylinder,
+               "bucket_cylinder": params.bucket_cylinder, "bucket_linkage": params.linkage}
+    changes: dict[str, dict[str, complex]] = {}
+    pivot = params.boom_pivot + moved.pop("boom.pivot")
+    for name, offset in moved.items():
+        record, field_name = name.split(".")
+        changes.setdefault(record, {})[field_name] = \
+            getattr(records[record], field_name) + offset
+    replaced = {("linkage" if record == "bucket_linkage" else record):
+                dataclasses.replace(records[record], **fields)
+                for record, fields in changes.items()}
+    return dataclasses.replace(params, boom_pivot=pivot, **replaced)
+
+
 @dataclass(frozen=True)
 class PointWeight:
     """A weight without inertia on a joint's body (the core's cylinder model)."""
@@ -95,8 +122,9 @@ class Machine:
     """
 
     def __init__(self, params: MachineParams, effects: TruthEffects | None = None):
-        self.params = params
         self.effects = effects or TruthEffects()
+        self.params = as_built(params, self.effects)
+        params = self.params
         model = pin.Model()
         model.name = "railload_truth"
         gravity = np.zeros(6)
@@ -151,6 +179,11 @@ class Machine:
             origin, rotation = _plane_point(member.length), np.eye(3)
         boom, stick, bucket = members
         self._point("edge", bucket, _plane_point(p.bucket.length))
+        attachment = fx.attachment
+        if attachment.mass > 0.0:
+            self.model.appendBodyToJoint(
+                bucket, _inertia(attachment.mass, np.array([*attachment.com, 0.0]),
+                                 attachment.inertia), pin.SE3.Identity())
         # Cylinders of the boom and the stick: barrel on the inner member, rod pin on
         # the outer one.
         link = p.linkage
@@ -201,6 +234,13 @@ class Machine:
         rod_mass = body.rod_fraction * mass
         return (_slender(mass - rod_mass, body.barrel_com, body.barrel_length),
                 _slender(rod_mass, -body.rod_com, body.rod_length))
+
+    def load_inertia(self, mass: float) -> pin.Inertia:
+        """The carried material of ``mass`` [kg] as a body in the bucket's frame: at the
+        ``load_body`` centre of mass, principal inertias mass * gyration^2."""
+        load = self.effects.load
+        return _inertia(mass, np.array([*load.com, 0.0]),
+                        mass * np.asarray(load.gyration) ** 2)
 
     # ----------------------------------------------------------------- derived
     @property

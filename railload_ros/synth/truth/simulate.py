@@ -7,8 +7,10 @@ cutting edge's acceleration (the carried material's d'Alembert force):
    position, velocity and classical acceleration (Pinocchio frame ``edge``) and the
    sensor strokes (theta2, then each cylinder's pin-to-pin distance between the frames
    of its base and rod pins);
-2. :meth:`TruthModel.dynamics`: for W at every sample, the hydraulic forces and
-   torques, the load on the track with inertia and the static one.
+2. :meth:`TruthModel.forces`: for W at every sample (its soil part and the carried
+   material's mass, with ``load_body``), the actuator forces, the load on the track
+   with inertia and the static one; :meth:`TruthModel.actuation` then the pressures
+   (:mod:`.hydraulics`).
 """
 
 from __future__ import annotations
@@ -22,6 +24,7 @@ import pinocchio as pin
 from railload_ros.core.params import MachineParams
 from railload_ros.synth.truth.closure import Closure
 from railload_ros.synth.truth.effects import CYLINDER_DRIVES, TruthEffects
+from railload_ros.synth.truth.hydraulics import Actuation, Hydraulics
 from railload_ros.synth.truth.inverse import Forces, InverseDynamics
 from railload_ros.synth.truth.machine import Machine
 
@@ -54,6 +57,7 @@ class TruthModel:
         self.machine = Machine(params, self.effects)
         self.closure = Closure(self.machine)
         self.inverse = InverseDynamics(self.machine)
+        self.hydraulics = Hydraulics(params, self.effects)
         machine = self.machine
         self._pins = [(machine.frame(f"{drive}_base_pin"), machine.frame(f"{drive}_rod_pin"))
                       for drive in CYLINDER_DRIVES]
@@ -109,15 +113,34 @@ class TruthModel:
             edge_accel=edge_drift + np.einsum("nij,nj->ni", positions.edge_jacobian, a),
             strokes=strokes, bucket_rotation=bucket_rotation, weight_forces=weight_forces)
 
-    def forces(self, kinematics: Kinematics, digging_force: np.ndarray) -> Forces:
-        """Forces for the states of ``kinematics`` and W (N, 3) in track_center."""
+    def forces(self, kinematics: Kinematics, digging_force: np.ndarray,
+               load_mass: np.ndarray | None = None) -> Forces:
+        """Forces for the states of ``kinematics`` and the external force at the edge
+        (N, 3) in track_center: W, or its soil part when ``load_mass`` (N,) [kg] is
+        carried as a body (``load_body``).  ``hydraulic`` holds net plus the tanh-law
+        friction (no pressure-dependent or stateful seal: :meth:`actuation`)."""
         k = kinematics
-        return self.inverse.solve(k.q, k.v, k.a, k.jacobian, k.rates_of, k.bucket_rotation,
-                                  k.weight_forces, np.atleast_2d(digging_force))
+        forces = self.inverse.solve(k.q, k.v, k.a, k.jacobian, k.rates_of, k.bucket_rotation,
+                                    k.weight_forces, np.atleast_2d(digging_force), load_mass)
+        forces.hydraulic = forces.net + self.hydraulics.tanh_friction(
+            self.drive_rates(kinematics))
+        return forces
+
+    def drive_rates(self, kinematics: Kinematics) -> np.ndarray:
+        """Swing rate [rad/s] and the rods' speeds [m/s] (N, 4)."""
+        return kinematics.v[:, list(self.inverse.selection.argmax(axis=0))]
+
+    def actuation(self, kinematics: Kinematics, forces: Forces, back: np.ndarray,
+                  seal_friction: np.ndarray | None = None) -> Actuation:
+        """Friction, pressures and flows of every drive (:mod:`.hydraulics`) with the back
+        pressures (N, 4) on the unloaded sides; ``seal_friction`` (N, 3) from
+        :meth:`.Hydraulics.seal_history` when the seals have stiction."""
+        return self.hydraulics.actuation(self.drive_rates(kinematics), forces.net, back,
+                                         seal_friction)
 
     def power(self, kinematics: Kinematics, forces: Forces,
               digging_force: np.ndarray) -> np.ndarray:
         """Power the actuators (net of friction) and W put into the machine (N,) [W]."""
-        rods = kinematics.v[:, list(self.inverse.selection.argmax(axis=0))]
+        rods = self.drive_rates(kinematics)
         return (np.einsum("ni,ni->n", forces.net, rods)
                 + np.einsum("ni,ni->n", np.atleast_2d(digging_force), kinematics.edge_velocity))
