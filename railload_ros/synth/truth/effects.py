@@ -199,7 +199,9 @@ class TruthEffects:
         return self != TruthEffects()
 
     def only(self, effect: str) -> TruthEffects:
-        """These magnitudes with every effect but ``effect`` off (one of EFFECTS)."""
+        """These magnitudes with every effect but ``effect`` off (one of EFFECTS); all
+        off if ``effect`` is off here.  The seals come with the Coulomb and viscous
+        friction they add to."""
         off = TruthEffects()
         keep = {"cylinder_friction": ("cylinder_friction",),
                 "swing_friction": ("swing_friction",),
@@ -208,7 +210,7 @@ class TruthEffects:
                 "pressure_errors": ("pressure_offset", "pressure_gain"),
                 "stroke_offsets": ("stroke_offset",),
                 "load_body": ("load_body", "load"),
-                "seals": ("cylinder_friction", "seals"),
+                "seals": ("seals", "cylinder_friction"),
                 "line_loss": ("line_loss",),
                 "swing_power_flow": ("swing_power_flow",),
                 "pin_offsets": ("pin_offsets",),
@@ -216,6 +218,9 @@ class TruthEffects:
         if effect not in keep:
             raise ValueError(f"unknown truth effect {effect!r}; choose one of "
                              f"{', '.join(EFFECTS)}")
+        primary = keep[effect][0]
+        if getattr(self, primary) == getattr(off, primary):
+            return dataclasses.replace(off, source=self.source)
         return dataclasses.replace(off, source=self.source,
                                    **{name: getattr(self, name) for name in keep[effect]})
 
