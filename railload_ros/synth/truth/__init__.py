@@ -5,6 +5,7 @@ the truth comes from outside the estimating model.  Modules: :mod:`.effects` (wh
 core leaves out: friction, the cylinders' and the linkage's inertia, sensor errors),
 :mod:`.machine` (the tree from a parameter file), :mod:`.closure` (the four closed
 loops), :mod:`.inverse` (RNEA, actuator and constraint forces, the load on the track),
+:mod:`.hydraulics` (areas, friction, chamber and transducer pressures),
 :mod:`.simulate` (:class:`TruthModel`, many samples at once).
 """
 
