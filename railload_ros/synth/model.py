@@ -28,7 +28,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from scipy.interpolate import CubicSpline
+from scipy.interpolate import PchipInterpolator
 
 from railload_ros.core.params import MachineParams
 from railload_ros.synth.scenario import TaskSpec
@@ -281,8 +281,8 @@ class Task:
             coarse, fine = seal_grid(self.duration)
             _, motion, forces, _ = self._state(coarse)
             rates = self.model.drive_rates(motion)[:, 1:]
-            velocity = CubicSpline(coarse, rates)(fine)
-            net = CubicSpline(coarse, forces.net[:, 1:])(fine)
+            velocity = PchipInterpolator(coarse, rates)(fine)
+            net = PchipInterpolator(coarse, forces.net[:, 1:])(fine)
             history = hydraulics.seal_history(fine, velocity, net, back_pressures(fine)[:, 1:])
             self._seals = (fine, history)
         fine, history = self._seals

@@ -37,9 +37,10 @@ from railload_ros.core.params import MachineParams
 from railload_ros.synth.truth.effects import Friction, Seal, TruthEffects
 
 #: Step of the seals' bristle integration [s] and of the grid the truth model is
-#: evaluated on for it (rates and forces are splined from it) [s].
+#: evaluated on for it [s] (rates and forces between by monotone cubics, which keep a
+#: hold at rest exactly at rest).
 SEAL_STEP = 5.0e-4
-SEAL_GRID = 5.0e-3
+SEAL_GRID = 1.0e-2
 #: Fixed-point passes of a pressure-dependent friction level (it changes the pressures
 #: it depends on by a few per cent of itself at most).
 PRESSURE_PASSES = 8
@@ -178,36 +179,46 @@ class Hydraulics:
         """The cylinders' LuGre friction (M, 3) on an increasing grid ``t`` (M,) fine
         enough for the bristles (``SEAL_STEP``), from the rods' speeds, the net forces
         and the back pressures there (M, 3 each); the bristles start relaxed."""
-        fx = self.effects
-        seals, frictions = fx.seals, fx.cylinder_friction
-        coulomb = np.array([f.coulomb for f in frictions])
-        viscous = np.array([f.viscous for f in frictions])
-        breakaway = np.array([max(s.breakaway, f.coulomb) for s, f in zip(seals, frictions)])
-        area = np.array([s.pressure_area for s in seals])
-        stribeck = np.array([s.stribeck_velocity for s in seals])
-        presliding = np.array([s.presliding for s in seals])
-        stiffness = np.where(breakaway > 0.0, breakaway / presliding, 1.0)
-        stateful = np.array([s.breakaway > 0.0 for s in seals])
-        smoothing = np.array([f.smoothing for f in frictions])
         out = np.empty_like(velocity)
-        z = np.zeros(3)
-        force = np.zeros(3)
-        steps = np.diff(t, append=t[-1])
-        for k in range(len(t)):
-            v = velocity[k]
-            total = self._pressure_sum((net[k] + force)[None, :], back[k][None, :])[0]
+        steps = np.diff(t, append=t[-1]).tolist()
+        for drive in range(3):
+            out[:, drive] = self._seal_drive(drive, steps, velocity[:, drive].tolist(),
+                                             net[:, drive].tolist(), back[:, drive].tolist())
+        return out
+
+    def _seal_drive(self, drive: int, steps: list[float], velocity: list[float],
+                    net: list[float], back: list[float]) -> list[float]:
+        """One drive's friction along the grid (floats: a step is a handful of
+        operations, and there are tens of thousands of them)."""
+        friction, seal = self.effects.cylinder_friction[drive], self.effects.seals[drive]
+        coulomb, viscous, area = friction.coulomb, friction.viscous, seal.pressure_area
+        breakaway = max(seal.breakaway, coulomb)
+        stateful = seal.breakaway > 0.0
+        stiffness = breakaway / seal.presliding if stateful else 1.0
+        count = float(self.counts[drive])
+        head_area, rod_area = float(self.head_area[drive]), float(self.rod_area[drive])
+        out = []
+        z = force = 0.0
+        for v, step, moving, pressure in zip(velocity, steps, net, back):
+            per_cylinder = (moving + force) / count
+            if per_cylinder >= 0.0:
+                total = (per_cylinder + pressure * rod_area) / head_area + pressure
+            else:
+                total = pressure + (pressure * head_area - per_cylinder) / rod_area
             low, high = coulomb + area * total, breakaway + area * total
-            level = np.maximum(low + (high - low) * np.exp(-(v / stribeck) ** 2), 1e-9)
-            bristle = stiffness * z
-            force = np.where(stateful, bristle + viscous * v,
-                             low * np.tanh(v / smoothing) + viscous * v)
-            out[k] = force
+            if not stateful:
+                force = low * math.tanh(v / friction.smoothing) + viscous * v
+                out.append(force)
+                continue
+            force = stiffness * z + viscous * v
+            out.append(force)
             # The step to the next grid point, exact for v and the level held over it;
             # the seal cannot hold more than its breakaway force at this pressure.
-            steady = np.sign(v) * level / stiffness
-            decay = np.exp(-stiffness * np.abs(v) * steps[k] / level)
-            z = steady + (z - steady) * decay
-            z = np.clip(z, -high / stiffness, high / stiffness)
+            level = max(low + (high - low) * math.exp(-(v / seal.stribeck_velocity) ** 2),
+                        1e-9)
+            steady = math.copysign(level / stiffness, v) if v != 0.0 else 0.0
+            z = steady + (z - steady) * math.exp(-stiffness * abs(v) * step / level)
+            z = min(max(z, -high / stiffness), high / stiffness)
         return out
 
 
