@@ -17,9 +17,10 @@ that machine would, and holds the result against the truth at every sample:
 :func:`cases` lists the truth machines of the table: the nominal machine without any
 effect (the setup of every earlier figure: it measures noise and filtering only),
 the as-built machine with every effect, its parameters alone, and each effect the
-file switches on, alone on the nominal machine.  For the bundled as-built machine one more row runs the chain
-with the file ``railload calibrate`` fits to the bundled calibration bags (recorded on
-that machine) instead of the nominal one: the "calibrated" row.  The chain runs with the live causal rate filter, as the nodes
+file switches on, alone on the nominal machine.  For the bundled as-built machine one
+more row runs the chain with the file ``railload calibrate`` fits to the bundled
+calibration bags (recorded on that machine) instead of the nominal one: the
+"calibrated" row.  The chain runs with the live causal rate filter, as the nodes
 do, so the alarm is the one the monitor raises (``causal=False``: the offline filter of
 ``railload analyze``).
 """

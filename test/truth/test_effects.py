@@ -14,6 +14,7 @@ from railload_ros.core.param_schema import ParameterError
 from railload_ros.core.params import G, load_params
 from railload_ros.synth import PAPER, SAFE
 from railload_ros.synth.model import Task
+from railload_ros.synth.scenario import calibration_task
 from railload_ros.synth.truth import effects_from_flat, load_effects, TruthEffects, TruthModel
 from railload_ros.synth.truth.effects import Attachment, LineLoss, LoadBody, PINS
 
@@ -94,7 +95,6 @@ def test_at_rest_the_seal_holds_up_to_its_breakaway_on_the_side_of_the_last_moti
     The tanh law of the calibration's machine holds nothing at rest."""
     params, built = harsher
     effects = TruthEffects(cylinder_friction=built.cylinder_friction, seals=built.seals)
-    from railload_ros.synth.scenario import calibration_task
     checked, signs = 0, set()
     for spec, holds in ((PAPER, ((14.55, 14.85), (16.5, 17.9))),
                         (calibration_task('calibration_loaded', 0.5), None)):
@@ -112,7 +112,8 @@ def test_at_rest_the_seal_holds_up_to_its_breakaway_on_the_side_of_the_last_moti
                      if t[b] - t[a + 1] > 0.5]
         for start, stop in holds:
             for drive, rest, sign in _holds(rates, t, start, stop):
-                held = sign * (truth.cylinder_force[rest, drive] - truth.net_force[rest, drive + 1])
+                held = sign * (truth.cylinder_force[rest, drive]
+                               - truth.net_force[rest, drive + 1])
                 head, rod = truth.chamber_pressures[rest, 2 + 2 * drive], \
                     truth.chamber_pressures[rest, 3 + 2 * drive]
                 seal = effects.seals[drive]
