@@ -10,9 +10,11 @@ import numpy as np
 import pytest
 
 from railload_ros.analysis.accuracy import as_built_path
+from railload_ros.bagio.reader import read_sensor_recording
+from railload_ros.cli.main import main as railload
 from railload_ros.core.param_schema import ParameterError
 from railload_ros.core.params import G, load_params
-from railload_ros.synth import PAPER, SAFE
+from railload_ros.synth import PAPER, SAFE, synthesize
 from railload_ros.synth.model import Task
 from railload_ros.synth.scenario import calibration_task
 from railload_ros.synth.truth import effects_from_flat, load_effects, TruthEffects, TruthModel
@@ -204,3 +206,19 @@ def test_the_harsher_machine_has_every_effect_in_its_stated_range(harsher):
     for seal, friction in zip(effects.seals, effects.cylinder_friction):
         assert 1.3 * friction.coulomb <= seal.breakaway <= 2.0 * friction.coulomb
         assert 2e3 <= seal.breakaway <= 6e3
+
+
+def test_synth_simulates_the_harsher_machine(tmp_path, harsher):
+    """``railload synth --truth`` takes the harsher file: the paper cycle synthesizes,
+    and the truth's vertical load says the machine is the as-built one plus its
+    attachment (the payload, the same on both, makes the ratio a little smaller while
+    the bucket is full; the median sample has an empty bucket)."""
+    params, effects = harsher
+    bag = tmp_path / 'harsher'
+    assert railload(['synth', '--out', str(bag), '--truth', str(HARSHER), '--rate', '10',
+                     '--seed', '3']) == 0
+    nominal = synthesize(scenario='paper', rate=10.0, seed=3, noise=False)
+    recorded = read_sensor_recording(bag)
+    ratio = recorded.truth_load_total.force[:, 2] / nominal.truth.force[:, 2]
+    heavier = (params.total_mass + effects.attachment.mass) / load_params().total_mass
+    assert np.median(ratio) == pytest.approx(heavier, rel=0.01)
