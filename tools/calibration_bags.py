@@ -8,8 +8,9 @@ model with the effects of FILE's ``truth:`` block; default the nominal file):
 ``empty/`` and ``loaded/`` (the calibration routine of docs/calibration.md at 50 Hz,
 without and with a known load of half a bucket, 450 kg; sensor topics only) and
 ``weighbridge.csv`` (the four wheel loads at the routine's rest poses, read from the
-synthesized truth: the four-point split of the machine's weight, each wheel with the
-weighbridge's scatter and rounded to 10 kg, as such a scale shows it).
+synthesized truth: the contact forces of the machine's own support under its static
+load, railload_ros/synth/truth/contacts.py, each wheel with the weighbridge's scatter
+and rounded to 10 kg, as such a scale shows it).
 """
 
 from __future__ import annotations
@@ -22,8 +23,8 @@ import numpy as np
 
 from railload_ros.core.params import G, load_params
 from railload_ros.synth import START_TIME, synthesize, write_bag
-from railload_ros.synth.model import four_point_loads
 from railload_ros.synth.truth import load_effects, TruthEffects
+from railload_ros.synth.truth.contacts import contact_forces
 
 RATE = 50.0
 #: (folder, scenario, test load [kg], seed); the second starts 60 s after the first
@@ -53,8 +54,11 @@ def main(argv: list[str] | None = None) -> int:
             near = np.abs(run.truth.t - middle) <= 0.25 * (end - begin)
             force = run.truth.static_force[near].mean(axis=0)
             moment = run.truth.static_moment[near].mean(axis=0)
-            wheels = np.array(four_point_loads(params, tuple(force[:, None]),
-                                               tuple(moment[:, None])))
+            wheels = contact_forces(params.wheelbase, params.gauge, force[None, :],
+                                    moment[None, :], effects.support).q[0]
+            if not np.isfinite(wheels).all():
+                raise SystemExit(f"{scenario}: the machine tips at the rest pose "
+                                 f"{begin:g}-{end:g} s; no weighbridge reading")
             wheels += rng.normal(0.0, WHEEL_SCATTER, 4)
             wheels = np.round(wheels / (10.0 * G)) * 10.0 * G
             stamp = run.start + middle

@@ -10,9 +10,9 @@ that machine would, and holds the result against the truth at every sample:
 * each wheel's load Q (the split that feeds the alarm): RMS and worst error in kN and
   in per cent of the nominal wheel load m*g/4 of the nominal file;
 * the alarm: start and end of each lift-off interval of the truth, and of the
-  estimate's nearest one.  The truth's wheel loads and alarm come from the true load
-  by the same documented wheel split and alarm rule (core.support, core.alarm: the
-  statics of the support, not the dynamics under test).
+  estimate's nearest one.  The truth's wheel loads are the contact forces of the truth
+  machine's own support (:mod:`railload_ros.synth.truth.contacts`), its alarm the rule
+  of docs/interfaces.md on them (:func:`.truth.truth_alarm`), not the core's split.
 
 :func:`cases` lists the truth machines of the table: the nominal machine without any
 effect (the setup of every earlier figure: it measures noise and filtering only),
@@ -104,15 +104,19 @@ def _vector_error(estimate: np.ndarray, truth: np.ndarray, known: np.ndarray
 
 
 def evaluate(case: Case, nominal: MachineParams, *, seed: int = 0, rate: float = 100.0,
-             causal: bool = True) -> CaseAccuracy:
-    """The chain on ``nominal`` against the truth of ``case`` (module docstring)."""
-    run = synthesize(case.params, scenario="paper", rate=rate, seed=seed, effects=case.effects)
+             causal: bool = True, scenario: str = "paper") -> CaseAccuracy:
+    """The chain on ``nominal`` against the truth of ``case`` (module docstring), on the
+    task ``scenario``.  Q is compared where the truth machine stands (not tipping)."""
+    run = synthesize(case.params, scenario=scenario, rate=rate, seed=seed,
+                     effects=case.effects)
     result = Chain(nominal).batch(run.stamps, run.strokes, run.pressures, causal=causal)
     truth = run.truth
     known = result.valid & result.primed
     q_truth, _, truth_intervals = truth_alarm(nominal, run.stamps, truth.force, truth.moment,
-                                              start=run.stamps[0])
-    q_error = np.abs(result.q - q_truth)[known]
+                                              start=run.stamps[0],
+                                              support=case.effects.support)
+    standing = known & np.isfinite(q_truth).all(axis=1)
+    q_error = np.abs(result.q - q_truth)[standing]
     with np.errstate(invalid="ignore"):
         low = ~(result.q > nominal.min_wheel_load)
     _, intervals = alarm_intervals(run.stamps - run.stamps[0], result.lift_off, known=known,
@@ -124,7 +128,7 @@ def evaluate(case: Case, nominal: MachineParams, *, seed: int = 0, rate: float =
         moment=_vector_error(result.moment, truth.moment, known),
         q_rms=np.sqrt(np.mean(q_error ** 2, axis=0)), q_worst=q_error.max(axis=0),
         truth_lift_off=truth_intervals, lift_off=intervals,
-        smallest_q=(float(q_truth[known].min()), float(result.q[known].min())),
+        smallest_q=(float(q_truth[standing].min()), float(result.q[known].min())),
         samples=int(known.sum()))
 
 

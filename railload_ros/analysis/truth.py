@@ -5,9 +5,15 @@ Bags made by the cycle synthesizer carry ``truth/digging_force`` (W),
 each truth message to the strokes sample with the same stamp (nearest within half a
 sample period) and gives, for W, F_I and M_I, the RMS of the vector error over the
 samples where both are known, and that as a fraction of the truth's peak magnitude.
-The truth's lift-off intervals come from the core's wheel split and alarm rule run on
-``truth/load/total`` (the same rule as the analysis, with the truth always known), so
-the two sets of intervals can be compared start to start and end to end.
+The truth's wheel loads are the contact forces of the synthesizer's own support
+(:mod:`railload_ros.synth.truth.contacts`: unilateral wheel contacts under a compliant
+undercarriage) under ``truth/load/total``; its lift-off intervals are the alarm rule of
+docs/interfaces.md applied to those forces (raised while a contact force is at or below
+``alarm.min_wheel_load`` or no set of wheels holds the load, cleared after every force
+has been above the limit plus ``alarm.hysteresis`` for ``alarm.clear_delay``; raised at
+the start, as a monitor that has not yet seen the machine), computed here and not by
+the core's rule, so that the two sets of intervals compare start to start and end to
+end with the estimator's split and rule the things under test.
 """
 
 from __future__ import annotations
@@ -17,11 +23,8 @@ import math
 
 import numpy as np
 
-from railload_ros.core import alarm as alarm_rule
 from railload_ros.core.join import join_nearest
 from railload_ros.core.params import MachineParams
-from railload_ros.core.support import wheel_loads
-from railload_ros.core.xp import NUMPY
 
 from .analysis import Analysis
 from .summary import alarm_intervals, Interval
@@ -91,8 +94,14 @@ def has_truth(analysis: Analysis) -> bool:
             and recording.truth_load_total is not None)
 
 
-def compare(analysis: Analysis) -> TruthComparison:
+def compare(analysis: Analysis, support=None) -> TruthComparison:
     """The analysis against the bag's ground truth (module docstring).
+
+    Args:
+        analysis: a synthesized bag's analysis.
+        support: the truth machine's :class:`~railload_ros.synth.truth.contacts.Support`
+            (the bag does not carry it; default equal stiffness, a rigid chassis and
+            both axles locked).
 
     Raises:
         ValueError: the bag has no ground truth.
@@ -124,7 +133,7 @@ def compare(analysis: Analysis) -> TruthComparison:
             theta_rms = np.sqrt(np.mean((result.theta[both] - truth_theta[both]) ** 2, axis=0))
 
     q_own, priming, intervals = truth_alarm(params, load.stamp, load.force, load.torque,
-                                            start=stamps[0])
+                                            start=stamps[0], support=support)
     return TruthComparison(
         digging_force=_error(result.digging_force, truth_w, known),
         force=_error(result.force, truth_f, known),
@@ -134,29 +143,56 @@ def compare(analysis: Analysis) -> TruthComparison:
 
 
 def truth_alarm(params: MachineParams, stamps: np.ndarray, force: np.ndarray,
-                moment: np.ndarray, *, start: float
+                moment: np.ndarray, *, start: float, support=None
                 ) -> tuple[np.ndarray, Interval | None, list[Interval]]:
-    """The truth's own wheel loads and lift-off, by the core's wheel split and alarm rule
-    run on the true load (F_I, M_I about O, (N, 3) each) with the truth always known.
+    """The truth's own wheel loads and lift-off (module docstring): the contact forces of
+    ``support`` under the true load (F_I, M_I about O, (N, 3) each), and the alarm rule
+    on them with the truth always known.
 
-    The split of a given load onto the wheels is statics of the support, not the
-    dynamics under test; the same rule on both sides makes the alarms comparable.
+    Args:
+        params: the wheelbase and gauge of the track, and the alarm's limits.
+        support: the truth's undercarriage (default: equal stiffness, rigid, locked).
 
     Returns:
-        (q (N, 4) [N], priming, lift-off intervals with times from ``start`` [s]).
+        (q (N, 4) [N], NaN where the machine tips; priming; lift-off intervals with
+        times from ``start`` [s]).
     """
-    own = wheel_loads(params, tuple(np.asarray(force).T), tuple(np.asarray(moment).T), NUMPY)
-    q_own = np.stack(own.q, axis=1)
-    tipping = np.asarray(own.tipping, dtype=bool)
-    limits = alarm_rule.AlarmLimits.from_params(params)
-    known = np.ones(len(stamps), dtype=bool)
-    bad, good = alarm_rule.conditions(limits, q_own.min(axis=1), tipping, known)
-    lift_off = alarm_rule.alarm_series(limits, stamps, bad, good)
+    from railload_ros.synth.truth.contacts import contact_forces, RIGID
+
+    contacts = contact_forces(params.wheelbase, params.gauge, force, moment,
+                              support or RIGID)
+    q_own = contacts.q
+    tipping = contacts.tipping
     with np.errstate(invalid="ignore"):
         low = ~(q_own > params.min_wheel_load)
-    priming, intervals = alarm_intervals(stamps - start, lift_off, known=known, low=low,
-                                         tipping=tipping, q=q_own)
+        high = (q_own > params.min_wheel_load + params.hysteresis).all(axis=1)
+    bad = low.any(axis=1) | tipping
+    lift_off = contract_alarm(np.asarray(stamps, dtype=float), bad, high & ~bad,
+                              params.clear_delay)
+    known = np.ones(len(stamps), dtype=bool)
+    priming, intervals = alarm_intervals(np.asarray(stamps) - start, lift_off, known=known,
+                                         low=low, tipping=tipping, q=q_own)
     return q_own, priming, intervals
+
+
+def contract_alarm(stamps: np.ndarray, bad: np.ndarray, good: np.ndarray,
+                   clear_delay: float) -> np.ndarray:
+    """The alarm of docs/interfaces.md per sample: raised at the start and by every
+    ``bad`` sample; cleared by a ``good`` sample that ends an unbroken run of good
+    samples begun at least ``clear_delay`` earlier."""
+    raised = np.empty(len(stamps), dtype=bool)
+    state, since = True, None
+    for index, (stamp, is_bad, is_good) in enumerate(zip(stamps, bad, good)):
+        if is_bad:
+            state, since = True, None
+        elif is_good:
+            since = stamp if since is None else since
+            if stamp - since >= clear_delay:
+                state = False
+        else:
+            since = None
+        raised[index] = state
+    return raised
 
 
 def interval_offsets(estimated: list[Interval], truth: list[Interval]

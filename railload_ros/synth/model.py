@@ -31,6 +31,7 @@ from railload_ros.core.xp import NUMPY
 from railload_ros.synth.scenario import TaskSpec
 from railload_ros.synth.trajectory import Knot, Profile, ramp_knots
 from railload_ros.synth.truth import ClosureError, TruthEffects, TruthModel
+from railload_ros.synth.truth.contacts import linear_wheel_loads
 
 #: Margin kept from the ends of every cylinder's stroke [m] and every joint range [rad].
 STROKE_MARGIN = 0.010
@@ -204,8 +205,9 @@ class Task:
                          along * sin_psi + across * cos_psi, up], axis=1)
 
     def _calibrate(self, cycle: int) -> float | None:
-        """Upward soil force at ``tip_time`` that leaves the lighter of the left wheels
-        (four-point Q_a, Q_c) at ``tip_fraction`` of the nominal wheel load."""
+        """Upward soil force at ``tip_time`` that leaves the lightest wheel the force
+        unloads at ``tip_fraction`` of the nominal wheel load, by the truth's own
+        contacts (:mod:`.truth.contacts`, every wheel still on its rail)."""
         spec = self.spec
         if spec.tip_time is None:
             return None
@@ -226,10 +228,12 @@ class Task:
         for up in (0.0, 1.0e4):
             force = base + payload + np.array([0.0, 0.0, up])
             total = self.model.forces(motion, force[None, :]).dynamic
-            loads.append(four_point_loads(self.params, total[:, :3].T, total[:, 3:].T))
+            loads.append(linear_wheel_loads(self.params.wheelbase, self.params.gauge,
+                                            total[:, :3], total[:, 3:],
+                                            self.model.effects.support)[0])
         target = spec.tip_fraction * self.params.nominal_wheel_load
         candidates = []
-        for wheel in (0, 2):  # A and C, the left wheels
+        for wheel in range(4):  # the wheels the upward force unloads
             q0, q1 = loads[0][wheel], loads[1][wheel]
             slope = (q1 - q0) / 1.0e4
             if slope < 0.0:
@@ -277,18 +281,6 @@ class Task:
             moment=forces.dynamic[:, 3:], static_force=forces.static[:, :3],
             static_moment=forces.static[:, 3:], strokes=strokes, pressures=pressures,
             cylinder_force=forces.hydraulic[:, 1:])
-
-
-def four_point_loads(params: MachineParams, force, moment) -> tuple:
-    """Unclipped four-point wheel loads Q_A..Q_D (paper eq. 13-14 in our axes) [N]."""
-    half_l, half_h = 0.5 * params.wheelbase, 0.5 * params.gauge
-    total = -np.asarray(force[2])
-    mx, my = np.asarray(moment[0]), np.asarray(moment[1])
-    loads = []
-    for sign_x, sign_y in ((-1.0, 1.0), (-1.0, -1.0), (1.0, 1.0), (1.0, -1.0)):
-        loads.append(0.25 * total + sign_x * half_l * my / params.wheelbase ** 2
-                     - sign_y * half_h * mx / params.gauge ** 2)
-    return tuple(float(q[0]) if np.ndim(q) else float(q) for q in loads)
 
 
 def back_pressures(t: np.ndarray) -> np.ndarray:

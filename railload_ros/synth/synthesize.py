@@ -23,6 +23,7 @@ from railload_ros.synth.model import SynthesisError, Task, Truth
 from railload_ros.synth.scenario import SCENARIOS, TaskSpec
 from railload_ros.synth.sensors import SENSORS, SensorModel, measure, receive_delays, sample_times
 from railload_ros.synth.truth import TruthEffects
+from railload_ros.synth.truth.contacts import ContactForces, contact_forces
 
 #: Header stamp of t = 0 [s since the epoch]: 2024-06-01T00:00:00Z (a fixed value, so
 #: that a bag is a pure function of its arguments).
@@ -51,6 +52,7 @@ class Synthesis:
     task: Task
     sensors: SensorModel
     effects: TruthEffects          # what the truth adds to the core's model
+    contacts: ContactForces        # the truth's wheel loads at the same stamps
 
     @property
     def count(self) -> int:
@@ -123,7 +125,9 @@ def synthesize(params: MachineParams | None = None, *, scenario: str | TaskSpec 
         start=start, stamps=stamps, strokes=strokes, pressures=pressures,
         stroke_recv_ns=header_ns + stroke_delay,
         pressure_recv_ns=header_ns[:, None] + pressure_delay,
-        truth=truth, task=task, sensors=sensors, effects=effects)
+        truth=truth, task=task, sensors=sensors, effects=effects,
+        contacts=contact_forces(params.wheelbase, params.gauge, truth.force, truth.moment,
+                                effects.support))
 
 
 def _spec(scenario: str | TaskSpec) -> TaskSpec:

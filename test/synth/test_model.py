@@ -17,7 +17,7 @@ from railload_ros.core.hydraulics import swing_torque_per_pascal
 from railload_ros.core.params import G
 from railload_ros.core.xp import NUMPY
 from railload_ros.synth import ArmKey, PAPER, SAFE, SoilKey, Swing, synthesize, SynthesisError
-from railload_ros.synth.model import back_pressures, four_point_loads
+from railload_ros.synth.model import back_pressures
 
 from support.synthesis import relative_time
 
@@ -184,7 +184,7 @@ def test_paper_task_shape(paper_ideal, params, chain):
     assert w[digging & (t < 1.2), 2].min() < 0.0 < w[digging, 2].max()  # both signs
     assert np.abs(w[digging, 0]).max() < 0.05 * np.abs(w[digging]).max()
     at = int(np.argmin(np.abs(t - 2.5)))
-    q = four_point_loads(params, truth.force[at], truth.moment[at])
+    q = paper_ideal.contacts.q[at]                      # the truth's own wheel contacts
     assert min(q[0], q[2]) == pytest.approx(0.025 * params.nominal_wheel_load, rel=1e-6)
     result = chain.batch(paper_ideal.stamps, paper_ideal.strokes, paper_ideal.pressures)
     assert result.lift_off[(t > 2.0) & (t < 3.0)].any()

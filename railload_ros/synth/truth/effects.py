@@ -18,6 +18,9 @@ default truth is the machine exactly as the core assumes it:
   taken out of the bucket's.  Off: massless (lumped into the bucket, as in the core).
 * ``pressure_offset`` / ``pressure_gain``: reading = (1 + gain) * true + offset, per line.
 * ``stroke_offset``: reading = true + offset, per stroke sensor (swing in rad).
+* ``support``: the wheel contacts' stiffness, the chassis' torsion and an oscillating
+  axle (``truth.support.*``, :mod:`.contacts`); default equal stiffness, a rigid
+  chassis and both axles locked.
 
 The values come from the ``truth:`` block of a parameter file (only the synthesizer
 reads it; the core's loader ignores it): see config/excavator_17t_as_built.yaml.
@@ -34,6 +37,7 @@ import numpy as np
 from railload_ros.core.names import PRESSURE_LINES, STROKE_NAMES
 from railload_ros.core.param_schema import ParameterError
 from railload_ros.core.params import read_yaml_parameters
+from railload_ros.synth.truth.contacts import RIGID, Support, support_from_flat
 
 #: The drives with cylinders, in the core's order.
 CYLINDER_DRIVES = ("boom_cylinder", "stick_cylinder", "bucket_cylinder")
@@ -89,6 +93,7 @@ class TruthEffects:
     pressure_offset: tuple[float, ...] = (0.0,) * len(PRESSURE_LINES)
     pressure_gain: tuple[float, ...] = (0.0,) * len(PRESSURE_LINES)
     stroke_offset: tuple[float, ...] = (0.0,) * len(STROKE_NAMES)
+    support: Support = RIGID
     source: str = field(default="", compare=False)
 
     @property
@@ -97,17 +102,19 @@ class TruthEffects:
         return self != TruthEffects()
 
     def only(self, effect: str) -> TruthEffects:
-        """These magnitudes with every effect but ``effect`` off (one of EFFECTS)."""
+        """These magnitudes with every effect but ``effect`` off (one of EFFECTS, or
+        "support")."""
         off = TruthEffects()
         keep = {"cylinder_friction": ("cylinder_friction",),
                 "swing_friction": ("swing_friction",),
                 "cylinder_inertia": ("cylinder_inertia", "cylinder_bodies"),
                 "linkage_inertia": ("linkage_inertia", "rocker_mass", "link_mass"),
                 "pressure_errors": ("pressure_offset", "pressure_gain"),
-                "stroke_offsets": ("stroke_offset",)}
+                "stroke_offsets": ("stroke_offset",),
+                "support": ("support",)}
         if effect not in keep:
             raise ValueError(f"unknown truth effect {effect!r}; choose one of "
-                             f"{', '.join(EFFECTS)}")
+                             f"{', '.join(keep)}")
         return dataclasses.replace(off, source=self.source,
                                    **{name: getattr(self, name) for name in keep[effect]})
 
@@ -155,6 +162,8 @@ def effects_from_flat(flat: Mapping[str, Any], source: str = "") -> TruthEffects
         return Friction(number(f"{prefix}.coulomb", 0.0), number(f"{prefix}.viscous", 0.0),
                         number(f"{prefix}.smoothing", smoothing))
 
+    support, support_keys = support_from_flat(values, source)
+    used |= support_keys
     default = CylinderBodies()
     bodies = tuple(CylinderBodies(
         **{name.name: number(f"{drive}.{name.name}", getattr(default, name.name))
@@ -168,7 +177,8 @@ def effects_from_flat(flat: Mapping[str, Any], source: str = "") -> TruthEffects
         link_mass=number("bucket_linkage.link_mass", 0.0),
         pressure_offset=numbers("pressure_offset", len(PRESSURE_LINES)),
         pressure_gain=numbers("pressure_gain", len(PRESSURE_LINES)),
-        stroke_offset=numbers("stroke_offset", len(STROKE_NAMES)), source=source)
+        stroke_offset=numbers("stroke_offset", len(STROKE_NAMES)), support=support,
+        source=source)
     unknown = sorted(set(values) - used)
     if unknown:
         names = ", ".join("truth." + key for key in unknown)
