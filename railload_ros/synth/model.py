@@ -28,6 +28,7 @@ import numpy as np
 from railload_ros.core.hydraulics import pressures_for_force, swing_pressures_for_torque
 from railload_ros.core.params import MachineParams
 from railload_ros.core.xp import NUMPY
+from railload_ros.synth import pendulum
 from railload_ros.synth.scenario import TaskSpec
 from railload_ros.synth.trajectory import Knot, Profile, ramp_knots
 from railload_ros.synth.truth import ClosureError, TruthEffects, TruthModel
@@ -36,6 +37,8 @@ from railload_ros.synth.truth.contacts import linear_wheel_loads
 #: Margin kept from the ends of every cylinder's stroke [m] and every joint range [rad].
 STROKE_MARGIN = 0.010
 ANGLE_MARGIN = math.radians(1.0)
+#: Time step of the hook load's pendulum [s].
+HOOK_STEP = 0.02
 #: Back pressure on the unloaded side of each drive: mean, amplitude [Pa], period [s],
 #: phase [rad] (drives: swing, boom, stick, bucket).
 BACK_PRESSURE_MEAN = 2.0e6
@@ -89,6 +92,7 @@ class Task:
         self.duration = cycles * spec.period
         self.payload = params.payload_capacity * spec.fill_fraction
         self._build_motion()
+        self.swing_of_hook = self._build_hook()
         self.tip_up_forces = [self._calibrate(k) for k in range(cycles)]
         self._build_soil()
 
@@ -153,14 +157,50 @@ class Task:
         self.swing = Profile.from_knots(swing_knots, method="monotone")
         self.joints = [Profile.from_knots(knots) for knots in joint_knots]
         mass_knots: list[Knot] = []
+        fill0, fill1 = spec.fill
+        dump0, dump1 = spec.dump
+        # A load that leaves only after the next cycle's begins to fill (the calibration
+        # routine's, held across its ends) stays in the bucket from cycle to cycle.
+        held = dump1 >= fill0 + period
         for cycle in range(self.cycles):
             offset = cycle * period
-            fill0, fill1 = spec.fill
-            dump0, dump1 = spec.dump
-            mass_knots += [Knot(offset + fill0, 0.0, 0.0), Knot(offset + fill1, self.payload, 0.0),
-                           Knot(offset + dump0, self.payload, 0.0),
-                           Knot(offset + dump1, 0.0, 0.0)]
+            if cycle == 0 or not held:
+                mass_knots += [Knot(offset + fill0, 0.0, 0.0),
+                               Knot(offset + fill1, self.payload, 0.0)]
+            if cycle == self.cycles - 1 or not held:
+                mass_knots += [Knot(offset + dump0, self.payload, 0.0),
+                               Knot(offset + dump1, 0.0, 0.0)]
         self.mass = Profile.from_knots(mass_knots, method="monotone")
+
+    # ------------------------------------------------------------------ hook
+    def hook_share(self, t: np.ndarray) -> np.ndarray:
+        """The rope's share of the hook load (0 on the ground, 1 hanging) at ``t``."""
+        hook = self.spec.hook
+        phase = np.asarray(t, dtype=float) - self.spec.period * np.floor(
+            np.asarray(t, dtype=float) / self.spec.period)
+        times = (hook.pick[0], hook.pick[1], hook.release[0], hook.release[1])
+        return np.interp(phase, times, (0.0, 1.0, 1.0, 0.0))
+
+    def _build_hook(self) -> pendulum.Swing | None:
+        """The hook load's swing over the whole task (:mod:`.pendulum`), from the eye's
+        (cutting edge's) motion on a grid of HOOK_STEP."""
+        hook = self.spec.hook
+        if hook is None:
+            return None
+        grid = np.linspace(0.0, self.duration, int(round(self.duration / HOOK_STEP)) + 1)
+        motion = self._kinematics(*self.motion(grid))
+        phase = grid - self.spec.period * np.floor(grid / self.spec.period)
+        hanging = (phase <= hook.pick[1]) | (phase >= hook.release[1])
+        return pendulum.swing(grid, motion.edge_accel, hanging, mass=hook.mass,
+                              rope=hook.rope, gravity=np.array(self.params.gravity),
+                              drag=hook.drag)
+
+    def hook_force(self, t: np.ndarray, edge_accel: np.ndarray) -> np.ndarray:
+        """(N, 3) the rope's force on the bucket at the edge [N] (zero without a hook)."""
+        if self.swing_of_hook is None:
+            return np.zeros((len(t), 3))
+        return self.swing_of_hook.force(np.asarray(t, dtype=float), edge_accel,
+                                        self.hook_share(t))
 
     def motion(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """theta, rate, accel (N, 4) at the times ``t`` [s]."""
@@ -262,7 +302,8 @@ class Task:
         _check_strokes(p, strokes)
         soil = self.soil_force(t, theta[:, 0])
         gravity = np.array(p.gravity)
-        digging = soil + mass[:, None] * (gravity - motion.edge_accel)
+        digging = (soil + mass[:, None] * (gravity - motion.edge_accel)
+                   + self.hook_force(t, motion.edge_accel))
         forces = self.model.forces(motion, digging)
         back = back_pressures(t)
         line_a, line_b = swing_pressures_for_torque(p, forces.hydraulic[:, 0], back[:, 0],

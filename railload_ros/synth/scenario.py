@@ -20,14 +20,25 @@ bucket being pulled towards the machine pushes it outwards, > 0), ``up`` = +z,
 ``across`` = e = z x d.
 
 ``paper`` nearly tips the machine about the right rail at ``tip_time``: the upward
-soil force of that key is calibrated so that the smaller of the four-point loads Q_a,
-Q_c (paper eq. 13-14) is ``tip_fraction`` of a quarter of the machine's weight.
-``safe`` does the same kind of work gently.
+soil force of that key is calibrated so that the lightest wheel it unloads (Q_a or Q_c,
+by the truth's own wheel contacts) is ``tip_fraction`` of a quarter of the machine's
+weight.  ``safe`` does the same kind of work gently.  The tasks beyond the two:
+
+* ``right_rail``: the paper's task mirrored, digging over the right rail (rail B-D),
+  nearly tipping the machine about the left rail;
+* ``wagon_ahead``, ``wagon_behind``: digging beside the track, a full bucket swung a
+  quarter turn over a wagon on the track ahead of / behind the machine and emptied
+  there from a reach of about 4 m over the front / rear axle: the load moves along the
+  track, onto one axle and off the other (longitudinal tipping);
+* ``hook_lift``: a 1.2 t rail bundle on a 1.2 m rope from a lifting eye at the
+  cutting edge (:class:`Hook`): picked up behind the machine, lifted, swung 60 deg,
+  lowered and set down; its swing as a pendulum follows from the eye's motion
+  (:mod:`.pendulum`), and the rope's force acts on the bucket at the edge.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 
 @dataclass(frozen=True)
@@ -70,6 +81,21 @@ class Swing:
 
 
 @dataclass(frozen=True)
+class Hook:
+    """A load hanging from a lifting eye at the cutting edge: mass [kg], rope length [m],
+    the pick-up and the set-down (start, end) [s] over which the rope takes the load
+    from the ground and gives it back (linear ramps of the rope's share; the bundle
+    hangs still under the eye while it is picked up), and the air drag of its swing
+    [1/s] (relative velocity times this, per unit mass)."""
+
+    mass: float
+    rope: float
+    pick: tuple[float, float]
+    release: tuple[float, float]
+    drag: float = 0.05
+
+
+@dataclass(frozen=True)
 class TaskSpec:
     """One manipulation task (module docstring)."""
 
@@ -88,6 +114,7 @@ class TaskSpec:
     tip_time: float | None = None          # [s] calibrated near-tipping instant
     tip_fraction: float = 0.025            # of the nominal wheel load
     notes: dict = field(default_factory=dict)
+    hook: Hook | None = None               # a load on a rope from the cutting edge
 
 
 #: The paper's manipulation task (section 3-4): dig to 1.5 m below the rail, nearly tip
@@ -222,11 +249,63 @@ def calibration_task(name: str, fill_fraction: float) -> TaskSpec:
         notes={"rest_poses": ((0.0, 2.0), (34.0, 36.0), (42.5, 43.0), (45.0, 48.0))})
 
 
+#: The paper's task over the right rail: every swing angle mirrored about the track's
+#: axis (theta2 -> 180 deg - theta2), the same arm, soil and near-tip (now of B or D).
+RIGHT_RAIL = replace(
+    PAPER, name="right_rail",
+    description="the paper's task mirrored over the right rail (B-D): hard digging that "
+                "nearly tips the machine about the left rail, abrupt lift and swing stop",
+    dig_planes=(180.0, 187.0), unload_plane=147.0,
+    swing_out=Swing(6.7, 14.5, 0.35, 0.35, start_rate=-7.0, stop_rate=-4.9))
+
+
+def wagon_task(name: str, unload_plane: float, where: str) -> TaskSpec:
+    """Digging beside the track (the gentle cut of ``safe``) with a full bucket, swung a
+    quarter turn to ``unload_plane`` [deg] and emptied over a wagon ``where``."""
+    return replace(
+        SAFE, name=name,
+        description=f"loading a wagon {where} the machine: a full bucket from a cut "
+                    f"beside the track swung a quarter turn and emptied over the wagon, "
+                    f"reaching out over the {'front' if unload_plane < 0 else 'rear'} "
+                    "axle (the load along the track, longitudinal tipping)",
+        dig_planes=(0.0, -5.0), unload_plane=unload_plane, fill_fraction=1.0,
+        arm=SAFE.arm[:7] + (
+            ArmKey(14.5, 30.0, -62.0, -140.0, rates=(0.0, 0.0, 0.0)),
+            ArmKey(15.0, 30.0, -62.0, -140.0, rates=(0.0, 0.0, 0.0)),
+            ArmKey(16.8, 31.0, -62.0, -40.0, rates=(0.0, 0.0, 0.0)),
+            ArmKey(18.0, 31.0, -62.0, -40.0, rates=(0.0, 0.0, 0.0)),
+        ) + SAFE.arm[11:])
+
+
+WAGON_AHEAD = wagon_task("wagon_ahead", -90.0, "ahead of")
+WAGON_BEHIND = wagon_task("wagon_behind", 90.0, "behind")
+
+#: A 1.2 t bundle of rails (two 60 kg/m rails of 10 m) lifted on a hook (class Hook):
+#: picked up behind the machine, to the right of the track (theta2 = 120 deg), lifted,
+#: swung 60 deg across the rear to the left with 1.5 s ramps (the bundle swings),
+#: lowered, set down, and the empty arm swung back.  The reach stays at 4-4.4 m: this
+#: much load out over the side at the paper's 5 m would tip the machine.
+_HOOK_HOME = (22.0, -105.0, -70.0)
+_HOOK_UP = (36.0, -95.0, -70.0)
+HOOK_LIFT = TaskSpec(
+    name="hook_lift",
+    description="lifting a 1.2 t rail bundle on a 1.2 m rope from a lifting eye at the "
+                "cutting edge: pick-up behind the machine, lift, a 60 deg swing across "
+                "the rear that sets it swinging, lowering, set-down, the empty arm back",
+    period=30.0, dig_planes=(120.0,), unload_plane=60.0,
+    arm=tuple(ArmKey(t, *pose, rates=(0.0, 0.0, 0.0)) for t, pose in (
+        (0.0, _HOOK_HOME), (3.0, _HOOK_HOME), (6.0, _HOOK_UP), (15.0, _HOOK_UP),
+        (18.0, _HOOK_HOME), (21.0, _HOOK_HOME), (27.0, _HOOK_UP), (30.0, _HOOK_HOME))),
+    swing_out=Swing(7.0, 14.0, 1.5, 1.5), swing_back=Swing(21.5, 28.0, 1.5, 1.5),
+    soil=(SoilKey(0.0, 0.0, 0.0), SoilKey(30.0, 0.0, 0.0)),
+    fill=(-0.2, -0.1), dump=(30.1, 30.2), fill_fraction=0.0,
+    hook=Hook(mass=1200.0, rope=1.2, pick=(0.5, 2.5), release=(18.5, 20.5)))
+
 #: The calibration routine, empty and with known loads.
 CALIBRATION_TASKS = (calibration_task("calibration_empty", 0.0),
                      calibration_task("calibration_half", 0.5),
                      calibration_task("calibration_full", 1.0))
 
 #: Every task by name (the ``--scenario`` choices).
-SCENARIOS: dict[str, TaskSpec] = {spec.name: spec for spec in (PAPER, SAFE,
-                                                              *CALIBRATION_TASKS)}
+SCENARIOS: dict[str, TaskSpec] = {spec.name: spec for spec in (
+    PAPER, SAFE, RIGHT_RAIL, WAGON_AHEAD, WAGON_BEHIND, HOOK_LIFT, *CALIBRATION_TASKS)}
