@@ -41,6 +41,8 @@ def plan_archive(out: Path, machines: int, shifts: int, *, seed: int = 0,
         raise ValueError(f"unknown scenarios {', '.join(unknown)}")
     if machines < 1 or shifts < 1:
         raise ValueError('machines and shifts must be at least 1')
+    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+        raise ValueError(f'seed {seed!r}: must be a whole number >= 0')
     draw = np.random.default_rng(seed)
     plan = []
     for machine in range(1, machines + 1):
@@ -69,10 +71,13 @@ def write_archive(out: str | Path, machines: int, shifts: int, *, cycles: int = 
         raise FileExistsError(f"'{out}' is not empty; not writing an archive into it")
     plan = plan_archive(out, machines, shifts, seed=seed, scenarios=scenarios)
     params = load_params(params_path)
+    # The first bag's synthesis checks rate and cycles before anything is written.
+    first = synthesize(params, scenario=plan[0].scenario, rate=rate, cycles=cycles,
+                       seed=plan[0].seed)
     out.mkdir(parents=True, exist_ok=True)
     for item in plan:
-        synthesis = synthesize(params, scenario=item.scenario, rate=rate, cycles=cycles,
-                               seed=item.seed)
+        synthesis = first if item is plan[0] else synthesize(
+            params, scenario=item.scenario, rate=rate, cycles=cycles, seed=item.seed)
         item.path.parent.mkdir(parents=True, exist_ok=True)
         write_bag(synthesis, item.path, storage=storage,
                   namespace=f'excavator_{item.machine:02d}')
