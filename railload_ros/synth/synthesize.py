@@ -21,7 +21,15 @@ from railload_ros.core.params import MachineParams, load_params
 from railload_ros.bagio.messages import stamp_ns
 from railload_ros.synth.model import SynthesisError, Task, Truth
 from railload_ros.synth.scenario import SCENARIOS, TaskSpec
-from railload_ros.synth.sensors import SENSORS, SensorModel, measure, receive_delays, sample_times
+from railload_ros.synth.sensors import (
+    hold_frames,
+    measure,
+    receive_delays,
+    sample_times,
+    SENSORS,
+    SensorModel,
+    transducer_pressures,
+)
 from railload_ros.synth.truth import TruthEffects
 from railload_ros.synth.truth.contacts import ContactForces, contact_forces
 
@@ -112,12 +120,20 @@ def synthesize(params: MachineParams | None = None, *, scenario: str | TaskSpec 
     # The truth at the stamps as the messages carry them (t = stamp - start exactly).
     truth = task.evaluate(stamps - start)
     read_strokes = truth.strokes + np.array(effects.stroke_offset)
-    read_pressures = (truth.pressures * (1.0 + np.array(effects.pressure_gain))
+    true_pressures, frames = truth.pressures, None
+    timing = effects.sensor_timing
+    if timing.any:
+        coloured = np.random.default_rng([seed, 20]) if rng is not None else None
+        true_pressures, frames = transducer_pressures(truth.t, truth.pressures, timing,
+                                                      coloured)
+    read_pressures = (true_pressures * (1.0 + np.array(effects.pressure_gain))
                       + np.array(effects.pressure_offset))
     if rng is not None:
         strokes, pressures = measure(rng, read_strokes, read_pressures, sensors)
     else:
         strokes, pressures = read_strokes, read_pressures
+    if frames is not None:
+        pressures = hold_frames(pressures, frames)
     stroke_delay, pressure_delay = receive_delays(rng, count, float(rate), sensors)
     header_ns = stamp_ns(stamps)
     return Synthesis(

@@ -18,6 +18,9 @@ default truth is the machine exactly as the core assumes it:
   taken out of the bucket's.  Off: massless (lumped into the bucket, as in the core).
 * ``pressure_offset`` / ``pressure_gain``: reading = (1 + gain) * true + offset, per line.
 * ``stroke_offset``: reading = true + offset, per stroke sensor (swing in rad).
+* ``sensor_timing``: the pressure transducers' lag, skew against the strokes, coloured
+  noise and a CAN bus's sample-and-hold (``truth.sensors.*``,
+  :class:`railload_ros.synth.sensors.SensorTiming`).
 * ``support``: the wheel contacts' stiffness, the chassis' torsion and an oscillating
   axle (``truth.support.*``, :mod:`.contacts`); default equal stiffness, a rigid
   chassis and both axles locked.
@@ -37,6 +40,7 @@ import numpy as np
 from railload_ros.core.names import PRESSURE_LINES, STROKE_NAMES
 from railload_ros.core.param_schema import ParameterError
 from railload_ros.core.params import read_yaml_parameters
+from railload_ros.synth.sensors import IDEAL_TIMING, SensorTiming, timing_from_flat
 from railload_ros.synth.truth.contacts import RIGID, Support, support_from_flat
 
 #: The drives with cylinders, in the core's order.
@@ -94,6 +98,7 @@ class TruthEffects:
     pressure_gain: tuple[float, ...] = (0.0,) * len(PRESSURE_LINES)
     stroke_offset: tuple[float, ...] = (0.0,) * len(STROKE_NAMES)
     support: Support = RIGID
+    sensor_timing: SensorTiming = IDEAL_TIMING
     source: str = field(default="", compare=False)
 
     @property
@@ -102,8 +107,8 @@ class TruthEffects:
         return self != TruthEffects()
 
     def only(self, effect: str) -> TruthEffects:
-        """These magnitudes with every effect but ``effect`` off (one of EFFECTS, or
-        "support")."""
+        """These magnitudes with every effect but ``effect`` off (one of EFFECTS,
+        "support" or "sensor_timing")."""
         off = TruthEffects()
         keep = {"cylinder_friction": ("cylinder_friction",),
                 "swing_friction": ("swing_friction",),
@@ -111,7 +116,8 @@ class TruthEffects:
                 "linkage_inertia": ("linkage_inertia", "rocker_mass", "link_mass"),
                 "pressure_errors": ("pressure_offset", "pressure_gain"),
                 "stroke_offsets": ("stroke_offset",),
-                "support": ("support",)}
+                "support": ("support",),
+                "sensor_timing": ("sensor_timing",)}
         if effect not in keep:
             raise ValueError(f"unknown truth effect {effect!r}; choose one of "
                              f"{', '.join(keep)}")
@@ -164,6 +170,8 @@ def effects_from_flat(flat: Mapping[str, Any], source: str = "") -> TruthEffects
 
     support, support_keys = support_from_flat(values, source)
     used |= support_keys
+    timing, timing_keys = timing_from_flat(values, source)
+    used |= timing_keys
     default = CylinderBodies()
     bodies = tuple(CylinderBodies(
         **{name.name: number(f"{drive}.{name.name}", getattr(default, name.name))
@@ -178,7 +186,7 @@ def effects_from_flat(flat: Mapping[str, Any], source: str = "") -> TruthEffects
         pressure_offset=numbers("pressure_offset", len(PRESSURE_LINES)),
         pressure_gain=numbers("pressure_gain", len(PRESSURE_LINES)),
         stroke_offset=numbers("stroke_offset", len(STROKE_NAMES)), support=support,
-        source=source)
+        sensor_timing=timing, source=source)
     unknown = sorted(set(values) - used)
     if unknown:
         names = ", ".join("truth." + key for key in unknown)
