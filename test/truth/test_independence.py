@@ -84,6 +84,20 @@ def test_no_synthesizer_module_reaches_the_core_dynamics():
     assert 'railload_ros.core.dynamics' not in reached
     assert 'railload_ros.core.kinematics' not in reached
     assert 'railload_ros.core.chain' not in reached
+    assert 'railload_ros.core.support' not in reached      # the truth's own contacts
+    assert 'railload_ros.core.alarm' not in reached
+
+
+def test_the_truths_wheel_loads_and_alarm_are_not_the_cores():
+    """analysis/truth.py (the truth's wheel loads and lift-off) and the weighbridge file
+    of tools/calibration_bags.py use the synthesizer's contacts, not the core's split
+    or alarm rule."""
+    for path in (PACKAGE / 'analysis' / 'truth.py',
+                 PACKAGE.parent / 'tools' / 'calibration_bags.py'):
+        direct = _direct_imports(path)
+        assert 'railload_ros.core.support' not in direct, path
+        assert 'railload_ros.core.alarm' not in direct, path
+        assert 'railload_ros.synth.truth.contacts' in direct, path
 
 
 def test_the_walk_finds_the_dynamics_where_it_is_imported():
