@@ -199,3 +199,18 @@
                         1.0e+05]  # [Pa]
       pressure_gain: [0.004, -0.003, 0.005, -0.004, 0.003, -0.005, 0.004, 0.002]  # [-]
       stroke_offset: [0.0035, 0.002, -0.0015, 0.0025]  # [rad, m, m, m]
+      # Not set on this machine (each off, its default below; the truth's support and the
+      # transducers' timing, railload_ros/synth/truth/contacts.py and synth/sensors.py):
+      # support:
+      #   wheel_stiffness: [1.0e+7, 1.0e+7, 1.0e+7, 1.0e+7]  # [N/m] A..D, assumed: a
+      #                         rail-gear spring in series with wheel, rail and sleeper
+      #   chassis_torsion: .inf # [N*m/rad] axle to axle; .inf = rigid chassis
+      #   oscillating_axle: none  # none (both locked), front or rear (a free pivot)
+      # sensors:
+      #   pressure_lag: 0.0     # [s] first-order time constant of each transducer
+      #   pressure_skew: 0.0    # [s] one value or 8 (line order above): each transducer
+      #                         samples this much before the strokes (5-20 ms is typical)
+      #   noise: 0.0            # [Pa] coloured (Gauss-Markov) noise, standard deviation
+      #   noise_time: 0.1       # [s] its correlation time
+      #   bus_period: 0.0       # [s] CAN frames of the pressures, held between frames
+      #   bus_offset: 0.0       # [s] the first frame after t = 0

@@ -170,8 +170,10 @@ def truth_alarm(params: MachineParams, stamps: np.ndarray, force: np.ndarray,
     lift_off = contract_alarm(np.asarray(stamps, dtype=float), bad, high & ~bad,
                               params.clear_delay)
     known = np.ones(len(stamps), dtype=bool)
+    # A tipping machine has lifted wheels: its smallest wheel load is zero.
     priming, intervals = alarm_intervals(np.asarray(stamps) - start, lift_off, known=known,
-                                         low=low, tipping=tipping, q=q_own)
+                                         low=low, tipping=tipping,
+                                         q=np.where(tipping[:, None], 0.0, q_own))
     return q_own, priming, intervals
 
 

@@ -41,6 +41,14 @@ scenarios:
          rail (t = 2.5 s), abrupt lift (6 s), swing to 33 deg with an abrupt stop
          (14.5 s), unloading from about 4 m, return to the next digging plane
   safe   shallow digging with a moderate soil force, smaller bites, slow swing
+  right_rail    the paper's task mirrored over the right rail (nearly tips about the
+                left rail)
+  wagon_ahead   a full bucket from a cut beside the track emptied over a wagon ahead
+  wagon_behind  the same over a wagon behind (the load along the track)
+  hook_lift     a 1.2 t rail bundle on a 1.2 m rope from the cutting edge: picked up,
+                swung 60 deg (it swings as a pendulum), set down
+  calibration_empty, calibration_half, calibration_full
+                the calibration routine in free air with 0, 50, 100 % of a bucket
 
 The bag holds /strokes, /pressure/<line> (8 lines; sensor-data QoS) and the ground
 truth /truth/joint_states, /truth/digging_force, /truth/load/total (reliable).
@@ -60,7 +68,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="the task (default: paper)")
     add_sensor_rate(parser)
     parser.add_argument("--cycles", type=int, default=1, metavar="N",
-                        help="number of 25 s cycles back to back (default: 1)")
+                        help="number of cycles back to back (25 s for paper; default: 1)")
     parser.add_argument("--seed", type=int, default=0, metavar="S",
                         help="seed of the sensor noise, jitter and delays (default: 0)")
     parser.add_argument("--storage", default="mcap", choices=("mcap", "sqlite3"),
@@ -70,7 +78,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     machine.add_argument("--truth", default=None, metavar="FILE",
                          help="simulate the machine in FILE, with the effects of its "
                               "truth: block (friction, cylinder and linkage inertia, "
-                              "transducer errors); analyse the bag with the nominal file")
+                              "transducer errors and timing, wheel contacts); analyse "
+                              "the bag with the nominal file")
 
 
 def run(args: argparse.Namespace) -> int:

@@ -145,3 +145,27 @@ def test_the_support_parameters_of_the_truth_block():
         with pytest.raises(ParameterError) as error:
             effects_from_flat({f'truth.support.{key}': value})
         assert '\n' not in str(error.value) and 'truth.support' in str(error.value)
+
+
+def test_the_truths_alarm_is_the_contract_rule_on_the_contact_forces():
+    """analysis.truth.truth_alarm: raised from the first sample whose smallest contact
+    force is at or below alarm.min_wheel_load, cleared once every force has stayed above
+    the limit plus the hysteresis for alarm.clear_delay (and raised at the start)."""
+    from railload_ros.analysis.truth import truth_alarm
+
+    t = np.arange(0.0, 6.0, 0.01)
+    # A roll moment that unloads the left wheels A and C to W/4 (1 - depth): to zero at
+    # t = 3 s and back.
+    depth = np.clip(1.0 - np.abs(t - 3.0), 0.0, None)
+    force = np.tile([0.0, 0.0, -WEIGHT], (len(t), 1))
+    moment = np.zeros((len(t), 3))
+    moment[:, 0] = depth * WEIGHT * H / 2
+    q, priming, intervals = truth_alarm(PARAMS, t, force, moment, start=0.0)
+    left = q[:, 0]
+    limit, band = PARAMS.min_wheel_load, PARAMS.hysteresis
+    assert priming is not None and abs(priming.end - PARAMS.clear_delay) < 0.011
+    (interval,) = intervals
+    first_bad = t[np.flatnonzero(left <= limit)[0]]
+    first_good = t[(t > 3.0) & (left > limit + band)][0]
+    assert interval.start == pytest.approx(first_bad, abs=1e-9)
+    assert interval.end == pytest.approx(first_good + PARAMS.clear_delay, abs=0.011)
