@@ -124,6 +124,20 @@ def test_a_soft_chassis_shifts_load_between_diagonals_and_keeps_it_balanced():
     assert np.abs(soft.q - rigid.q).max() > 0.01 * WEIGHT
 
 
+def test_equal_springs_do_not_twist_the_chassis():
+    """With equal springs on the rectangle, every load's split lies in the span of
+    (1, x_k, y_k), orthogonal to the twist (+1, -1, -1, +1): the chassis' torsion
+    carries nothing and does not change the split, while all wheels are down."""
+    force, moment = loads(500, seed=6, spread=0.15)
+    rigid = contact_forces(L, H, force, moment, RIGID)
+    soft = contact_forces(L, H, force, moment, Support(chassis_torsion=1.0e5))
+    down = ~rigid.lifted.any(axis=1)
+    assert down.sum() > 400
+    np.testing.assert_allclose(soft.q[down], rigid.q[down], rtol=0, atol=1e-6 * WEIGHT)
+    twist = soft.deflection[down] @ np.array([1.0, -1.0, -1.0, 1.0])
+    np.testing.assert_allclose(twist, 0.0, rtol=0, atol=1e-12)
+
+
 def test_a_centre_of_pressure_outside_the_wheels_is_tipping():
     force = np.array([[0.0, 0.0, -WEIGHT]] * 3)
     moment = np.array([[-0.6 * H * WEIGHT, 0.0, 0.0], [0.0, 0.6 * L * WEIGHT, 0.0],
