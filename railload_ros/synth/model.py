@@ -6,7 +6,8 @@ For every sample time t (the jittered stamps of the sensors):
    (piecewise quintic profiles through the task's key poses, :mod:`.trajectory`);
 2. the external force on the bucket at the cutting edge, in track_center,
    W = W_soil + m(t) (g - u_edge): the soil's resistance while digging plus the weight
-   and d'Alembert force of the carried material (docs/interfaces.md);
+   and d'Alembert force of the carried material (docs/interfaces.md), plus the rope's
+   force of a load on a hook at the edge (:mod:`.pendulum`);
 3. the synthesizer's own inverse dynamics (:mod:`.truth`, Pinocchio; no code shared
    with the core's model): the swing torque and the cylinder forces the oil must give
    (with friction, if the truth has it) and the load on the track (F_I, M_I, the
