@@ -8,7 +8,8 @@ For every sample time t (the jittered stamps of the sensors):
    (piecewise quintic profiles through the task's key poses, :mod:`.trajectory`);
 2. the external force on the bucket at the cutting edge, in track_center,
    W = W_soil + m(t) (g - u_edge): the soil's resistance while digging plus the weight
-   and d'Alembert force of the carried material (docs/interfaces.md).  With the truth's
+   and d'Alembert force of the carried material (docs/interfaces.md), plus the rope's
+   force of a load on a hook at the edge (:mod:`.pendulum`).  With the truth's
    ``load_body`` the material is a body in the bucket instead (Pinocchio computes its
    gravity and inertia) and W = W_soil + the resultant of its wrench on the bucket; the
    wrench's moment about the edge is not in W;
@@ -33,14 +34,18 @@ import numpy as np
 from scipy.interpolate import PchipInterpolator
 
 from railload_ros.core.params import MachineParams
+from railload_ros.synth import pendulum
 from railload_ros.synth.scenario import TaskSpec
 from railload_ros.synth.trajectory import Knot, Profile, ramp_knots
 from railload_ros.synth.truth import ClosureError, TruthEffects, TruthModel
+from railload_ros.synth.truth.contacts import linear_wheel_loads
 from railload_ros.synth.truth.hydraulic_drives import seal_grid
 
 #: Margin kept from the ends of every cylinder's stroke [m] and every joint range [rad].
 STROKE_MARGIN = 0.010
 ANGLE_MARGIN = math.radians(1.0)
+#: Time step of the hook load's pendulum [s].
+HOOK_STEP = 0.02
 #: Back pressure on the unloaded side of each drive: mean, amplitude [Pa], period [s],
 #: phase [rad] (drives: swing, boom, stick, bucket).
 BACK_PRESSURE_MEAN = 2.0e6
@@ -99,6 +104,7 @@ class Task:
         self.duration = cycles * spec.period
         self.payload = params.payload_capacity * spec.fill_fraction
         self._build_motion()
+        self.swing_of_hook = self._build_hook()
         self.tip_up_forces = [self._calibrate(k) for k in range(cycles)]
         self._build_soil()
         self._seals = None
@@ -164,14 +170,50 @@ class Task:
         self.swing = Profile.from_knots(swing_knots, method="monotone")
         self.joints = [Profile.from_knots(knots) for knots in joint_knots]
         mass_knots: list[Knot] = []
+        fill0, fill1 = spec.fill
+        dump0, dump1 = spec.dump
+        # A load that leaves only after the next cycle's begins to fill (the calibration
+        # routine's, held across its ends) stays in the bucket from cycle to cycle.
+        held = dump1 >= fill0 + period
         for cycle in range(self.cycles):
             offset = cycle * period
-            fill0, fill1 = spec.fill
-            dump0, dump1 = spec.dump
-            mass_knots += [Knot(offset + fill0, 0.0, 0.0), Knot(offset + fill1, self.payload, 0.0),
-                           Knot(offset + dump0, self.payload, 0.0),
-                           Knot(offset + dump1, 0.0, 0.0)]
+            if cycle == 0 or not held:
+                mass_knots += [Knot(offset + fill0, 0.0, 0.0),
+                               Knot(offset + fill1, self.payload, 0.0)]
+            if cycle == self.cycles - 1 or not held:
+                mass_knots += [Knot(offset + dump0, self.payload, 0.0),
+                               Knot(offset + dump1, 0.0, 0.0)]
         self.mass = Profile.from_knots(mass_knots, method="monotone")
+
+    # ------------------------------------------------------------------ hook
+    def hook_share(self, t: np.ndarray) -> np.ndarray:
+        """The rope's share of the hook load (0 on the ground, 1 hanging) at ``t``."""
+        hook = self.spec.hook
+        phase = np.asarray(t, dtype=float) - self.spec.period * np.floor(
+            np.asarray(t, dtype=float) / self.spec.period)
+        times = (hook.pick[0], hook.pick[1], hook.release[0], hook.release[1])
+        return np.interp(phase, times, (0.0, 1.0, 1.0, 0.0))
+
+    def _build_hook(self) -> pendulum.Swing | None:
+        """The hook load's swing over the whole task (:mod:`.pendulum`), from the eye's
+        (cutting edge's) motion on a grid of HOOK_STEP."""
+        hook = self.spec.hook
+        if hook is None:
+            return None
+        grid = np.linspace(0.0, self.duration, int(round(self.duration / HOOK_STEP)) + 1)
+        motion = self._kinematics(*self.motion(grid))
+        phase = grid - self.spec.period * np.floor(grid / self.spec.period)
+        hanging = (phase <= hook.pick[1]) | (phase >= hook.release[1])
+        return pendulum.swing(grid, motion.edge_accel, hanging, mass=hook.mass,
+                              rope=hook.rope, gravity=np.array(self.params.gravity),
+                              drag=hook.drag)
+
+    def hook_force(self, t: np.ndarray, edge_accel: np.ndarray) -> np.ndarray:
+        """(N, 3) the rope's force on the bucket at the edge [N] (zero without a hook)."""
+        if self.swing_of_hook is None:
+            return np.zeros((len(t), 3))
+        return self.swing_of_hook.force(np.asarray(t, dtype=float), edge_accel,
+                                        self.hook_share(t))
 
     def motion(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """theta, rate, accel (N, 4) at the times ``t`` [s]."""
@@ -216,8 +258,9 @@ class Task:
                          along * sin_psi + across * cos_psi, up], axis=1)
 
     def _calibrate(self, cycle: int) -> float | None:
-        """Upward soil force at ``tip_time`` that leaves the lighter of the left wheels
-        (four-point Q_a, Q_c) at ``tip_fraction`` of the nominal wheel load."""
+        """Upward soil force at ``tip_time`` that leaves the lightest wheel the force
+        unloads at ``tip_fraction`` of the nominal wheel load, by the truth's own
+        contacts (:mod:`.truth.contacts`, every wheel still on its rail)."""
         spec = self.spec
         if spec.tip_time is None:
             return None
@@ -236,10 +279,12 @@ class Task:
         for up in (0.0, 1.0e4):
             soil = (base + np.array([0.0, 0.0, up]))[None, :]
             total = self._forces(motion, soil, np.atleast_1d(mass))[0].dynamic
-            loads.append(four_point_loads(self.params, total[:, :3].T, total[:, 3:].T))
+            loads.append(linear_wheel_loads(self.params.wheelbase, self.params.gauge,
+                                            total[:, :3], total[:, 3:],
+                                            self.model.effects.support)[0])
         target = spec.tip_fraction * self.params.nominal_wheel_load
         candidates = []
-        for wheel in (0, 2):  # A and C, the left wheels
+        for wheel in range(4):  # the wheels the upward force unloads
             q0, q1 = loads[0][wheel], loads[1][wheel]
             slope = (q1 - q0) / 1.0e4
             if slope < 0.0:
@@ -268,8 +313,8 @@ class Task:
     def _state(self, t: np.ndarray):
         theta, rate, accel = self.motion(t)
         motion = self._kinematics(theta, rate, accel)
-        forces, digging = self._forces(motion, self.soil_force(t, theta[:, 0]),
-                                       self.mass(t)[0])
+        soil = self.soil_force(t, theta[:, 0]) + self.hook_force(t, motion.edge_accel)
+        forces, digging = self._forces(motion, soil, self.mass(t)[0])
         return theta, motion, forces, digging
 
     def seal_friction(self, t: np.ndarray) -> np.ndarray | None:
@@ -301,7 +346,8 @@ class Task:
         strokes = motion.strokes
         _check_strokes(p, strokes)
         soil = self.soil_force(t, theta[:, 0])
-        forces, digging = self._forces(motion, soil, mass)
+        forces, digging = self._forces(motion, soil + self.hook_force(t, motion.edge_accel),
+                                       mass)
         actuation = self.model.actuation(motion, forces, back_pressures(t),
                                          self.seal_friction(t))
         pressures = actuation.lines
@@ -316,18 +362,6 @@ class Task:
             cylinder_force=hydraulic[:, 1:], net_force=forces.net,
             friction=actuation.friction, chamber_pressures=actuation.chamber,
             flows=actuation.flows, swing_loss=actuation.swing_loss)
-
-
-def four_point_loads(params: MachineParams, force, moment) -> tuple:
-    """Unclipped four-point wheel loads Q_A..Q_D (paper eq. 13-14 in our axes) [N]."""
-    half_l, half_h = 0.5 * params.wheelbase, 0.5 * params.gauge
-    total = -np.asarray(force[2])
-    mx, my = np.asarray(moment[0]), np.asarray(moment[1])
-    loads = []
-    for sign_x, sign_y in ((-1.0, 1.0), (-1.0, -1.0), (1.0, 1.0), (1.0, -1.0)):
-        loads.append(0.25 * total + sign_x * half_l * my / params.wheelbase ** 2
-                     - sign_y * half_h * mx / params.gauge ** 2)
-    return tuple(float(q[0]) if np.ndim(q) else float(q) for q in loads)
 
 
 def back_pressures(t: np.ndarray) -> np.ndarray:

@@ -7,7 +7,7 @@ through the project's own modules."""
 
 from __future__ import annotations
 
-from support.imports import imports_of, module_file, PACKAGE
+from support.imports import direct_imports, imports_of, module_file, PACKAGE
 
 
 #: Core modules whose model the synthesizer must not share (issue #20).
@@ -24,9 +24,21 @@ def test_no_synthesizer_module_reaches_the_core_model():
         assert f'railload_ros.core.{name}' not in reached, name
 
 
+def test_the_truths_wheel_loads_and_alarm_are_not_the_cores():
+    """analysis/truth.py (the truth's wheel loads and lift-off) and the weighbridge file
+    of tools/calibration_bags.py use the synthesizer's contacts, not the core's split
+    or alarm rule."""
+    for path in (PACKAGE / 'analysis' / 'truth.py',
+                 PACKAGE.parent / 'tools' / 'calibration_bags.py'):
+        direct = direct_imports(path)
+        assert 'railload_ros.core.wheel_split' not in direct, path
+        assert 'railload_ros.core.alarm' not in direct, path
+        assert 'railload_ros.synth.truth.contacts' in direct, path
+
+
 def test_the_synthesizer_takes_only_names_and_parameters_from_the_core():
-    """Not even the numeric helpers (core.math_namespace): of the core, the synthesizer reaches the
-    parameter file's loader (params) and the shared names only."""
+    """Not even the numeric helpers (core.math_namespace): of the core, the synthesizer
+    reaches the parameter file's loader (params) and the shared names only."""
     reached = imports_of(sorted((PACKAGE / 'synth').rglob('*.py')))
     core = {name for name in reached
             if name.startswith('railload_ros.core.') and module_file(name) is not None}

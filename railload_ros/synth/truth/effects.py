@@ -35,6 +35,12 @@ default truth is the machine exactly as the core assumes it:
 * ``pin_offsets``: the as-built pins' offsets [du, dw] from the drawing.
 * ``attachment``: a quick coupler or tiltrotator on the bucket pins, a body of its own
   (mass, centre of mass, principal inertias in the bucket frame).
+* ``sensor_timing``: the pressure transducers' lag, skew against the strokes, coloured
+  noise and a CAN bus's sample-and-hold (``truth.sensors.*``,
+  :class:`railload_ros.synth.sensors.SensorTiming`).
+* ``support``: the wheel contacts' stiffness, the chassis' torsion and an oscillating
+  axle (``truth.support.*``, :mod:`.contacts`); default equal stiffness, a rigid
+  chassis and both axles locked.
 
 The values come from the ``truth:`` block of a parameter file (only the synthesizer
 reads it; the core's loader ignores it): see config/excavator_17t_as_built.yaml.
@@ -51,6 +57,8 @@ import numpy as np
 from railload_ros.core.names import PRESSURE_LINES, STROKE_NAMES
 from railload_ros.core.params import ParameterError
 from railload_ros.core.params import read_yaml_parameters
+from railload_ros.synth.sensors import IDEAL_TIMING, SensorTiming, timing_from_flat
+from railload_ros.synth.truth.contacts import RIGID, Support, support_from_flat
 
 #: The drives with cylinders, in the core's order.
 CYLINDER_DRIVES = ("boom_cylinder", "stick_cylinder", "bucket_cylinder")
@@ -80,7 +88,7 @@ class Friction:
 
 @dataclass(frozen=True)
 class Seal:
-    """A drive's seal friction beyond the tanh law (the ``seals`` effect, :mod:`.hydraulic_drives`).
+    """A drive's seal friction beyond the tanh law (``seals``, :mod:`.hydraulic_drives`).
 
     Attributes:
         pressure_area: growth of the Coulomb and the breakaway level with the sum of
@@ -193,6 +201,8 @@ class TruthEffects:
     swing_power_flow: bool = False
     pin_offsets: tuple[tuple[float, float], ...] = ((0.0, 0.0),) * len(PINS)
     attachment: Attachment = Attachment()
+    support: Support = RIGID
+    sensor_timing: SensorTiming = IDEAL_TIMING
     source: str = field(default="", compare=False)
 
     @property
@@ -201,9 +211,9 @@ class TruthEffects:
         return self != TruthEffects()
 
     def only(self, effect: str) -> TruthEffects:
-        """These magnitudes with every effect but ``effect`` off (one of EFFECTS); all
-        off if ``effect`` is off here.  The seals come with the Coulomb and viscous
-        friction they add to."""
+        """These magnitudes with every effect but ``effect`` off (one of EFFECTS,
+        "support" or "sensor_timing"); all off if ``effect`` is off here.  The seals come
+        with the Coulomb and viscous friction they add to."""
         off = TruthEffects()
         keep = {"cylinder_friction": ("cylinder_friction",),
                 "swing_friction": ("swing_friction",),
@@ -216,10 +226,12 @@ class TruthEffects:
                 "line_loss": ("line_loss",),
                 "swing_power_flow": ("swing_power_flow",),
                 "pin_offsets": ("pin_offsets",),
-                "attachment": ("attachment",)}
+                "attachment": ("attachment",),
+                "support": ("support",),
+                "sensor_timing": ("sensor_timing",)}
         if effect not in keep:
             raise ValueError(f"unknown truth effect {effect!r}; choose one of "
-                             f"{', '.join(EFFECTS)}")
+                             f"{', '.join(keep)}")
         primary = keep[effect][0]
         if getattr(self, primary) == getattr(off, primary):
             return dataclasses.replace(off, source=self.source)
@@ -273,6 +285,10 @@ def effects_from_flat(flat: Mapping[str, Any], source: str = "") -> TruthEffects
         return Friction(number(f"{prefix}.coulomb", 0.0), number(f"{prefix}.viscous", 0.0),
                         number(f"{prefix}.smoothing", smoothing))
 
+    support, support_keys = support_from_flat(values, source)
+    used |= support_keys
+    timing, timing_keys = timing_from_flat(values, source)
+    used |= timing_keys
     default = CylinderBodies()
     bodies = tuple(CylinderBodies(
         **{name.name: number(f"{drive}.{name.name}", getattr(default, name.name))
@@ -302,7 +318,7 @@ def effects_from_flat(flat: Mapping[str, Any], source: str = "") -> TruthEffects
         pin_offsets=tuple(pair(f"pin_offsets.{pin.replace('.', '_')}") for pin in PINS),
         attachment=Attachment(number("attachment.mass", 0.0), pair("attachment.com"),
                               pair("attachment.inertia", 3)),
-        source=source)
+        support=support, sensor_timing=timing, source=source)
     unknown = sorted(set(values) - used)
     if unknown:
         names = ", ".join("truth." + key for key in unknown)
