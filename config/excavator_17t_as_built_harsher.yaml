@@ -13,7 +13,11 @@
 #   * seal friction with stiction (a breakaway force above the Coulomb level, a Stribeck
 #     curve) that grows with the chamber pressures;
 #   * line losses of a few bar at full flow between each chamber and its transducer;
-#   * the swing drive's efficiency by the direction of the power flow.
+#   * the swing drive's efficiency by the direction of the power flow;
+#   * the truth's own support: four wheel springs within +-15 % of each other and a chassis
+#     that twists (the front axle's oscillation locked, as when working);
+#   * the pressure transducers' timing: a 15 ms lag, a skew of 5-20 ms against the
+#     strokes, coloured noise, the pressures on a CAN bus in 10 ms frames.
 # Assumed, not measured: the magnitudes are typical ones, with the reasons given.
 # The rest of this header is the as-built file's:
 # railload_ros: an AS-BUILT 17 t rail-road excavator -- the machine of
@@ -279,3 +283,39 @@
         into_chamber: 3.0e+05   # [Pa]
         out_of_chamber: 4.0e+05  # [Pa]
         laminar_fraction: 0.3   # [-]
+      # The truth's support (railload_ros/synth/truth/contacts.py): unequal wheel springs,
+      # a chassis that twists, the axles' choice.  Assumed, with the reasons:
+      # * wheel_stiffness: 1e7 N/m is a rail-gear spring in series with wheel, rail and
+      #   sleeper; each corner's differs by the spring's preload setting, the wear of its
+      #   wheel and the sleeper and ballast under it: within +-15 % (the issue's +-20 %).
+      # * chassis_torsion: a closed box 0.8 m x 0.5 m of 15 mm plate, 4.6 m between the
+      #   axles, would give G*J/L ~ 6.5e7 N*m/rad; the carrier frame is open at the axle
+      #   mounts and the slewing ring, so a third of it, 2e7 N*m/rad: the order of an
+      #   axle's own roll stiffness on its wheel springs, 2 k (H/2)^2 ~ 1e7 N*m/rad, so
+      #   the frame's twist shares the load noticeably.
+      # * oscillating_axle none: a rail-road excavator on a wheeled carrier has an
+      #   oscillating front axle for the road, with two lock cylinders that lock it as
+      #   soon as the machine works or the rail gear is down (an unlocked axle while
+      #   digging or lifting is the fault its interlock prevents); the lock's oil column
+      #   adds compliance, taken into the chassis torsion above.
+      support:
+        wheel_stiffness: [1.15e+7, 0.85e+7, 0.92e+7, 1.08e+7]  # [N/m] A, B, C, D
+        chassis_torsion: 2.0e+7  # [N*m/rad] axle to axle
+        oscillating_axle: none  # none (both locked), front or rear (a free pivot)
+      # The pressure transducers' timing and noise (railload_ros/synth/sensors.py).
+      # Assumed: a strain-gauge transducer itself settles in ~1 ms, but the hose's oil
+      # volume and the controller's anti-aliasing filter make a first-order lag of
+      # 10-20 ms: 15 ms.  The transducers are read by a CAN node of their own, not
+      # triggered by the stroke sensors' clock: each sample of a pressure is 5-20 ms
+      # older than the strokes it travels with (per line, order swing_a ... bucket_rod).
+      # Coloured noise: drift and pump ripple beat (0.03 MPa, 0.2 s correlation time) on
+      # top of the white 0.05 MPa.  The pressures come in CAN frames every 10 ms (the
+      # J1939 rate of such signals), the receiver holds the last one; the bus is not
+      # locked to the strokes: its first frame 4.3 ms after t = 0.
+      sensors:
+        pressure_lag: 0.015     # [s] first-order time constant of each transducer
+        pressure_skew: [0.008, 0.012, 0.005, 0.015, 0.010, 0.018, 0.007, 0.020]  # [s]
+        noise: 3.0e+04          # [Pa] coloured (Gauss-Markov) noise, standard deviation
+        noise_time: 0.2         # [s] its correlation time
+        bus_period: 0.01        # [s] CAN frames of the pressures, held between frames
+        bus_offset: 0.0043      # [s] the first frame after t = 0
