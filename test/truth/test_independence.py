@@ -26,10 +26,10 @@ def test_no_synthesizer_module_reaches_the_core_model():
 
 def test_the_truths_wheel_loads_and_alarm_are_not_the_cores():
     """analysis/truth.py (the truth's wheel loads and lift-off) and the weighbridge file
-    of tools/calibration_bags.py use the synthesizer's contacts, not the core's split
+    of synth/calibration_recordings.py use the synthesizer's contacts, not the core's split
     or alarm rule."""
     for path in (PACKAGE / 'analysis' / 'truth.py',
-                 PACKAGE.parent / 'tools' / 'calibration_bags.py'):
+                 PACKAGE / 'synth' / 'calibration_recordings.py'):
         direct = direct_imports(path)
         assert 'railload_ros.core.wheel_split' not in direct, path
         assert 'railload_ros.core.alarm' not in direct, path
