@@ -17,19 +17,29 @@ that machine would, and holds the result against the truth at every sample:
   of docs/interfaces.md on them (:func:`railload_ros.analysis.truth.truth_alarm`), not
   the core's split.
 
-:func:`cases` lists the truth machines of the table: the nominal machine without any
-effect (the setup of every earlier figure: it measures noise and filtering only),
-the as-built machine with every effect, its parameters alone, and each effect the
-file switches on, alone on the nominal machine.  For the bundled as-built machine one
-more row runs the chain with the file ``railload calibrate`` fits to the bundled
-calibration bags (recorded on that machine) instead of the nominal one: the
-"calibrated" row.  The chain runs with the live causal rate filter, as the nodes
-do, so the alarm is the one the monitor raises (``causal=False``: the offline filter of
-``railload analyze``).
+The table's rows come in four parts (:data:`PARTS`), each a list of :class:`Case`:
+
+* ``machines`` (:func:`machine_cases`): the nominal machine without any effect (the
+  setup of every earlier figure: it measures noise and filtering only), the as-built
+  machine with every effect, its parameters alone; for the bundled as-built machine one
+  more row runs the chain with the file ``railload calibrate`` fits to the bundled
+  calibration bags (recorded on that machine) instead of the nominal one;
+* ``effects`` (:func:`effect_cases`): each effect the as-built or the harsher file
+  switches on, alone on the nominal machine;
+* ``scenarios`` (:func:`scenario_cases`): each task of :data:`TABLE_SCENARIOS` on the
+  nominal machine without effects (what the task's shape alone does to the chain);
+* ``harsher`` (:func:`harsher_cases`): the harsher machine with every effect, on the
+  paper's and the safe task, analysed with the nominal file and with the file
+  ``railload calibrate`` fits to recordings of that same machine, synthesized here
+  (:func:`synthesized_calibration`, :mod:`railload_ros.synth.calibration_recordings`).
+
+The chain runs with the live causal rate filter, as the nodes do, so the alarm is the
+one the monitor raises (``causal=False``: the offline filter of ``railload analyze``).
 """
 
 from __future__ import annotations
 
+import tempfile
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -37,7 +47,9 @@ import numpy as np
 
 from railload_ros.core.chain import Chain
 from railload_ros.core.params import default_params_path, load_params, MachineParams
-from railload_ros.synth import synthesize
+from railload_ros.synth import SCENARIOS, synthesize
+from railload_ros.synth.calibration_recordings import (RECORDINGS, WEIGHBRIDGE,
+                                                       write_calibration_recordings)
 from railload_ros.synth.truth import EFFECTS, load_effects, TruthEffects
 
 from railload_ros.analysis.summary import alarm_intervals, Interval
@@ -45,6 +57,14 @@ from railload_ros.analysis.truth import truth_alarm
 
 #: The as-built machine that ships with the package.
 AS_BUILT_FILE = "excavator_17t_as_built.yaml"
+#: The as-built machine with every effect of the truth on.
+HARSHER_FILE = "excavator_17t_as_built_harsher.yaml"
+#: The parts of the table, in their order (module docstring).
+PARTS = ("machines", "effects", "scenarios", "harsher")
+#: The tasks of the scenario rows: the paper's, the safe one and the four beyond them.
+TABLE_SCENARIOS = ("paper", "safe", "right_rail", "wagon_ahead", "wagon_behind", "hook_lift")
+#: The tasks of the harsher machine's rows by default.
+HARSHER_SCENARIOS = ("paper", "safe")
 EFFECT_LABELS = {
     "cylinder_friction": "cylinder friction alone",
     "swing_friction": "swing-drive friction alone",
@@ -58,17 +78,22 @@ EFFECT_LABELS = {
     "swing_power_flow": "swing efficiency by power flow alone",
     "pin_offsets": "pin tolerances alone",
     "attachment": "the attachment on the bucket alone",
+    "support": "unequal wheel springs, chassis torsion alone",
+    "sensor_timing": "transducer lag, skew, coloured noise, CAN frames alone",
 }
+#: What :meth:`TruthEffects.only` takes: EFFECTS and the support and sensors' timing.
+TABLE_EFFECTS = (*EFFECTS, "support", "sensor_timing")
 
 
 @dataclass(frozen=True)
 class Case:
-    """A truth machine: its parameters and effects, and a label for the table."""
+    """A truth machine on a task: its parameters and effects, a label for the table."""
 
     name: str
     label: str
     params: MachineParams
     effects: TruthEffects
+    scenario: str = "paper"
 
 
 @dataclass
@@ -92,19 +117,65 @@ def as_built_path() -> Path:
     return default_params_path().with_name(AS_BUILT_FILE)
 
 
-def cases(as_built: str | Path | None = None) -> list[Case]:
-    """The truth machines of the table (module docstring)."""
+def harsher_path() -> Path:
+    """config/excavator_17t_as_built_harsher.yaml next to the nominal file."""
+    return default_params_path().with_name(HARSHER_FILE)
+
+
+def machine_cases(as_built: str | Path | None = None) -> list[Case]:
+    """The nominal machine, the as-built one with every effect, its parameters alone."""
     path = Path(as_built) if as_built else as_built_path()
-    nominal = load_params()
     built = load_params(path)
-    effects = load_effects(path)
-    rows = [Case("nominal", "nominal machine, no effect", nominal, TruthEffects()),
-            Case("as_built", "as-built machine, every effect", built, effects),
+    return [Case("nominal", "nominal machine, no effect", load_params(), TruthEffects()),
+            Case("as_built", "as-built machine, every effect", built, load_effects(path)),
             Case("as_built_params", "as-built masses, centres, inertias alone", built,
                  TruthEffects())]
-    rows += [Case(name, EFFECT_LABELS[name], nominal, effects.only(name)) for name in EFFECTS
-             if effects.only(name).any]
+
+
+def effect_cases(as_built: str | Path | None = None,
+                 harsher: str | Path | None = None) -> list[Case]:
+    """Each effect alone on the nominal machine, at the as-built file's magnitude, or
+    the harsher file's if the as-built file leaves it off."""
+    nominal = load_params()
+    sources = [load_effects(Path(as_built) if as_built else as_built_path()),
+               load_effects(Path(harsher) if harsher else harsher_path())]
+    rows = []
+    for name in TABLE_EFFECTS:
+        alone = next((e.only(name) for e in sources if e.only(name).any), None)
+        if alone is not None:
+            rows.append(Case(name, EFFECT_LABELS[name], nominal, alone))
     return rows
+
+
+def cases(as_built: str | Path | None = None) -> list[Case]:
+    """The machine rows and each effect the as-built file alone switches on."""
+    path = Path(as_built) if as_built else as_built_path()
+    return machine_cases(path) + effect_cases(path, path)
+
+
+def scenario_cases(scenarios: tuple[str, ...] = TABLE_SCENARIOS) -> list[Case]:
+    """Each task on the nominal machine without effects."""
+    _check_scenarios(scenarios)
+    nominal = load_params()
+    return [Case(f"scenario_{name}", f"nominal machine, no effect, {name} task", nominal,
+                 TruthEffects(), scenario=name) for name in scenarios]
+
+
+def harsher_cases(harsher: str | Path | None = None,
+                  scenarios: tuple[str, ...] = HARSHER_SCENARIOS) -> list[Case]:
+    """The harsher machine with every effect, on each task of ``scenarios``."""
+    _check_scenarios(scenarios)
+    path = Path(harsher) if harsher else harsher_path()
+    params, effects = load_params(path), load_effects(path)
+    return [Case(f"harsher_{name}", f"harsher machine, every effect, {name} task", params,
+                 effects, scenario=name) for name in scenarios]
+
+
+def _check_scenarios(scenarios: tuple[str, ...]) -> None:
+    unknown = [name for name in scenarios if name not in SCENARIOS]
+    if unknown:
+        raise ValueError(f"unknown scenario {unknown[0]!r}; choose from "
+                         f"{', '.join(TABLE_SCENARIOS)}")
 
 
 def _vector_error(estimate: np.ndarray, truth: np.ndarray, known: np.ndarray
@@ -115,10 +186,11 @@ def _vector_error(estimate: np.ndarray, truth: np.ndarray, known: np.ndarray
 
 
 def evaluate(case: Case, nominal: MachineParams, *, seed: int = 0, rate: float = 100.0,
-             causal: bool = True, scenario: str = "paper") -> CaseAccuracy:
-    """The chain on ``nominal`` against the truth of ``case`` (module docstring), on the
-    task ``scenario``.  Q is compared where the truth machine stands (not tipping)."""
-    run = synthesize(case.params, scenario=scenario, rate=rate, seed=seed,
+             causal: bool = True) -> CaseAccuracy:
+    """The chain on ``nominal`` (the monitor's file) against the truth of ``case``
+    (module docstring), on the case's task.  Q is compared where the truth machine
+    stands (not tipping)."""
+    run = synthesize(case.params, scenario=case.scenario, rate=rate, seed=seed,
                      effects=case.effects)
     result = Chain(nominal).batch(run.stamps, run.strokes, run.pressures, causal=causal)
     truth = run.truth
@@ -139,7 +211,8 @@ def evaluate(case: Case, nominal: MachineParams, *, seed: int = 0, rate: float =
         moment=_vector_error(result.moment, truth.moment, known),
         q_rms=np.sqrt(np.mean(q_error ** 2, axis=0)), q_worst=q_error.max(axis=0),
         truth_lift_off=truth_intervals, lift_off=intervals,
-        smallest_q=(float(q_truth[standing].min()), float(result.q[known].min())),
+        smallest_q=(float(q_truth[standing].min()) if standing.any() else float("nan"),
+                    float(result.q[known].min())),
         samples=int(known.sum()))
 
 
@@ -192,26 +265,75 @@ def format_tables(rows: list[CaseAccuracy], nominal: MachineParams) -> str:
     return "\n".join(lines)
 
 
+def with_file(case: Case, estimator: MachineParams, label: str, **options) -> CaseAccuracy:
+    """``case`` analysed with the parameter file ``estimator``; ``label`` names the file
+    in the row's name and label."""
+    row = evaluate(case, estimator, **options)
+    row.case = replace(case, name=f"{case.name}_calibrated",
+                       label=f"{case.label}, **{label}** file")
+    return row
+
+
 def calibrated_row(case: Case, nominal: MachineParams, **options) -> CaseAccuracy:
     """The as-built ``case`` analysed with the file fitted to bags/calibration (recorded
     on the bundled as-built machine) in place of the nominal one."""
     from railload_ros.calibration.cycle_accuracy import bundled_calibration
-    row = evaluate(case, bundled_calibration(nominal), **options)
-    row.case = replace(case, name=f"{case.name}_calibrated",
-                       label=f"{case.label}, **calibrated** file")
-    return row
+    return with_file(case, bundled_calibration(nominal), "calibrated", **options)
+
+
+def synthesized_calibration(case: Case, nominal: MachineParams) -> MachineParams:
+    """The file ``railload calibrate`` fits, starting from ``nominal``, to the
+    calibration routine and the weighbridge file synthesized on the machine of ``case``
+    (:mod:`railload_ros.synth.calibration_recordings`, in a temporary folder).
+
+    Raises:
+        SynthesisError: the machine tips at a rest pose of the routine.
+        CalibrationError: the recordings cannot be used.
+    """
+    from railload_ros.calibration.run import calibrate
+    with tempfile.TemporaryDirectory(prefix="railload_calibration_") as folder:
+        out = Path(folder) / "calibration"
+        write_calibration_recordings(out, case.params, case.effects)
+        result = calibrate(nominal, [(str(out / name), load) for name, _, load, _ in RECORDINGS],
+                           weighbridge=out / WEIGHBRIDGE)
+    return result.params(nominal)
 
 
 def accuracy_table(as_built: str | Path | None = None, *, seed: int = 0,
-                   rate: float = 100.0, causal: bool = True
+                   rate: float = 100.0, causal: bool = True, parts: tuple[str, ...] = PARTS,
+                   scenarios: tuple[str, ...] = TABLE_SCENARIOS,
+                   harsher: str | Path | None = None,
+                   harsher_scenarios: tuple[str, ...] = HARSHER_SCENARIOS
                    ) -> tuple[list[CaseAccuracy], str]:
-    """Every case evaluated, and the tables as Markdown.  The calibrated row only for
-    the bundled as-built machine: the bundled calibration bags were recorded on it."""
+    """The rows of ``parts`` evaluated, and the tables as Markdown.  The calibrated
+    as-built row only for the bundled as-built machine (the bundled calibration bags
+    were recorded on it); the harsher machine's calibrated rows use a calibration on
+    recordings of the harsher machine itself (the routine at its own 50 Hz, whatever
+    ``rate``).
+
+    Raises:
+        ValueError: an unknown part or scenario.
+    """
+    unknown = [part for part in parts if part not in PARTS]
+    if unknown:
+        raise ValueError(f"unknown part {unknown[0]!r}; choose from {', '.join(PARTS)}")
+    _check_scenarios(tuple(scenarios) + tuple(harsher_scenarios))
     nominal = load_params()
     options = dict(seed=seed, rate=rate, causal=causal)
-    table_cases = cases(as_built)
-    rows = [evaluate(case, nominal, **options) for case in table_cases]
-    if as_built is None or Path(as_built).resolve() == as_built_path().resolve():
-        built = next(case for case in table_cases if case.name == "as_built")
-        rows.insert(2, calibrated_row(built, nominal, **options))
+    rows: list[CaseAccuracy] = []
+    if "machines" in parts:
+        machines = machine_cases(as_built)
+        rows += [evaluate(case, nominal, **options) for case in machines]
+        if as_built is None or Path(as_built).resolve() == as_built_path().resolve():
+            rows.insert(2, calibrated_row(machines[1], nominal, **options))
+    if "effects" in parts:
+        rows += [evaluate(case, nominal, **options) for case in effect_cases(as_built, harsher)]
+    if "scenarios" in parts:
+        rows += [evaluate(case, nominal, **options) for case in scenario_cases(scenarios)]
+    if "harsher" in parts and harsher_scenarios:
+        harsher_rows = harsher_cases(harsher, harsher_scenarios)
+        fitted = synthesized_calibration(harsher_rows[0], nominal)
+        for case in harsher_rows:
+            rows.append(evaluate(case, nominal, **options))
+            rows.append(with_file(case, fitted, "calibrated", **options))
     return rows, format_tables(rows, nominal)

@@ -1,18 +1,24 @@
 # Copyright 2026 railload_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""railload_ros.calibration.accuracy_table: the cases of the table, and two of them evaluated.
+"""railload_ros.calibration.accuracy_table: the cases of the table, and a few evaluated.
 
 The nominal machine without effects is the monitor's own assumption: its errors are
 noise and filtering only, and its alarm meets the truth's within a few samples.  A
 pressure-transducer error of 0.5 % of full scale alone already moves the wheel loads
-by several kN.  (The whole table: ``railload accuracy``, docs/accuracy.md.)"""
+by several kN.  The harsher machine's calibration, on recordings synthesized of it,
+brings W and F_I closer than the nominal file.  (The whole table: ``railload
+accuracy``, docs/accuracy.md.)"""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from railload_ros.calibration.accuracy_table import as_built_path, cases, evaluate, format_tables
+from railload_ros.calibration.accuracy_table import (accuracy_table, as_built_path, cases,
+                                                     effect_cases, evaluate, format_tables,
+                                                     harsher_cases, harsher_path,
+                                                     scenario_cases, synthesized_calibration,
+                                                     TABLE_EFFECTS, TABLE_SCENARIOS, with_file)
 from railload_ros.cli.main import main as railload
 from railload_ros.core.params import load_params
 from railload_ros.synth.truth import EFFECTS, load_effects
@@ -45,6 +51,35 @@ def test_cases_are_nominal_as_built_and_each_effect_alone(table_cases):
     for name in on:
         assert table_cases[name].params.total_mass == nominal_mass
         assert table_cases[name].effects.any
+
+
+def test_every_effect_of_the_harsher_file_has_its_row_alone_on_the_nominal_machine():
+    harsher = load_effects(harsher_path())
+    rows = {case.name: case for case in effect_cases()}
+    assert set(rows) == {name for name in TABLE_EFFECTS if harsher.only(name).any}
+    assert {'load_body', 'seals', 'support', 'sensor_timing', 'attachment'} <= set(rows)
+    nominal = load_params()
+    for name, case in rows.items():
+        assert case.params.flat == nominal.flat and case.scenario == 'paper'
+        assert case.effects.any, name
+
+
+def test_scenario_and_harsher_rows_cover_every_task():
+    scenarios = scenario_cases()
+    assert [case.scenario for case in scenarios] == list(TABLE_SCENARIOS)
+    assert not any(case.effects.any for case in scenarios)
+    harsher = harsher_cases(scenarios=('paper', 'hook_lift'))
+    assert [case.scenario for case in harsher] == ['paper', 'hook_lift']
+    assert all(case.effects.support.chassis_torsion < np.inf for case in harsher)
+    with pytest.raises(ValueError, match='unknown scenario'):
+        scenario_cases(('paper', 'moon_landing'))
+
+
+def _alarm_entries(text: str, label: str) -> list[str]:
+    """The alarm cell of the row ``label`` of the wheel-load table, split in entries."""
+    line = next(row for row in text.splitlines()[::-1] if row.startswith(f'| {label} |'))
+    cell = line.rstrip(' |').split(' | ')[-1]
+    return [] if cell == 'none' else cell.split('; ')
 
 
 def test_nominal_machine_errors_are_noise_and_filtering_only(nominal_and_pressure):
@@ -89,6 +124,49 @@ def test_the_calibrated_file_brings_the_as_built_machine_to_the_nominal_figures(
     (truth,) = row.truth_lift_off
     (found,) = row.lift_off
     assert abs(found.start - truth.start) <= 0.05 and abs(found.end - truth.end) <= 0.05
+
+
+def test_the_safe_task_lifts_no_wheel_in_truth_nor_in_the_estimate():
+    """A scenario row through the table builder: the safe task keeps every true wheel
+    loaded, and the monitor raises no lift-off (its cell: none)."""
+    rows, text = accuracy_table(parts=('scenarios',), scenarios=('safe',))
+    (row,) = rows
+    assert row.case.scenario == 'safe' and row.truth_lift_off == [] and row.lift_off == []
+    assert row.smallest_q[0] > load_params().min_wheel_load
+    assert _alarm_entries(text, row.case.label) == []
+
+
+def test_the_harsher_machine_calibrated_on_its_own_recordings_beats_the_nominal_file():
+    """The harsher rows: the file ``railload calibrate`` fits to the routine synthesized
+    on the harsher machine brings W and F_I closer to the truth than the nominal file
+    (the 1.8 t, the coupler and the material the nominal file does not know); every
+    truth interval of each row is in its alarm cell, matched or missed, and the false
+    alarms besides."""
+    (case,) = harsher_cases(scenarios=('paper',))
+    params = load_params()
+    plain = evaluate(case, params)
+    fitted = with_file(case, synthesized_calibration(case, params), 'calibrated')
+    assert fitted.w[0] < 0.7 * plain.w[0], (fitted.w, plain.w)
+    assert fitted.force[0] < 0.5 * plain.force[0], (fitted.force, plain.force)
+    text = format_tables([plain, fitted], params)
+    for row in (plain, fitted):
+        assert row.truth_lift_off                     # the near-tip of the paper's task
+        entries = _alarm_entries(text, row.case.label)
+        truth = [e for e in entries if not e.startswith('false alarm')]
+        assert len(truth) == len(row.truth_lift_off), entries
+        assert len(entries) - len(truth) == sum(
+            not any(min(e.end, i.end) >= max(e.start, i.start) for i in row.truth_lift_off)
+            for e in row.lift_off)
+    print(f"harsher paper: W RMS {100 * plain.w[0] / plain.w[2]:.1f} -> "
+          f"{100 * fitted.w[0] / fitted.w[2]:.1f} % of the peak")
+
+
+def test_accuracy_command_rejects_a_bad_part_or_scenario(capsys):
+    assert railload(['accuracy', '--parts', 'machines,everything']) == 2
+    assert 'unknown part' in capsys.readouterr().err
+    assert railload(['accuracy', '--parts', 'scenarios', '--scenarios', 'moon']) == 2
+    err = capsys.readouterr().err
+    assert 'unknown scenario' in err and len(err.strip().splitlines()) == 1
 
 
 def test_accuracy_command_rejects_a_bad_truth_file(tmp_path, capsys):

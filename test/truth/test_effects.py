@@ -198,8 +198,17 @@ def test_the_harsher_machine_has_every_effect_in_its_stated_range(harsher):
     params, effects = harsher
     nominal = load_effects(as_built_path())
     for name in ('load_body', 'seals', 'line_loss', 'swing_power_flow', 'pin_offsets',
-                 'attachment'):
+                 'attachment', 'support', 'sensor_timing'):
         assert effects.only(name).any and not nominal.only(name).any, name
+    # The support: springs within +-20 % of their mean, a finite chassis torsion; the
+    # transducers: lag 10-20 ms, skew 5-20 ms, coloured noise, 10 ms CAN frames.
+    springs = np.array(effects.support.stiffness)
+    assert np.all(np.abs(springs / springs.mean() - 1.0) <= 0.2) and springs.std() > 0.0
+    assert 0.0 < effects.support.chassis_torsion < float('inf')
+    timing = effects.sensor_timing
+    assert 0.01 <= timing.pressure_lag <= 0.02
+    assert all(0.005 <= skew <= 0.02 for skew in timing.pressure_skew)
+    assert timing.noise > 0.0 and timing.noise_time > 0.0 and timing.bus_period == 0.01
     # As for the as-built machine, all else is the same.
     for name in ('cylinder_friction', 'swing_friction', 'cylinder_inertia', 'pressure_errors',
                  'stroke_offsets', 'linkage_inertia'):
