@@ -27,7 +27,6 @@ from collections import deque
 
 import numpy as np
 from numpy.lib.stride_tricks import sliding_window_view
-from scipy.signal import savgol_filter
 
 
 def segment_starts(stamps: np.ndarray, max_gap: float) -> np.ndarray:
@@ -59,6 +58,11 @@ def offline_derivatives(stamps: np.ndarray, values: np.ndarray, *, window: float
     Returns:
         (rates, accelerations), each (N, k).
     """
+    # Imported here, not at module level: scipy.signal (with scipy.stats) takes over a
+    # second to import, and the live path, which imports this module, never filters
+    # offline.
+    from scipy.signal import savgol_filter
+
     values = np.asarray(values, dtype=float)
     rates = np.zeros_like(values)
     accels = np.zeros_like(values)
