@@ -1,7 +1,9 @@
 """Joint rates and accelerations from sampled angles.
 
-Offline (non-causal): scipy's Savitzky-Golay filter (quadratic, centred window of
-``rates.offline_window`` seconds) on each stretch of uniformly sampled data.
+Offline (non-causal): a Savitzky-Golay filter (quadratic, centred window of
+``rates.offline_window`` seconds) on each stretch of uniformly sampled data, as scipy's
+``savgol_filter`` with its default edge mode "interp" (:func:`quadratic_savgol`; numpy
+only: importing scipy.signal takes 1-2 s, more than the whole of ``railload analyze``).
 
 Live (causal): a least-squares quadratic through the samples of the last
 ``rates.causal_window`` seconds at their real stamps, evaluated at the newest sample.
@@ -58,11 +60,6 @@ def offline_derivatives(stamps: np.ndarray, values: np.ndarray, *, window: float
     Returns:
         (rates, accelerations), each (N, k).
     """
-    # Imported here, not at module level: scipy.signal (with scipy.stats) takes over a
-    # second to import, and the live path, which imports this module, never filters
-    # offline.
-    from scipy.signal import savgol_filter
-
     values = np.asarray(values, dtype=float)
     rates = np.zeros_like(values)
     accels = np.zeros_like(values)
@@ -78,10 +75,41 @@ def offline_derivatives(stamps: np.ndarray, values: np.ndarray, *, window: float
         if length > count:
             rates[begin:end] = np.gradient(values[begin:end], stamps[begin:end], axis=0)
             continue
-        chunk = values[begin:end]
-        rates[begin:end] = savgol_filter(chunk, length, 2, deriv=1, delta=period, axis=0)
-        accels[begin:end] = savgol_filter(chunk, length, 2, deriv=2, delta=period, axis=0)
+        rates[begin:end], accels[begin:end] = quadratic_savgol(values[begin:end], length,
+                                                               period)
     return rates, accels
+
+
+def quadratic_savgol(values: np.ndarray, length: int, delta: float
+                     ) -> tuple[np.ndarray, np.ndarray]:
+    """First and second derivative of ``values`` (N, k) by a quadratic Savitzky-Golay
+    filter of odd ``length`` <= N samples spaced ``delta`` [s].
+
+    Each sample's derivatives are those of the least-squares quadratic through the
+    ``length`` samples centred on it; within ``length // 2`` of either end, of the one
+    quadratic through the first (last) ``length`` samples, evaluated at the sample
+    (scipy.signal.savgol_filter's mode "interp").
+
+    Returns:
+        (rates, accelerations), each (N, k).
+    """
+    half = length // 2
+    offsets = np.arange(-half, half + 1, dtype=float)
+    # Row m of the pseudo-inverse maps a window to its quadratic's coefficient of t^m
+    # (t in samples from the window's centre).
+    coefficients = np.linalg.pinv(np.vander(offsets, 3, increasing=True))
+    windows = sliding_window_view(values, length, axis=0)          # (N - 2 half, k, L)
+    fits = windows @ coefficients.T                                 # (..., 3): a0, a1, a2
+    rates = np.empty_like(values)
+    accels = np.empty_like(values)
+    rates[half:len(values) - half] = fits[..., 1]
+    accels[half:len(values) - half] = 2.0 * fits[..., 2]
+    # The edges: the first and last window's quadratic at the offsets of their samples.
+    for rows, fit, at in ((slice(0, half), fits[0], offsets[:half]),
+                          (slice(len(values) - half, None), fits[-1], offsets[half + 1:])):
+        rates[rows] = fit[:, 1] + 2.0 * fit[:, 2] * at[:, None]
+        accels[rows] = 2.0 * fit[:, 2]
+    return rates / delta, accels / delta**2
 
 
 def _adjugate(s0, s1, s2, s3, s4):

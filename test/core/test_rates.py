@@ -4,8 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 
+import pytest
+
 from railload_ros.core.rates import (CausalDerivatives, causal_derivatives,
-                                     offline_derivatives, window_samples)
+                                     offline_derivatives, quadratic_savgol, window_samples)
 
 WINDOW = 0.09     # [s]: 9 samples at 100 Hz
 
@@ -95,3 +97,21 @@ def test_live_filter_keeps_agreeing_with_the_batch_over_a_long_1khz_run():
     assert np.array_equal(batch[2], live[2]) and batch[2][-1]
     assert np.allclose(batch[0], live[0], rtol=1e-9, atol=1e-9)
     assert np.allclose(batch[1], live[1], rtol=1e-9, atol=1e-7)
+
+
+def test_the_offline_filter_is_exact_for_a_quadratic_at_the_edges_too():
+    stamps = np.arange(60) * 0.01
+    values = np.stack([2.0 - 0.7 * stamps + 4.0 * stamps ** 2, -3.0 * stamps ** 2], 1)
+    rates, accels = quadratic_savgol(values, 11, 0.01)
+    assert np.allclose(rates, np.stack([-0.7 + 8.0 * stamps, -6.0 * stamps], 1), atol=1e-9)
+    assert np.allclose(accels, [8.0, -6.0], atol=1e-6)
+
+
+@pytest.mark.parametrize("count, length", [(7, 5), (21, 21), (300, 41)])
+def test_the_offline_filter_is_scipys_savitzky_golay_with_interp_edges(count, length):
+    from scipy import signal  # the reference implementation
+    values = np.random.default_rng(count).normal(size=(count, 3)).cumsum(axis=0)
+    rates, accels = quadratic_savgol(values, length, 0.002)
+    for deriv, ours in ((1, rates), (2, accels)):
+        theirs = signal.savgol_filter(values, length, 2, deriv=deriv, delta=0.002, axis=0)
+        assert np.allclose(ours, theirs, rtol=1e-9, atol=1e-9 * np.abs(theirs).max())
