@@ -12,7 +12,13 @@ machine from its URDF and ``joint_states``, under the same frame prefix).
         bag:=$(ros2 pkg prefix railload_ros)/share/railload_ros/bags/paper_cycle
 
 Arguments: namespace, params_file, bag, frame_prefix, use_sim_time, rate, loop,
-robot_state_publisher, markers, fastdds_profile.
+robot_state_publisher, markers, fastdds_profile, respawn.
+
+With ``respawn:=true`` launch starts every node of the suite (and markers_node) again
+:data:`RESPAWN_DELAY` s after its process ended (a crash, a SIGKILL; not bag_replay,
+which ends at the end of its bag and would otherwise play it again); a frozen process
+is not ended by it: the motion permit drops then (docs/permit.md), and a supervisor
+that must also end a frozen node is systemd's watchdog (docs/what_happens_when.md).
 """
 
 from launch import LaunchDescription
@@ -30,6 +36,9 @@ from launch_ros.substitutions import ExecutableInPackage, FindPackageShare
 
 PACKAGE = 'railload_ros'
 SUITE = ('ingest_node', 'dynamics_node', 'wheel_load_node', 'permit_node')
+#: Seconds between a node's end and its respawn: a node that cannot start (a bad
+#: parameter file exits 2 at once) is then tried five times a second, not in a busy loop.
+RESPAWN_DELAY = 0.2
 
 
 def generate_launch_description() -> LaunchDescription:
@@ -40,6 +49,7 @@ def generate_launch_description() -> LaunchDescription:
     frame_prefix = ParameterValue(LaunchConfiguration('frame_prefix'), value_type=str)
     use_sim_time = ParameterValue(LaunchConfiguration('use_sim_time'), value_type=bool)
     common = {'frame_prefix': frame_prefix, 'use_sim_time': use_sim_time}
+    respawn = {'respawn': LaunchConfiguration('respawn'), 'respawn_delay': RESPAWN_DELAY}
 
     arguments = [
         DeclareLaunchArgument(
@@ -73,6 +83,10 @@ def generate_launch_description() -> LaunchDescription:
             'markers', default_value='true',
             description='start markers_node (visualization_msgs/MarkerArray for RViz)'),
         DeclareLaunchArgument(
+            'respawn', default_value='false',
+            description='start every node of the suite and markers_node again when its '
+                        'process ends (not bag_replay, which ends with its bag)'),
+        DeclareLaunchArgument(
             'fastdds_profile', default_value='true',
             description="give the suite's processes railload's Fast DDS XML profile "
                         '(false: the rmw_fastrtps defaults; docs/parameters.md)'),
@@ -83,13 +97,13 @@ def generate_launch_description() -> LaunchDescription:
 
     suite = [
         Node(package=PACKAGE, executable=executable, namespace=namespace,
-             parameters=[params_file, common], output='screen')
+             parameters=[params_file, common], output='screen', **respawn)
         for executable in SUITE
     ]
 
     markers = Node(
         package=PACKAGE, executable='markers_node', namespace=namespace,
-        parameters=[params_file, common], output='screen',
+        parameters=[params_file, common], output='screen', **respawn,
         condition=IfCondition(LaunchConfiguration('markers')))
 
     replay = Node(

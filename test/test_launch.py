@@ -17,7 +17,7 @@ REPO_ROOT = Path(__file__).resolve().parent.parent
 LAUNCH_FILE = REPO_ROOT / "launch" / "railload.launch.py"
 PACKAGE = "railload_ros"
 SUITE = ("ingest_node", "dynamics_node", "wheel_load_node")
-ARGUMENTS = ("namespace", "params_file", "bag", "frame_prefix", "use_sim_time")
+ARGUMENTS = ("namespace", "params_file", "bag", "frame_prefix", "use_sim_time", "respawn")
 
 
 @pytest.fixture(scope="module")
@@ -192,6 +192,22 @@ def test_every_node_gets_the_frame_prefix_and_use_sim_time(tree):
         assert "use_sim_time" in keys, ast.unparse(call)[:80]
         if call is not _package_nodes(tree)["bag_replay"]:
             assert "frame_prefix" in keys, ast.unparse(call)[:80]
+
+
+def test_every_node_of_the_package_respawns_when_asked(tree):
+    assert _value(_keyword(_arguments(tree)["respawn"], "default_value"), tree) == "false"
+    for executable, call in _package_nodes(tree).items():
+        if executable == "bag_replay":   # ends with its bag: respawned, it would replay
+            assert not [k for k in call.keywords if k.arg is None or "respawn" in k.arg]
+            continue
+        spread = [k.value for k in call.keywords if k.arg is None]
+        assert len(spread) == 1, executable
+        (mapping,) = [a.value for a in ast.walk(tree) if isinstance(a, ast.Assign)
+                      and any(isinstance(t, ast.Name) and t.id == spread[0].id
+                              for t in a.targets)]
+        values = dict(zip((_value(k, tree) for k in mapping.keys), mapping.values))
+        assert _names_launch_configuration(values["respawn"], "respawn", tree), executable
+        assert 0.0 < _value(values["respawn_delay"], tree) <= 1.0, executable
 
 
 def test_the_fastdds_profile_can_be_turned_off_from_the_launch(tree):
