@@ -12,7 +12,14 @@ The rule is evaluated on every event and every tenth of the deadline (20 ms at 1
 ``/diagnostics`` every ``diagnostics.period`` and at once on every change of the
 permit: ``railload: permit_node`` (OK permitted, WARN not permitted, STALE while no
 lift_off arrives within the deadline; the reason, lift_off's publishers and their
-liveliness, the missed deadlines), hardware_id ``machine_id``.
+liveliness, the missed deadlines, the longest gap between two evaluations and the
+longest graph query), hardware_id ``machine_id``.
+
+Nothing on the path from an event to the permit waits on discovery: the ROS graph
+(which nodes publish lift_off) is read by :class:`PublisherWatch` in a thread of its
+own, never in a callback of the executor.  A graph query takes the graph cache's lock,
+which discovery holds while it updates the cache; in the executor it would hold up the
+deadline and liveliness events and the 20 ms evaluation behind it.
 
 A relay board or PLC bridge mirrors it: subscribe ``motion_permit`` with the same QoS,
 energise the permit relay only while the latest value is True and younger than the
@@ -21,10 +28,13 @@ deadline, and de-energise on a missed deadline or lost liveliness (docs/permit.m
 
 from __future__ import annotations
 
+import math
+import threading
 import time
 
 from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.event_handler import SubscriptionEventCallbacks
+from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Bool
 
@@ -51,6 +61,66 @@ def qualified_name(namespace: str, name: str) -> str:
     return f"{namespace.rstrip('/')}/{name}"
 
 
+class PublisherWatch:
+    """The publishers of a topic, read from the ROS graph in a thread of its own.
+
+    Every ``period`` s, and at once after :meth:`wake`, it asks the graph for the
+    topic's publishers and hands their sorted, fully qualified node names to
+    ``on_change`` when they differ from the last ones (a tuple, replaced whole: the
+    executor's thread reads it without a lock).  ``longest_query`` is the longest time
+    one graph query took [s].
+
+    Args:
+        node: the node whose graph view is read.
+        topic: the fully qualified topic.
+        period: seconds between two reads.
+        on_change: called with the new names (in this thread).
+    """
+
+    def __init__(self, node: Node, topic: str, period: float, on_change):
+        self.node = node
+        self.topic = topic
+        self.period = period
+        self.on_change = on_change
+        self.names: tuple[str, ...] | None = None
+        self.queries = 0
+        self.longest_query = 0.0
+        self._wake = threading.Event()
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._run, name="lift_off publishers",
+                                        daemon=True)
+        self._thread.start()
+
+    def wake(self) -> None:
+        """Read the graph now (a "matched" event: a publisher came or went)."""
+        self._wake.set()
+
+    def stop(self) -> None:
+        """End the thread (before the node is destroyed)."""
+        self._stop.set()
+        self._wake.set()
+        self._thread.join(timeout=2.0)
+
+    def _run(self) -> None:
+        while not self._stop.is_set():
+            started = time.monotonic()
+            try:
+                infos = self.node.get_publishers_info_by_topic(self.topic)
+            except Exception:  # noqa: BLE001 - the context shut down under us
+                if self._stop.is_set() or not self.node.context.ok():
+                    return
+                raise
+            self.queries += 1
+            self.longest_query = max(self.longest_query, time.monotonic() - started)
+            names = tuple(sorted(qualified_name(info.node_namespace, info.node_name)
+                                 for info in infos))
+            if names != self.names:
+                self.names = names
+                self.on_change(names)
+            self._wake.wait(self.period)
+            self._wake.clear()
+
+
 class PermitNode(MachineNode):
     """motion_permit from lift_off; see the module docstring."""
 
@@ -65,17 +135,24 @@ class PermitNode(MachineNode):
         self.liveliness_lost = 0
         self.changes = 0
         self.permit = HeartbeatPublisher(self, "motion_permit", p, False)
+        #: The longest time between two runs of the evaluation timer [s]: how long the
+        #: executor was held up (by a callback, or by a machine that gave no CPU).
+        self.longest_gap = 0.0
+        self._evaluated_at = math.nan
         events = SubscriptionEventCallbacks(deadline=self._on_deadline,
                                             liveliness=self._on_liveliness,
-                                            matched=lambda _: self._refresh_publishers())
+                                            matched=lambda _: self.lift_off_publishers.wake())
         self.lift_off_subscription = self.create_subscription(
             Bool, "lift_off", self._on_lift_off, heartbeat_qos(p), event_callbacks=events)
         self.create_subscription(JointState, STATE_TOPIC, self._on_state, output_qos(10))
         self.diagnostics_publisher = self.create_publisher(DiagnosticArray, DIAGNOSTICS_TOPIC,
                                                            output_qos(10))
-        self.create_timer(p.deadline / 10.0, self._evaluate)
-        self.create_timer(1.0 / p.heartbeat_rate, self._refresh_publishers)
+        self.create_timer(p.deadline / 10.0, self._on_tick)
         self.create_timer(p.diagnostics_period, self.publish_diagnostics)
+        # The names are taken by the 20 ms evaluation (self.rule reads the tuple).
+        self.lift_off_publishers = PublisherWatch(
+            self, self.lift_off_subscription.topic_name, 1.0 / p.heartbeat_rate,
+            self.rule.on_publishers)
         self.get_logger().info(f"permit_node ready: lift_off of {self.rule.source} -> "
                                "motion_permit (false until a fresh lift_off = false)")
 
@@ -102,11 +179,16 @@ class PermitNode(MachineNode):
         self.rule.on_liveliness(status.alive_count)
         self._evaluate()
 
-    def _refresh_publishers(self) -> None:
-        infos = self.get_publishers_info_by_topic(self.lift_off_subscription.topic_name)
-        self.rule.on_publishers(sorted(qualified_name(info.node_namespace, info.node_name)
-                                       for info in infos))
+    def _on_tick(self) -> None:
+        now = time.monotonic()
+        self.longest_gap = max(self.longest_gap, now - self._evaluated_at)  # 0 at first (NaN)
+        self._evaluated_at = now
         self._evaluate()
+
+    def destroy_node(self) -> None:
+        """Stop the graph thread, then destroy the node."""
+        self.lift_off_publishers.stop()
+        super().destroy_node()
 
     # ------------------------------------------------------------------ the permit
     def _evaluate(self, resend: bool = False) -> None:
@@ -145,6 +227,8 @@ class PermitNode(MachineNode):
             "liveliness lost": self.liveliness_lost,
             "permit changes": self.changes,
             "deadline [s]": self.rule.deadline,
+            "longest evaluation gap [s]": self.longest_gap,
+            "longest graph query [s]": self.lift_off_publishers.longest_query,
         }
         array = DiagnosticArray()
         array.header.stamp = self.get_clock().now().to_msg()
