@@ -108,17 +108,20 @@ _PROFILE_VARIABLES = ("FASTRTPS_DEFAULT_PROFILES_FILE", "FASTDDS_DEFAULT_PROFILE
 PROFILE_SWITCH = "RAILLOAD_FASTDDS_PROFILE"
 
 
-def use_fastdds_profile(environ: dict | None = None, profile: str = FASTDDS_PROFILE) -> str:
+def use_fastdds_profile(environ: dict | None = None, profile: str = FASTDDS_PROFILE, *,
+                        qos_from_xml: bool = True) -> str:
     """Point Fast DDS at ``profile`` (call before ``rclpy.init``).
 
     Writes it to ``<tempdir>/railload_fastdds_<uid>_<hash>.xml`` and sets
-    ``FASTRTPS_DEFAULT_PROFILES_FILE`` and ``RMW_FASTRTPS_USE_QOS_FROM_XML=1`` in this
-    process.  Nothing happens when another RMW is chosen, when the environment names a
-    Fast DDS profile already, or when :data:`PROFILE_SWITCH` turns it off.  Returns the
-    profile file used ('' if none).
+    ``FASTRTPS_DEFAULT_PROFILES_FILE`` and (``qos_from_xml``, for a profile of
+    publishers and subscribers) ``RMW_FASTRTPS_USE_QOS_FROM_XML=1`` in this process.
+    Nothing happens when another RMW is chosen, when the environment names a Fast DDS
+    profile already, or when :data:`PROFILE_SWITCH` turns a ``qos_from_xml`` profile
+    off.  Returns the profile file used ('' if none).
     """
     env = os.environ if environ is None else environ
-    if env.get(PROFILE_SWITCH, "").strip().lower() in ("0", "false", "off", "no"):
+    if qos_from_xml and env.get(PROFILE_SWITCH, "").strip().lower() in ("0", "false", "off",
+                                                                         "no"):
         return ""
     if env.get("RMW_IMPLEMENTATION", "rmw_fastrtps_cpp") not in ("rmw_fastrtps_cpp",
                                                                   "rmw_fastrtps_dynamic_cpp"):
@@ -136,8 +139,98 @@ def use_fastdds_profile(environ: dict | None = None, profile: str = FASTDDS_PROF
     except OSError:
         return ""  # no writable temp folder: rmw_fastrtps' defaults
     env["FASTRTPS_DEFAULT_PROFILES_FILE"] = path
-    env["RMW_FASTRTPS_USE_QOS_FROM_XML"] = "1"
+    if qos_from_xml:
+        env["RMW_FASTRTPS_USE_QOS_FROM_XML"] = "1"
     return path
+
+
+#: Environment variable that keeps Fast DDS' shared-memory transport (``shm``); by
+#: default the suite's processes talk over UDP only (:func:`use_udp_transport`).
+TRANSPORT_SWITCH = "RAILLOAD_TRANSPORT"
+#: Socket buffers of the UDP transport [bytes]: 4 MiB holds thousands of the suite's
+#: messages while a process stalls (Fast DDS' shared-memory port held 512); the kernel
+#: caps it at net.core.rmem_max / wmem_max.
+UDP_BUFFER = 4 * 1024 * 1024
+#: Participant IDs on 127.0.0.1 a participant announces itself to (Fast DDS: 4): the
+#: suite, its replay, a recorder, RViz and the tools of a machine's computer.
+UDP_PEERS_RANGE = 32
+
+#: The participant part of a profile of :func:`use_udp_transport`: UDPv4 on the loopback
+#: interface only (the reach of ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST), no shared memory.
+LOOPBACK_UDP_PARTICIPANT = f"""\
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>railload loopback udp</transport_id>
+        <type>UDPv4</type>
+        <sendBufferSize>{UDP_BUFFER}</sendBufferSize>
+        <receiveBufferSize>{UDP_BUFFER}</receiveBufferSize>
+        <maxInitialPeersRange>{UDP_PEERS_RANGE}</maxInitialPeersRange>
+        <interfaceWhiteList><address>127.0.0.1</address></interfaceWhiteList>
+      </transport_descriptor>
+    </transport_descriptors>
+    <participant profile_name="railload participant" is_default_profile="true">
+      <rtps>
+        <userTransports><transport_id>railload loopback udp</transport_id></userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <builtin>
+          <initialPeersList>
+            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+          </initialPeersList>
+        </builtin>
+      </rtps>
+    </participant>
+"""
+
+
+def use_udp_transport(environ: dict | None = None) -> str:
+    """Run this process's DDS participant without Fast DDS' shared-memory transport
+    (call before ``rclpy.init``); the participant part of the XML profile to use ('' if
+    none is needed).
+
+    Why: Fast DDS 2.14's shared memory can leave a restarted reader without input for
+    good (eProsima/Fast-DDS#5053).  A participant's shared-memory port is numbered by
+    its participant ID, which a process started again after a SIGKILL takes over from
+    its predecessor; it finds the predecessor's port a zombie, deletes the segment and
+    makes a new one, while the writers that served the predecessor keep writing into the
+    deleted segment they still map (the mechanism eProsima/Fast-DDS#4728 describes).
+    Over UDP a port is a socket, freed with the process: nothing of it outlives it.
+
+    With ``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST`` rmw_fastrtps adds shared memory
+    whatever a profile says, so the range becomes SUBNET with UDPv4 on 127.0.0.1 only
+    and 127.0.0.1 as the initial peer (:data:`LOOPBACK_UDP_PARTICIPANT`): the same
+    reach.  Otherwise Fast DDS' builtin transports are narrowed to UDPv4
+    (``FASTDDS_BUILTIN_TRANSPORTS``).  Nothing happens when :data:`TRANSPORT_SWITCH` is
+    ``shm``, another RMW is chosen, or the environment names Fast DDS profiles or
+    transports already.
+    """
+    env = os.environ if environ is None else environ
+    if env.get(TRANSPORT_SWITCH, "udp").strip().lower() == "shm":
+        return ""
+    if env.get("RMW_IMPLEMENTATION", "rmw_fastrtps_cpp") not in ("rmw_fastrtps_cpp",
+                                                                  "rmw_fastrtps_dynamic_cpp"):
+        return ""
+    if any(env.get(name) for name in (*_PROFILE_VARIABLES, "FASTDDS_BUILTIN_TRANSPORTS")):
+        return ""
+    if env.get("ROS_AUTOMATIC_DISCOVERY_RANGE", "").strip().upper() == "LOCALHOST" \
+            or env.get("ROS_LOCALHOST_ONLY", "") == "1":
+        env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "SUBNET"
+        env.pop("ROS_LOCALHOST_ONLY", None)
+        return LOOPBACK_UDP_PARTICIPANT
+    env["FASTDDS_BUILTIN_TRANSPORTS"] = "UDPv4"
+    return ""
+
+
+def with_participant(profile: str | None, participant: str) -> str | None:
+    """``profile`` (an XML profile, None: none) with ``participant`` added to its
+    ``<profiles>`` (a profile of its own if ``profile`` is None)."""
+    if not participant:
+        return profile
+    if profile is None:
+        return ('<?xml version="1.0" encoding="UTF-8"?>\n'
+                '<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">\n'
+                f"  <profiles>\n{participant}  </profiles>\n</dds>\n")
+    head, tail = profile.split("<profiles>\n", 1)
+    return f"{head}<profiles>\n{participant}{tail}"
 
 
 #: glibc's initial (and, fixed, only) mmap threshold [bytes]; M_MMAP_THRESHOLD = -3.
@@ -168,12 +261,18 @@ def freeze_startup_objects() -> None:
     gc.freeze()
 
 
+def env_profile_switch_off() -> bool:
+    """Whether :data:`PROFILE_SWITCH` turns :data:`FASTDDS_PROFILE` off here."""
+    return os.environ.get(PROFILE_SWITCH, "").strip().lower() in ("0", "false", "off", "no")
+
+
 def run_node(node_factory: Callable[..., Node], args: list[str] | None = None, *,
              fastdds_profile: str | None = FASTDDS_PROFILE) -> int:
     """The body of a node's ``main``: init, construct, spin, clean up; the exit code.
 
     ``fastdds_profile``: the Fast DDS XML profile of the process (None: rmw_fastrtps'
     defaults, for a process that reads latched topics: :data:`LATCHED_READER_PROFILE`).
+    Either way the process talks over UDP only (:func:`use_udp_transport`).
 
     The node may define ``finished()`` (True when it is done, e.g. a replay at the end
     of its bag) and ``exit_code`` (returned then).  SIGINT and SIGTERM end the spin
@@ -186,8 +285,13 @@ def run_node(node_factory: Callable[..., Node], args: list[str] | None = None, *
     if problem:
         print(f"[FATAL] {problem}", file=sys.stderr)
         return EXIT_STARTUP
+    if env_profile_switch_off():
+        fastdds_profile = None
+    participant = use_udp_transport()
     if fastdds_profile is not None:
-        use_fastdds_profile(profile=fastdds_profile)
+        use_fastdds_profile(profile=with_participant(fastdds_profile, participant))
+    elif participant:
+        use_fastdds_profile(profile=with_participant(None, participant), qos_from_xml=False)
     return_large_blocks()
     try:
         rclpy.init(args=args)

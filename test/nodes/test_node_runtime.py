@@ -95,3 +95,37 @@ def test_an_ended_in_process_test_leaves_no_dds_participant_behind(harness):
         assert _udp_sockets() > before      # the participant is there while it runs
         world.close()
         assert _udp_sockets() == before
+
+
+def test_the_nodes_talk_over_udp_only_with_the_reach_the_environment_asks():
+    """No shared memory (a restarted reader can get nothing over it: use_udp_transport);
+    LOCALHOST stays loopback-only, SUBNET gets UDPv4, and a user's choice stays."""
+    import xml.etree.ElementTree as ElementTree
+
+    from railload_ros.nodes import runtime
+
+    environ = {"ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST"}
+    participant = runtime.use_udp_transport(environ)
+    assert environ == {"ROS_AUTOMATIC_DISCOVERY_RANGE": "SUBNET"}
+    namespace = "{http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles}"
+    for profile in (runtime.FASTDDS_PROFILE, None):
+        tree = ElementTree.fromstring(runtime.with_participant(profile, participant))
+        transport = tree.find(f"{namespace}profiles/{namespace}transport_descriptors/"
+                              f"{namespace}transport_descriptor")
+        assert transport.find(f"{namespace}type").text == "UDPv4"
+        assert [a.text for a in transport.iter(f"{namespace}address")] == ["127.0.0.1"]
+        rtps = tree.find(f"{namespace}profiles/{namespace}participant/{namespace}rtps")
+        assert rtps.find(f"{namespace}useBuiltinTransports").text == "false"
+        if profile is not None:   # the publisher and subscriber profiles are kept
+            kept = [e.tag.removeprefix(namespace) for e in tree.find(f"{namespace}profiles")
+                    if e.tag.endswith(("publisher", "subscriber"))]
+            assert sorted(kept) == ["publisher", "subscriber"]
+    environ = {"ROS_AUTOMATIC_DISCOVERY_RANGE": "SUBNET"}
+    assert runtime.use_udp_transport(environ) == ""
+    assert environ["FASTDDS_BUILTIN_TRANSPORTS"] == "UDPv4"
+    for mine in ({runtime.TRANSPORT_SWITCH: "shm"}, {"FASTDDS_BUILTIN_TRANSPORTS": "SHM"},
+                 {"FASTRTPS_DEFAULT_PROFILES_FILE": "/x.xml"},
+                 {"RMW_IMPLEMENTATION": "rmw_cyclonedds_cpp"}):
+        environ = {"ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST", **mine}
+        before = dict(environ)
+        assert runtime.use_udp_transport(environ) == "" and environ == before
