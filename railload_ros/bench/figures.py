@@ -12,10 +12,13 @@ holds the baseline measured in the same run:
     pipeline_max_lossless_rate  three node processes fed by bag_replay
     baseline_relay_max_lossless_rate   three bare rclpy relays, same messages
     pipeline_p50/p99_latency_1khz, cpu_per_node_100hz
-    permit_drop_after_kill_ms_p50/p99   SIGKILL of a node -> motion_permit False
+    permit_drop_after_kill_ms_max/p50/p99   SIGKILL or SIGSTOP of a node -> the relay opens
+                                            aim < 500 ms
+    node_cold_start_ms_p50/max  a killed node's restart to its first output   aim <= 300 ms
+    node_restarts_without_output   restarts with no output within 2 s   aim 0
 
 (:mod:`.core`, :mod:`.analyze`, :mod:`.calibrate`, :mod:`.fleet`, :mod:`.pipeline`,
-:mod:`.permit`).
+:mod:`.permit`, :mod:`.restarts`).
 """
 
 from __future__ import annotations
@@ -26,7 +29,7 @@ import platform
 from railload_ros.core.params import MachineParams
 
 #: The groups of figures, in the order ``railload bench`` measures them.
-GROUPS = ("core", "analyze", "calibrate", "fleet", "pipeline", "permit")
+GROUPS = ("core", "analyze", "calibrate", "fleet", "pipeline", "permit", "restarts")
 Row = tuple[str, float, str, str]
 
 
@@ -54,6 +57,9 @@ def measure(group: str, params: MachineParams, *, samples: int = 1_000_000) -> l
         return figures(params)
     if group == "permit":
         from .permit import figures
+        return figures(params)
+    if group == "restarts":
+        from .restarts import figures
         return figures(params)
     raise ValueError(f"no figures {group!r}: one of {', '.join(GROUPS)}")
 

@@ -3,22 +3,29 @@
 :class:`KillRig` runs the suite as ``ros2 run`` starts it (ingest_node, dynamics_node,
 wheel_load_node and permit_node from the install space, each in a process group of its
 own), bag_replay playing a bag in a loop (with its ground truth), and a watcher node in
-this process on a private context: a subscriber of ``motion_permit`` and a *plain*
+this process on a private context: a subscriber of ``motion_permit`` that follows
+docs/permit.md's relay rule (energised only while the latest permit is True; opened by a
+False, a missed deadline or a fall of its publisher's liveliness), a *plain*
 subscriber of ``lift_off`` with the documented QoS (nodes.heartbeat.heartbeat_qos)
-and the DDS events "requested deadline missed" and "liveliness changed", as a relay
-bridge would have it, and subscribers of ``alarm/state`` and ``truth/load/total``.
-:meth:`KillRig.fault` kills (SIGKILL) or stops (SIGSTOP) one node while the permit is
-given and measures, on ``time.monotonic()`` of this process, the delay from the signal
-to the arrival of ``motion_permit`` = False and of the watcher's deadline and
-liveliness events; :meth:`KillRig.recover` starts the node again (or continues it).
+and the DDS events "requested deadline missed" and "liveliness changed", and
+subscribers of each node's per-sample output (``joint_states``, ``load/total``,
+``alarm/state``) and of ``truth/load/total``.  :meth:`KillRig.fault` kills (SIGKILL)
+or stops (SIGSTOP) one node while the permit is given and measures, on
+``time.monotonic()`` of this process, the delay from the signal to the relay's opening,
+to the arrival of ``motion_permit`` = False and to the watcher's deadline and liveliness
+events; :meth:`KillRig.recover` starts the node again (or continues it) and measures the
+delay from the new process's start to its first per-sample output at the watcher.
 
 ``railload bench`` prints, from :func:`figures`,
 
-``permit_drop_after_kill_ms`` p50 and p99 [ms]
-    over :data:`KILLS` SIGKILLs taking turns among the three computing nodes while the
-    paper cycle plays: from the signal to the permit's False at the watcher.  The QoS
-    bound is the deadline (two heartbeat periods, 200 ms) or ``ingest.input_timeout``
-    (200 ms) plus one evaluation step of permit_node (20 ms): the rest is delivery.
+``permit_drop_after_kill_ms`` max, p50 and p99 [ms]
+    over :data:`FAULTS` faults: SIGKILL and SIGSTOP of each of the four nodes
+    (permit_node included) in turn while the safe cycle plays: from the signal to the
+    watcher's relay opening.  The QoS bound is the deadline (two heartbeat periods,
+    200 ms) or ``ingest.input_timeout`` (200 ms) plus one evaluation step of
+    permit_node (20 ms): the rest is delivery.  The requirement is 500 ms.  The note
+    counts the faults after which the permit did not come back within
+    :data:`RESTART_WAIT` s and every process had to be started again.
 """
 
 from __future__ import annotations
@@ -44,13 +51,18 @@ from .processes import (
     signal_group,
 )
 
-#: The computing nodes, in the order the kills take turns.
+#: The computing nodes.
 SUITE = COMPUTE_NODES
-#: Kills measured by ``railload bench``.
-KILLS = 20
-#: Seconds the permit may take to come back before :meth:`KillRig.ensure_permitted`
-#: starts every process again.
+#: Every node of the rig's suite, in the order the faults take turns.
+NODES = (*COMPUTE_NODES, "permit_node")
+#: Faults measured by ``railload bench`` (SIGKILL and SIGSTOP of each of NODES in turn).
+FAULTS = 200
+#: Seconds the permit may take to come back before ``railload bench`` starts every
+#: process again (counted: a full restart is a failure of the suite, not of the rig).
 RESTART_WAIT = 30.0
+#: Each node's per-sample output: a message of it proves the node has its input.
+OUTPUTS = {"ingest_node": "joint_states", "dynamics_node": "load/total",
+           "wheel_load_node": "alarm/state", "permit_node": "motion_permit"}
 
 
 @dataclass
@@ -59,9 +71,10 @@ class FaultResult:
 
     node: str
     signal_name: str
-    permit_drop: float
-    deadline_missed: float = math.nan
-    liveliness_lost: float = math.nan
+    permit_drop: float                 #: motion_permit False arrived
+    relay_open: float = math.nan       #: the watcher's relay opened (docs/permit.md's rule)
+    deadline_missed: float = math.nan  #: on the plain lift_off subscriber
+    liveliness_lost: float = math.nan  #: on the plain lift_off subscriber
 
 
 @dataclass
@@ -69,6 +82,9 @@ class Watched:
     """What the watcher received: (monotonic time, ...) tuples."""
 
     permit: list = field(default_factory=list)          # (t, value)
+    permit_deadline: list = field(default_factory=list)  # (t, total_count)
+    permit_liveliness: list = field(default_factory=list)  # (t, alive, change)
+    outputs: dict = field(default_factory=lambda: {name: [] for name in OUTPUTS})  # [t]
     lift_off: list = field(default_factory=list)        # (t, value)
     deadline: list = field(default_factory=list)        # (t, total_count)
     liveliness: list = field(default_factory=list)      # (t, alive_count, alive change)
@@ -103,7 +119,7 @@ class KillRig:
         self.bag = Path(bag).resolve()
         self.running: dict[str, object] = {}
         self.restarts = 0
-        #: How often :meth:`ensure_permitted` started every process again.
+        #: How often every process was started again (:meth:`restart_all`).
         self.full_restarts = 0
         self.started_at = math.inf
         self.context = Context()
@@ -130,8 +146,18 @@ class KillRig:
         def topic(name: str) -> str:
             return f"{self.namespace}/{name}"
 
-        self.node.create_subscription(Bool, topic("motion_permit"),
-                                      lambda m: seen.permit.append((now(), m.data)), qos)
+        permit_events = SubscriptionEventCallbacks(
+            deadline=lambda s: seen.permit_deadline.append((now(), s.total_count)),
+            liveliness=lambda s: seen.permit_liveliness.append(
+                (now(), s.alive_count, s.alive_count_change)))
+
+        def on_permit(message: Bool) -> None:
+            at = now()
+            seen.permit.append((at, message.data))
+            seen.outputs["permit_node"].append(at)
+
+        self.node.create_subscription(Bool, topic("motion_permit"), on_permit, qos,
+                                      event_callbacks=permit_events)
         events = SubscriptionEventCallbacks(
             deadline=lambda s: seen.deadline.append((now(), s.total_count)),
             liveliness=lambda s: seen.liveliness.append(
@@ -140,9 +166,19 @@ class KillRig:
                                       lambda m: seen.lift_off.append((now(), m.data)), qos,
                                       event_callbacks=events)
         lift = INDEX["lift_off"]
-        self.node.create_subscription(
-            JointState, topic(STATE_TOPIC), lambda m: seen.state.append(
-                (now(), stamp_seconds(m.header.stamp), m.position[lift])), output_qos())
+
+        def on_state(message: JointState) -> None:
+            at = now()
+            seen.state.append((at, stamp_seconds(message.header.stamp),
+                               message.position[lift]))
+            seen.outputs["wheel_load_node"].append(at)
+
+        self.node.create_subscription(JointState, topic(STATE_TOPIC), on_state, output_qos())
+        for name, kind in (("ingest_node", JointState), ("dynamics_node", WrenchStamped)):
+            arrivals = seen.outputs[name]
+            self.node.create_subscription(kind, topic(OUTPUTS[name]),
+                                          lambda _, into=arrivals: into.append(now()),
+                                          output_qos())
         self.node.create_subscription(
             WrenchStamped, topic("truth/load/total"), lambda m: seen.truth.append(
                 (now(), stamp_seconds(m.header.stamp),
@@ -158,7 +194,7 @@ class KillRig:
     def start(self) -> None:
         """The four nodes, then the replay of the bag in a loop with its truth."""
         self.started_at = time.monotonic()
-        for name in (*SUITE, "permit_node"):
+        for name in NODES:
             self._start(name)
         self._start("bag_replay", "-p", f"bag_path:={self.bag}", "-p", "loop:=true",
                     "-p", "play_truth:=true", "-p", "wait_for_subscribers:=60.0")
@@ -194,11 +230,15 @@ class KillRig:
         return spin_until(self.executor, predicate, timeout, step=0.005)
 
     def permitted_for(self, seconds: float) -> bool:
-        """Whether the permit is given and has been for ``seconds`` (by the watcher),
+        """Whether the watcher's relay is closed and has been for ``seconds``: the
+        permit True since the last False, missed deadline or lost liveliness of it,
         counting only what came since the processes were last started."""
+        seen = self.seen
+        opened = max([self.started_at, *(t for t, _ in seen.permit_deadline[-1:]),
+                      *(e[0] for e in seen.permit_liveliness[-5:] if _lost(e))])
         first = None
-        for t, value in reversed(self.seen.permit):
-            if not value or t < self.started_at:
+        for t, value in reversed(seen.permit):
+            if not value or t < opened:
                 break
             first = t
         return first is not None and time.monotonic() - first >= seconds
@@ -207,19 +247,15 @@ class KillRig:
         """Spin until the permit has been given for 0.3 s."""
         return self.spin_until(lambda: self.permitted_for(0.3), timeout)
 
-    def ensure_permitted(self, timeout: float = 90.0) -> bool:
-        """:meth:`wait_permitted`; if the permit has not come :data:`RESTART_WAIT` s on,
-        every process is started again once (:meth:`restart_all`) and waited for.
-
-        A node restarted after a SIGKILL can get nothing over Fast DDS 2.14's shared
-        memory from a writer that had served the killed process (eProsima/Fast-DDS#5053;
-        docs/what_happens_when.md): the permit then rightly stays false, and fresh
-        writers end it.
-        """
-        if self.wait_permitted(min(timeout, RESTART_WAIT)):
-            return True
-        self.restart_all()
-        return self.wait_permitted(timeout)
+    def relay_opened(self, marks: tuple[int, int, int]) -> float:
+        """When the watcher's relay opened after the list lengths ``marks`` (of
+        ``permit``, ``permit_deadline``, ``permit_liveliness``): the first False, missed
+        deadline or fall of the permit's liveliness (docs/permit.md); NaN if none."""
+        seen = self.seen
+        times = [t for t, value in seen.permit[marks[0]:] if not value]
+        times += [t for t, _ in seen.permit_deadline[marks[1]:]]
+        times += [event[0] for event in seen.permit_liveliness[marks[2]:] if _lost(event)]
+        return min(times, default=math.nan)
 
     # ------------------------------------------------------------------ faults
     def fault(self, name: str, kind: signal.Signals = signal.SIGKILL,
@@ -227,10 +263,13 @@ class KillRig:
         """Send ``kind`` to node ``name`` (the permit given); the delays to the events."""
         seen = self.seen
         marks = (len(seen.permit), len(seen.deadline), len(seen.liveliness))
+        relay = (len(seen.permit), len(seen.permit_deadline), len(seen.permit_liveliness))
         at = time.monotonic()
         signal_group(self.running[name], kind)
-        dropped = self.spin_until(lambda: any(not v for _, v in seen.permit[marks[0]:]),
-                                  wait)
+        if name == "permit_node":   # no False can come: the relay's rule opens it
+            self.spin_until(lambda: math.isfinite(self.relay_opened(relay)), wait)
+        dropped = name != "permit_node" and self.spin_until(
+            lambda: any(not v for _, v in seen.permit[marks[0]:]), wait)
         watch_events = name == "wheel_load_node"
         if watch_events:
             self.spin_until(lambda: len(seen.deadline) > marks[1] and any(
@@ -240,18 +279,31 @@ class KillRig:
         deadline = next((t - at for t, _ in seen.deadline[marks[1]:]), math.nan)
         lost = next((event[0] - at for event in seen.liveliness[marks[2]:] if _lost(event)),
                     math.nan)
-        return FaultResult(name, kind.name, permit_drop,
+        return FaultResult(name, kind.name, permit_drop, self.relay_opened(relay) - at,
                            deadline if watch_events else math.nan,
                            lost if watch_events else math.nan)
 
-    def recover(self, name: str, kind: signal.Signals = signal.SIGKILL) -> None:
-        """A killed node started again, a stopped one continued."""
+    def recover(self, name: str, kind: signal.Signals = signal.SIGKILL,
+                wait: float = 2.0) -> float:
+        """A killed node started again, a stopped one continued.
+
+        Returns the delay from the restarted process's start to the arrival of its
+        first per-sample output (:data:`OUTPUTS`) at the watcher [s], NaN if none came
+        within ``wait`` s (and for a continued one).
+        """
         process = self.running[name]
         if kind == signal.SIGSTOP:
             signal_group(process, signal.SIGCONT)
-        else:
-            process.wait(timeout=10.0)
-            self._start(name)
+            return math.nan
+        process.wait(timeout=10.0)
+        self.spin_until(lambda: False, 0.1)   # what the killed one sent, taken before
+        arrivals = self.seen.outputs[name]
+        mark = len(arrivals)
+        started = time.monotonic()
+        self._start(name)
+        if not self.spin_until(lambda: len(arrivals) > mark, wait):
+            return math.nan
+        return arrivals[mark] - started
 
 
 def _lost(event: tuple) -> bool:
@@ -269,37 +321,54 @@ def percentile_ms(delays: list[float], q: float) -> float:
     return float(np.percentile(np.asarray(delays) * 1e3, q))
 
 
-def figures(params: MachineParams, *, kills: int = KILLS
-            ) -> list[tuple[str, float, str, str]]:
-    """``permit_drop_after_kill_ms`` p50 and p99 over ``kills`` SIGKILLs (module
-    docstring): (name, value, unit, note) rows for railload bench."""
-    bag = Path(__file__).resolve().parents[2] / "bags" / "paper_cycle"
+def bundled_bag(name: str) -> Path:
+    """A bundled bag: beside the sources, else in the install space's share folder."""
+    bag = Path(__file__).resolve().parents[2] / "bags" / name
     if not (bag / "metadata.yaml").is_file():
         from ament_index_python.packages import get_package_share_directory
-        bag = Path(get_package_share_directory(PACKAGE)) / "bags" / "paper_cycle"
+        bag = Path(get_package_share_directory(PACKAGE)) / "bags" / name
+    return bag
+
+
+def fault_plan(count: int) -> list[tuple[str, signal.Signals]]:
+    """``count`` faults: SIGKILL and SIGSTOP of each of :data:`NODES` in turn."""
+    kinds = (signal.SIGKILL, signal.SIGSTOP)
+    every = [(name, kind) for kind in kinds for name in NODES]
+    return [every[k % len(every)] for k in range(count)]
+
+
+def figures(params: MachineParams, *, faults: int = FAULTS, bag: str = "safe_cycle"
+            ) -> list[tuple[str, float, str, str]]:
+    """``permit_drop_after_kill_ms`` max, p50 and p99 over ``faults`` faults (module
+    docstring): (name, value, unit, note) rows for railload bench."""
     with tempfile.TemporaryDirectory(prefix="railload_bench_permit_") as work:
-        rig = KillRig(params, bag, f"/bench_permit_{int(time.time())}", Path(work))
+        rig = KillRig(params, bundled_bag(bag), f"/bench_permit_{int(time.time())}",
+                      Path(work))
         delays, missed = [], 0
         try:
             rig.start()
-            if not rig.ensure_permitted(90.0):
+            if not rig.wait_permitted(90.0):
                 raise RuntimeError("the permit was never given\n" + rig.logs())
-            for k in range(kills):
-                name = SUITE[k % len(SUITE)]
-                if not rig.ensure_permitted(60.0):
-                    raise RuntimeError(f"no permit before kill {k + 1}\n" + rig.logs())
-                result = rig.fault(name)
-                if math.isfinite(result.permit_drop):
-                    delays.append(result.permit_drop)
+            for k, (name, kind) in enumerate(fault_plan(faults)):
+                if not rig.wait_permitted(RESTART_WAIT):
+                    rig.restart_all()
+                    if not rig.wait_permitted(90.0):
+                        raise RuntimeError(f"no permit before fault {k + 1}\n" + rig.logs())
+                result = rig.fault(name, kind)
+                if math.isfinite(result.relay_open):
+                    delays.append(result.relay_open)
                 else:
                     missed += 1
-                rig.recover(name)
+                rig.recover(name, kind)
         finally:
             rig.close()
     bound = 1e3 * (max(params.deadline, params.input_timeout) + params.deadline / 10.0)
-    note = (f"{len(delays)} kills of {', '.join(SUITE)} in turn, paper cycle; QoS bound "
-            f"{bound:.0f} ms, requirement 500 ms; {missed} without a drop within 2 s; "
-            f"every process started again {rig.full_restarts} time(s) for a restarted "
-            "node that got no input (eProsima/Fast-DDS#5053)")
-    return [("permit_drop_after_kill_ms_p50", percentile_ms(delays, 50), "ms", note),
+    note = (f"{len(delays)} faults (SIGKILL and SIGSTOP of {', '.join(NODES)} in turn), "
+            f"{bag}, signal to the relay rule's opening; QoS bound {bound:.0f} ms, "
+            f"requirement < 500 ms; {missed} without an opening within 2 s; every process "
+            f"started again {rig.full_restarts} time(s) (no permit {RESTART_WAIT:.0f} s "
+            "after a recovery)")
+    return [("permit_drop_after_kill_ms_max", 1e3 * max(delays, default=math.nan), "ms",
+             note),
+            ("permit_drop_after_kill_ms_p50", percentile_ms(delays, 50), "ms", ""),
             ("permit_drop_after_kill_ms_p99", percentile_ms(delays, 99), "ms", "")]
