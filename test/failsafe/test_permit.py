@@ -5,15 +5,21 @@ parameters, bag_replay plays bags/paper_cycle in a loop with its ground truth, a
 watcher in this process (railload_ros.bench.permit.KillRig) holds a subscriber of
 ``motion_permit`` and a plain subscriber of ``lift_off`` with the documented QoS.
 While the permit is given, each of ingest_node, dynamics_node and wheel_load_node is
-killed (SIGKILL) and started again, and wheel_load_node is stopped (SIGSTOP) and
-continued.  Every time:
+killed (SIGKILL) and started again, wheel_load_node is stopped (SIGSTOP) and
+continued, and permit_node itself is stopped and continued, then killed and started
+again.  Every time:
 
-* ``motion_permit`` turns False at the watcher within 0.5 s of the signal (the
-  requirement; the QoS bound is 0.22 s: the deadline of two heartbeat periods, or
-  ``ingest.input_timeout``, plus one evaluation step of permit_node; the rest is
-  delivery and the scheduling of a busy machine, printed);
+* the watcher's relay, following docs/permit.md's rule (energised only while the
+  latest ``motion_permit`` is True; opened by a False, a missed deadline or a fall of
+  the permit's liveliness), opens within 0.5 s of the signal (the requirement; the QoS
+  bound is 0.22 s: the deadline of two heartbeat periods, or ``ingest.input_timeout``,
+  plus one evaluation step of permit_node; the rest is delivery and the scheduling of
+  a busy machine, printed); for the faults of the other nodes ``motion_permit`` =
+  False itself arrives within 0.5 s;
 * for wheel_load_node, the plain subscriber gets "requested deadline missed" and
-  "liveliness changed" to no live publisher, both within 0.5 s.
+  "liveliness changed" to no live publisher, both within 0.5 s;
+* the permit comes back after the node is started again or continued, without any
+  other process started again (a restarted node without input fails the test).
 
 Over the whole run, the permit is never True while the truth (``truth/load/total``,
 split onto the wheels by core.support) has a wheel at or below ``alarm.min_wheel_load``:
@@ -43,7 +49,8 @@ REQUIRED = 0.5
 #: wheel_load_node is stopped before it is killed, so that the stop is watched on the
 #: publisher that the watcher matched first, not next to a killed one still matched.
 FAULTS = [("ingest_node", signal.SIGKILL), ("dynamics_node", signal.SIGKILL),
-          ("wheel_load_node", signal.SIGSTOP), ("wheel_load_node", signal.SIGKILL)]
+          ("wheel_load_node", signal.SIGSTOP), ("wheel_load_node", signal.SIGKILL),
+          ("permit_node", signal.SIGSTOP), ("permit_node", signal.SIGKILL)]
 
 
 @pytest.fixture(scope="module")
@@ -55,13 +62,14 @@ def run(install_space, tmp_path_factory, params):
     try:
         rig.start()
         for name, kind in FAULTS:
-            assert rig.ensure_permitted(90.0), f"no permit before {kind.name} of {name}\n" \
+            # No process but the faulty one is ever started again: a restarted node
+            # that gets no input leaves the permit false, and the test fails here.
+            assert rig.wait_permitted(90.0), f"no permit before {kind.name} of {name}\n" \
                 + rig.logs()
             results.append(rig.fault(name, kind))
             rig.recover(name, kind)
-        assert rig.ensure_permitted(90.0), "no permit after the faults\n" + rig.logs()
-        print(f"every process started again {rig.full_restarts} time(s): a restarted node "
-              "got no input (KillRig.ensure_permitted)")
+        assert rig.wait_permitted(90.0), "no permit after the faults\n" + rig.logs()
+        assert rig.full_restarts == 0
         # One more lift-off of the cycle, watched without faults (the cycle is 25 s).
         rig.spin_until(lambda: False, 26.0)
     finally:
@@ -69,13 +77,17 @@ def run(install_space, tmp_path_factory, params):
     return results, rig.seen
 
 
-def test_the_permit_drops_within_half_a_second_of_every_fault(run, params):
+def test_the_relay_opens_within_half_a_second_of_every_fault(run, params):
     results, _ = run
     bound = max(params.deadline, params.input_timeout) + params.deadline / 10.0
+    assert [(r.node, r.signal_name) for r in results] == [(n, k.name) for n, k in FAULTS]
     for result in results:
-        print(f"{result.signal_name} {result.node}: permit False after "
+        print(f"{result.signal_name} {result.node}: relay open after "
+              f"{result.relay_open * 1e3:.0f} ms, permit False after "
               f"{result.permit_drop * 1e3:.0f} ms (QoS bound {bound * 1e3:.0f} ms)")
-        assert result.permit_drop <= REQUIRED, result
+        assert result.relay_open <= REQUIRED, result
+        if result.node != "permit_node":   # a dead permit_node sends no False
+            assert result.permit_drop <= REQUIRED, result
 
 
 def test_a_plain_subscriber_gets_the_deadline_and_liveliness_events(run):

@@ -44,9 +44,6 @@ from railload_ros.nodes.qos import latched_qos, output_qos  # noqa: E402
 pytestmark = [pytest.mark.ros, pytest.mark.slow, pytest.mark.timing]
 
 NODES = ("ingest_node", "dynamics_node", "wheel_load_node")
-#: The node whose messages each node takes.
-UPSTREAM = {"ingest_node": "bag_replay", "dynamics_node": "ingest_node",
-            "wheel_load_node": "dynamics_node"}
 #: The causal window of the bundled parameters at 100 Hz [samples].
 WINDOW = 9
 #: The output each node is recognised by, and whether a message of it is known.
@@ -138,16 +135,9 @@ def test_case10_a_node_killed_and_restarted_mid_cycle(processes, harness, tmp_pa
             first_known = next((at for at, m in outputs[gone:] if is_known(m)), None)
             if first_known is None or early_late[0][0] < first_known:
                 assert early_late[0][1] is True, early_late
-        # Its outputs resume, and the alarm clears again, after clear_delay at least.
-        if not harness.spin_until(lambda: len(outputs) > gone + 50, 30.0):
-            # Fast DDS 2.14 over shared memory can keep writing to the killed process's
-            # port (docs/what_happens_when.md): its upstream node started again ends it.
-            upstream = UPSTREAM[node]
-            print(f"{node} restarted got no input: {upstream} started again")
-            assert processes.stop(running[upstream]) == 0, processes.summary()
-            running[upstream] = processes.start(
-                upstream, *(replay_args if upstream == "bag_replay" else ros),
-                label=f"{upstream}_{number + 2}")
+        # Its outputs resume (no other process is started again: a restarted node
+        # without input fails here), and the alarm clears again, after clear_delay at
+        # least.
         watch.wait(lambda: len(outputs) > gone + 50, 30.0, f"{node}'s outputs did not "
                    "resume", processes)
         watch.wait(lambda: watch.alarm_after(restarted)[-1:] == [False], 30.0,
