@@ -29,6 +29,7 @@ from launch.substitutions import (
     LaunchConfiguration,
     NotEqualsSubstitution,
     PathJoinSubstitution,
+    PythonExpression,
 )
 from launch_ros.actions import Node
 from launch_ros.parameter_descriptions import ParameterValue
@@ -115,6 +116,10 @@ def generate_launch_description() -> LaunchDescription:
             # The nodes start with it; a busy machine takes them seconds to be
             # discovered, and the replay starts as soon as they are.
             'wait_for_subscribers': 30.0,
+            # The bag's time on /clock for nodes on sim time (ros2 bag play --clock).
+            'publish_clock': ParameterValue(PythonExpression(
+                ["100.0 if '", LaunchConfiguration('use_sim_time'), "' == 'true' else 0.0"]),
+                value_type=float),
             'use_sim_time': use_sim_time}],
         output='screen', condition=IfCondition(NotEqualsSubstitution(bag, '')))
 

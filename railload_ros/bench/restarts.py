@@ -62,7 +62,8 @@ class RestartRun:
 def restart_run(rig: KillRig, count: int, nodes: tuple[str, ...] = NODES, *,
                 progress: Callable[[str, float], None] | None = None) -> RestartRun:
     """``count`` SIGKILL-and-start of each of ``nodes`` in turn on a started rig;
-    ``progress(node, delay)`` after each restart."""
+    ``progress(node, delay)`` after each restart (the delay to its first output [s],
+    however late; NaN: none within :data:`GIVE_UP` s)."""
     run = RestartRun()
     if not rig.spin_until(lambda: all(rig.seen.outputs[n] for n in nodes), 90.0):
         raise RuntimeError("the suite never published\n" + rig.logs())
@@ -71,19 +72,21 @@ def restart_run(rig: KillRig, count: int, nodes: tuple[str, ...] = NODES, *,
             signal_group_kill(rig, name)
             delay = rig.recover(name, signal.SIGKILL, wait=REQUIRED)
             run.delays[name].append(delay)
-            if progress is not None:
-                progress(name, delay)
+            late = math.nan
             if math.isnan(delay):
                 arrivals = rig.seen.outputs[name]
                 mark, since = len(arrivals), time.monotonic()
                 if rig.spin_until(lambda: len(arrivals) > mark, GIVE_UP):
-                    run.late[name].append(REQUIRED + arrivals[mark] - since)
+                    late = REQUIRED + arrivals[mark] - since
+                    run.late[name].append(late)
                 else:
                     run.full_restarts += 1
                     rig.restart_all()
                     rig.spin_until(lambda: all(rig.seen.outputs[n][-1:] and
                                                rig.seen.outputs[n][-1] > rig.started_at
                                                for n in nodes), 90.0)
+            if progress is not None:
+                progress(name, delay if math.isfinite(delay) else late)
             rig.spin_until(lambda: False, SETTLE)
     return run
 

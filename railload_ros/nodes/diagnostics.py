@@ -1,5 +1,5 @@
-"""The nodes' status on ``/diagnostics``, the rate meter behind it, and the throttle of
-their warnings."""
+"""The nodes' status on ``/diagnostics``, the rate meter behind it, the throttle of
+their warnings, and the status of a node on sim time that has no clock."""
 
 from __future__ import annotations
 
@@ -8,7 +8,8 @@ import time
 from collections import deque
 from typing import Any, Mapping
 
-from diagnostic_msgs.msg import DiagnosticStatus, KeyValue
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 
 #: The diagnostics topic (absolute: one per system, not per machine namespace).
@@ -99,3 +100,64 @@ class RateMeter:
         """Seconds since the newest message (inf if none yet)."""
         now = time.monotonic() if now is None else now
         return math.inf if self.last is None else now - self.last
+
+
+def steady_clock() -> Clock:
+    """The monotonic clock of this computer, for timers that must run whatever the ROS
+    time does (a node on ``use_sim_time`` whose ``/clock`` stopped or never came)."""
+    return Clock(clock_type=ClockType.STEADY_TIME)
+
+
+class SimClockWatch:
+    """On ``use_sim_time``, a WARN status ``<prefix>: <node> clock`` every ``period`` s
+    (steady) while no ``/clock`` has arrived, and one OK status once it has.
+
+    With sim time and no clock the ROS time stands at 0: what the node stamps with it
+    carries 0, and a timer on it never fires; the node's own timers run on the steady
+    clock (nodes.parameters.MachineNode), so its watchdog and heartbeats still work, and
+    this status says why its stamps do not move.  Nothing is published, and no publisher
+    made, on ROS time (the usual case) or once the clock runs.
+
+    Args:
+        node: the node (its ``use_sim_time`` parameter is read once, here).
+        hardware_id: of the status (the machine's id).
+        period: seconds between two statuses.
+    """
+
+    def __init__(self, node: Node, hardware_id: str = "", period: float = 1.0):
+        self.node = node
+        self.hardware_id = hardware_id
+        self.started = time.monotonic()
+        self.reported = False
+        self._publisher = None
+        self.timer = None
+        if node.get_parameter("use_sim_time").value:
+            self.timer = node.create_timer(period, self._check, clock=steady_clock())
+
+    def _check(self) -> None:
+        waited = time.monotonic() - self.started
+        if self.node.get_clock().now().nanoseconds > 0:
+            if self.reported:
+                self._publish(OK, "use_sim_time: /clock received", waited)
+            self.node.destroy_timer(self.timer)
+            self.timer = None
+            return
+        if not self.reported:
+            self.node.get_logger().warn(
+                "use_sim_time is true and no /clock has arrived: the ROS time stands at 0 "
+                "(play the bag with its clock: bag_replay publish_clock, ros2 bag play "
+                "--clock)")
+        self.reported = True
+        self._publish(WARN, f"use_sim_time is true and no /clock for {waited:.0f} s: "
+                            "stamps on the ROS clock stand at 0", waited)
+
+    def _publish(self, level: bytes, message: str, waited: float) -> None:
+        if self._publisher is None:
+            from railload_ros.nodes.qos import output_qos
+            self._publisher = self.node.create_publisher(DiagnosticArray, DIAGNOSTICS_TOPIC,
+                                                         output_qos(10))
+        array = DiagnosticArray()
+        array.status = [diagnostic_status(
+            f"{status_prefix(self.node)}: {self.node.get_name()} clock", level, message,
+            self.hardware_id, {"use_sim_time": True, "waited [s]": waited})]
+        self._publisher.publish(array)

@@ -142,10 +142,24 @@ class MachineNode(Node):
 
     machine: MachineParameters
 
+    def __init__(self, node_name: str, **kwargs):
+        super().__init__(node_name, **kwargs)
+        from railload_ros.nodes.diagnostics import SimClockWatch, steady_clock
+        self._steady = steady_clock()
+        self.sim_clock = SimClockWatch(self)
+
     @property
     def params(self) -> MachineParams:
         """The current machine parameters."""
         return self.machine.params
+
+    def create_timer(self, timer_period_sec: float, callback: Callable, callback_group=None,
+                     clock=None, autostart: bool = True):
+        """A timer on the steady clock unless ``clock`` says otherwise: the watchdog, the
+        heartbeats and the permit's evaluation run on a node on ``use_sim_time`` whose
+        ``/clock`` stopped or never came (their times are ``time.monotonic()`` too)."""
+        return super().create_timer(timer_period_sec, callback, callback_group,
+                                    clock or self._steady, autostart)
 
 
 class MachineParameters:

@@ -15,6 +15,10 @@ Parameters:
     ``sensors_only`` (bool, false): publish only the sensor topics (``strokes``,
         ``pressure/*``), not the outputs of an earlier run that a bag made by
         ``railload record`` holds beside them (``railload monitor`` plays so).
+    ``publish_clock`` (double, 0.0 Hz): publish the bag's time on ``/clock``
+        (rosgraph_msgs/Clock, best effort, keep last 1) at up to this rate, as
+        ``ros2 bag play --clock``: the recorded receive time of the message about to be
+        published, before it; 0 = no clock.  For nodes on ``use_sim_time``.
 
 Status: ``/diagnostics`` at 1 Hz, ``railload: bag_replay``: messages and strokes
 published, passes over the bag done, how far behind the recorded timing the replay is
@@ -157,6 +161,9 @@ class BagReplayNode(Node):
         self.declare_parameter("sensors_only", False, descriptor(
             "publish only strokes and pressure/*, not the outputs of an earlier run",
             ParameterType.PARAMETER_BOOL))
+        self.declare_parameter("publish_clock", 0.0, descriptor(
+            "publish the bag's time on /clock at up to this rate [Hz]; 0 = no clock",
+            ParameterType.PARAMETER_DOUBLE, low=0.0, high=10000.0))
         get = self.get_parameter
         self.bag_path = get("bag_path").value
         self.rate = float(get("rate").value)
@@ -166,6 +173,16 @@ class BagReplayNode(Node):
         self.min_subscribers = int(get("min_subscribers").value)
         self.play_truth = bool(get("play_truth").value)
         self.sensors_only = bool(get("sensors_only").value)
+        clock_rate = float(get("publish_clock").value)
+        self.clock_period_ns = int(1e9 / clock_rate) if clock_rate > 0.0 else 0
+        self.clock_publisher = None
+        if self.clock_period_ns:
+            from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
+            from rosgraph_msgs.msg import Clock
+            self._clock_message = Clock()
+            self.clock_publisher = self.create_publisher(
+                Clock, "/clock", QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
+                                            reliability=ReliabilityPolicy.BEST_EFFORT))
 
     def _fail(self, message: str) -> None:
         self.get_logger().fatal(message)
@@ -290,6 +307,7 @@ class BagReplayNode(Node):
         strokes = {name for name in publishers if name.lstrip("/").endswith("strokes")
                    and not is_truth_topic(name)}
         last_strokes_due = last_strokes_wall = None
+        clock_ns = None      # the bag time last published on /clock
         for message in iter_raw(self.bag_path, list(publishers), start_ns=self.start_ns):
             if self._stop.is_set():
                 return
@@ -314,6 +332,13 @@ class BagReplayNode(Node):
                         return
             if is_strokes:
                 last_strokes_due, last_strokes_wall = due, time.monotonic()
+            if self.clock_publisher is not None and (
+                    clock_ns is None or message.timestamp_ns < clock_ns
+                    or message.timestamp_ns - clock_ns >= self.clock_period_ns):
+                clock_ns = message.timestamp_ns
+                stamp = self._clock_message.clock
+                stamp.sec, stamp.nanosec = divmod(clock_ns, 1_000_000_000)
+                self.clock_publisher.publish(self._clock_message)
             publishers[message.topic].publish(message.raw)
             self.published += 1
             if is_strokes:
