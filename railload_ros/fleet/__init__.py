@@ -15,14 +15,29 @@ Modules: :mod:`.archive`, :mod:`.task`, :mod:`.cycles`, :mod:`.run`, :mod:`.synt
 (``make bench``'s figure: :mod:`railload_ros.bench.fleet`).
 """
 
-from .archive import BagSource, content_key, find_bags, FleetInputError
-from .cycles import cycle_rows, SUMMARY_COLUMNS
-from .run import format_fleet, FleetResult, run_fleet
-from .synth_archive import write_archive
-from .task import analyse_bag, BagJob, BagOutcome
+from __future__ import annotations
 
-__all__ = [
-    'BagJob', 'BagOutcome', 'BagSource', 'FleetInputError', 'FleetResult', 'SUMMARY_COLUMNS',
-    'analyse_bag', 'content_key', 'cycle_rows', 'find_bags', 'format_fleet', 'run_fleet',
-    'write_archive',
-]
+import importlib
+
+#: Public name -> the module that defines it, imported on first use (PEP 562): a Dask
+#: worker unpickling a task imports railload_ros.fleet.task, and this package's
+#: ``__init__`` with it; imported here eagerly, synth_archive alone would pull in the
+#: synthesizer (scipy.interpolate, Pinocchio: seconds) into every worker.
+_EXPORTS = {
+    'BagSource': 'archive', 'content_key': 'archive', 'find_bags': 'archive',
+    'FleetInputError': 'archive', 'cycle_rows': 'cycles', 'SUMMARY_COLUMNS': 'cycles',
+    'format_fleet': 'run', 'FleetResult': 'run', 'run_fleet': 'run',
+    'write_archive': 'synth_archive', 'analyse_bag': 'task', 'BagJob': 'task',
+    'BagOutcome': 'task',
+}
+
+__all__ = sorted(_EXPORTS, key=str.lower)
+
+
+def __getattr__(name: str):
+    module = _EXPORTS.get(name)
+    if module is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(f".{module}", __name__), name)
+    globals()[name] = value
+    return value

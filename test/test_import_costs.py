@@ -1,0 +1,46 @@
+"""What each entry point imports: only what its command needs.
+
+scipy (1-2 s to import on the project's machines, most of a node's start before the
+change) and the synthesizer (scipy.interpolate, Pinocchio) are not imported by a node of
+the live suite, by the task a Dask worker unpickles, or by ``railload analyze``; checked
+in a fresh interpreter each, from ``sys.modules`` (facts, not timings: the times are
+``make bench``'s ``node_cold_start_ms``).
+"""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import pytest
+
+#: Modules none of the entry points below may import (prefixes).
+HEAVY = ("scipy", "railload_ros.synth", "pinocchio", "matplotlib", "dask", "pandas")
+
+ENTRY_POINTS = {
+    "ingest_node": "import railload_ros.nodes.ingest",
+    "dynamics_node": "import railload_ros.nodes.dynamics",
+    "wheel_load_node": "import railload_ros.nodes.wheel_load",
+    "permit_node": "import railload_ros.nodes.permit",
+    "bag_replay": "import railload_ros.nodes.replay",
+    "a Dask worker's task": "import railload_ros.fleet.task",
+    "railload analyze": ("from railload_ros.cli.main import build_parser; "
+                         "build_parser(['analyze']); import railload_ros.cli.analyze, "
+                         "railload_ros.analysis.analysis, railload_ros.analysis.report"),
+}
+
+
+@pytest.mark.parametrize("entry", sorted(ENTRY_POINTS))
+def test_an_entry_point_imports_no_scipy_and_no_synthesizer(entry):
+    if entry.endswith("_node") or entry == "bag_replay":
+        pytest.importorskip("rclpy")
+    if entry.startswith("a Dask"):
+        pytest.importorskip("pyarrow")
+    probe = (f"{ENTRY_POINTS[entry]}\n"
+             "import sys\n"
+             f"print(sorted({{m.split('.')[0] if not m.startswith('railload_ros') else m "
+             f"for m in sys.modules if m.startswith({HEAVY!r})}}))\n")
+    result = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
+                            timeout=120)
+    assert result.returncode == 0, result.stderr[-2000:]
+    assert result.stdout.strip() == "[]", f"{entry} imports {result.stdout.strip()}"
