@@ -90,6 +90,9 @@ class Watched:
     liveliness: list = field(default_factory=list)      # (t, alive_count, alive change)
     state: list = field(default_factory=list)           # (t, stamp [s], lift_off)
     truth: list = field(default_factory=list)           # (t, stamp [s], force, torque)
+    #: permit_node's status values: the longest gap between two of its evaluations and
+    #: the longest graph query it made, per process (by the status's arrival) [s]
+    permit_gaps: list = field(default_factory=list)     # (t, evaluation gap, graph query)
 
 
 class KillRig:
@@ -179,6 +182,19 @@ class KillRig:
             self.node.create_subscription(kind, topic(OUTPUTS[name]),
                                           lambda _, into=arrivals: into.append(now()),
                                           output_qos())
+        from diagnostic_msgs.msg import DiagnosticArray
+        permit_status = f"railload {self.namespace}: permit_node"
+
+        def on_diagnostics(array: DiagnosticArray) -> None:
+            for status in array.status:
+                if status.name == permit_status:
+                    values = {kv.key: kv.value for kv in status.values}
+                    seen.permit_gaps.append(
+                        (now(), float(values.get("longest evaluation gap [s]", "nan")),
+                         float(values.get("longest graph query [s]", "nan"))))
+
+        self.node.create_subscription(DiagnosticArray, "/diagnostics", on_diagnostics,
+                                      output_qos(100))
         self.node.create_subscription(
             WrenchStamped, topic("truth/load/total"), lambda m: seen.truth.append(
                 (now(), stamp_seconds(m.header.stamp),
@@ -296,14 +312,27 @@ class KillRig:
             signal_group(process, signal.SIGCONT)
             return math.nan
         process.wait(timeout=10.0)
-        self.spin_until(lambda: False, 0.1)   # what the killed one sent, taken before
         arrivals = self.seen.outputs[name]
+        self._drain(arrivals)
         mark = len(arrivals)
         started = time.monotonic()
         self._start(name)
         if not self.spin_until(lambda: len(arrivals) > mark, wait):
             return math.nan
         return arrivals[mark] - started
+
+
+    def _drain(self, arrivals: list, quiet: float = 0.3, longest: float = 5.0) -> None:
+        """Spin until ``arrivals`` (of a killed node's output) has had nothing new for
+        ``quiet`` s (at most ``longest`` s): what the killed process sent and this
+        watcher had not yet taken must not pass for its successor's first output."""
+        deadline = time.monotonic() + longest
+        count = len(arrivals)
+        while time.monotonic() < deadline:
+            self.spin_until(lambda: len(arrivals) > count, quiet)
+            if len(arrivals) == count:
+                return
+            count = len(arrivals)
 
 
 def _lost(event: tuple) -> bool:
@@ -344,7 +373,7 @@ def figures(params: MachineParams, *, faults: int = FAULTS, bag: str = "safe_cyc
     with tempfile.TemporaryDirectory(prefix="railload_bench_permit_") as work:
         rig = KillRig(params, bundled_bag(bag), f"/bench_permit_{int(time.time())}",
                       Path(work))
-        delays, missed = [], 0
+        delays, missed, results = [], 0, []
         try:
             rig.start()
             if not rig.wait_permitted(90.0):
@@ -355,6 +384,7 @@ def figures(params: MachineParams, *, faults: int = FAULTS, bag: str = "safe_cyc
                     if not rig.wait_permitted(90.0):
                         raise RuntimeError(f"no permit before fault {k + 1}\n" + rig.logs())
                 result = rig.fault(name, kind)
+                results.append(result)
                 if math.isfinite(result.relay_open):
                     delays.append(result.relay_open)
                 else:
@@ -363,11 +393,18 @@ def figures(params: MachineParams, *, faults: int = FAULTS, bag: str = "safe_cyc
         finally:
             rig.close()
     bound = 1e3 * (max(params.deadline, params.input_timeout) + params.deadline / 10.0)
+    gaps = [g for _, g, _ in rig.seen.permit_gaps if math.isfinite(g)]
+    queries = [q for _, _, q in rig.seen.permit_gaps if math.isfinite(q)]
+    slow = [f"{'none in 2 s' if math.isnan(r.relay_open) else f'{1e3 * r.relay_open:.0f}'}"
+            f" {r.signal_name} {r.node}" for r in results if not r.relay_open < 0.5]
     note = (f"{len(delays)} faults (SIGKILL and SIGSTOP of {', '.join(NODES)} in turn), "
             f"{bag}, signal to the relay rule's opening; QoS bound {bound:.0f} ms, "
             f"requirement < 500 ms; {missed} without an opening within 2 s; every process "
             f"started again {rig.full_restarts} time(s) (no permit {RESTART_WAIT:.0f} s "
-            "after a recovery)")
+            "after a recovery); permit_node's longest evaluation gap "
+            f"{1e3 * max(gaps, default=math.nan):.0f} ms, longest graph query "
+            f"{1e3 * max(queries, default=math.nan):.0f} ms (its status); "
+            f"faults not within 500 ms: {', '.join(slow) or 'none'}")
     return [("permit_drop_after_kill_ms_max", 1e3 * max(delays, default=math.nan), "ms",
              note),
             ("permit_drop_after_kill_ms_p50", percentile_ms(delays, 50), "ms", ""),
