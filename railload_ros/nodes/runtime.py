@@ -252,7 +252,7 @@ def return_large_blocks() -> bool:
 
 
 def freeze_startup_objects() -> None:
-    """Move every object alive now (the imports, rclpy, numpy, scipy, the node) out of the
+    """Move every object alive now (the imports, rclpy, numpy, the node) out of the
     garbage collector's reach (``gc.freeze``), so that a collection does not stall the
     node by scanning them all (docs/design.md#runtime-dds-and-memory)."""
     import gc
