@@ -1,8 +1,10 @@
-"""The sensor bag the read and pipeline benchmarks play: strokes and eight pressures."""
+"""The bags the benchmarks play: the sensor bag of the read and pipeline benchmarks
+(strokes and eight pressures), and the bundled recordings."""
 
 from __future__ import annotations
 
 from os import PathLike
+from pathlib import Path
 
 from railload_ros.core.params import MachineParams
 
@@ -49,3 +51,12 @@ def make_bench_bag(path: str | PathLike[str], params: MachineParams, *,
                     variance=variance, recv_ns=run.pressure_recv_ns[rows, column]))
             bag.write_batches(*batches)
     return count
+
+
+def bundled_bag(name: str) -> Path:
+    """A bundled bag: beside the sources, else in the install space's share folder."""
+    bag = Path(__file__).resolve().parents[2] / "bags" / name
+    if not (bag / "metadata.yaml").is_file():
+        from ament_index_python.packages import get_package_share_directory
+        bag = Path(get_package_share_directory("railload_ros")) / "bags" / name
+    return bag

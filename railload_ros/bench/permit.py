@@ -42,11 +42,11 @@ import numpy as np
 
 from railload_ros.core.params import MachineParams, default_params_path
 
+from .bags import bundled_bag
 from .processes import (
     COMPUTE_NODES,
     find_install_space,
     install_env,
-    PACKAGE,
     Processes,
     signal_group,
 )
@@ -323,11 +323,9 @@ class KillRig:
 
 
     def _drain(self, arrivals: list, quiet: float = 0.3, longest: float = 5.0) -> None:
-        """Spin until ``arrivals`` (of a killed node's output) has had nothing new for
-        ``quiet`` s (at most ``longest`` s): what the killed process sent and this
-        watcher had not yet taken must not pass for its successor's first output."""
-        deadline = time.monotonic() + longest
-        count = len(arrivals)
+        """Spin until a killed node's ``arrivals`` had nothing new for ``quiet`` s (at
+        most ``longest``): what it sent must not pass for its successor's output."""
+        deadline, count = time.monotonic() + longest, len(arrivals)
         while time.monotonic() < deadline:
             self.spin_until(lambda: len(arrivals) > count, quiet)
             if len(arrivals) == count:
@@ -350,19 +348,9 @@ def percentile_ms(delays: list[float], q: float) -> float:
     return float(np.percentile(np.asarray(delays) * 1e3, q))
 
 
-def bundled_bag(name: str) -> Path:
-    """A bundled bag: beside the sources, else in the install space's share folder."""
-    bag = Path(__file__).resolve().parents[2] / "bags" / name
-    if not (bag / "metadata.yaml").is_file():
-        from ament_index_python.packages import get_package_share_directory
-        bag = Path(get_package_share_directory(PACKAGE)) / "bags" / name
-    return bag
-
-
 def fault_plan(count: int) -> list[tuple[str, signal.Signals]]:
     """``count`` faults: SIGKILL and SIGSTOP of each of :data:`NODES` in turn."""
-    kinds = (signal.SIGKILL, signal.SIGSTOP)
-    every = [(name, kind) for kind in kinds for name in NODES]
+    every = [(name, kind) for kind in (signal.SIGKILL, signal.SIGSTOP) for name in NODES]
     return [every[k % len(every)] for k in range(count)]
 
 

@@ -33,7 +33,8 @@ from typing import Callable
 
 from railload_ros.core.params import MachineParams
 
-from .permit import NODES, KillRig, bundled_bag, percentile_ms
+from .bags import bundled_bag
+from .permit import NODES, KillRig, percentile_ms
 
 #: Restarts of each node measured by ``railload bench``.
 RESTARTS = 200
