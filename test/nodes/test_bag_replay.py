@@ -212,3 +212,35 @@ def test_a_late_replay_catches_up_at_most_twice_as_fast_as_recorded():
     caught_up = int(np.argmax(behind <= 1e-4))
     assert 0.95 < dues[caught_up] - dues[0] < 1.05
     assert behind[caught_up:].max() < 1e-4
+
+
+def test_the_clock_is_the_bags_time_at_the_rate_asked(harness, short_bag):
+    from rosgraph_msgs.msg import Clock
+
+    from rclpy.qos import QoSProfile
+
+    received = []   # best effort, as rclpy's time source takes /clock
+    harness.driver.create_subscription(
+        Clock, "/clock", lambda m: received.append(m.clock.sec * 1_000_000_000
+                                                   + m.clock.nanosec),
+        QoSProfile(depth=100, reliability=ReliabilityPolicy.BEST_EFFORT))
+    node = harness.add(replay_node(harness, short_bag, wait_for_subscribers=0.0,
+                                   publish_clock=20.0))
+    harness.spin_until(lambda: node.clock_publisher.get_subscription_count() > 0)
+    sent = []
+    publish = node.clock_publisher.publish
+    node.clock_publisher.publish = lambda m: sent.append(
+        m.clock.sec * 1_000_000_000 + m.clock.nanosec) or publish(m)
+    node.start()
+    assert harness.spin_until(node.finished, timeout=10.0) and node.exit_code == 0
+    bag_ns = sorted(m.timestamp_ns for m in iter_raw(short_bag, list(node.publishers_by_topic)))
+    # The bag's receive times, the first one first, then one at least every 1/20 s of
+    # bag time (as many as the bag's spacing allows), none ahead of the messages.
+    assert sent[0] == bag_ns[0] and set(sent) <= set(bag_ns)
+    steps = np.diff(sent)
+    assert (steps >= 50_000_000).all() and (steps < 50_000_000 + np.diff(bag_ns).max()).all()
+    assert len(sent) >= (bag_ns[-1] - bag_ns[0]) // 60_000_000
+    harness.spin_until(lambda: len(received) > 0, timeout=5.0)
+    assert received and set(received) <= set(sent)
+    # Without the parameter, no clock.
+    assert harness.add(replay_node(harness, short_bag)).clock_publisher is None
