@@ -14,10 +14,13 @@ holds the baseline measured in the same run:
     pipeline_max_lossless_rate  three node processes fed by bag_replay
     baseline_relay_max_lossless_rate   three bare rclpy relays, same messages
     pipeline_p50/p99_latency_1khz, cpu_per_node_100hz
-    permit_drop_after_kill_ms_p50/p99   SIGKILL of a node -> motion_permit False
+    permit_drop_after_kill_ms_max/p50/p99   SIGKILL or SIGSTOP of a node -> the relay opens
+                                            aim < 500 ms
+    node_cold_start_ms_p50/max  a killed node's restart to its first output   aim <= 300 ms
+    node_restarts_without_output   restarts with no output within 2 s   aim 0
 
 (:mod:`.core_speed`, :mod:`.analyze`, :mod:`.calibrate`, :mod:`.fleet`, :mod:`.pipeline`,
-:mod:`.permit_drop`).
+:mod:`.permit_drop`, :mod:`.restarts`).
 """
 
 from __future__ import annotations
@@ -28,7 +31,7 @@ import platform
 from railload_ros.core.params import MachineParams
 
 #: The groups of figures, in the order ``railload bench`` measures them.
-GROUPS = ("core", "analyze", "calibrate", "fleet", "pipeline", "permit")
+GROUPS = ("core", "analyze", "calibrate", "fleet", "pipeline", "permit", "restarts")
 Row = tuple[str, float, str, str]
 
 
@@ -56,6 +59,9 @@ def measure(group: str, params: MachineParams, *, samples: int = 1_000_000) -> l
         return figures(params)
     if group == "permit":
         from .permit_drop import figures
+        return figures(params)
+    if group == "restarts":
+        from .restarts import figures
         return figures(params)
     raise ValueError(f"no figures {group!r}: one of {', '.join(GROUPS)}")
 
