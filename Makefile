@@ -2,7 +2,8 @@
 # from requirements.txt into .venv.
 #
 #   make venv     create .venv from requirements.txt (reused while requirements.txt is unchanged)
-#   make build    colcon build (build/ install/ log/ in the repository root)
+#   make build    colcon build of railload_msgs and railload_ros (build/ install/ log/ in
+#                 the repository root; colcon_defaults.yaml lists both for a plain colcon)
 #   make test     build, then the whole test suite once through colcon test, in
 #                 PYTEST_WORKERS (2) pytest-xdist workers (make test PYTEST_WORKERS=0: in
 #                 one process; extra pytest arguments: make test PYTEST_ARGS='-k wheel -x')
@@ -31,7 +32,7 @@ PYTEST_WORKERS ?= 2
 COLCON_QUIET := console_cohesion- status- terminal_title-
 COLCON_EVENTS := console_direct+ $(COLCON_QUIET)
 ENV := source .ci/env.sh
-COLCON_BUILD := start=$$(date +%s) && colcon build --paths . --event-handlers $(COLCON_QUIET) \
+COLCON_BUILD := start=$$(date +%s) && colcon build --paths . railload_msgs --event-handlers $(COLCON_QUIET) \
 	&& echo "build: colcon build took $$(( $$(date +%s) - start )) s"
 
 .PHONY: venv build test demo bench accuracy clean distclean
