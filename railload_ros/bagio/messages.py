@@ -1,16 +1,22 @@
 """The Jazzy typestore, time conversion and builders of the messages railload_ros uses.
 
+The typestore is rosbags' ROS 2 Jazzy store with railload_msgs' types added from their
+.msg files (installed: ``share/railload_msgs/msg`` under an AMENT_PREFIX_PATH prefix; in
+the source tree: ``railload_msgs/msg`` beside the package).
+
 The builders take plain numbers and return rosbags message objects of the ROS 2 Jazzy
 typestore, ready for ``BagWriter.write`` or ``typestore().serialize_cdr``.
 """
 
 from __future__ import annotations
 
+import os
 from functools import lru_cache
+from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
-from rosbags.typesys import get_typestore, Stores
+from rosbags.typesys import get_types_from_msg, get_typestore, Stores
 
 from ..cdr.layout import FLUID_PRESSURE, JOINT_STATE, WRENCH_STAMPED
 
@@ -23,10 +29,33 @@ if TYPE_CHECKING:
 BOOL = 'std_msgs/msg/Bool'
 
 
+#: The package whose message definitions are added to the typestore.
+OWN_INTERFACES = 'railload_msgs'
+
+
+def own_msg_files() -> list[Path]:
+    """railload_msgs' .msg files: the first install on AMENT_PREFIX_PATH that has them,
+    else the source tree's (empty if neither is there)."""
+    prefixes = [Path(p) for p in os.environ.get('AMENT_PREFIX_PATH', '').split(os.pathsep) if p]
+    folders = [p / 'share' / OWN_INTERFACES / 'msg' for p in prefixes]
+    folders.append(Path(__file__).resolve().parents[2] / OWN_INTERFACES / 'msg')
+    for folder in folders:
+        files = sorted(folder.glob('*.msg'))
+        if files:
+            return files
+    return []
+
+
 @lru_cache(maxsize=1)
 def typestore() -> Typestore:
-    """The ROS 2 Jazzy typestore of rosbags (created once)."""
-    return get_typestore(Stores.ROS2_JAZZY)
+    """The ROS 2 Jazzy typestore of rosbags with railload_msgs' types (created once)."""
+    store = get_typestore(Stores.ROS2_JAZZY)
+    types = {}
+    for path in own_msg_files():
+        types.update(get_types_from_msg(path.read_text(encoding='utf-8'),
+                                        f'{OWN_INTERFACES}/msg/{path.stem}'))
+    store.register(types)
+    return store
 
 
 # --------------------------------------------------------------------------- stamps

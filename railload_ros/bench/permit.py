@@ -116,11 +116,11 @@ class KillRig:
 
     def _subscribe(self) -> None:
         from geometry_msgs.msg import WrenchStamped
+        from railload_msgs.msg import AlarmState
         from rclpy.event_handler import SubscriptionEventCallbacks
-        from sensor_msgs.msg import JointState
         from std_msgs.msg import Bool
 
-        from railload_ros.nodes.alarm_state import INDEX, STATE_TOPIC
+        from railload_ros.nodes.alarm_state import STATE_TOPIC
         from railload_ros.nodes.heartbeat import heartbeat_qos
         from railload_ros.nodes.messages import stamp_seconds
         from railload_ros.nodes.qos import output_qos
@@ -139,10 +139,9 @@ class KillRig:
         self.node.create_subscription(Bool, topic("lift_off"),
                                       lambda m: seen.lift_off.append((now(), m.data)), qos,
                                       event_callbacks=events)
-        lift = INDEX["lift_off"]
         self.node.create_subscription(
-            JointState, topic(STATE_TOPIC), lambda m: seen.state.append(
-                (now(), stamp_seconds(m.header.stamp), m.position[lift])), output_qos())
+            AlarmState, topic(STATE_TOPIC), lambda m: seen.state.append(
+                (now(), stamp_seconds(m.header.stamp), float(m.lift_off))), output_qos())
         self.node.create_subscription(
             WrenchStamped, topic("truth/load/total"), lambda m: seen.truth.append(
                 (now(), stamp_seconds(m.header.stamp),

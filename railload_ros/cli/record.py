@@ -25,7 +25,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--topics", nargs="+", metavar="TOPIC",
                         help="topics to record (relative names resolve in the namespace); "
                              "default: strokes, pressure/*, joint_states, load/*, "
-                             "digging_force, wheel/*/load, wheel/*/static_load, lift_off, "
+                             "digging_force, wheel/*/load, wheel/*/static_load, "
+                             "wheel/loads, payload, lift_off, alarm/state, motion_permit, "
                              "/diagnostics, /rosout (the alarm events)")
     parser.add_argument("--duration", type=float, metavar="S",
                         help="stop after S seconds (default: until Ctrl-C / SIGTERM)")

@@ -3,7 +3,7 @@
 Subscribed: ``lift_off`` (std_msgs/Bool) with the QoS its publisher offers
 (nodes.heartbeat: reliable, transient local, deadline, liveliness) and the DDS events
 "requested deadline missed", "liveliness changed" and "matched"; ``alarm/state``
-(sensor_msgs/JointState, reliable) for the stamp of the latest sample.
+(railload_msgs/AlarmState, reliable) for the stamp of the latest sample.
 Published: ``motion_permit`` (std_msgs/Bool, the same heartbeat QoS): True only while
 core.permit's rule holds (a fresh ``lift_off`` = False from wheel_load_node, alive,
 within the deadline, with an advancing stamp), False from the start and on every
@@ -24,8 +24,8 @@ from __future__ import annotations
 import time
 
 from diagnostic_msgs.msg import DiagnosticArray
+from railload_msgs.msg import AlarmState
 from rclpy.event_handler import SubscriptionEventCallbacks
-from sensor_msgs.msg import JointState
 from std_msgs.msg import Bool
 
 from railload_ros.core.params import MachineParams
@@ -70,7 +70,7 @@ class PermitNode(MachineNode):
                                             matched=lambda _: self._refresh_publishers())
         self.lift_off_subscription = self.create_subscription(
             Bool, "lift_off", self._on_lift_off, heartbeat_qos(p), event_callbacks=events)
-        self.create_subscription(JointState, STATE_TOPIC, self._on_state, output_qos(10))
+        self.create_subscription(AlarmState, STATE_TOPIC, self._on_state, output_qos(10))
         self.diagnostics_publisher = self.create_publisher(DiagnosticArray, DIAGNOSTICS_TOPIC,
                                                            output_qos(10))
         self.create_timer(p.deadline / 10.0, self._evaluate)
@@ -88,7 +88,7 @@ class PermitNode(MachineNode):
         self.rule.on_lift_off(msg.data, time.monotonic())
         self._evaluate(resend=True)
 
-    def _on_state(self, msg: JointState) -> None:
+    def _on_state(self, msg: AlarmState) -> None:
         self.rule.on_state(stamp_seconds(msg.header.stamp), time.monotonic())
 
     def _on_deadline(self, status) -> None:

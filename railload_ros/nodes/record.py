@@ -10,7 +10,9 @@ and holds every message received up to the stop.
 
 Ready: once every output topic has a publisher and the latched ``lift_off`` state has
 arrived, it logs "recording: every output topic has a publisher, the latched state is
-in" (what a script waits for before it starts the input).  A latched state that Fast
+in" (what a script waits for before it starts the input).  ``motion_permit`` is recorded
+whenever permit_node runs but not waited for (:data:`OPTIONAL_OUTPUTS`): the compute
+chain runs and is recorded without it.  A latched state that Fast
 DDS did not deliver is fetched by subscribing again (``_await_latched_states``).
 
 ``/rosout`` is recorded by default: the nodes log every alarm event there (raised,
@@ -34,6 +36,7 @@ from rclpy.signals import SignalHandlerOptions
 
 from railload_ros.bagio.errors import BagError
 from railload_ros.bagio.messages import BOOL, FLUID_PRESSURE, JOINT_STATE, WRENCH_STAMPED
+from railload_ros.cdr.own_messages import ALARM_STATE, WHEEL_LOADS
 from railload_ros.bagio.writer import BagWriter
 from railload_ros.core.names import PRESSURE_LINES, WHEELS, pressure_topic
 from railload_ros.nodes.diagnostics import DIAGNOSTICS_TOPIC
@@ -42,6 +45,7 @@ from railload_ros.nodes.runtime import EXIT_STARTUP, NodeStartupError, make_exec
 
 DIAGNOSTIC_ARRAY = "diagnostic_msgs/msg/DiagnosticArray"
 LOG = "rcl_interfaces/msg/Log"
+INERTIA_STAMPED = "geometry_msgs/msg/InertiaStamped"
 #: The ROS log topic (absolute: every node of the system logs there).
 ROSOUT_TOPIC = "/rosout"
 
@@ -59,8 +63,11 @@ OUTPUT_TOPICS: dict[str, str] = {
     "digging_force": WRENCH_STAMPED,
     **{f"wheel/{wheel}/load": WRENCH_STAMPED for wheel in WHEELS},
     **{f"wheel/{wheel}/static_load": WRENCH_STAMPED for wheel in WHEELS},
+    "wheel/loads": WHEEL_LOADS,
+    "payload": INERTIA_STAMPED,
     "lift_off": BOOL,
-    "alarm/state": JOINT_STATE,
+    "alarm/state": ALARM_STATE,
+    "motion_permit": BOOL,
     DIAGNOSTICS_TOPIC: DIAGNOSTIC_ARRAY,
     ROSOUT_TOPIC: LOG,
 }
@@ -73,6 +80,11 @@ TRUTH_TOPICS: dict[str, str] = {
 }
 
 KNOWN_TOPICS: dict[str, str] = {**INPUT_TOPICS, **OUTPUT_TOPICS, **TRUTH_TOPICS}
+
+#: Outputs recorded when published but not waited for before "ready": permit_node's.
+OPTIONAL_OUTPUTS = frozenset({"motion_permit"})
+#: The latched (transient local) heartbeat topics.
+LATCHED_TOPICS = frozenset({"lift_off", "motion_permit"})
 
 #: Subscription queue depth: bursts of 100 Hz samples on twenty topics.
 RECORD_DEPTH = 1000
@@ -93,7 +105,7 @@ def default_topics() -> list[str]:
 def _qos_of(topic: str) -> tuple[QoSProfile, str]:
     """Subscription QoS and the offered profile kind to store in the bag."""
     key = topic.lstrip("/")
-    if key == "lift_off":
+    if key in LATCHED_TOPICS:
         # Deep, though latched: lift_off comes with every sample, and a reader of depth 1
         # behind by two messages would keep only the newer (a change lost).
         return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=RECORD_DEPTH,
@@ -242,14 +254,16 @@ class RecorderNode(Node):
         self._await_latched_states()
         if not self.ready and len(self._subscriptions_by_topic) == len(self.requested):
             outputs = [s for t, s in self._subscriptions_by_topic.items()
-                       if t.lstrip("/") not in INPUT_TOPICS]
+                       if t.lstrip("/") not in INPUT_TOPICS
+                       and t.lstrip("/") not in OPTIONAL_OUTPUTS]
             # A publisher counted is not a state received: Fast DDS may match without
             # handing over the latched history (_await_latched_states), and a recording
             # whose input started then would lack lift_off's True at start.  So ready
             # waits for the state itself.
             if (all(s.get_publisher_count() > 0 for s in outputs)
                     and all(self.counts[self.resolve_topic_name(topic)]
-                            for topic in self._latched)):
+                            for topic in self._latched
+                            if topic.lstrip("/") not in OPTIONAL_OUTPUTS)):
                 self.ready = True
                 self.get_logger().info("recording: every output topic has a publisher"
                                        + (", the latched state is in" if self._latched

@@ -12,8 +12,9 @@ nodes.heartbeat): True at start, then with every sample and, while none comes, a
 ``alarm.heartbeat_rate``: the fail-safe alarm of core.alarm (raised at or below
 ``alarm.min_wheel_load``, tipping, or load unknown: invalid input, filters not primed,
 no input for ``ingest.input_timeout``).
-``alarm/state`` (sensor_msgs/JointState as a named vector, nodes.alarm_state): per
-sample, the numbers behind the alarm, with the time-to-lift-off forecast (core.risk).
+``alarm/state`` (railload_msgs/AlarmState, nodes.alarm_state): per sample, the numbers
+behind the alarm, with its reason and the time-to-lift-off forecast (core.risk);
+``wheel/loads`` (railload_msgs/WheelLoads): the four wheel loads of the sample together.
 ``/diagnostics`` every ``diagnostics.period`` and at once on every alarm change, forecast
 and pre-warning (a wheel below ``alarm.warn_fraction`` of the nominal wheel load): a
 status per wheel (Q, Y, Y/Q, dQ/Q, margin, utilisation; OK, WARN low, ERROR at the limit
@@ -43,12 +44,16 @@ from railload_ros.cdr.single import WrenchPacker
 from railload_ros.core import alarm as alarm_rule
 from railload_ros.core.alarm import AlarmState, Reason
 from railload_ros.core.live import LiveWheels
-from railload_ros.core.names import WHEELS, wheel_frame
+from railload_ros.core.names import TRACK_FRAME, WHEELS, wheel_frame
 from railload_ros.core.params import MachineParams
 from railload_ros.core.risk import UNKNOWN as FORECAST_UNKNOWN
 from railload_ros.core.risk import Forecast
 from railload_ros.core.stages import WheelModel, WheelResult
-from railload_ros.nodes.alarm_state import AlarmStatePublisher, state_values
+from railload_ros.nodes.alarm_state import (
+    AlarmStatePublisher,
+    state_values,
+    WheelLoadsPublisher,
+)
 from railload_ros.nodes.diagnostics import DIAGNOSTICS_TOPIC, RateMeter
 from railload_ros.nodes.heartbeat import HeartbeatPublisher
 from railload_ros.nodes.messages import NAN3, NAN4, stamp_seconds
@@ -124,7 +129,9 @@ class WheelLoadNode(MachineNode):
         self.lift_off = HeartbeatPublisher(self, "lift_off", self.params, True)
         self.lift_off_publisher = self.lift_off.publisher
         self.published_alarm = True
-        self.state_publisher = AlarmStatePublisher(self)
+        track_frame = self.machine.frame_prefix + TRACK_FRAME
+        self.state_publisher = AlarmStatePublisher(self, track_frame)
+        self.wheel_loads_publisher = WheelLoadsPublisher(self, track_frame)
         self.diagnostics_publisher = self.create_publisher(DiagnosticArray, DIAGNOSTICS_TOPIC,
                                                            output_qos(10))
         # Taken raw and published as bytes (nodes.wire): rclpy's message conversion of
@@ -224,6 +231,7 @@ class WheelLoadNode(MachineNode):
             else:
                 self.load_publishers[k].publish(packer.pack(sec, nanosec, NAN3))
                 self.static_publishers[k].publish(packer.pack(sec, nanosec, NAN3))
+        self.wheel_loads_publisher.publish(sec, nanosec, wheels if known else None)
         self.state_publisher.publish(stamp, state_values(
             self.params, decision.code, wheels.q if known else NAN4,
             wheels.margin if known else math.nan, forecast, raised))

@@ -252,13 +252,12 @@ def test_lift_off_comes_with_every_sample_and_at_the_heartbeat_rate(harness, par
 
 
 def test_alarm_state_holds_the_numbers_behind_the_alarm(harness, params):
-    from sensor_msgs.msg import JointState
+    from railload_msgs.msg import AlarmState
 
     from railload_ros.core.alarm import Reason
-    from railload_ros.nodes.alarm_state import INDEX, STATE_NAMES
 
     rig = Rig(harness)
-    states = harness.collect(JointState, "alarm/state")
+    states = harness.collect(AlarmState, "alarm/state")
     half_l, half_h = params.wheelbase / 2.0, params.gauge / 2.0
     stamps = [rig.send(*load_at(params, 1.0, 0.0, 0.0))]
     # Centre of pressure to the front left, inside the diamond: all four wheels down,
@@ -267,23 +266,56 @@ def test_alarm_state_holds_the_numbers_behind_the_alarm(harness, params):
     stamps.append(rig.send(*load_at(params, 1.0, xi * half_l, eta * half_h)))
     assert harness.spin_until(lambda: len(states) >= 2)
     first, second = states[-2], states[-1]
-    assert list(second.name) == list(STATE_NAMES)
     assert second.header.stamp == stamps[1] and second.header.frame_id == TRACK_FRAME
-    value = dict(zip(second.name, second.position))
     quarter = params.total_mass * G / 4.0
     q = [quarter * (1 + sx * xi + sy * eta) for sx, sy in
          ((-1, 1), (-1, -1), (1, 1), (1, -1))]
-    assert value["wheel_at_risk"] == 1.0 and value["min_q"] == pytest.approx(q[1], rel=1e-9)
+    assert second.wheel_at_risk == AlarmState.WHEEL_B
+    assert second.min_q == pytest.approx(q[1], rel=1e-9)
     span = params.nominal_wheel_load - params.min_wheel_load
-    for k, wheel in enumerate(WHEELS):
+    for k in range(4):
         expected = max(0.0, (params.nominal_wheel_load - q[k]) / span)
-        assert value[f"utilisation_{wheel}"] == pytest.approx(expected, abs=1e-9)
-    assert value["utilisation"] == pytest.approx(max(
-        value[f"utilisation_{w}"] for w in WHEELS))
+        assert second.wheel_utilisation[k] == pytest.approx(expected, abs=1e-9)
+    assert second.utilisation == pytest.approx(max(second.wheel_utilisation))
     # The centre of pressure (0.3 L/2, 0.4 H/2): nearest edge the left rail.
-    assert value["stability_margin"] == pytest.approx(
+    assert second.stability_margin == pytest.approx(
         min(half_l * (1 - xi), half_h * (1 - eta)), rel=1e-9)
     # Raised at start (clear delay not yet over): recovering, not clear.
-    assert value["reason"] == float(Reason.RECOVERING) and value["lift_off"] == 1.0
-    assert math.isnan(value["time_to_lift_off"])           # the trend window not full
-    assert first.position[INDEX["utilisation"]] == pytest.approx(0.0, abs=1e-9)
+    assert second.reason == AlarmState.REASON_RECOVERING == int(Reason.RECOVERING)
+    assert second.lift_off and not second.lift_off_forecast
+    assert math.isnan(second.time_to_lift_off)           # the trend window not full
+    assert first.utilisation == pytest.approx(0.0, abs=1e-9)
+
+
+def test_the_reason_constants_are_the_cores_reasons():
+    from railload_msgs.msg import AlarmState
+
+    from railload_ros.core.alarm import Reason
+
+    constants = {name[len("REASON_"):]: getattr(AlarmState, name)
+                 for name in dir(AlarmState) if name.startswith("REASON_")}
+    assert constants == {("LOAD_UNKNOWN" if r is Reason.UNKNOWN else r.name): int(r)
+                         for r in Reason}
+
+
+def test_wheel_loads_hold_the_four_wheels_of_a_sample(harness, params):
+    from railload_msgs.msg import WheelLoads
+
+    rig = Rig(harness)
+    together = harness.collect(WheelLoads, "wheel/loads")
+    single = {wheel: harness.collect(WrenchStamped, f"wheel/{wheel}/load") for wheel in WHEELS}
+    xi, eta = 0.3, 0.4
+    half_l, half_h = params.wheelbase / 2.0, params.gauge / 2.0
+    stamp = rig.send(*load_at(params, 1.0, xi * half_l, eta * half_h))
+    assert harness.spin_until(lambda: together and all(single.values()))
+    loads = together[-1]
+    assert loads.known and loads.header.stamp == stamp
+    assert loads.header.frame_id == TRACK_FRAME
+    for k, wheel in enumerate(WHEELS):
+        force = single[wheel][-1].wrench.force
+        # The same sample as the per-wheel topic, and Q = -fz.
+        assert (loads.force[k].x, loads.force[k].y, loads.force[k].z) == pytest.approx(
+            (force.x, force.y, force.z), rel=1e-12, abs=1e-9)
+        assert loads.q[k] == pytest.approx(-force.z, rel=1e-12)
+    # The four vertical loads carry the machine's weight (no vertical digging load).
+    assert sum(loads.q) == pytest.approx(params.total_mass * G, rel=1e-9)

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
 
@@ -35,7 +36,7 @@ class Recorded:
     wrenches: dict[str, object]
     lift_off: list[tuple[float, bool]]
     diagnostics: list[object]
-    state: object | None       # alarm/state (decode_joint_states by STATE_NAMES)
+    state: object | None       # alarm/state: .stamp [s], .position rows (state_rows)
 
 
 def read_outputs(out: Path, prefix: str, *, alarm_state: bool = True) -> Recorded:
@@ -68,8 +69,16 @@ def read_outputs(out: Path, prefix: str, *, alarm_state: bool = True) -> Recorde
     load_recv = payloads("wheel/a/load")[1]
     state = None
     if alarm_state:
-        from railload_ros.nodes.alarm_state import STATE_NAMES
-        state = decode_joint_states(payloads("alarm/state")[0], STATE_NAMES)
+        from railload_ros.cdr.own_messages import ALARM_STATE
+        from railload_ros.nodes.alarm_state import state_rows
+        from railload_ros.bagio.messages import stamp_seconds
+        messages = [store.deserialize_cdr(raw, ALARM_STATE)
+                    for raw in payloads("alarm/state")[0]]
+        # As decode_joint_states gives a series: stamps [s] and the rows (STATE_NAMES).
+        state = SimpleNamespace(
+            stamp=stamp_seconds([m.header.stamp.sec for m in messages],
+                                [m.header.stamp.nanosec for m in messages]),
+            position=state_rows(messages))
     return Recorded(strokes.stamp, recv, load_recv, joints, wrenches, lift_off, diagnostics,
                     state)
 
