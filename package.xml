@@ -21,6 +21,8 @@
   <exec_depend>diagnostic_msgs</exec_depend>
   <exec_depend>visualization_msgs</exec_depend>
   <exec_depend>ament_index_python</exec_depend>
+  <!-- alarm/state and wheel/loads: the interface package beside this one -->
+  <exec_depend>railload_msgs</exec_depend>
   <!-- launch/railload.launch.py and what it starts; diagnostic_aggregator reads
        config/diagnostic_aggregator.yaml, rviz2 rviz/railload.rviz (both optional) -->
   <exec_depend>launch</exec_depend>

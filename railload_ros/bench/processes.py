@@ -43,10 +43,17 @@ def install_env(install_space: Path) -> dict[str, str]:
     """The environment of a process started from the install space (a fresh copy of
     this process's, the install space first on the paths)."""
     env = dict(os.environ)
-    site = install_space / "lib" / \
-        f"python{sys.version_info.major}.{sys.version_info.minor}" / "site-packages"
-    for name, entry in (("AMENT_PREFIX_PATH", install_space), ("PYTHONPATH", site),
-                        ("PATH", Path(sys.executable).parent)):
+    python = f"python{sys.version_info.major}.{sys.version_info.minor}"
+    # railload_msgs is installed beside it (colcon's install base): its messages' Python
+    # modules and the libraries they load.
+    interfaces = Path(install_space).parent / "railload_msgs"
+    entries = [("AMENT_PREFIX_PATH", interfaces), ("PYTHONPATH", interfaces / "lib" / python
+                                                   / "site-packages"),
+               ("LD_LIBRARY_PATH", interfaces / "lib")] if interfaces.is_dir() else []
+    entries += [("AMENT_PREFIX_PATH", install_space),
+                ("PYTHONPATH", install_space / "lib" / python / "site-packages"),
+                ("PATH", Path(sys.executable).parent)]
+    for name, entry in entries:
         parts = [p for p in env.get(name, "").split(os.pathsep) if p and p != str(entry)]
         env[name] = os.pathsep.join([str(entry), *parts])
     env["PYTHONUNBUFFERED"] = "1"

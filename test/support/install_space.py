@@ -17,6 +17,8 @@ import pytest
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
 PACKAGE = 'railload_ros'
+#: The interface package beside it (railload_msgs/ in the repository).
+INTERFACES = 'railload_msgs'
 SITE_PACKAGES = Path('lib') / f'python{sys.version_info.major}.{sys.version_info.minor}' / \
     'site-packages'
 
@@ -81,6 +83,12 @@ def installed_files_out_of_date(install_prefix: Path, repo_root: Path = REPO_ROO
     for name in console_script_names(repo_root / 'setup.py'):
         if not (install_prefix / 'lib' / PACKAGE / name).is_file():
             stale.append(f'lib/{PACKAGE}/{name}')
+    # The interface package beside it, built in the same install base: its message files.
+    interfaces = install_prefix.parent / INTERFACES / 'share' / INTERFACES / 'msg'
+    for source in sorted((repo_root / INTERFACES / 'msg').glob('*.msg')):
+        installed = interfaces / source.name
+        if not installed.is_file() or installed.read_bytes() != source.read_bytes():
+            stale.append(f'../{INTERFACES}/share/{INTERFACES}/msg/{source.name}')
     return stale
 
 
@@ -96,10 +104,11 @@ def _colcon_command() -> list[str]:
 
 
 def build_install_space(base: Path, repo_root: Path = REPO_ROOT) -> Path:
-    """``colcon build`` this package into ``base``/{build,install,log}; return its prefix."""
+    """``colcon build`` this package and railload_msgs into ``base``/{build,install,log};
+    return this package's prefix."""
     command = [
         *_colcon_command(), '--log-base', str(base / 'log'), 'build',
-        '--paths', str(repo_root),
+        '--paths', str(repo_root), str(repo_root / INTERFACES),
         '--build-base', str(base / 'build'), '--install-base', str(base / 'install'),
         '--event-handlers', 'console_cohesion-', 'status-', 'terminal_title-',
     ]
