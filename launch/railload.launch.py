@@ -11,8 +11,8 @@ machine from its URDF and ``joint_states``, under the same frame prefix).
     ros2 launch railload_ros railload.launch.py \\
         bag:=$(ros2 pkg prefix railload_ros)/share/railload_ros/bags/paper_cycle
 
-Arguments: namespace, params_file, bag, frame_prefix, use_sim_time, rate, loop,
-robot_state_publisher, markers, fastdds_profile.
+Arguments: namespace, params_file, bag, frame_prefix, parent_frame, use_sim_time, rate,
+loop, robot_state_publisher, markers, fastdds_profile.
 """
 
 from launch import LaunchDescription
@@ -59,6 +59,11 @@ def generate_launch_description() -> LaunchDescription:
             description='put in front of every frame id (TF and headers), e.g. '
                         'excavator_7/ for several machines on one TF tree'),
         DeclareLaunchArgument(
+            'parent_frame', default_value='',
+            description='robot_state_publisher: hang <frame_prefix>track_center under this '
+                        'frame (e.g. base_link, REP-105) by a fixed joint at its origin; '
+                        "empty: the machine's tree stands alone"),
+        DeclareLaunchArgument(
             'use_sim_time', default_value='false',
             description='take the time from /clock (ros2 bag play --clock)'),
         DeclareLaunchArgument(
@@ -104,13 +109,16 @@ def generate_launch_description() -> LaunchDescription:
             'use_sim_time': use_sim_time}],
         output='screen', condition=IfCondition(NotEqualsSubstitution(bag, '')))
 
+    # The URDF's links carry the prefix already, so robot_state_publisher gets none.
     robot_description = ParameterValue(
-        Command([ExecutableInPackage('railload', PACKAGE), ' urdf --params ', params_file]),
+        Command([ExecutableInPackage('railload', PACKAGE), ' urdf --params ', params_file,
+                 ' --frame-prefix=', LaunchConfiguration('frame_prefix'),
+                 ' --parent-frame=', LaunchConfiguration('parent_frame')]),
         value_type=str)
     state_publisher = Node(
         package='robot_state_publisher', executable='robot_state_publisher',
         namespace=namespace,
-        parameters=[{'robot_description': robot_description, **common}],
+        parameters=[{'robot_description': robot_description, 'use_sim_time': use_sim_time}],
         output='screen', condition=IfCondition(LaunchConfiguration('robot_state_publisher')))
 
     return LaunchDescription([*arguments, *environment, *suite, markers, replay,

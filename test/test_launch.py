@@ -164,6 +164,7 @@ def test_robot_state_publisher_is_optional_and_gets_the_urdf(tree):
     text = ast.unparse(call) + ast.unparse(tree)
     assert "robot_description" in ast.unparse(_keyword(call, "parameters"))
     assert "'railload'" in text and "urdf --params" in text
+    assert "' --frame-prefix='" in text and "' --parent-frame='" in text
 
 
 def _dict_keys(node: ast.AST, tree: ast.Module) -> set[str]:
@@ -190,7 +191,10 @@ def test_every_node_gets_the_frame_prefix_and_use_sim_time(tree):
         for item in _keyword(call, "parameters").elts:
             keys |= _dict_keys(item, tree)
         assert "use_sim_time" in keys, ast.unparse(call)[:80]
-        if call is not _package_nodes(tree)["bag_replay"]:
+        if call in publishers:
+            # The prefix is in the URDF's link names: a frame_prefix here would double it.
+            assert "frame_prefix" not in keys, ast.unparse(call)[:80]
+        elif call is not _package_nodes(tree)["bag_replay"]:
             assert "frame_prefix" in keys, ast.unparse(call)[:80]
 
 

@@ -22,6 +22,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
                 "terminal view"),
     "record": ("railload_ros.cli.record", "record the suite's topics to a bag"),
     "urdf": ("railload_ros.cli.urdf", "print a URDF of the machine from the parameter file"),
+    "rviz": ("railload_ros.cli.rviz", "print the RViz config of a machine (its frame prefix)"),
     "demo": ("railload_ros.cli.demo", "the demo: replay the paper cycle, then the figures"),
     "calibrate": ("railload_ros.cli.calibrate", "fit the parameter file to the machine from "
                   "free-air recordings and a weighbridge"),

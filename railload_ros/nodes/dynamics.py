@@ -7,8 +7,8 @@ Published (reliable), one of each per joint_states message, with its header stam
     about O, with the inertial terms (paper eq. 4-8);
     ``load/static``: the same without the inertial terms (F_Is, M_Is);
     ``digging_force``: W at the cutting edge in track_center axes (torque zero).
-    ``payload`` (geometry_msgs/InertiaStamped, frame ``track_center``) at most every
-    :data:`PAYLOAD_PERIOD` s of header stamps: ``inertia.m`` the mass of the material in
+    ``payload`` (geometry_msgs/InertiaStamped, frame ``track_center``, prefixed as every
+    frame) at most every :data:`PAYLOAD_PERIOD` s of header stamps: ``inertia.m`` the mass of the material in
     the bucket [kg] (core.payload: the mean over ``payload.window`` out of the soil,
     held while digging; NaN before the first weighing), ``inertia.com`` the cutting
     edge where it is lumped, the moments of inertia zero (a point mass).
@@ -194,7 +194,7 @@ class DynamicsNode(MachineNode):
     def _publish_payload(self, fields, edge) -> None:
         message = InertiaStamped()
         message.header.stamp.sec, message.header.stamp.nanosec = fields.sec, fields.nanosec
-        message.header.frame_id = TRACK_FRAME
+        message.header.frame_id = self.machine.frame_prefix + TRACK_FRAME
         message.inertia.m = float(self.stage.payload.value)
         message.inertia.com.x, message.inertia.com.y, message.inertia.com.z = (
             float(v) for v in edge)
