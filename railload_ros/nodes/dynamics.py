@@ -11,7 +11,8 @@ Published (reliable), one of each per joint_states message, with its header stam
     frame) at most every :data:`PAYLOAD_PERIOD` s of header stamps: ``inertia.m`` the
     mass of the material in the bucket [kg] (core.payload: the mean over
     ``payload.window`` out of the soil, held while digging; NaN before the first
-    weighing), ``inertia.com`` the cutting edge where it is lumped, the moments of inertia zero (a point mass).
+    weighing), ``inertia.com`` the cutting edge where it is lumped, the moments of
+    inertia zero (a point mass).
     ``/diagnostics``: the node's status every ``diagnostics.period`` (hardware_id
     ``machine_id``), and at once when the loads turn unknown or known again (at most
     ten times a second).
