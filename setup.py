@@ -36,6 +36,7 @@ setup(
         (os.path.join(share, 'config'), sorted(glob('config/*.yaml'))),
         (os.path.join(share, 'launch'), sorted(glob('launch/*.launch.py'))),
         (os.path.join(share, 'rviz'), sorted(glob('rviz/*.rviz'))),
+        (os.path.join(share, 'plotjuggler'), sorted(glob('plotjuggler/*.xml'))),
         *bag_data_files(),
     ],
     install_requires=['setuptools'],

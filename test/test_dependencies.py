@@ -29,6 +29,8 @@ MODULE_KEYS = {
     "geometry_msgs": "geometry_msgs",
     "diagnostic_msgs": "diagnostic_msgs",
     "visualization_msgs": "visualization_msgs",
+    # the interface package beside this one (railload_msgs/ in the repository)
+    "railload_msgs": "railload_msgs",
     "ament_index_python": "ament_index_python",
     "launch": "launch",
     "launch_ros": "launch_ros",

@@ -46,8 +46,9 @@ def expected_install_files(repo_root: Path = REPO_ROOT) -> dict[Path, Path]:
 
     Covers the Python modules of every package (a folder with __init__.py under
     railload_ros/), the ament index marker, package.xml, config/*.yaml,
-    launch/*.launch.py, rviz/*.rviz and every file under bags/.  Executables are not listed (their
-    content is generated); see :func:`console_script_names`.
+    launch/*.launch.py, rviz/*.rviz, plotjuggler/*.xml and every file under bags/.
+    Executables are not listed (their content is generated); see
+    :func:`console_script_names`.
     """
     share = Path('share') / PACKAGE
     files: dict[Path, Path] = {
@@ -56,7 +57,7 @@ def expected_install_files(repo_root: Path = REPO_ROOT) -> dict[Path, Path]:
         share / 'package.xml': repo_root / 'package.xml',
     }
     for pattern, folder in (('config/*.yaml', 'config'), ('launch/*.launch.py', 'launch'),
-                            ('rviz/*.rviz', 'rviz')):
+                            ('rviz/*.rviz', 'rviz'), ('plotjuggler/*.xml', 'plotjuggler')):
         for source in glob(str(repo_root / pattern)):
             files[share / folder / Path(source).name] = Path(source)
     for directory, _subdirs, names in os.walk(repo_root / 'bags'):
