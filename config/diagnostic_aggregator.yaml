@@ -5,11 +5,16 @@
 #
 # The suite names its statuses "railload: <what>" in the root namespace and
 # "railload /<namespace>: <what>" under one (nodes.diagnostics.status_prefix), <what> being
-# "wheel A" ... "wheel D" (wheel_load_node) or the node's name.  The analyzers below group
-# them for every machine at once: Railload/Wheels and Railload/Nodes.  The expected names
-# are those of one machine in the root namespace: a node that is not running then shows
-# as STALE instead of missing silently.  For a machine in a namespace, copy the group,
-# change the path and put "railload /excavator_7: ..." in "expected".
+# "wheel A" ... "wheel D" (wheel_load_node) or the node's name (ingest_node, dynamics_node,
+# wheel_load_node, permit_node, bag_replay).
+#
+# Railload: the machine in the root namespace.  Its expected names make a node that is
+# not running show as STALE instead of missing silently.
+# Railload machines: every machine in a namespace (several share /diagnostics), its
+# statuses by their full names ("railload /excavator_7: wheel A").  No names can be
+# expected for namespaces not known here: for a fleet of named machines, copy the group
+# "railload" once per machine, change its path and put "railload /excavator_7: ..." in
+# its regex and expected lists.
 analyzers:
   ros__parameters:
     path: Aggregation
@@ -21,7 +26,7 @@ analyzers:
           type: diagnostic_aggregator/GenericAnalyzer
           path: Wheels
           # the four wheel statuses of wheel_load_node: Q, Y, Y/Q, dQ/Q, margin
-          regex: ['^railload( /[^:]+)?: wheel [A-D]$']
+          regex: ['^railload: wheel [A-D]$']
           expected: ['railload: wheel A', 'railload: wheel B', 'railload: wheel C',
                      'railload: wheel D']
           # published at 1 Hz: three missed in a row is stale
@@ -29,8 +34,22 @@ analyzers:
         nodes:
           type: diagnostic_aggregator/GenericAnalyzer
           path: Nodes
-          # ingest_node, dynamics_node, wheel_load_node, bag_replay and any later node
-          regex: ['^railload( /[^:]+)?: [a-z_]+$']
+          # the suite's nodes, bag_replay and any later node
+          regex: ['^railload: [a-z_]+$']
           expected: ['railload: ingest_node', 'railload: dynamics_node',
-                     'railload: wheel_load_node']
+                     'railload: wheel_load_node', 'railload: permit_node']
+          timeout: 3.0
+    railload_machines:
+      type: diagnostic_aggregator/AnalyzerGroup
+      path: Railload machines
+      analyzers:
+        wheels:
+          type: diagnostic_aggregator/GenericAnalyzer
+          path: Wheels
+          regex: ['^railload /[^:]+: wheel [A-D]$']
+          timeout: 3.0
+        nodes:
+          type: diagnostic_aggregator/GenericAnalyzer
+          path: Nodes
+          regex: ['^railload /[^:]+: [a-z_]+$']
           timeout: 3.0

@@ -15,16 +15,25 @@ import yaml
 from railload_ros.core.names import WHEELS
 
 CONFIG = Path(__file__).resolve().parent.parent / "config" / "diagnostic_aggregator.yaml"
-NODES = ("ingest_node", "dynamics_node", "wheel_load_node", "bag_replay")
+NODES = ("ingest_node", "dynamics_node", "wheel_load_node", "permit_node", "bag_replay")
+#: The groups: the machine in the root namespace, and the machines in namespaces.
+GROUPS = ("railload", "railload_machines")
 
 
 @pytest.fixture(scope="module")
-def group() -> dict:
+def groups() -> dict[str, dict]:
     document = yaml.safe_load(CONFIG.read_text(encoding="utf-8"))
     parameters = document["analyzers"]["ros__parameters"]
-    railload = parameters["railload"]
-    assert railload["type"] == "diagnostic_aggregator/AnalyzerGroup"
-    return railload["analyzers"]
+    assert set(parameters) - {"path"} == set(GROUPS)
+    for name in GROUPS:
+        assert parameters[name]["type"] == "diagnostic_aggregator/AnalyzerGroup"
+    return {name: parameters[name]["analyzers"] for name in GROUPS}
+
+
+@pytest.fixture(scope="module")
+def group(groups) -> dict:
+    """The root namespace's group."""
+    return groups["railload"]
 
 
 def status_names(namespace: str) -> dict[str, list[str]]:
@@ -39,11 +48,14 @@ def _matches(analyzer: dict, name: str) -> bool:
 
 
 @pytest.mark.parametrize("namespace", ["", "/excavator_7", "/site_a/excavator_2"])
-def test_every_status_lands_in_exactly_one_analyzer(group, namespace):
+def test_every_status_lands_in_exactly_one_analyzer(groups, namespace):
+    # The root namespace's statuses in its group, every other machine's in the other.
+    home = "railload" if namespace == "" else "railload_machines"
     for kind, names in status_names(namespace).items():
         for name in names:
-            matched = [key for key, analyzer in group.items() if _matches(analyzer, name)]
-            assert matched == [kind], name
+            matched = [(group_name, key) for group_name, group in groups.items()
+                       for key, analyzer in group.items() if _matches(analyzer, name)]
+            assert matched == [(home, kind)], name
 
 
 def test_the_expected_names_are_those_of_the_root_namespace(group):
