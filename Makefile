@@ -7,6 +7,9 @@
 #   make test     build, then the whole test suite once through colcon test, in
 #                 PYTEST_WORKERS (2) pytest-xdist workers (make test PYTEST_WORKERS=0: in
 #                 one process; extra pytest arguments: make test PYTEST_ARGS='-k wheel -x')
+#   make test-min the core, bag and offline tests in .venv-min: the oldest numpy, scipy,
+#                 PyYAML, matplotlib the package states it supports (requirements-min.txt;
+#                 no ROS, no colcon; .ci/run runs it after make test)
 #   make demo     python -m railload_ros.cli.main demo
 #   make bench    python -m railload_ros.cli.main bench
 #   make accuracy python -m railload_ros.cli.main accuracy (the table of docs/accuracy.md)
@@ -32,10 +35,22 @@ PYTEST_WORKERS ?= 2
 COLCON_QUIET := console_cohesion- status- terminal_title-
 COLCON_EVENTS := console_direct+ $(COLCON_QUIET)
 ENV := source .ci/env.sh
-COLCON_BUILD := start=$$(date +%s) && colcon build --paths . railload_msgs --event-handlers $(COLCON_QUIET) \
+COLCON_BUILD := start=$$(date +%s) && colcon build --paths . railload_msgs \
+	--event-handlers $(COLCON_QUIET) \
 	&& echo "build: colcon build took $$(( $$(date +%s) - start )) s"
 
-.PHONY: venv build test demo bench accuracy clean distclean
+VENV_MIN := .venv-min
+VENV_MIN_STAMP := $(VENV_MIN)/.railload-requirements.stamp
+# The tests of test-min: the core, the CDR and bag layers and the offline analysis.  Left
+# out: the three analysis modules that import the synthesizer at module level (it needs
+# Pinocchio, whose wheels need numpy >= 2); the tests of the synthesizer's demo bags
+# skip, saying so, and are counted in the summary; a skip for any other reason fails.
+MIN_SKIP_REASON := the synthesizer needs Pinocchio
+MIN_TESTS := test/core test/cdr test/bagio test/analysis \
+	--ignore=test/analysis/test_chunked.py --ignore=test/analysis/test_recording.py \
+	--ignore=test/analysis/test_summary.py
+
+.PHONY: venv venv-min build test test-min demo bench accuracy clean distclean
 
 venv: $(VENV_STAMP)
 
@@ -61,6 +76,39 @@ $(VENV_STAMP): requirements.txt
 	$(VENV_PY) -m pip check; \
 	touch $@; \
 	echo "venv: $(VENV) ready in $$(( $$(date +%s) - start )) s"
+
+venv-min: $(VENV_MIN_STAMP)
+
+# As $(VENV_STAMP), from requirements-min.txt; COLCON_IGNORE keeps colcon out of it.
+$(VENV_MIN_STAMP): requirements-min.txt
+	@set -e; exec 8<requirements-min.txt; flock 8; \
+	if [ -f $@ ] && [ $@ -nt requirements-min.txt ]; then exit 0; fi; \
+	start=$$(date +%s); \
+	echo "venv-min: creating $(VENV_MIN) from requirements-min.txt with $(PYTHON)"; \
+	rm -rf $(VENV_MIN); \
+	$(PYTHON) -m venv $(VENV_MIN); \
+	touch $(VENV_MIN)/COLCON_IGNORE; \
+	$(VENV_MIN)/bin/python -m pip install --no-input --quiet --require-virtualenv \
+	  -r requirements-min.txt 2> >(grep -v "is ignored: it is neither a file nor a directory" >&2); \
+	$(VENV_MIN)/bin/python -m pip check; \
+	touch $@; \
+	echo "venv-min: $(VENV_MIN) ready in $$(( $$(date +%s) - start )) s"
+
+# Without the ROS environment: nothing of .venv, the install space or ROS on the paths.
+test-min: venv-min
+	@start=$$(date +%s); status=0; mkdir -p build/min; \
+	env -u VIRTUAL_ENV -u AMENT_PREFIX_PATH -u LD_LIBRARY_PATH -u ROS_DISTRO \
+	  PYTHONPATH=$(CURDIR) MPLBACKEND=Agg PYTHONUNBUFFERED=1 \
+	  $(VENV_MIN)/bin/python -m pytest -q -p no:cacheprovider -rs \
+	  --junitxml=build/min/pytest.xml $(MIN_TESTS) || status=$$?; \
+	$(VENV_MIN)/bin/python -c 'import numpy, scipy, yaml, matplotlib, sys; \
+	  print("test-min: Python", sys.version.split()[0], "numpy", numpy.__version__, \
+	        "scipy", scipy.__version__, "PyYAML", yaml.__version__, \
+	        "matplotlib", matplotlib.__version__)'; \
+	echo "test-min: $$(( $$(date +%s) - start )) s"; \
+	$(VENV_MIN)/bin/python .ci/junit_summary.py build/min/pytest.xml --label railload_ros_min \
+	  --skip-reason "$(MIN_SKIP_REASON)" || status=$$(( status ? status : 1 )); \
+	exit $$status
 
 # colcon build, under a lock on the Makefile so that two makes in one work tree take turns.
 build: venv
@@ -99,8 +147,10 @@ accuracy: venv
 
 clean:
 	rm -rf build install log out .pytest_cache
-	find . -path ./.venv -prune -o -name __pycache__ -type d -prune -exec rm -rf {} +
-	find . -path ./.venv -prune -o -name '*.egg-info' -type d -prune -exec rm -rf {} +
+	find . \( -path ./.venv -o -path ./.venv-min \) -prune -o -name __pycache__ -type d \
+	  -prune -exec rm -rf {} +
+	find . \( -path ./.venv -o -path ./.venv-min \) -prune -o -name '*.egg-info' -type d \
+	  -prune -exec rm -rf {} +
 
 distclean: clean
-	rm -rf $(VENV)
+	rm -rf $(VENV) $(VENV_MIN)

@@ -8,6 +8,10 @@ plumbing tests.  ``paper_analysis`` /
 with ``railload synth``) analysed; the tests that need them skip, saying so, while a
 bag is not there.  ``RAILLOAD_TEST_BAGS=<folder>`` points them at another folder holding
 ``paper_cycle`` and ``safe_cycle`` (bags made with ``railload synth``, say).
+
+The synthesizer (Pinocchio) is imported by the demo bags' fixtures only: the tests of
+the bundled bags run where it is not installed (the reduced-version environment,
+``make test-min``), and those of the demo bags skip there, saying why.
 """
 
 from __future__ import annotations
@@ -18,11 +22,17 @@ import pytest
 
 from railload_ros.analysis import analyze
 from railload_ros.core.params import load_params
-from railload_ros.synth import synthesize, write_bag
 from support.bags import bundled_bag
 
 #: Seed of the demo bags' noise (the bundled bags have seed 0).
 DEMO_SEED = 1
+
+def _synthesizer():
+    """railload_ros.synth's synthesize and write_bag (skips the test without Pinocchio)."""
+    pytest.importorskip('pinocchio', reason='the synthesizer needs Pinocchio (pin)')
+    from railload_ros.synth import synthesize, write_bag
+    return synthesize, write_bag
+
 
 @pytest.fixture(scope='session')
 def params():
@@ -33,6 +43,7 @@ def params():
 @pytest.fixture(scope='session')
 def demo_bag(tmp_path_factory, params) -> Path:
     """One hard cycle (a wheel lifts) at 100 Hz with truth."""
+    synthesize, write_bag = _synthesizer()
     path = tmp_path_factory.mktemp('demo') / 'demo_paper'
     write_bag(synthesize(params, scenario='paper', rate=100.0, seed=DEMO_SEED), path)
     return path
@@ -42,6 +53,7 @@ def demo_bag(tmp_path_factory, params) -> Path:
 def demo_safe_bag(tmp_path_factory, params) -> Path:
     """The same cycle done gently (no wheel near lift-off)."""
     path = tmp_path_factory.mktemp('demo') / 'demo_safe'
+    synthesize, write_bag = _synthesizer()
     write_bag(synthesize(params, scenario='safe', rate=100.0, seed=DEMO_SEED), path)
     return path
 
