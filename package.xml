@@ -28,15 +28,16 @@
   <exec_depend>launch</exec_depend>
   <exec_depend>launch_ros</exec_depend>
   <exec_depend>robot_state_publisher</exec_depend>
-  <!-- Python libraries: Debian packages, enough for the three compute nodes -->
-  <exec_depend>python3-numpy</exec_depend>
-  <exec_depend>python3-yaml</exec_depend>
-  <exec_depend>python3-scipy</exec_depend>
+  <!-- Python libraries: Debian packages, enough for the three compute nodes; the
+       minimums are Ubuntu 24.04's, which `make test-min` tests (requirements-min.txt) -->
+  <exec_depend version_gte="1.26.4">python3-numpy</exec_depend>
+  <exec_depend version_gte="6.0.1">python3-yaml</exec_depend>
+  <exec_depend version_gte="1.11.4">python3-scipy</exec_depend>
   <!-- the offline tools: railload plot (matplotlib); bag_replay, railload analyze/synth/
        record (rosbags, a pip rule: see docs/install.md for Ubuntu 24.04) -->
-  <exec_depend>python3-matplotlib</exec_depend>
+  <exec_depend version_gte="3.6.3">python3-matplotlib</exec_depend>
   <exec_depend>python3-rosbags-pip</exec_depend>
-  <exec_depend>python3-tqdm</exec_depend>
+  <exec_depend version_gte="4.66.2">python3-tqdm</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
   <!-- the independent simulator (railload synth, the truth tests); not needed by the nodes -->

@@ -39,7 +39,11 @@ setup(
         (os.path.join(share, 'plotjuggler'), sorted(glob('plotjuggler/*.xml'))),
         *bag_data_files(),
     ],
-    install_requires=['setuptools'],
+    # The oldest versions supported: Ubuntu 24.04's (package.xml's version_gte), which
+    # `make test-min` tests; rosbags as its pip rule installs it.
+    python_requires='>=3.11',
+    install_requires=['setuptools', 'numpy>=1.26.4', 'scipy>=1.11.4', 'PyYAML>=6.0.1',
+                      'rosbags>=0.11.9'],
     zip_safe=True,
     maintainer='railload_ros developers',
     maintainer_email='railload@example.com',
@@ -47,6 +51,8 @@ setup(
     license='Apache-2.0',
     extras_require={
         'test': ['pytest'],
+        # railload plot and the analysis' progress bars
+        'plot': ['matplotlib>=3.6.3', 'tqdm>=4.66.2'],
         # the fleet analysis (railload analyze --out): no rosdep key exists for these
         'fleet': ['dask', 'distributed', 'pyarrow'],
         # the independent simulator of railload synth / accuracy (or the rosdep key pinocchio)
