@@ -393,3 +393,43 @@ def test_cli_fails_in_one_line_on_a_missing_file(railload, tmp_path):
     result = railload("urdf", "--params", str(tmp_path / "nowhere.yaml"))
     assert result.returncode != 0
     assert len(result.stderr.strip().splitlines()) == 1
+
+
+def test_cli_prefixes_every_link_and_hangs_the_tree_under_a_parent(railload):
+    result = railload("urdf", "--frame-prefix", "excavator_7/", "--parent-frame", "base_link",
+                      "--mount-xyz", "0", "0", "0.4")
+    assert result.returncode == 0, result.stderr
+    root = ET.fromstring(result.stdout)
+    links = {link.get("name") for link in root.findall("link")}
+    assert links - {"base_link"} == {f"excavator_7/{name}" for name in
+                                     (link.get("name") for link in ROOT.findall("link"))}
+    # The joints keep their names: joint_states names them.
+    moving = [n for n, j in joints(root).items() if j["type"] != "fixed"]
+    assert moving == list(JOINT_NAMES)
+    mount = joints(root)[f"excavator_7/{TRACK_FRAME}_mount"]
+    assert mount["parent"] == "base_link" and mount["child"] == f"excavator_7/{TRACK_FRAME}"
+    np.testing.assert_allclose(mount["xyz"], (0.0, 0.0, 0.4))
+
+
+@pytest.mark.parametrize("option, value", [("--frame-prefix", "/excavator_7/"),
+                                           ("--frame-prefix", "excavator 7/"),
+                                           ("--parent-frame", "/base_link"),
+                                           ("--parent-frame", "vehicle/")])
+def test_cli_refuses_a_frame_tf2_would_not_take_in_one_line(railload, option, value):
+    result = railload("urdf", option, value)
+    assert result.returncode == 2 and result.stdout == ""
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("railload urdf: error:"), result.stderr
+
+
+def test_cli_rviz_writes_the_config_of_a_prefix(railload, tmp_path):
+    import yaml
+
+    out = tmp_path / "excavator_7.rviz"
+    result = railload("rviz", "--frame-prefix", "excavator_7/", "--out", str(out))
+    assert result.returncode == 0, result.stderr
+    config = yaml.safe_load(out.read_text(encoding="utf-8"))
+    assert config["Visualization Manager"]["Global Options"]["Fixed Frame"] == \
+        f"excavator_7/{TRACK_FRAME}"
+    bad = railload("rviz", "--frame-prefix", "/x/")
+    assert bad.returncode == 2 and len(bad.stderr.strip().splitlines()) == 1
