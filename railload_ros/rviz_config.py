@@ -67,7 +67,7 @@ def referenced_frames(config: object) -> set[str]:
             if key in FRAME_KEYS and isinstance(value, str) and value != "<Fixed Frame>":
                 frames.add(value)
             elif key == "TF Prefix" and value:
-                frames.add(f"{value}/")
+                frames.add(value)
             else:
                 frames |= referenced_frames(value)
     elif isinstance(config, list):
