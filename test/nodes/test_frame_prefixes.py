@@ -1,13 +1,11 @@
-"""Two machines with different frame prefixes on one ROS graph: every frame of each
-carries its own prefix, end to end.
+"""Two machines with different frame prefixes: every frame of each carries its own
+prefix.
 
-Each machine runs ingest_node, dynamics_node, wheel_load_node and markers_node as
-processes from the install space, in a namespace of its own with its ``frame_prefix``,
-fed by bag_replay.  Its TF frames are those robot_state_publisher publishes from the
-description ``railload urdf --frame-prefix`` writes (robot_state_publisher gets no
-prefix of its own, as in the launch file): every joint's parent and child link.  The
-frames of every message the nodes publish must be among them, and so must the frames
-that machine's RViz config (``railload rviz --frame-prefix``) refers to.
+A machine's TF frames are those robot_state_publisher publishes from the description
+``railload urdf --frame-prefix`` writes (robot_state_publisher gets no prefix of its own,
+as in the launch file): every joint's parent and child link.  The frames that machine's
+RViz config (``railload rviz --frame-prefix``) refers to must be among them.  The frames
+a running suite stamps its messages with: test_railload_msgs (one prefixed suite).
 """
 
 from __future__ import annotations
@@ -74,52 +72,3 @@ def test_the_rviz_config_refers_to_the_machines_frames_only(prefix):
               if d["Class"] == "rviz_default_plugins/RobotModel"]
     # The links carry the prefix already: a TF prefix here would double it.
     assert models and all(d["TF Prefix"] == "" for d in models)
-
-
-def _frames_of(message) -> list[str]:
-    """The frame ids a message names (a MarkerArray: each marker's)."""
-    if hasattr(message, "markers"):
-        return [marker.header.frame_id for marker in message.markers]
-    return [message.header.frame_id]
-
-
-@pytest.mark.slow
-def test_two_suites_publish_only_frames_of_their_own_prefix(processes, harness,
-                                                          synthetic_bag):
-    from geometry_msgs.msg import InertiaStamped, WrenchStamped
-    from railload_msgs.msg import AlarmState, WheelLoads
-    from visualization_msgs.msg import MarkerArray
-
-    from support.failsafe_rig import unique_namespace
-
-    topics = {"load/total": WrenchStamped, "load/static": WrenchStamped,
-              "digging_force": WrenchStamped, "payload": InertiaStamped,
-              "alarm/state": AlarmState, "wheel/loads": WheelLoads, "markers": MarkerArray,
-              **{f"wheel/{w}/load": WrenchStamped for w in WHEELS},
-              **{f"wheel/{w}/static_load": WrenchStamped for w in WHEELS}}
-    machines = {}
-    for prefix in PREFIXES:
-        namespace = unique_namespace()
-        ros = ["--ros-args", "-r", f"__ns:={namespace}", "-p", f"frame_prefix:={prefix}"]
-        for name in ("ingest_node", "dynamics_node", "wheel_load_node", "markers_node"):
-            processes.start(name, *ros, label=f"{name}_{len(machines)}")
-        received = {topic: harness.collect(kind, f"{namespace}/{topic}")
-                    for topic, kind in topics.items()}
-        machines[prefix] = (namespace, ros, received)
-    players = [processes.start("bag_replay", *ros, "-p", f"bag_path:={synthetic_bag}",
-                               "-p", "wait_for_subscribers:=30.0", label=f"bag_replay_{k}")
-               for k, (_, ros, _) in enumerate(machines.values())]
-    assert harness.spin_until(lambda: all(p.poll() is not None for p in players),
-                              timeout=180.0), processes.summary()
-    assert all(p.returncode == 0 for p in players), processes.summary()
-    assert harness.spin_until(lambda: all(
-        all(received.values()) for _, _, received in machines.values()), timeout=20.0), \
-        {prefix: [t for t, got in received.items() if not got]
-         for prefix, (_, _, received) in machines.items()}
-    for prefix, (_, _, received) in machines.items():
-        frames = tf_frames(urdf_from_params(load_params(), frame_prefix=prefix))
-        named = {frame for messages in received.values() for m in messages
-                 for frame in _frames_of(m)}
-        # Every frame a message names is a frame of this machine's TF tree.
-        assert named <= frames, (prefix, named - frames)
-        assert {prefix + TRACK_FRAME, *(f"{prefix}wheel_{w}" for w in WHEELS)} <= named

@@ -94,6 +94,11 @@ def test_a_running_suite_publishes_alarm_state_and_wheel_loads(processes, harnes
         processes.start(name, *ros)
     states = harness.collect(AlarmState, f"{namespace}/alarm/state")
     loads = harness.collect(WheelLoads, f"{namespace}/wheel/loads")
+    # Both subscriptions matched before any sample flows (discovery takes seconds on a
+    # busy machine; the replay waits only for ingest_node).
+    assert harness.spin_until(lambda: all(s.get_publisher_count() > 0
+                                          for s in harness.driver.subscriptions),
+                              timeout=60.0), processes.summary()
     player = processes.start("bag_replay", *ros, "-p", f"bag_path:={synthetic_bag}",
                              "-p", "wait_for_subscribers:=30.0")
     assert harness.spin_until(lambda: player.poll() is not None, timeout=120.0), \
