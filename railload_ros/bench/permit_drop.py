@@ -137,11 +137,12 @@ class KillRig:
 
     def _subscribe(self) -> None:
         from geometry_msgs.msg import WrenchStamped
+        from railload_msgs.msg import AlarmState
         from rclpy.event_handler import SubscriptionEventCallbacks
         from sensor_msgs.msg import JointState
         from std_msgs.msg import Bool
 
-        from railload_ros.nodes.alarm_state import INDEX, STATE_TOPIC
+        from railload_ros.nodes.alarm_state import STATE_TOPIC
         from railload_ros.nodes.heartbeat import heartbeat_qos
         from railload_ros.nodes.messages import stamp_seconds
         from railload_ros.nodes.qos import output_qos
@@ -170,15 +171,14 @@ class KillRig:
         self.node.create_subscription(Bool, topic("lift_off"),
                                       lambda m: seen.lift_off.append((now(), m.data)), qos,
                                       event_callbacks=events)
-        lift = INDEX["lift_off"]
 
-        def on_state(message: JointState) -> None:
+        def on_state(message: AlarmState) -> None:
             at = now()
             seen.state.append((at, stamp_seconds(message.header.stamp),
-                               message.position[lift]))
+                               float(message.lift_off)))
             seen.outputs["wheel_load_node"].append(at)
 
-        self.node.create_subscription(JointState, topic(STATE_TOPIC), on_state, output_qos())
+        self.node.create_subscription(AlarmState, topic(STATE_TOPIC), on_state, output_qos())
         for name, kind in (("ingest_node", JointState), ("dynamics_node", WrenchStamped)):
             arrivals = seen.outputs[name]
             self.node.create_subscription(kind, topic(OUTPUTS[name]),

@@ -19,6 +19,8 @@ import pytest
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
 PACKAGE = 'railload_ros'
+#: The interface package beside it (railload_msgs/ in the repository).
+INTERFACES = 'railload_msgs'
 SITE_PACKAGES = Path('lib') / f'python{sys.version_info.major}.{sys.version_info.minor}' / \
     'site-packages'
 
@@ -46,8 +48,9 @@ def expected_install_files(repo_root: Path = REPO_ROOT) -> dict[Path, Path]:
 
     Covers the Python modules of every package (a folder with __init__.py under
     railload_ros/), the ament index marker, package.xml, config/*.yaml,
-    launch/*.launch.py, rviz/*.rviz and every file under bags/.  Executables are not listed (their
-    content is generated); see :func:`console_script_names`.
+    launch/*.launch.py, rviz/*.rviz, plotjuggler/*.xml and every file under bags/.
+    Executables are not listed (their content is generated); see
+    :func:`console_script_names`.
     """
     share = Path('share') / PACKAGE
     files: dict[Path, Path] = {
@@ -56,7 +59,7 @@ def expected_install_files(repo_root: Path = REPO_ROOT) -> dict[Path, Path]:
         share / 'package.xml': repo_root / 'package.xml',
     }
     for pattern, folder in (('config/*.yaml', 'config'), ('launch/*.launch.py', 'launch'),
-                            ('rviz/*.rviz', 'rviz')):
+                            ('rviz/*.rviz', 'rviz'), ('plotjuggler/*.xml', 'plotjuggler')):
         for source in glob(str(repo_root / pattern)):
             files[share / folder / Path(source).name] = Path(source)
     for directory, _subdirs, names in os.walk(repo_root / 'bags'):
@@ -83,6 +86,12 @@ def installed_files_out_of_date(install_prefix: Path, repo_root: Path = REPO_ROO
     for name in console_script_names(repo_root / 'setup.py'):
         if not (install_prefix / 'lib' / PACKAGE / name).is_file():
             stale.append(f'lib/{PACKAGE}/{name}')
+    # The interface package beside it, built in the same install base: its message files.
+    interfaces = install_prefix.parent / INTERFACES / 'share' / INTERFACES / 'msg'
+    for source in sorted((repo_root / INTERFACES / 'msg').glob('*.msg')):
+        installed = interfaces / source.name
+        if not installed.is_file() or installed.read_bytes() != source.read_bytes():
+            stale.append(f'../{INTERFACES}/share/{INTERFACES}/msg/{source.name}')
     return stale
 
 
@@ -98,10 +107,11 @@ def _colcon_command() -> list[str]:
 
 
 def build_install_space(base: Path, repo_root: Path = REPO_ROOT) -> Path:
-    """``colcon build`` this package into ``base``/{build,install,log}; return its prefix."""
+    """``colcon build`` this package and railload_msgs into ``base``/{build,install,log};
+    return this package's prefix."""
     command = [
         *_colcon_command(), '--log-base', str(base / 'log'), 'build',
-        '--paths', str(repo_root),
+        '--paths', str(repo_root), str(repo_root / INTERFACES),
         '--build-base', str(base / 'build'), '--install-base', str(base / 'install'),
         '--event-handlers', 'console_cohesion-', 'status-', 'terminal_title-',
     ]
