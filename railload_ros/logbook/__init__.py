@@ -1,0 +1,3 @@
+"""The machine's logbook: a durable, append-only, hash-chained record of what the suite
+saw (alarms, permit changes, faults, the parameter file, payload), and the live weighing
+totals.  Pure Python and the standard library's sqlite3; no ROS import."""
