@@ -21,6 +21,8 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "monitor": ("railload_ros.cli.monitor", "run the whole suite in one process with a "
                 "terminal view"),
     "record": ("railload_ros.cli.record", "record the suite's topics to a bag"),
+    "logbook": ("railload_ros.cli.logbook", "list, filter, export (CSV) and verify a "
+                "machine's logbook"),
     "urdf": ("railload_ros.cli.urdf", "print a URDF of the machine from the parameter file"),
     "demo": ("railload_ros.cli.demo", "the demo: replay the paper cycle, then the figures"),
     "calibrate": ("railload_ros.cli.calibrate", "fit the parameter file to the machine from "

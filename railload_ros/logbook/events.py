@@ -45,7 +45,7 @@ def _wheel_name(index: float) -> str:
         else "-"
 
 
-def _reason_name(value: float) -> str:
+def reason_name(value: float) -> str:
     try:
         return Reason(int(value)).name.lower()
     except (ValueError, OverflowError):
@@ -81,8 +81,8 @@ class AlarmEpisodes:
 
     def update(self, stamp: float, state: Mapping[str, float]) -> list[Event]:
         """Feed one sample; the events it ends or starts."""
-        raised = state["lift_off"] >= 0.5
-        reason = _reason_name(state["reason"])
+        raised = not state["lift_off"] < 0.5   # NaN (unknown) counts as raised
+        reason = reason_name(state["reason"])
         wheel = _wheel_name(state["wheel_at_risk"])
         events: list[Event] = []
         if raised and self.episode is None:
@@ -91,7 +91,7 @@ class AlarmEpisodes:
                 "reason": reason, "wheel": wheel, "q": state["min_q"],
                 "margin": state["stability_margin"],
                 "utilisation": state["utilisation"]}))
-        if self.episode is not None:
+        if raised:
             episode = self.episode
             q = state["min_q"]
             if math.isfinite(q) and not (q >= episode.min_q):
@@ -99,17 +99,17 @@ class AlarmEpisodes:
             episode.min_margin = _finite_min(episode.min_margin, state["stability_margin"])
             episode.max_utilisation = _finite_max(episode.max_utilisation,
                                                   state["utilisation"])
-            if raised and reason not in episode.reasons:
+            if reason not in episode.reasons:
                 episode.reasons.append(reason)
-            if not raised:
-                events.append(Event("alarm_end", stamp, {
-                    "start": episode.start, "end": stamp,
-                    "duration": stamp - episode.start,
-                    "wheel": episode.min_q_wheel, "min_q": episode.min_q,
-                    "min_margin": episode.min_margin,
-                    "max_utilisation": episode.max_utilisation,
-                    "reasons": ",".join(episode.reasons)}))
-                self.episode = None
+        elif self.episode is not None:
+            # The clearing sample ends the episode; its values are not the alarm's.
+            episode, self.episode = self.episode, None
+            events.append(Event("alarm_end", stamp, {
+                "start": episode.start, "end": stamp, "duration": stamp - episode.start,
+                "wheel": episode.min_q_wheel, "min_q": episode.min_q,
+                "min_margin": episode.min_margin,
+                "max_utilisation": episode.max_utilisation,
+                "reasons": ",".join(episode.reasons)}))
         self.raised = raised
         return events
 
