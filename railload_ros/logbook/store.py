@@ -271,9 +271,18 @@ def _error_of(error: sqlite3.Error, what: str) -> LogbookError:
     return (LogbookFull if full else LogbookError)(f"{what}: {error}")
 
 
+def _has_table(connection: sqlite3.Connection) -> bool:
+    """Whether the file has its table: a writer killed while it made a new file leaves
+    one without (SQLite rolls the half-made schema back), which holds no record."""
+    return connection.execute("SELECT count(*) FROM sqlite_master WHERE type = 'table' "
+                              "AND name = 'records'").fetchone()[0] > 0
+
+
 def _last_of(path: Path) -> tuple | None:
     connection = _connect(path)
     try:
+        if not _has_table(connection):
+            return None
         return connection.execute(
             "SELECT seq, hash FROM records ORDER BY seq DESC LIMIT 1").fetchone()
     except sqlite3.Error as error:
@@ -285,6 +294,8 @@ def _last_of(path: Path) -> tuple | None:
 def _file_rows(path: Path) -> Iterator[tuple]:
     connection = _connect(path)
     try:
+        if not _has_table(connection):
+            return
         yield from connection.execute(
             "SELECT seq, stamp, machine, kind, data, prev, hash FROM records ORDER BY seq")
     except sqlite3.Error as error:
