@@ -9,6 +9,7 @@
 #   make demo     python -m railload_ros.cli.main demo
 #   make bench    python -m railload_ros.cli.main bench
 #   make accuracy python -m railload_ros.cli.main accuracy (the table of docs/accuracy.md)
+#   make chromium install Debian's chromium for the cab page's test (as root, apt-get)
 #   make clean    remove build/ install/ log/ out/ and caches (keeps .venv)
 #   make distclean  clean, and remove .venv
 
@@ -34,7 +35,7 @@ ENV := source .ci/env.sh
 COLCON_BUILD := start=$$(date +%s) && colcon build --paths . --event-handlers $(COLCON_QUIET) \
 	&& echo "build: colcon build took $$(( $$(date +%s) - start )) s"
 
-.PHONY: venv build test demo bench accuracy clean distclean
+.PHONY: venv build test demo bench accuracy chromium clean distclean
 
 venv: $(VENV_STAMP)
 
@@ -95,6 +96,15 @@ bench: build
 # Needs only the venv (no colcon build): the synthesizer and the core chain in Python.
 accuracy: venv
 	@$(ENV) && python -m railload_ros.cli.main accuracy
+
+# Headless Chromium for test/logbook/test_paper_cycle.py (the cab page); Debian's package.
+chromium:
+	@if command -v chromium >/dev/null 2>&1; then exit 0; fi; \
+	if [ "$$(id -u)" != 0 ]; then \
+	  echo "chromium: not installed; as root: apt-get update && apt-get install -y chromium" \
+	    "(the cab page's test fails without it)" >&2; exit 1; fi; \
+	echo "chromium: installing Debian's chromium (apt-get)"; \
+	apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium
 
 clean:
 	rm -rf build install log out .pytest_cache

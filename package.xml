@@ -21,6 +21,8 @@
   <exec_depend>diagnostic_msgs</exec_depend>
   <exec_depend>visualization_msgs</exec_depend>
   <exec_depend>ament_index_python</exec_depend>
+  <!-- logbook_node's weighing services (weighing/tare, weighing/reset_shift) -->
+  <exec_depend>std_srvs</exec_depend>
   <!-- launch/railload.launch.py and what it starts; diagnostic_aggregator reads
        config/diagnostic_aggregator.yaml, rviz2 rviz/railload.rviz (both optional) -->
   <exec_depend>launch</exec_depend>
@@ -37,6 +39,9 @@
   <exec_depend>python3-tqdm</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
+  <!-- the cab page's test: headless Chromium over the DevTools protocol -->
+  <test_depend>chromium</test_depend>
+  <test_depend>python3-websocket</test_depend>
   <!-- the independent simulator (railload synth, the truth tests); not needed by the nodes -->
   <test_depend>pinocchio</test_depend>
 

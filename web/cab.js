@@ -67,7 +67,10 @@ function render() {
     return;
   }
   const sample = fresh(latest.sample, staleAfter) ? latest.sample : null;
-  if (latest.lift_off.raised) {
+  // Raised if the heartbeat says so or the sample shown does (or does not know): SAFE
+  // only when both say clear.
+  const raised = latest.lift_off.raised || (sample !== null && sample.lift_off !== false);
+  if (raised) {
     setClass(banner, "alarm");
     $("alarm").textContent = "LIFT-OFF ALARM";
     $("alarm-detail").textContent = sample === null ? "load unknown" :
@@ -108,6 +111,9 @@ function showSample(sample, limits) {
     bar.style.height = q === null ? "0" : Math.max(0, Math.min(100, 100 * q / top)) + "%";
     bar.className = "bar " + (u === null ? "unknown" : u >= 1 ? "alarm" :
       u >= limits.warn_utilisation ? "warn" : "safe");
+    // the wheel at risk framed while the alarm is raised: where to look
+    box.className = "wheel" + (sample && sample.lift_off !== false &&
+      sample.wheel_at_risk === wheel ? " at-risk" : "");
     box.querySelector(".limit").style.bottom = limits ?
       (100 * limits.min_wheel_load / top) + "%" : "0";
   }

@@ -25,6 +25,7 @@ examples:
   railload logbook ~/.ros/railload_logbook --kind alarm_end --since 2026-12-21T06:00
   railload logbook ~/.ros/railload_logbook --csv alarms.csv --kind alarm_start alarm_end
   railload logbook ~/.ros/railload_logbook --verify
+  railload logbook fleet/*/logbook --fleet out/fleet     # per machine and day, Parquet
 
 Times: seconds since the epoch, or ISO 8601 (UTC unless it names a zone).  Kinds:
 parameters, alarm_start, alarm_end, permit, fault, fault_cleared, cycle, tare,
@@ -50,6 +51,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         "('-': standard output) instead of listing them")
     parser.add_argument("--verify", action="store_true",
                         help="check the hash chain of each logbook (exit 1 if broken)")
+    parser.add_argument("--fleet", metavar="OUT", help="the fleet's table instead: per "
+                        "machine and day, OUT/logbooks.parquet (railload_ros.fleet.logbooks)")
 
 
 def parse_time(text: str) -> float:
@@ -128,6 +131,16 @@ def write_csv(records: list[Record], stream: TextIO) -> None:
 def run(args: argparse.Namespace) -> int:
     """List, export or verify (module docstring)."""
     try:
+        if args.fleet:
+            from railload_ros.fleet.logbooks import (
+                format_logbook_rows,
+                logbook_rows,
+                write_logbook_table,
+            )
+            rows = logbook_rows(args.logbooks)
+            print(format_logbook_rows(rows))
+            print(f"table: {write_logbook_table(rows, args.fleet)}")
+            return 0
         if args.verify:
             broken = 0
             for logbook in args.logbooks:
