@@ -21,6 +21,8 @@ EXPECTED_EXECUTABLES = {
     'permit_node': 'railload_ros.nodes.permit:main',
     'markers_node': 'railload_ros.nodes.markers:main',
     'bag_replay': 'railload_ros.nodes.replay:main',
+    'logbook_node': 'railload_ros.nodes.logbook_node:main',
+    'cab_display_node': 'railload_ros.nodes.cab_display:main',
     'railload': 'railload_ros.cli.main:main',
 }
 EXEC_DEPENDS = {
@@ -29,7 +31,7 @@ EXEC_DEPENDS = {
     'python3-rosbags-pip',
 }
 TEST_DEPENDS = {'python3-pytest'}
-ROS_FREE_PACKAGES = ('core', 'synth', 'cdr')
+ROS_FREE_PACKAGES = ('core', 'synth', 'cdr', 'logbook')
 
 
 def _setup_call(repo_root: Path) -> ast.Call:

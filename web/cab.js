@@ -83,13 +83,15 @@ function render() {
       kN(latest.limits.min_wheel_load);
   }
   const permit = $("permit");
-  if (fresh(latest.permit, staleAfter) && latest.permit.permitted) {
+  const permitFresh = fresh(latest.permit, staleAfter);
+  if (permitFresh && latest.permit.permitted && !raised) {
     setClass(permit, "permitted");
     permit.textContent = "MOTION PERMITTED";
   } else {
+    // never "permitted" beside an alarm: the permit follows it a few ms later
     setClass(permit, "stopped");
-    permit.textContent = fresh(latest.permit, staleAfter) ? "MOTION STOPPED" :
-      "MOTION STOPPED (no permit signal)";
+    permit.textContent = !permitFresh ? "STOP MOTION (no permit signal)" :
+      latest.permit.permitted ? "STOP MOTION" : "MOTION STOPPED";
   }
   showSample(sample, latest.limits);
   showWeighing(latest);
@@ -106,6 +108,8 @@ function showSample(sample, limits) {
     const u = data ? data.utilisation : null;
     const bar = box.querySelector(".bar");
     box.querySelector(".q").textContent = kN(q);
+    box.querySelector(".q").className = "q " + (u === null ? "" : u >= 1 ? "alarm" :
+      u >= limits.warn_utilisation ? "warn" : "");
     box.querySelector(".q").dataset.value = q === null ? "" : String(q);
     box.querySelector(".u").textContent = u === null ? dash : percent(u) + " used";
     bar.style.height = q === null ? "0" : Math.max(0, Math.min(100, 100 * q / top)) + "%";

@@ -187,7 +187,8 @@ def test_the_logbook_and_the_cab_page_of_a_replayed_paper_cycle(processes, harne
             break
         time.sleep(0.01)
     assert first_no_data is not None and first_no_data <= NO_DATA_BOUND, first_no_data
-    print(f"cab page: NO DATA {first_no_data:.3f} s after the suite was killed")
+    # the figure of docs/logbook.md (the railload fixture captures this test's output)
+    (tmp_path / "no_data_after_kill.txt").write_text(f"{first_no_data:.3f}\n")
     assert processes.stop(cab) == 0, processes.summary()
     assert processes.stop(logbook) == 0, processes.summary()
 
