@@ -94,18 +94,22 @@ def test_the_logbook_and_the_cab_page_of_a_replayed_paper_cycle(processes, harne
     # (a stamp may come twice: the input watchdog sends the last sample's stamp again
     # with the load unknown)
     loads = {w: defaultdict(list) for w in "abcd"}
+    subscriptions = []
     for wheel in "abcd":
-        harness.driver.create_subscription(
+        subscriptions.append(harness.driver.create_subscription(
             WrenchStamped, f"{namespace}/wheel/{wheel}/load",
             lambda m, w=wheel: loads[w][stamp_key(m.header.stamp)].append(
-                -m.wrench.force.z), 5000)
+                -m.wrench.force.z), 5000))
     states, payloads = defaultdict(list), {}
-    harness.driver.create_subscription(
+    subscriptions.append(harness.driver.create_subscription(
         JointState, f"{namespace}/alarm/state",
-        lambda m: states[stamp_key(m.header.stamp)].append(list(m.position)), 5000)
-    harness.driver.create_subscription(
+        lambda m: states[stamp_key(m.header.stamp)].append(list(m.position)), 5000))
+    subscriptions.append(harness.driver.create_subscription(
         InertiaStamped, f"{namespace}/payload",
-        lambda m: payloads.__setitem__(stamp_seconds(m.header.stamp), m.inertia.m), 1000)
+        lambda m: payloads.__setitem__(stamp_seconds(m.header.stamp), m.inertia.m), 1000))
+    assert harness.spin_until(lambda: all(s.get_publisher_count() >= 1
+                                          for s in subscriptions), timeout=60.0), \
+        "this process did not meet the suite's outputs"
 
     browser.open(f"http://127.0.0.1:{port}/")
     assert harness.spin_until(lambda: browser.evaluate("document.readyState") == "complete",

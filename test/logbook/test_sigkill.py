@@ -33,7 +33,7 @@ from railload_ros.nodes.alarm_state import STATE_NAMES  # noqa: E402
 from railload_ros.nodes.qos import output_qos  # noqa: E402
 from support.failsafe_rig import unique_namespace  # noqa: E402
 
-pytestmark = [pytest.mark.ros, pytest.mark.slow]
+pytestmark = [pytest.mark.ros, pytest.mark.slow, pytest.mark.cpu_heavy]
 
 ROUNDS = 50
 #: Nodes at once (machines, each with its logbook).
