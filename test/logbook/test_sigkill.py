@@ -146,7 +146,6 @@ def test_sigkill_at_random_moments_keeps_every_acknowledged_record(harness, tmp_
                 # kill at: fork + delay (at start), or first alarm record + delay
                 nodes.append({"pid": pid, "log": log, "folder": folder, "delay": delay,
                               "kill_at": time.monotonic() + delay if at_start else None,
-                              "forked": time.monotonic(),
                               "killed": False})
             deadline = time.monotonic() + FIRST_RECORD_WAIT
             while not all(node["killed"] for node in nodes):
@@ -158,8 +157,6 @@ def test_sigkill_at_random_moments_keeps_every_acknowledged_record(harness, tmp_
                     if node["kill_at"] is None and "alarm_" in _text(node["log"]):
                         node["kill_at"] = now + node["delay"]
                         stream_kills += 1
-                        print(f"wave {wave}: first alarm record "
-                              f"{now - node['forked']:.2f} s after the fork", flush=True)
                     if node["kill_at"] is not None and now >= node["kill_at"]:
                         os.kill(node["pid"], signal.SIGKILL)
                         node["killed"] = True
