@@ -26,8 +26,8 @@
     address: "0.0.0.0"       # [-] chosen: serve on every interface (the cab's tablet
                              #     is on the machine's network); 127.0.0.1: this computer
     port: 8080               # [-] chosen: TCP port of the page (0: any free port)
-    stale_after: 0.3         # [s] chosen: NO DATA once lift_off (sent at least at
-                             #     alarm.heartbeat_rate, 10 Hz) is older than this; with
-                             #     the page's 0.1 s poll the page shows NO DATA within
-                             #     0.5 s of the suite's last word
+    stale_after: 0.25        # [s] chosen: NO DATA once lift_off (sent at least at
+                             #     alarm.heartbeat_rate, 10 Hz: 2.5 periods) is older than
+                             #     this; the page judges it every 50 ms, so it shows NO
+                             #     DATA within 0.5 s of the suite's last word
     page_dir: ""             # [-] the page's folder; empty: share/railload_ros/web

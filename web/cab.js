@@ -7,7 +7,7 @@
 
 const POLL_MS = 100;
 const RENDER_MS = 50;
-const DEFAULT_STALE = 0.3;
+const DEFAULT_STALE = 0.25;
 let latest = null;       // the last answer
 let receivedAt = -Infinity;   // performance.now() when it came [ms]
 let inFlight = false;
@@ -51,6 +51,10 @@ function render() {
   const staleAfter = latest ? latest.stale_after : DEFAULT_STALE;
   const live = latest !== null && sinceAnswer() <= staleAfter &&
     fresh(latest.lift_off, staleAfter);
+  if (!live && document.body.dataset.freshness !== "nodata") {
+    // when this page turned to NO DATA, by its clock [ms since the epoch]
+    document.body.dataset.nodataSince = String(Date.now());
+  }
   document.body.dataset.freshness = live ? "live" : "nodata";
   const banner = $("banner");
   if (!live) {

@@ -19,7 +19,7 @@ is above ``stale_after`` or no answer came for that long.  Unknown values are JS
 null and shown as a dash.
 
 Parameters: the machine's (the alarm limits colour the bars), ``address`` (0.0.0.0: the
-cab's network), ``port`` (8080; 0: any free port, logged), ``stale_after`` (0.3 s),
+cab's network), ``port`` (8080; 0: any free port, logged), ``stale_after`` (0.25 s),
 ``page_dir`` (empty: share/railload_ros/web).
 """
 
@@ -85,7 +85,7 @@ class CabDisplayNode(MachineNode):
         declare = self._declare
         address = declare("address", "0.0.0.0", "address to serve the page on")
         port = declare("port", 8080, "TCP port of the page (0: any free port)")
-        self.stale_after = declare("stale_after", 0.3, "the page shows NO DATA once "
+        self.stale_after = declare("stale_after", 0.25, "the page shows NO DATA once "
                                    "lift_off is older than this [s]")
         page_dir = declare("page_dir", "", "folder of cab.html (empty: the package's "
                            "share/railload_ros/web)")
