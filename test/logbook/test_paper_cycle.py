@@ -180,7 +180,7 @@ def test_the_logbook_and_the_cab_page_of_a_replayed_paper_cycle(processes, harne
     assert any(v["payload_kg"] and v["payload_kg"] > 500 for v in live)
     # The screenshot is for the docs, not a check: on a busy machine the page may not be
     # looked at within the second of the lift-off.
-    if screenshot_held and os.environ.get(SCREENSHOT_VARIABLE):
+    if screenshot.exists() and os.environ.get(SCREENSHOT_VARIABLE):
         shutil.copyfile(screenshot, os.environ[SCREENSHOT_VARIABLE])
 
     # The suite killed: NO DATA within the bound, by the page's own clock and ours.
