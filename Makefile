@@ -15,6 +15,7 @@
 #   make demo     python -m railload_ros.cli.main demo
 #   make bench    python -m railload_ros.cli.main bench
 #   make accuracy python -m railload_ros.cli.main accuracy (the table of docs/accuracy.md)
+#   make chromium install Debian's chromium for the cab page's test (as root, apt-get)
 #   make clean    remove build/ install/ log/ out/ and caches (keeps .venv)
 #   make distclean  clean, and remove .venv
 
@@ -57,7 +58,7 @@ MIN_TESTS := test/core test/cdr test/bagio test/analysis \
 	--ignore=test/analysis/test_chunked.py --ignore=test/analysis/test_sensor_arrays.py \
 	--ignore=test/analysis/test_summary.py
 
-.PHONY: venv venv-min build check test test-min demo bench accuracy clean distclean
+.PHONY: venv venv-min build check test test-min demo bench accuracy chromium clean distclean
 
 venv: $(VENV_STAMP)
 
@@ -132,7 +133,7 @@ check: venv
 # test, on a pytest error exit (2, 3, 4), and on "no test ran": colcon's pytest step treats
 # pytest's exit code 5 (no tests collected) as success, so the junit xml is checked after.
 export PYTEST_ARGS PYTEST_WORKERS
-test: check
+test: check chromium
 	@exec 7<Makefile && flock 7 && $(ENV) && $(COLCON_BUILD) && \
 	export RAILLOAD_FRESH_DOMAIN=1 && source .ci/env.sh && \
 	echo "test: ROS_DOMAIN_ID=$$ROS_DOMAIN_ID" \
@@ -159,6 +160,15 @@ bench: build
 # Needs only the venv (no colcon build): the synthesizer and the core chain in Python.
 accuracy: venv
 	@$(ENV) && python -m railload_ros.cli.main accuracy
+
+# Headless Chromium for test/logbook/test_paper_cycle.py (the cab page); Debian's package.
+chromium:
+	@if command -v chromium >/dev/null 2>&1; then exit 0; fi; \
+	if [ "$$(id -u)" != 0 ]; then \
+	  echo "chromium: not installed; as root: apt-get update && apt-get install -y chromium" \
+	    "(the cab page's test fails without it)" >&2; exit 1; fi; \
+	echo "chromium: installing Debian's chromium (apt-get)"; \
+	apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium
 
 clean:
 	rm -rf build install log out .pytest_cache

@@ -24,6 +24,8 @@
   <exec_depend>ament_index_python</exec_depend>
   <!-- alarm/state and wheel/loads: the interface package beside this one -->
   <exec_depend>railload_msgs</exec_depend>
+  <!-- logbook_node's weighing services (weighing/tare, weighing/reset_shift) -->
+  <exec_depend>std_srvs</exec_depend>
   <!-- launch/railload.launch.py and what it starts; diagnostic_aggregator reads
        config/diagnostic_aggregator.yaml, rviz2 rviz/railload.rviz (both optional) -->
   <exec_depend>launch</exec_depend>
@@ -41,6 +43,9 @@
   <exec_depend version_gte="4.66.2">python3-tqdm</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
+  <!-- the cab page's test: headless Chromium over the DevTools protocol -->
+  <test_depend>chromium</test_depend>
+  <test_depend>python3-websocket</test_depend>
   <!-- the independent simulator (railload synth, the truth tests); not needed by the nodes -->
   <test_depend>pinocchio</test_depend>
 

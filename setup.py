@@ -39,6 +39,7 @@ setup(
         (os.path.join(share, 'launch'), sorted(glob('launch/*.launch.py'))),
         (os.path.join(share, 'rviz'), sorted(glob('rviz/*.rviz'))),
         (os.path.join(share, 'plotjuggler'), sorted(glob('plotjuggler/*.xml'))),
+        (os.path.join(share, 'web'), sorted(glob('web/*'))),
         *bag_data_files(),
     ],
     # The oldest versions supported: Ubuntu 24.04's (package.xml's version_gte), which
@@ -68,6 +69,8 @@ setup(
             'permit_node = railload_ros.nodes.permit_node:main',
             'markers_node = railload_ros.nodes.markers:main',
             'bag_replay = railload_ros.nodes.replay:main',
+            'logbook_node = railload_ros.nodes.logbook_node:main',
+            'cab_display_node = railload_ros.nodes.cab_display:main',
             'railload = railload_ros.cli.main:main',
         ],
     },

@@ -34,6 +34,7 @@ MODULE_KEYS = {
     "rosgraph_msgs": "rosgraph_msgs",
     # the interface package beside this one (railload_msgs/ in the repository)
     "railload_msgs": "railload_msgs",
+    "std_srvs": "std_srvs",
     "ament_index_python": "ament_index_python",
     "launch": "launch",
     "launch_ros": "launch_ros",

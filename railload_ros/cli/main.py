@@ -23,6 +23,8 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "monitor": ("railload_ros.cli.monitor", "run the whole suite in one process with a "
                 "terminal view"),
     "record": ("railload_ros.cli.record", "record the suite's topics to a bag"),
+    "logbook": ("railload_ros.cli.logbook", "list, filter, export (CSV) and verify a "
+                "machine's logbook"),
     "urdf": ("railload_ros.cli.urdf", "print a URDF of the machine from the parameter file"),
     "rviz": ("railload_ros.cli.rviz", "print the RViz config of a machine (its frame prefix)"),
     "demo": ("railload_ros.cli.demo", "the demo: replay the paper cycle, then the figures"),

@@ -59,6 +59,23 @@ def state_rows(messages: Iterable[object]) -> np.ndarray:
     return np.array(rows, dtype=np.float64).reshape(-1, len(STATE_NAMES))
 
 
+def state_message(values: dict[str, float]) -> AlarmState:
+    """An AlarmState from a row as a mapping (names of :data:`STATE_NAMES`; a name left
+    out is 0): the inverse of :func:`state_rows`, for tests and tools (no stamp set)."""
+    row = {name: float(values.get(name, 0.0)) for name in STATE_NAMES}
+    msg = AlarmState()
+    msg.reason = int(row["reason"])
+    msg.lift_off = row["lift_off"] != 0.0
+    msg.wheel_at_risk = int(row["wheel_at_risk"])
+    msg.min_q = row["min_q"]
+    msg.stability_margin = row["stability_margin"]
+    msg.utilisation = row["utilisation"]
+    msg.wheel_utilisation = [row[f"utilisation_{wheel}"] for wheel in WHEELS]
+    msg.time_to_lift_off = row["time_to_lift_off"]
+    msg.lift_off_forecast = row["lift_off_forecast"] != 0.0
+    return msg
+
+
 def wheel_values(wheels) -> list[float]:
     """WheelLoads' doubles of a known sample (a core.stages.WheelResult), in .msg order."""
     values: list[float] = []

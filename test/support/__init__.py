@@ -24,4 +24,6 @@ __init__.py) there, both under ``python -m pytest`` and under ``colcon test``.
     live_vs_batch        a recording of the suite read back and held against the batch
     imports              the project's import graph from the syntax trees
     design_map           the layout of docs/design.md read as data
+    fork_server          a process that forks logbook nodes on request (the SIGKILL test)
+    cab_browser          headless Chromium over the DevTools protocol, the cab page read
 """
