@@ -14,7 +14,7 @@ machine from its URDF and ``joint_states``, under the same frame prefix).
         bag:=$(ros2 pkg prefix railload_ros)/share/railload_ros/bags/paper_cycle
 
 Arguments: namespace, params_file, bag, frame_prefix, parent_frame, use_sim_time, rate,
-loop, robot_state_publisher, markers, fastdds_profile, respawn.
+loop, robot_state_publisher, markers, logbook, cab_display, fastdds_profile, respawn.
 
 With ``respawn:=true`` launch starts every node of the suite (and markers_node) again
 :data:`RESPAWN_DELAY` s after its process ended (a crash, a SIGKILL; not bag_replay,
@@ -91,6 +91,14 @@ def generate_launch_description() -> LaunchDescription:
             'markers', default_value='true',
             description='start markers_node (visualization_msgs/MarkerArray for RViz)'),
         DeclareLaunchArgument(
+            'logbook', default_value='false',
+            description="start logbook_node: the machine's logbook and the live weighing "
+                        '(config/logbook.yaml; docs/logbook.md)'),
+        DeclareLaunchArgument(
+            'cab_display', default_value='false',
+            description="start cab_display_node: the cab's page over HTTP "
+                        '(config/logbook.yaml; docs/logbook.md)'),
+        DeclareLaunchArgument(
             'respawn', default_value='false',
             description='start every node of the suite and markers_node again when its '
                         'process ends (not bag_replay, which ends with its bag)'),
@@ -113,6 +121,17 @@ def generate_launch_description() -> LaunchDescription:
         package=PACKAGE, executable='markers_node', namespace=namespace,
         parameters=[params_file, common], output='screen', **respawn,
         condition=IfCondition(LaunchConfiguration('markers')))
+
+    logbook_file = PathJoinSubstitution([FindPackageShare(PACKAGE), 'config', 'logbook.yaml'])
+    # Off the alarm path: they only read the suite's topics (docs/logbook.md).
+    logbook = Node(
+        package=PACKAGE, executable='logbook_node', namespace=namespace,
+        parameters=[params_file, logbook_file, common], output='screen', **respawn,
+        condition=IfCondition(LaunchConfiguration('logbook')))
+    cab_display = Node(
+        package=PACKAGE, executable='cab_display_node', namespace=namespace,
+        parameters=[params_file, logbook_file, common], output='screen', **respawn,
+        condition=IfCondition(LaunchConfiguration('cab_display')))
 
     replay = Node(
         package=PACKAGE, executable='bag_replay', namespace=namespace,
@@ -142,5 +161,5 @@ def generate_launch_description() -> LaunchDescription:
         parameters=[{'robot_description': robot_description, 'use_sim_time': use_sim_time}],
         output='screen', condition=IfCondition(LaunchConfiguration('robot_state_publisher')))
 
-    return LaunchDescription([*arguments, *environment, *suite, markers, replay,
-                              state_publisher])
+    return LaunchDescription([*arguments, *environment, *suite, markers, logbook, cab_display,
+                              replay, state_publisher])
