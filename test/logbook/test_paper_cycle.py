@@ -177,7 +177,9 @@ def test_the_logbook_and_the_cab_page_of_a_replayed_paper_cycle(processes, harne
             if math.isfinite(mass):
                 assert view["payload_kg"] == pytest.approx(mass, abs=0.5)
         checked += 1
-    assert unheard <= checked // 10, f"{unheard} shown stamps not heard, {checked} checked"
+    assert unheard <= checked // 10, (
+        f"{unheard} shown stamps not heard, {checked} checked; heard {len(states)} states, "
+        f"{[len(loads[w]) for w in 'abcd']} wheel loads")
     assert alarms >= 1, "the page never showed the lift-off alarm"
     assert any(v["alarm"] == "SAFE" for v in live)
     assert any(v["payload_kg"] and v["payload_kg"] > 500 for v in live)
