@@ -16,7 +16,7 @@ import re
 from pathlib import Path
 
 from railload_ros.core.names import frame_prefix_problem, TRACK_FRAME
-from railload_ros.core.params import ParameterError
+from railload_ros.core.params import package_file, ParameterError
 
 #: The line of the fixed frame (Visualization Manager > Global Options).
 _FIXED_FRAME = re.compile(r"^(?P<indent>\s*)Fixed Frame:\s*(?P<frame>\S+)\s*$", re.MULTILINE)
@@ -26,18 +26,7 @@ FRAME_KEYS = ("Fixed Frame", "Reference Frame", "Target Frame", "Frame")
 
 def bundled_rviz_path() -> Path:
     """``rviz/railload.rviz`` of the source tree or of the install space."""
-    here = Path(__file__).resolve()
-    candidates = [here.parents[1] / "rviz" / "railload.rviz"]
-    try:
-        from ament_index_python.packages import get_package_share_directory
-        candidates.append(Path(get_package_share_directory("railload_ros"))
-                          / "rviz" / "railload.rviz")
-    except Exception:  # noqa: BLE001 - no ament index: source tree only
-        pass
-    for candidate in candidates:
-        if candidate.is_file():
-            return candidate
-    raise ParameterError("cannot find rviz/railload.rviz")
+    return package_file("rviz/railload.rviz")
 
 
 def rviz_config(text: str, frame_prefix: str = "") -> str:

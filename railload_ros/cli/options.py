@@ -5,6 +5,8 @@
 from __future__ import annotations
 
 import argparse
+import sys
+from pathlib import Path
 
 #: What ``--params`` defaults to, as the help shows it.
 BUNDLED_PARAMS = "config/excavator_17t.yaml"
@@ -27,3 +29,24 @@ def add_sensor_rate(parser: argparse.ArgumentParser) -> None:
     """``--rate HZ`` of synthesized sensors."""
     parser.add_argument("--rate", type=float, default=100.0, metavar="HZ",
                         help="sampling rate of every sensor (default: 100 Hz)")
+
+
+def write_output(text: str, out: str | None, command: str) -> int:
+    """``text`` to the file ``out``, or to stdout (None); the exit code.  A file that
+    cannot be written is one line on stderr and exit 2 (not a CommandError: under
+    ``python -m railload_ros.cli.main`` the dispatcher's CommandError is another class);
+    a closed stdout (``railload urdf | head``) is no error."""
+    if out:
+        try:
+            Path(out).write_text(text, encoding="utf-8")
+        except OSError as error:
+            print(f"railload {command}: error: cannot write '{out}': {error.strerror}",
+                  file=sys.stderr)
+            return 2
+        return 0
+    try:
+        sys.stdout.write(text)
+        sys.stdout.flush()
+    except BrokenPipeError:
+        sys.stderr.close()
+    return 0

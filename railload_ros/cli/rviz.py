@@ -9,9 +9,8 @@ fixed frame is ``<--frame-prefix>track_center``, as the nodes' and the URDF's fr
 from __future__ import annotations
 
 import argparse
-import sys
-from pathlib import Path
 
+from railload_ros.cli.options import write_output
 from railload_ros.rviz_config import bundled_rviz_path, rviz_config
 
 EXAMPLES = """\
@@ -32,17 +31,4 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     """Write the config; a bad prefix raises ParameterError (one line, exit 2)."""
     text = rviz_config(bundled_rviz_path().read_text(encoding="utf-8"), args.frame_prefix)
-    if args.out:
-        try:
-            Path(args.out).write_text(text, encoding="utf-8")
-        except OSError as error:
-            print(f"railload rviz: error: cannot write '{args.out}': {error.strerror}",
-                  file=sys.stderr)
-            return 2
-        return 0
-    try:
-        sys.stdout.write(text)
-        sys.stdout.flush()
-    except BrokenPipeError:  # e.g. `railload rviz | head`
-        sys.stderr.close()
-    return 0
+    return write_output(text, args.out, "rviz")

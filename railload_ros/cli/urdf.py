@@ -12,10 +12,9 @@ then without a frame_prefix of its own), under ``--parent-frame`` if given.
 from __future__ import annotations
 
 import argparse
-import sys
 from pathlib import Path
 
-from railload_ros.cli.options import add_params
+from railload_ros.cli.options import add_params, write_output
 from railload_ros.core.params import default_params_path, load_params
 from railload_ros.urdf import urdf_from_params
 
@@ -55,19 +54,4 @@ def run(args: argparse.Namespace) -> int:
     text = urdf_from_params(load_params(source), source=source.name,
                             frame_prefix=args.frame_prefix, parent_frame=args.parent_frame,
                             mount_xyz=args.mount_xyz, mount_rpy=args.mount_rpy)
-    if args.out:
-        try:
-            Path(args.out).write_text(text, encoding="utf-8")
-        except OSError as error:
-            # Reported here, not raised as CommandError: under `python -m
-            # railload_ros.cli.main` the dispatcher's CommandError is another class.
-            print(f"railload urdf: error: cannot write '{args.out}': {error.strerror}",
-                  file=sys.stderr)
-            return 2
-        return 0
-    try:
-        sys.stdout.write(text)
-        sys.stdout.flush()
-    except BrokenPipeError:  # e.g. `railload urdf | head`
-        sys.stderr.close()
-    return 0
+    return write_output(text, args.out, "urdf")

@@ -544,20 +544,33 @@ def load_params(path: str | Path | None = None) -> MachineParams:
     return params_from_flat(read_yaml_parameters(path or default_params_path()))
 
 
-def default_params_path() -> Path:
-    """The bundled ``config/excavator_17t.yaml`` (source tree or install space)."""
+def package_file(relative: str) -> Path:
+    """A file the package installs to its share folder (``config/...``, ``rviz/...``):
+    the source tree's, or the install space's.
+
+    Raises:
+        ParameterError: in neither place.
+    """
     here = Path(__file__).resolve()
-    candidates = [here.parents[2] / "config" / "excavator_17t.yaml"]
+    candidates = [here.parents[2] / relative]
     try:
         from ament_index_python.packages import get_package_share_directory
-        candidates.append(Path(get_package_share_directory("railload_ros"))
-                          / "config" / "excavator_17t.yaml")
+        candidates.append(Path(get_package_share_directory("railload_ros")) / relative)
     except Exception:  # noqa: BLE001 - no ament index: source tree only
         pass
     for candidate in candidates:
         if candidate.is_file():
             return candidate
-    raise ParameterError("cannot find config/excavator_17t.yaml; pass a parameter file")
+    raise ParameterError(f"cannot find {relative}")
+
+
+def default_params_path() -> Path:
+    """The bundled ``config/excavator_17t.yaml`` (source tree or install space)."""
+    try:
+        return package_file("config/excavator_17t.yaml")
+    except ParameterError:
+        raise ParameterError("cannot find config/excavator_17t.yaml; pass a parameter "
+                             "file") from None
 
 
 def params_from_flat(flat: Mapping[str, Any],
