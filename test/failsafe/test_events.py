@@ -113,8 +113,10 @@ def test_a_recording_of_paper_cycle_holds_the_alarm_events(processes, tmp_path,
     player.wait(timeout=120.0)
     assert player.returncode == 0, processes.summary()
     assert processes.wait_for_line("wheel_load_node", "no input for", timeout=10.0)
-    for process in [*nodes, recorder]:
-        assert processes.stop(process) == 0, processes.summary()
+    for label, process in zip(("ingest_node", "dynamics_node", "wheel_load_node", "record"),
+                              [*nodes, recorder]):
+        assert processes.stop(process) == 0, f"{label} did not end on SIGTERM\n" + \
+            processes.summary()
 
     store = typestore()
     logs = [store.deserialize_cdr(m.raw, "rcl_interfaces/msg/Log")
