@@ -154,6 +154,10 @@ def test_case9_many_huge_messages_do_not_grow_the_node(processes, install_env, t
     from support.huge_publisher import BIG_SHM_PROFILE
 
     namespace = unique_namespace()   # other suites on the machine may share the domain
+    # The node on shared memory, as the publisher (BIG_SHM_PROFILE): the case is the
+    # node's memory under huge messages, and over the suite's default UDP transport a
+    # third of these best-effort 16 MB messages never arrive whole (two clean-clone runs).
+    processes.env = dict(processes.env, RAILLOAD_TRANSPORT="shm")
     node = processes.start("ingest_node", "--ros-args", "-r", f"__ns:={namespace}")
     profile = tmp_path / "big_shm.xml"
     profile.write_text(BIG_SHM_PROFILE)
