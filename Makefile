@@ -51,12 +51,13 @@ VENV_MIN := .venv-min
 VENV_MIN_STAMP := $(VENV_MIN)/.railload-requirements.stamp
 # The tests of test-min: the core, the CDR and bag layers and the offline analysis.  Left
 # out: the three analysis modules that import the synthesizer at module level (it needs
-# Pinocchio, whose wheels need numpy >= 2); the tests of the synthesizer's demo bags
+# Pinocchio, whose wheels need numpy >= 2) and test_accuracy (the truth's wheel loads are
+# the simulator's contacts, railload_ros.synth); the tests of the synthesizer's demo bags
 # skip, saying so, and are counted in the summary; a skip for any other reason fails.
 MIN_SKIP_REASON := the synthesizer needs Pinocchio
 MIN_TESTS := test/core test/cdr test/bagio test/analysis \
 	--ignore=test/analysis/test_chunked.py --ignore=test/analysis/test_sensor_arrays.py \
-	--ignore=test/analysis/test_summary.py
+	--ignore=test/analysis/test_summary.py --ignore=test/analysis/test_accuracy.py
 
 .PHONY: venv venv-min build check test test-min demo bench accuracy chromium clean distclean
 
