@@ -57,6 +57,11 @@ BAD_BAGS = ("missing", "truncated", "corrupt", "not_a_bag", "missing_topics", "u
 RED = "\x1b[1;37;41m"
 
 
+#: "No sample lost" of a live process (the monitor fails when one is): the timing group
+#: of test/conftest.py, never beside a test that keeps the cores busy.
+pytestmark = pytest.mark.timing
+
+
 # ----------------------------------------------------------------------------- fixtures
 @pytest.fixture(scope="module")
 def paper_bag() -> Path:
