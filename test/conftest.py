@@ -38,7 +38,8 @@ Markers: ``ros`` (needs rclpy), ``slow`` (deselect with ``-m "not slow"``), and 
 pytest-xdist (``make test``: ``-n 2 --dist loadgroup``) ``timing`` and ``cpu_heavy``:
 the tests of both run one after another on one worker, so that no test that keeps the
 cores busy runs beside one that holds live processes to a latency or a rate (see
-pytest_collection_modifyitems).
+pytest_collection_modifyitems); and while a ``timing`` test runs, no ``ros`` test runs on
+the other worker (machine_share: the other worker takes tests without live processes).
 
 Every test session gets ROS_DOMAIN_ID (if unset: from the PID, 1..101),
 ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST and the venv prefix on AMENT_PREFIX_PATH before the
@@ -51,9 +52,13 @@ worker's life; domains 1..101 (those .ci/env.sh hands out) wrap around within 1.
 
 from __future__ import annotations
 
+import contextlib
+import fcntl
 import os
 import subprocess
 import sys
+import tempfile
+import time
 from pathlib import Path
 
 import pytest
@@ -147,11 +152,66 @@ def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item
         return next((rank for rank, name in enumerate(ONE_AT_A_TIME)
                      if item.get_closest_marker(name)), len(ONE_AT_A_TIME))
 
+    files_with_ros = {item.nodeid.split('::')[0] for item in items
+                      if item.get_closest_marker('ros') and rank(item) == len(ONE_AT_A_TIME)}
     for item in items:
         if item.get_closest_marker('xdist_group') is None:
             group = 'one_at_a_time' if rank(item) < len(ONE_AT_A_TIME) else None
             item.add_marker(pytest.mark.xdist_group(group or item.nodeid.split('::')[0]))
-    items.sort(key=rank)
+    # The files without live processes next: the other worker takes them while the
+    # timing tests run, when a ros test would wait (machine_share).
+    items.sort(key=lambda item: (rank(item), item.nodeid.split('::')[0] in files_with_ros))
+
+
+def _share_mode(item: pytest.Item) -> int | None:
+    """How a test shares the machine with the other xdist worker: a ``timing`` test
+    alone among live tests (LOCK_EX), a ``ros`` test beside others (LOCK_SH), any other
+    test freely (None)."""
+    if item.get_closest_marker('timing'):
+        return fcntl.LOCK_EX
+    if item.get_closest_marker('ros'):
+        return fcntl.LOCK_SH
+    return None
+
+
+@contextlib.contextmanager
+def machine_share(run_id: str, mode: int):
+    """Hold the session's share lock in ``mode``; yields the seconds waited for it.
+
+    Why: a timing test asserts that live processes lose no sample, and a second suite
+    of live processes on the other worker (a dozen processes and their DDS traffic on
+    two cores) made it lose some (CI: 92 of 4,149 strokes samples in the soak while
+    test_events replayed a bag beside it).  A turnstile (taken exclusively, briefly, by
+    every test) keeps a waiting timing test from being passed by a stream of shared
+    holders."""
+    folder = Path(tempfile.gettempdir())
+    with open(folder / f'railload_pytest_{run_id}.turnstile', 'a') as turnstile, \
+            open(folder / f'railload_pytest_{run_id}.share', 'a') as share:
+        start = time.monotonic()
+        fcntl.flock(turnstile, fcntl.LOCK_EX)
+        try:
+            fcntl.flock(share, mode)
+        finally:
+            fcntl.flock(turnstile, fcntl.LOCK_UN)
+        try:
+            yield time.monotonic() - start
+        finally:
+            fcntl.flock(share, fcntl.LOCK_UN)
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_protocol(item: pytest.Item, nextitem: pytest.Item | None):
+    """Under xdist: setup, call and teardown of each test (module fixtures included, as
+    they are set up and torn down in it) inside :func:`machine_share`; the seconds
+    waited are a property of the test in the junit xml."""
+    workerinput = getattr(item.config, 'workerinput', None)
+    mode = _share_mode(item)
+    if workerinput is None or mode is None:
+        yield
+        return
+    with machine_share(workerinput['testrunuid'], mode) as waited:
+        item.user_properties.append(('waited for the machine [s]', round(waited, 1)))
+        yield
 
 
 @pytest.fixture(scope='session', autouse=True)

@@ -87,6 +87,7 @@ def test_a_wheel_below_the_warn_fraction_is_warned_before_the_alarm(harness):
 
 
 @pytest.mark.slow
+@pytest.mark.timing   # one lost sample un-primes the rate filter: an alarm the batch lacks
 def test_a_recording_of_paper_cycle_holds_the_alarm_events(processes, tmp_path,
                                                           flat_params):
     from railload_ros.analysis.sensor_arrays import load_recording
