@@ -49,7 +49,10 @@ from support.live_vs_batch import WRENCH_TOPICS, assert_outputs_are_the_batch, r
 from support.process_idle import wait_until_idle
 
 NAMESPACE = "/excavator_7"
-RATE = 2.0
+#: The recorded speed: the one process holds replay, the three stages and the view, about
+#: 0.7 of a core at twice the speed (9 s of CPU for the 12.5 s run), and lost samples
+#: (86 of 2,501) when other work left it less than that.
+RATE = 1.0
 RTOL = 1e-6
 #: What the recorder records: the strokes the suite was fed and every output of it.
 RECORDED = ["strokes", "joint_states", *WRENCH_TOPICS, "lift_off", "/diagnostics"]
