@@ -12,7 +12,8 @@ tests use it.  The public API:
 * :func:`summarize`, :func:`format_report`, :func:`alarm_intervals`,
   :func:`estimate_payload`; :func:`detect_phases`, :data:`PHASES`;
 * :func:`write_csv`, :func:`table`, :data:`CONTRACT_COLUMNS`, :data:`COLUMNS`;
-* :func:`compare` (against a synthesized bag's ground truth).
+* :func:`compare` (against a synthesized bag's ground truth), :func:`match_intervals`
+  (its lift-off intervals against the estimate's: missed, false, merged).
 """
 
 from .bag_analysis import Analysis, analyze, analyze_arrays
@@ -28,13 +29,14 @@ from .summary import (
     WheelSummary,
 )
 from .table import COLUMNS, CONTRACT_COLUMNS, EXTRA_COLUMNS, table, write_csv
-from .truth import compare, has_truth, interval_offsets, TruthComparison, VectorError
+from .truth import (compare, has_truth, IntervalMatch, match_intervals, TruthComparison,
+                    VectorError)
 
 __all__ = [
     'Analysis', 'AnalysisError', 'COLUMNS', 'CONTRACT_COLUMNS', 'EXTRA_COLUMNS', 'Interval',
-    'PHASES', 'PayloadEstimate', 'PhaseInterval', 'Phases', 'SensorArrays', 'Summary',
-    'TruthComparison',
-    'VectorError', 'WheelSummary', 'alarm_intervals', 'analyze', 'analyze_arrays',
-    'arrays_from_recording', 'compare', 'detect_phases', 'estimate_payload', 'format_report',
-    'has_truth', 'interval_offsets', 'load_recording', 'summarize', 'table', 'write_csv',
+    'IntervalMatch', 'PHASES', 'PayloadEstimate', 'PhaseInterval', 'Phases', 'SensorArrays',
+    'Summary', 'TruthComparison', 'VectorError', 'WheelSummary', 'alarm_intervals', 'analyze',
+    'analyze_arrays', 'arrays_from_recording', 'compare', 'detect_phases', 'estimate_payload',
+    'format_report', 'has_truth', 'load_recording', 'match_intervals', 'summarize', 'table',
+    'write_csv',
 ]

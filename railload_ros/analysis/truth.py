@@ -199,18 +199,77 @@ def contract_alarm(stamps: np.ndarray, bad: np.ndarray, good: np.ndarray,
     return raised
 
 
-def interval_offsets(estimated: list[Interval], truth: list[Interval]
-                     ) -> list[tuple[float, float]]:
-    """(start, end) differences [s] of each truth interval to the nearest estimated one.
+@dataclass
+class IntervalMatch:
+    """The estimated lift-off intervals held against the truth's (:func:`match_intervals`).
 
-    Returns:
-        One pair per truth interval (NaN, NaN when nothing was estimated).
+    An estimated interval belongs to every truth interval it overlaps (touching counts).
     """
-    out = []
+
+    offsets: list[tuple[float, float]]
+    """Per truth interval: (start of the first estimated interval overlapping it - its
+    start, end of the last one - its end) [s]; (NaN, NaN) if none overlaps (missed)."""
+    missed: list[Interval]
+    """Truth intervals no estimated interval overlaps."""
+    false_alarms: list[Interval]
+    """Estimated intervals that overlap no truth interval."""
+    merged: list[tuple[Interval, list[Interval]]]
+    """Estimated intervals that overlap two or more truth intervals, with those."""
+    split: list[tuple[Interval, list[Interval]]]
+    """Truth intervals that two or more estimated intervals overlap, with those."""
+
+    @property
+    def exact(self) -> bool:
+        """No missed and no false alarm, none merged or split: one to one."""
+        return not (self.missed or self.false_alarms or self.merged or self.split)
+
+    @property
+    def worst_offset(self) -> float:
+        """The largest |start| or |end| offset [s]; inf if an interval is missed or a
+        false alarm was raised (0 when neither side has an interval)."""
+        if self.missed or self.false_alarms:
+            return math.inf
+        return max((abs(v) for pair in self.offsets for v in pair), default=0.0)
+
+    def describe(self, truth: list[Interval]) -> list[str]:
+        """One phrase per truth interval (its offsets, or missed), then one per false
+        alarm and per merge."""
+        parts = []
+        for item, (start, end) in zip(truth, self.offsets):
+            span = f"{item.start:.2f}-{item.end:.2f} s"
+            parts.append(f"{span}: **missed**" if math.isnan(start)
+                         else f"{span}: {start:+.2f} / {end:+.2f} s")
+        parts += [f"false alarm {e.start:.2f}-{e.end:.2f} s" for e in self.false_alarms]
+        parts += [f"{e.start:.2f}-{e.end:.2f} s merges {len(items)} true intervals"
+                  for e, items in self.merged]
+        parts += [f"{item.start:.2f}-{item.end:.2f} s split in {len(pieces)}"
+                  for item, pieces in self.split]
+        return parts
+
+
+def _overlaps(a: Interval, b: Interval) -> bool:
+    return min(a.end, b.end) >= max(a.start, b.start)
+
+
+def match_intervals(estimated: list[Interval], truth: list[Interval]) -> IntervalMatch:
+    """Every estimated interval against every truth interval (:class:`IntervalMatch`):
+    a truth interval is met by the estimated intervals that overlap it, or missed; an
+    estimated interval that overlaps none is a false alarm."""
+    offsets, missed, split = [], [], []
     for item in truth:
-        if not estimated:
-            out.append((math.nan, math.nan))
+        found = [e for e in estimated if _overlaps(e, item)]
+        if not found:
+            offsets.append((math.nan, math.nan))
+            missed.append(item)
             continue
-        nearest = min(estimated, key=lambda e: abs(e.start - item.start) + abs(e.end - item.end))
-        out.append((nearest.start - item.start, nearest.end - item.end))
-    return out
+        offsets.append((found[0].start - item.start, found[-1].end - item.end))
+        if len(found) > 1:
+            split.append((item, found))
+    false_alarms, merged = [], []
+    for e in estimated:
+        covered = [item for item in truth if _overlaps(e, item)]
+        if not covered:
+            false_alarms.append(e)
+        elif len(covered) > 1:
+            merged.append((e, covered))
+    return IntervalMatch(offsets, missed, false_alarms, merged, split)

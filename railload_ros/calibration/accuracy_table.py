@@ -11,8 +11,10 @@ that machine would, and holds the result against the truth at every sample:
   of the truth's peak |.|;
 * each wheel's load Q (the split that feeds the alarm): RMS and worst error in kN and
   in per cent of the nominal wheel load m*g/4 of the nominal file;
-* the alarm: start and end of each lift-off interval of the truth, and of the
-  estimate's nearest one.  The truth's wheel loads are the contact forces of the truth
+* the alarm: start and end of each lift-off interval of the truth against the first
+  and last estimated interval overlapping it, every true interval missed, every
+  estimated one with no true one (a false alarm) and every estimated one that merges
+  true ones.  The truth's wheel loads are the contact forces of the truth
   machine's own support (:mod:`railload_ros.synth.truth.contacts`), its alarm the rule
   of docs/interfaces.md on them (:func:`railload_ros.analysis.truth.truth_alarm`), not
   the core's split.
@@ -53,7 +55,7 @@ from railload_ros.synth.calibration_recordings import (RECORDINGS, WEIGHBRIDGE,
 from railload_ros.synth.truth import EFFECTS, load_effects, TruthEffects
 
 from railload_ros.analysis.summary import alarm_intervals, Interval
-from railload_ros.analysis.truth import truth_alarm
+from railload_ros.analysis.truth import match_intervals, truth_alarm
 
 #: The as-built machine that ships with the package.
 AS_BUILT_FILE = "excavator_17t_as_built.yaml"
@@ -220,25 +222,11 @@ def _percent(value: float, scale: float) -> str:
     return f"{100.0 * value / scale:.2f}" if scale > 0 else "-"
 
 
-def _overlap(a: Interval, b: Interval) -> float:
-    return min(a.end, b.end) - max(a.start, b.start)
-
-
 def _alarm(row: CaseAccuracy) -> str:
     """Per truth interval 'start-end s: estimate start / end offset', or missed; then
-    the estimated intervals that overlap no truth interval (false alarms)."""
-    parts = []
-    for item in row.truth_lift_off:
-        found = [e for e in row.lift_off if _overlap(e, item) >= 0.0]
-        if not found:
-            parts.append(f"{item.start:.2f}-{item.end:.2f} s: **missed**")
-            continue
-        first, last = found[0], found[-1]
-        parts.append(f"{item.start:.2f}-{item.end:.2f} s: {first.start - item.start:+.2f} / "
-                     f"{last.end - item.end:+.2f} s")
-    false = [e for e in row.lift_off
-             if not any(_overlap(e, item) >= 0.0 for item in row.truth_lift_off)]
-    parts += [f"false alarm {e.start:.2f}-{e.end:.2f} s" for e in false]
+    every false alarm and every estimated interval that merges true ones
+    (:func:`~railload_ros.analysis.truth.match_intervals`)."""
+    parts = match_intervals(row.lift_off, row.truth_lift_off).describe(row.truth_lift_off)
     return "; ".join(parts) if parts else "none"
 
 

@@ -7,9 +7,10 @@ the calibration must meet (docs/calibration.md), for the truth issue's accuracy 
 a parameter file and gives W's RMS error as a share of its peak, each wheel's Q RMS
 error as a share of the nominal wheel load (a quarter of the weight of the nominal
 config/excavator_17t.yaml, the same scale for every file), the alarm's start and end
-against the truth's, and the per-cycle payload.  :func:`bundled_calibration` is the
-machine ``railload calibrate`` fits to the bundled calibration bags: the
-"calibrated" column of the truth issue's accuracy table is
+against the truth's with every missed interval, false alarm and merge counted
+(:func:`~railload_ros.analysis.truth.match_intervals`), and the per-cycle payload.
+:func:`bundled_calibration` is the machine ``railload calibrate`` fits to the bundled
+calibration bags: the "calibrated" column of the truth issue's accuracy table is
 ``calibration.accuracy_table.evaluate(case, bundled_calibration())``.
 """
 
@@ -21,7 +22,7 @@ from os import PathLike
 
 import numpy as np
 
-from railload_ros.analysis import analyze, compare, interval_offsets
+from railload_ros.analysis import analyze, compare, IntervalMatch, match_intervals
 from railload_ros.core.params import default_params_path, load_params, MachineParams
 
 #: The bundled calibration recordings (bags/README.md): (folder, test load [kg]).
@@ -34,8 +35,13 @@ class CycleAccuracy:
 
     w_rms_of_peak: float
     q_rms_of_nominal: tuple[float, float, float, float]   # wheels A..D
-    alarm_offsets: list[tuple[float, float]]              # (start, end) per truth interval
+    alarms: IntervalMatch                                  # estimate against truth
     payload: float                                         # per-cycle estimate [kg]
+
+    @property
+    def alarm_offsets(self) -> list[tuple[float, float]]:
+        """(start, end) offset [s] per truth interval (NaN: missed)."""
+        return self.alarms.offsets
 
     @property
     def worst_q(self) -> float:
@@ -44,9 +50,9 @@ class CycleAccuracy:
 
     @property
     def worst_alarm_offset(self) -> float:
-        """The largest |start| or |end| offset [s] (inf: an interval not found)."""
-        values = [abs(v) for pair in self.alarm_offsets for v in pair]
-        return max(values, default=0.0) if all(map(math.isfinite, values)) else math.inf
+        """The largest |start| or |end| offset [s] (inf: an interval missed or a false
+        alarm raised)."""
+        return self.alarms.worst_offset
 
 
 def cycle_accuracy(bag: str | PathLike[str], params: MachineParams, *,
@@ -63,9 +69,9 @@ def cycle_accuracy(bag: str | PathLike[str], params: MachineParams, *,
             & np.isfinite(result.q).all(axis=1))
     error = result.q[both] - truth.truth_q[both]
     q_rms = np.sqrt(np.mean(error ** 2, axis=0)) / load_params().nominal_wheel_load
-    offsets = interval_offsets(analysis.summary.lift_off, truth.truth_lift_off)
+    alarms = match_intervals(analysis.summary.lift_off, truth.truth_lift_off)
     return CycleAccuracy(truth.digging_force.relative, tuple(float(v) for v in q_rms),
-                         offsets, float(analysis.summary.payload))
+                         alarms, float(analysis.summary.payload))
 
 
 def format_accuracy(columns: dict[str, CycleAccuracy]) -> str:
@@ -77,7 +83,10 @@ def format_accuracy(columns: dict[str, CycleAccuracy]) -> str:
         rows.append((f"Q_{wheel} RMS, % of nominal", lambda a, k=k:
                      f"{100 * a.q_rms_of_nominal[k]:.2f}"))
     rows.append(("alarm start/end, ms", lambda a: " ".join(
-        f"{1e3 * s:+.0f}/{1e3 * e:+.0f}" for s, e in a.alarm_offsets) or "-"))
+        "missed" if math.isnan(s) else f"{1e3 * s:+.0f}/{1e3 * e:+.0f}"
+        for s, e in a.alarm_offsets) or "-"))
+    rows.append(("false alarms", lambda a: f"{len(a.alarms.false_alarms)}"))
+    rows.append(("merged true intervals", lambda a: f"{len(a.alarms.merged)}"))
     rows.append(("payload per cycle, kg", lambda a: f"{a.payload:.0f}"))
     for label, cell in rows:
         lines.append(f"{label:28s}" + "".join(f"{cell(columns[n]):>14s}" for n in names))

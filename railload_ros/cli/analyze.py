@@ -29,7 +29,7 @@ from railload_ros.analysis import (
     CONTRACT_COLUMNS,
     format_report,
     has_truth,
-    interval_offsets,
+    match_intervals,
     write_csv,
 )
 from railload_ros.cli.main import CommandError
@@ -89,7 +89,7 @@ def _truth_dict(analysis) -> dict | None:
     if not has_truth(analysis):
         return None
     truth = compare(analysis)
-    offsets = interval_offsets(analysis.summary.lift_off, truth.truth_lift_off)
+    match = match_intervals(analysis.summary.lift_off, truth.truth_lift_off)
 
     def error(item):
         return {"rms": item.rms, "peak": item.peak, "relative": item.relative,
@@ -100,7 +100,12 @@ def _truth_dict(analysis) -> dict | None:
         "moment": error(truth.moment), "theta_rms": [float(v) for v in truth.theta_rms],
         "lift_off": [{"start": item.start, "end": item.end, "start_offset": start,
                       "end_offset": end}
-                     for item, (start, end) in zip(truth.truth_lift_off, offsets)],
+                     for item, (start, end) in zip(truth.truth_lift_off, match.offsets)],
+        "false_alarms": [{"start": item.start, "end": item.end}
+                         for item in match.false_alarms],
+        "merged": [{"start": item.start, "end": item.end,
+                    "truth": [{"start": t.start, "end": t.end} for t in covered]}
+                   for item, covered in match.merged],
     }
 
 
@@ -122,6 +127,12 @@ def _truth_lines(truth: dict) -> list[str]:
                          f"truth; {found}")
     else:
         lines.append("  lift-off none in the truth")
+    for item in truth["false_alarms"]:
+        lines.append(f"  lift-off {item['start']:7.2f} s - {item['end']:7.2f} s by the "
+                     "analysis, none in the truth: a false alarm")
+    for item in truth["merged"]:
+        lines.append(f"  lift-off {item['start']:7.2f} s - {item['end']:7.2f} s by the "
+                     f"analysis merges {len(item['truth'])} intervals of the truth")
     return lines
 
 

@@ -55,9 +55,11 @@ def test_the_calibrated_file_meets_the_accuracy_the_nominal_file_misses(fitted, 
     assert calibrated.w_rms_of_peak < 0.05 < nominal.w_rms_of_peak
     assert calibrated.worst_q < 0.02 < nominal.worst_q
     assert abs(calibrated.payload - RATED) <= 0.02 * RATED
-    # Every lift-off of the truth is found, its start and end within 50 ms.
+    # Every lift-off of the truth is found, its start and end within 50 ms, and no
+    # estimated interval is a false alarm or merges two true ones.
     offsets = np.abs(np.array(calibrated.alarm_offsets))
     assert offsets.size and np.all(offsets <= 0.05), calibrated.alarm_offsets
+    assert calibrated.alarms.exact, calibrated.alarms
     assert as_built_file.alarm_offsets
 
 

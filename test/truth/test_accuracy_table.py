@@ -152,9 +152,10 @@ def test_the_harsher_machine_calibrated_on_its_own_recordings_beats_the_nominal_
     for row in (plain, fitted):
         assert row.truth_lift_off                     # the near-tip of the paper's task
         entries = _alarm_entries(text, row.case.label)
-        truth = [e for e in entries if not e.startswith('false alarm')]
+        truth = [e for e in entries if ' s: ' in e]
+        false = [e for e in entries if e.startswith('false alarm')]
         assert len(truth) == len(row.truth_lift_off), entries
-        assert len(entries) - len(truth) == sum(
+        assert len(false) == sum(
             not any(min(e.end, i.end) >= max(e.start, i.start) for i in row.truth_lift_off)
             for e in row.lift_off)
     print(f"harsher paper: W RMS {100 * plain.w[0] / plain.w[2]:.1f} -> "
