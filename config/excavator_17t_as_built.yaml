@@ -115,9 +115,12 @@
       max_pressure: 4.0e+07     # [Pa] assumed: above 40 MPa a transducer reading is a fault
                                 #     (relief valves of such machines open at 32-35 MPa)
     rates:
-      causal_window: 0.09       # [s] chosen: live (causal) quadratic fit (9 samples at
-                                #     100 Hz); the acceleration lags by ~ half of it
-      offline_window: 0.21      # [s] chosen: Savitzky-Golay window of the offline analysis
+      causal_window: 0.14       # [s] chosen by measurement (docs/model.md, "Rates"): live
+                                #     (causal) quadratic fit, 14 samples at 100 Hz; the
+                                #     acceleration lags by (n - 1)/2 samples (65 ms), its
+                                #     noise gain is 370 /s^2 (1140 at the 0.09 s of before)
+      offline_window: 0.21      # [s] chosen by measurement (docs/model.md, "Rates"):
+                                #     Savitzky-Golay window of the offline analysis, centred
       max_gap: 0.05             # [s] chosen: a larger gap between stamps restarts the rate
                                 #     filter (5 periods at 100 Hz)
     alarm:

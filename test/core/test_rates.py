@@ -117,3 +117,35 @@ def test_the_offline_filter_is_scipys_savitzky_golay_with_interp_edges(count, le
     for deriv, ours in ((1, rates), (2, accels)):
         theirs = signal.savgol_filter(values, length, 2, deriv=deriv, delta=0.002, axis=0)
         assert np.allclose(ours, theirs, rtol=1e-9, atol=1e-9 * np.abs(theirs).max())
+
+
+@pytest.mark.parametrize("window,count", [(0.09, 9), (0.14, 14), (0.2, 20)])
+def test_the_causal_fits_noise_gain_is_that_of_least_squares(window, count):
+    """White noise on the angle: the rate's and the acceleration's standard deviation
+    per unit of it is the least-squares variance of the newest sample's slope and of
+    twice the curvature, sqrt([(V^T V)^-1]_11) / T and sqrt(4 [(V^T V)^-1]_22) / T^2 for
+    the window's Vandermonde matrix V in samples (offsets 1 - n .. 0)."""
+    period = 0.01
+    stamps = np.arange(40_000) * period
+    noise = np.random.default_rng(7).standard_normal((len(stamps), 1))
+    rates, accels, primed = causal_derivatives(stamps, noise, window=window, max_gap=0.05)
+    assert window_samples(stamps[:5], window) == count
+    offsets = np.arange(1 - count, 1, dtype=float)
+    inverse = np.linalg.inv(np.vander(offsets, 3, increasing=True).T
+                            @ np.vander(offsets, 3, increasing=True))
+    assert rates[primed, 0].std() == pytest.approx(np.sqrt(inverse[1, 1]) / period, rel=0.05)
+    assert accels[primed, 0].std() == pytest.approx(2.0 * np.sqrt(inverse[2, 2]) / period**2,
+                                                    rel=0.05)
+
+
+def test_causal_acceleration_lags_by_half_the_chosen_window():
+    """The lag of the file's window (0.14 s at 100 Hz: 14 samples, 65 ms), measured on a
+    ramp of acceleration as above."""
+    from railload_ros.core.params import load_params
+    window = load_params().causal_window
+    period = 0.01
+    stamps = np.arange(300) * period
+    _, accels, primed = causal_derivatives(stamps, (stamps ** 3 / 6.0)[:, None],
+                                           window=window, max_gap=0.05)
+    count = window_samples(stamps[:5], window)
+    assert np.allclose(stamps[primed] - accels[primed, 0], (count - 1) / 2 * period, atol=1e-9)
