@@ -171,5 +171,9 @@
     ingest:
       max_pressure_age: 0.05    # [s] chosen: a strokes sample joins pressures stamped no
                                 #     further from it than this
+      pressure_delay: 0.0       # [s] assumed: no lag of the pressures against the strokes
+                                #     until railload calibrate identifies it (a strokes
+                                #     sample joins the readings stamped nearest its stamp
+                                #     plus this; docs/calibration.md)
       input_timeout: 0.2        # [s] chosen: watchdog, no input for this long = unknown
                                 #     (20 periods at 100 Hz)

@@ -198,7 +198,7 @@ def joined_batches(path: str, params: MachineParams, *, namespace: str | None = 
         count = len(all_stamps) if count is None else count
         stamps, strokes = all_stamps[:count], all_strokes[:count]
         held[:] = [(all_stamps[count:], all_strokes[count:])] if count < len(all_stamps) else []
-        pressures = np.column_stack([join_nearest(stamps, s, v, age)
+        pressures = np.column_stack([join_nearest(stamps, s - params.pressure_delay, v, age)
                                      for s, v in zip(line_stamps, line_values)])
         oldest = np.max(stamps) - age - ARRIVAL_LAG
         for line, (s, v) in enumerate(zip(line_stamps, line_values)):

@@ -46,7 +46,7 @@ def arrays_from_recording(recording: SensorRecording, params: MachineParams) -> 
 
     Args:
         recording: from :func:`railload_ros.bagio.reader.read_sensor_recording`.
-        params: for ``ingest.max_pressure_age``.
+        params: for ``ingest.max_pressure_age`` and ``ingest.pressure_delay``.
 
     Returns:
         The arrays (copies; the recording is not changed).
@@ -62,8 +62,9 @@ def arrays_from_recording(recording: SensorRecording, params: MachineParams) -> 
     pressures = np.empty((stamps.size, len(PRESSURE_LINES)))
     for column, line in enumerate(PRESSURE_LINES):
         series = recording.pressures[line]
-        pressures[:, column] = join_nearest(stamps, series.stamp, series.fluid_pressure,
-                                            params.max_pressure_age)
+        pressures[:, column] = join_nearest(
+            stamps, np.asarray(series.stamp, dtype=float) - params.pressure_delay,
+            series.fluid_pressure, params.max_pressure_age)
     return SensorArrays(stamps, strokes, pressures)
 
 

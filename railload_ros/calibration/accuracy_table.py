@@ -48,6 +48,7 @@ from pathlib import Path
 import numpy as np
 
 from railload_ros.core.chain import Chain
+from railload_ros.core.join import joined_later
 from railload_ros.core.params import default_params_path, load_params, MachineParams
 from railload_ros.synth import SCENARIOS, synthesize
 from railload_ros.synth.calibration_recordings import (RECORDINGS, WEIGHBRIDGE,
@@ -194,7 +195,11 @@ def evaluate(case: Case, nominal: MachineParams, *, seed: int = 0, rate: float =
     stands (not tipping)."""
     run = synthesize(case.params, scenario=case.scenario, rate=rate, seed=seed,
                      effects=case.effects)
-    result = Chain(nominal).batch(run.stamps, run.strokes, run.pressures, causal=causal)
+    # The synthesized pressures share the strokes' stamps: joined as the monitor's file
+    # says (ingest.pressure_delay), as a bag of them would be.
+    pressures = joined_later(run.stamps, run.pressures, nominal.pressure_delay,
+                             nominal.max_pressure_age)
+    result = Chain(nominal).batch(run.stamps, run.strokes, pressures, causal=causal)
     truth = run.truth
     known = result.valid & result.primed
     q_truth, _, truth_intervals = truth_alarm(nominal, run.stamps, truth.force, truth.moment,

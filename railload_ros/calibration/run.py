@@ -10,6 +10,7 @@ from pathlib import Path
 
 from railload_ros.calibration.fit import fit, FitResult, format_table
 from railload_ros.calibration.output import Fitted, fitted_values, write_parameter_file
+from railload_ros.calibration.pressure_delay import identify_pressure_delay
 from railload_ros.calibration.recordings import Samples, samples_from_bag
 from railload_ros.calibration.weighbridge import (fit_base, read_weighbridge, RestPose,
                                                   total_weight_pose)
@@ -79,7 +80,21 @@ def calibrate(params: MachineParams, recordings: list[tuple[str, float]], *,
         partial.update(fitted.values)
         base = fit_base(params_from_flat(partial), poses)
         fitted = fitted_values(params, arm, base)
-    return Calibration(arm, base, fitted, samples, sources, list(samples.messages))
+    messages = list(samples.messages)
+    calibrated = dict(params.flat)
+    calibrated.update(fitted.values)
+    delay = identify_pressure_delay(params_from_flat(calibrated), recordings,
+                                    ground_height=ground_height, namespace=namespace)
+    if delay.recordings:
+        fitted.values["ingest.pressure_delay"] = round(delay.delay, 4)
+        fitted.excited["ingest.pressure_delay"] = True
+        messages.append(f"pressures lag the strokes by {1e3 * delay.delay:.1f} ms "
+                        f"(ingest.pressure_delay, from {delay.recordings} recording(s) "
+                        "without a test load)")
+    else:
+        messages.append("pressure delay not identified: no recording without a test load "
+                        "(ingest.pressure_delay stays as in the file)")
+    return Calibration(arm, base, fitted, samples, sources, messages)
 
 
 def write(calibration: Calibration, nominal_path: str | Path, out_path: str | Path) -> None:

@@ -3,11 +3,14 @@
 """Joining each strokes sample with the line pressures (one topic per transducer).
 
 Rule (live and offline alike): for every line, the pressure reading whose header stamp
-is nearest to the strokes stamp, if it is no further than ``ingest.max_pressure_age``
-from it (a tie goes to the earlier reading); otherwise the line is stale (NaN), and the
-sample's load is unknown.  Live, a strokes sample waits until every line has a reading
-stamped at or after it (or until the caller gives up waiting), so that the nearest
-reading is known and the live join equals the offline one.
+less ``ingest.pressure_delay`` is nearest to the strokes stamp, if it is no further than
+``ingest.max_pressure_age`` from it (a tie goes to the earlier reading); otherwise the
+line is stale (NaN), and the sample's load is unknown.  The delay is how much the
+readings lag the strokes (the transducers' lag and skew, the bus; identified by
+``railload calibrate``, :mod:`railload_ros.calibration.pressure_delay`): a reading
+stamped t describes the machine at t less the delay.  Live, a strokes sample waits until
+every line has a reading stamped at or after it (or until the caller gives up waiting),
+so that the nearest reading is known and the live join equals the offline one.
 """
 
 from __future__ import annotations
@@ -48,6 +51,23 @@ def join_nearest(stroke_stamps: np.ndarray, line_stamps: np.ndarray,
     near = gap <= max_age
     out[near] = values[chosen[near]]
     return out
+
+
+def joined_later(stamps: np.ndarray, pressures: np.ndarray, delay: float,
+                 max_age: float) -> np.ndarray:
+    """Pressures read with the strokes (one row per strokes stamp, as a synthesized run
+    holds them) joined by the rule above with ``delay``: per stamp, the row whose stamp
+    less ``delay`` is nearest it within ``max_age`` (NaN if none).
+
+    Returns:
+        (N, k) a new array.
+    """
+    pressures = np.asarray(pressures, dtype=float)
+    if delay == 0.0:
+        return pressures.copy()
+    stamps = np.asarray(stamps, dtype=float)
+    return np.column_stack([join_nearest(stamps, stamps - delay, pressures[:, column],
+                                         max_age) for column in range(pressures.shape[1])])
 
 
 class PressureJoin:

@@ -10,6 +10,10 @@ than it arrives (no reading that could still join it is due then), or for a of w
 time, whichever comes first.  So while the pressures arrive within a of their strokes,
 late or out of order, the live join equals the offline one (:func:`.join.join_nearest`).
 
+With ``ingest.pressure_delay`` d the readings' stamps count d earlier (the rule of
+:mod:`.join`), and a sample waits d longer: until a strokes sample stamped more than
+a + d later arrives, or for a + d of wall time.
+
 Stamps going back by more than a start a new epoch: of the strokes (the waiting
 samples are released first, the readings ahead of the restarted clock dropped) or of
 one line (its older readings dropped).  At most ``max_waiting`` samples wait; beyond
@@ -46,12 +50,15 @@ class LiveJoin:
         restarted: called with how far [s] the strokes stamps went back when they start
             a new epoch (after the samples of the old one are released).
         lines: the line names, for the stale reasons.
+        delay: ``ingest.pressure_delay`` [s] (settable: :attr:`delay`).
     """
 
     def __init__(self, max_age: float, release: Release, *,
                  restarted: Callable[[float], None] | None = None,
-                 lines: tuple[str, ...] = PRESSURE_LINES, max_waiting: int = MAX_WAITING):
+                 lines: tuple[str, ...] = PRESSURE_LINES, max_waiting: int = MAX_WAITING,
+                 delay: float = 0.0):
         self.readings = PressureJoin(len(lines), max_age)
+        self.delay = delay
         self.release = release
         self.restarted = restarted
         self.lines = lines
@@ -80,7 +87,8 @@ class LiveJoin:
 
     # ------------------------------------------------------------------ inputs
     def add_pressure(self, line: int, stamp: float, value: float) -> None:
-        """One reading of ``line``; releases the samples it completes."""
+        """One reading of ``line`` (its own stamp); releases the samples it completes."""
+        stamp -= self.delay
         readings = self.readings
         if readings.starts_epoch(line, stamp):
             self._release_ready(force=True)   # the waiting get what there is first
@@ -113,7 +121,7 @@ class LiveJoin:
         """End the wait of the samples that arrived ``max_age`` or more before ``now``."""
         waiting = self._waiting
         if waiting:
-            deadline = now - self.readings.max_age
+            deadline = now - self.readings.max_age - self.delay
             while waiting and waiting[0][1] <= deadline:
                 self._emit(waiting.popleft())
             self._release_ready()
@@ -134,7 +142,8 @@ class LiveJoin:
         while waiting:
             stamp = waiting[0][0]
             if not (force or stamp is None or readings.ready(stamp)
-                    or (stream is not None and stream > stamp + readings.max_age)):
+                    or (stream is not None
+                        and stream > stamp + readings.max_age + self.delay)):
                 return
             self._emit(waiting.popleft())
 

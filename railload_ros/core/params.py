@@ -423,6 +423,11 @@ class MachineParams:
     max_pressure_age: float = param("ingest.max_pressure_age", "float", "s", "a strokes "
                                     "sample joins pressures no older than this",
                                     read_only=False, positive=True)
+    pressure_delay: float = param("ingest.pressure_delay", "float", "s", "the pressure "
+                                  "readings lag the strokes by this (transducer lag, skew, "
+                                  "bus frames): a strokes sample joins the readings stamped "
+                                  "nearest its stamp plus this", read_only=False, low=0.0,
+                                  high=0.1, default=0.0)
     input_timeout: float = param("ingest.input_timeout", "float", "s", "no valid strokes "
                                  "for this long makes the load state unknown",
                                  read_only=False, positive=True)

@@ -198,7 +198,8 @@ class IngestNode(MachineNode):
         self.ingest = Ingest(params)
         if self.join is None:
             self.join = LiveJoin(params.max_pressure_age, self._process,
-                                 restarted=self._on_new_epoch)
+                                 restarted=self._on_new_epoch, delay=params.pressure_delay)
+        self.join.delay = params.pressure_delay
         if self.join.max_age != params.max_pressure_age:
             self.join.max_age = params.max_pressure_age
             if getattr(self, "_wait_timer", None) is not None:
@@ -208,7 +209,8 @@ class IngestNode(MachineNode):
 
     def _start_wait_timer(self) -> None:
         """The timer that ends a sample's wait for its pressures after
-        ``ingest.max_pressure_age`` of wall time (checked twice per that period), and
+        ``ingest.max_pressure_age`` (plus ``ingest.pressure_delay``) of wall time (checked
+        twice per ``ingest.max_pressure_age``), and
         notices silent strokes."""
         if self._wait_timer is not None:
             self.destroy_timer(self._wait_timer)

@@ -8,7 +8,7 @@ import math
 
 import numpy as np
 
-from railload_ros.core.join import PressureJoin, join_nearest
+from railload_ros.core.join import joined_later, PressureJoin, join_nearest
 
 
 def test_nearest_within_age_and_stale_is_nan():
@@ -39,3 +39,16 @@ def test_ready_waits_for_every_line():
     assert not join.ready(1.0)
     join.add(1, 1.001, 6.0)
     assert join.ready(1.0) and not join.ready(1.002)
+
+
+def test_joined_later_takes_the_row_a_delay_later():
+    """Rows read with the strokes every 10 ms, joined 20 ms later: row i gets row i + 2;
+    the last two get the last row (10 and 20 ms from it, within the age)."""
+    stamps = 5.0 + 0.01 * np.arange(10)
+    pressures = np.column_stack([np.arange(10.0), 100.0 + np.arange(10.0)])
+    later = joined_later(stamps, pressures, 0.02, 0.05)
+    assert np.array_equal(later[:, 0], np.minimum(np.arange(10) + 2, 9))
+    assert np.array_equal(later[:, 1], 100.0 + np.minimum(np.arange(10) + 2, 9))
+    assert np.array_equal(joined_later(stamps, pressures, 0.0, 0.05), pressures)
+    # Beyond the age the line is stale.
+    assert np.isnan(joined_later(stamps, pressures, 0.02, 0.005)[-2:]).all()

@@ -244,3 +244,24 @@ def test_a_sample_without_pressures_to_wait_for_keeps_its_place():
     assert [(item, pressures is None) for item, _, pressures, _ in stream.released] == \
         [("waits", False), ("rejected", True), ("unstamped", True)]
     assert stream.released[1][1:] == (None, None, "")
+
+
+def test_with_a_pressure_delay_the_live_join_equals_the_offline_one():
+    """ingest.pressure_delay 30 ms: readings stamped 30 ms after the strokes sample they
+    belong to (and arriving up to 15 ms later still) are joined as the offline rule
+    joins them, each sample waiting the 30 ms more."""
+    delay = 0.03
+    rng = np.random.default_rng(4)
+    stamps = 100.0 + np.arange(200) * PERIOD
+    stream = Stream(delay=delay)
+    readings = line_readings(rng, stamps + delay)
+    play_pass(stream, stamps, readings, -100.0)
+    stream.play(until=10.0)
+    assert [item for item, *_ in stream.released] == list(range(len(stamps)))
+    expected = np.column_stack([join_nearest(stamps, own - delay,
+                                             np.arange(len(own), dtype=float), AGE)
+                                for own, _ in readings])
+    assert_same_readings(picked(stream.released), expected)
+    assert not np.isnan(expected).any()
+    # Joined by stamp alone, the readings would be 30 ms (three rows) off.
+    assert not np.array_equal(expected, offline(stamps, readings))
