@@ -56,3 +56,20 @@ def test_no_recording_without_a_test_load_identifies_nothing(tmp_path):
     paths = recordings(tmp_path / 'cal', SensorTiming())
     found = identify_pressure_delay(load_params(), [p for p in paths if p[1] > 0.0])
     assert found.recordings == 0 and found.delay == 0.0
+
+
+def test_railload_calibrate_writes_the_delay_it_finds(tmp_path):
+    """calibrate() searches after the fit, with the fitted file, and puts the delay into
+    the file's values (fitted) and its report.  The fit, done first on the pressures as
+    stamped, takes up part of the delay (docs/calibration.md), so what it writes lies
+    between none and the skew."""
+    from railload_ros.calibration.run import calibrate
+    from railload_ros.synth.calibration_recordings import WEIGHBRIDGE
+    folder = tmp_path / 'cal'
+    paths = recordings(folder, SensorTiming(pressure_skew=(0.03,) * 8))
+    result = calibrate(load_params(), paths, weighbridge=folder / WEIGHBRIDGE)
+    delay = result.fitted.values['ingest.pressure_delay']
+    assert 0.0 < delay <= 0.03 + STEP, delay
+    assert result.fitted.excited['ingest.pressure_delay']
+    assert any('ingest.pressure_delay' in line for line in result.messages)
+    assert result.params(load_params()).pressure_delay == delay
