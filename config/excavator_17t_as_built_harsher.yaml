@@ -97,6 +97,9 @@
       angle_range: [-2.8798, 0.6109]  # [rad] theta5 limits, assumed: -165 deg to +35 deg
       capacity: 0.6             # [m^3] paper Table 1
       material_density: 1500.0  # [kg/m^3] paper Table 1 (gamma_z): 900 kg per full bucket
+      payload_com: [1.30, 0.0]  # [m] [u, w] from O5, paper: the material at the cutting edge
+                                #     (u = s5); railload calibrate fits it from the test load
+                                #     held at several curl angles (docs/calibration.md)
     boom_cylinder:              # C3, two cylinders side by side acting as one
       count: 2                  # [-] paper Table 1 "2xC3"
       mass: 184.0               # [kg] each, -10 % (was 205): thinner-walled barrel

@@ -33,6 +33,25 @@ four equations for three unknowns, solved by least squares; the RMS of what is l
 is the consistency figure ``w_residual`` [N*m].  The swing row alone fixes the
 component across the digging plane (W_e = -(tau_2 + Q_2)/rho_w).  The bucket linkage
 (rocker, link) is lumped into the bucket; the cylinders' own inertia is neglected.
+
+The carried material is a body: a point mass m_p at ``bucket.payload_com`` c (in the
+bucket's frame, from O5; Ferlibas & Ghabcheloo's weighing model), whose weight and
+d'Alembert force m_p (g - a_c) act at c, not at the edge.  Its rotational inertia is
+neglected (assumed: a 0.6 m^3 heap's ~0.3 m radius of gyration gives 80 kg*m^2 at
+900 kg, 2 % of the bucket joint's inertia with the stick's).  Out of the soil (the
+edge more than ``payload.clearance`` above the top of rail) W_soil = 0 and the three
+in-plane rows give the sample's mass by least squares in one unknown,
+
+    m_s = -sum_j k_j (tau_j + Q_j) / sum_j k_j^2,   k_j = (dc/dtheta_j) . (g - a_c),
+    j = 3..5,
+
+and the body carries m_p = m_s; in the soil the pressures cannot tell the material from
+the soil, m_p = 0 and everything is W at the edge, as in the paper.  The rest of the
+torques is the soil's force at the edge, W_soil, by the least squares above; the
+published W is the resultant W_soil + m_p (g - a_c) at the edge (docs/interfaces.md).
+With c at the edge this is exactly the paper's W and load (the body's share is taken
+out of the rows and put back at the same point).  The static load carries the body's
+weight m_p g at c, not its d'Alembert force.
 """
 
 from __future__ import annotations
@@ -61,6 +80,8 @@ class Loads:
     w_residual: object
     generalized: tuple
     psi: object
+    payload_sample: object = None
+    """m_s of the module docstring [kg] (estimated W), or the carried mass (known W)."""
 
 
 class Dynamics:
@@ -76,6 +97,7 @@ class Dynamics:
         self.boom_com = p.boom.com
         self.stick_a3, self.stick_com = g.s3, p.stick.com
         self.bucket_com = p.bucket.com
+        self.payload_com = p.payload_com
         # Cylinder masses and the fraction of each carried with its rod-end member.
         self.c3 = p.boom_cylinder
         self.c4 = p.stick_cylinder
@@ -83,7 +105,7 @@ class Dynamics:
 
     # ---------------------------------------------------------------- forward model
     def evaluate(self, theta, rate, accel, xp, *, torques=None, digging_force=None,
-                 linkage=None):
+                 linkage=None, carried=None):
         """Loads on the track for joint states and either actuator torques or a known W.
 
         Args:
@@ -91,7 +113,11 @@ class Dynamics:
                 [rad/s], accelerations [rad/s^2] (arrays or floats).
             xp: the namespace of the arguments.
             torques: 4-tuple of actuator torques tau2..tau5 [N*m]; W is estimated.
-            digging_force: known W (x, y, z) in track_center [N] (instead of torques).
+            digging_force: known soil force W_soil (x, y, z) at the edge in
+                track_center [N] (instead of torques).
+            carried: with ``digging_force``, the mass of the material in the bucket [kg]
+                (a body at ``bucket.payload_com``; None: none).  With ``torques`` the mass
+                is estimated (module docstring).
             linkage: (K, dK/dtheta5) of the bucket four-bar in stick coordinates, if the
                 caller has them from :meth:`Geometry.levers` already.
 
@@ -233,8 +259,39 @@ class Dynamics:
               + xp.imag(xp.conj(centre5 - o4) * weight5))
         q5 = q5 + c5.com_fraction * xp.real(xp.conj(dk_local * e4) * weight5)
 
-        # --- digging resistance at the cutting edge
+        # --- the carried material: a point mass at payload_com (module docstring).
+        # k*: its gravity + d'Alembert force per kg; j*: its generalized forces per kg.
+        centre = o5 + self.payload_com * e5
+        centre_velocity = geo.s3 * d1_3 + geo.s4 * d1_4 + self.payload_com * d1_5
+        centre_accel = geo.s3 * d2_3 + geo.s4 * d2_4 + self.payload_com * d2_5
+        rho_c, h_c = xp.real(centre), xp.imag(centre)
+        k_d = g_d - (xp.real(centre_accel) - rho_c * w2sq)
+        k_e = g_e - (2.0 * xp.real(centre_velocity) * w2 + rho_c * a2)
+        k_z = g_z - xp.imag(centre_accel)
+        k_plane = k_d + 1j * k_z
+        j3 = xp.imag(xp.conj(centre - o3) * k_plane)
+        j4 = xp.imag(xp.conj(centre - o4) * k_plane)
+        j5 = xp.imag(xp.conj(centre - o5) * k_plane)
         rho_w, h_w = xp.real(edge), xp.imag(edge)
+        if digging_force is not None:
+            mass = 0.0 * rho_w if carried is None else carried
+            sample = mass
+        else:
+            tau2, tau3, tau4, tau5 = torques
+            sample = -((tau3 + q3) * j3 + (tau4 + q4) * j4 + (tau5 + q5) * j5) / (
+                j3 * j3 + j4 * j4 + j5 * j5)
+            out_of_soil = h_w + p.swing_axis[2] > p.payload_clearance
+            mass = xp.where(out_of_soil, sample, 0.0 * sample)
+        f_d, f_e, f_z = mass * k_d, mass * k_e, mass * k_z
+        s_d, s_e, s_z = mass * g_d, mass * g_e, mass * g_z
+        fd, fe, fz = fd + f_d, fe + f_e, fz + f_z
+        md, me, mz = md - h_c * f_e, me + h_c * f_d - rho_c * f_z, mz + rho_c * f_e
+        sd, se, sz = sd + s_d, se + s_e, sz + s_z
+        td, te, tz = td - h_c * s_e, te + h_c * s_d - rho_c * s_z, tz + rho_c * s_e
+        q2 = q2 + rho_c * f_e
+        q3, q4, q5 = q3 + mass * j3, q4 + mass * j4, q5 + mass * j5
+
+        # --- the soil's force at the cutting edge
         if digging_force is not None:
             wx, wy, w_z = digging_force
             w_d = wx * cos_psi + wy * sin_psi
@@ -287,8 +344,9 @@ class Dynamics:
             edge=shaped((axis_x + ex, axis_y + ey, axis_z + ez)), force=shaped(force),
             moment=shaped(moment), static_force=shaped(static_force),
             static_moment=shaped(static_moment),
-            digging_force=shaped(to_track(w_d, w_e, w_z)), w_residual=residual,
-            generalized=shaped((q2, q3, q4, q5)), psi=psi)
+            digging_force=shaped(to_track(w_d + f_d, w_e + f_e, w_z + f_z)),
+            w_residual=residual, generalized=shaped((q2, q3, q4, q5)), psi=psi,
+            payload_sample=sample)
 
     @staticmethod
     def _estimate_w(torques, generalized, joints, edge, rho_w, xp):
@@ -318,11 +376,13 @@ class Dynamics:
             square = square + left * left
         return w_d, w_e, w_z, xp.sqrt(square / 3.0)
 
-    def actuator_torques(self, theta, rate, accel, digging_force, xp):
-        """Torques tau2..tau5 [N*m] the actuators must give for a motion and a known W
-        (this model's inverse dynamics, tau_j = -(Q_j + dr_w/dtheta_j . W), for tests that
-        need actuator torques of a known W; the synthesizer has its own model)."""
-        loads = self.evaluate(theta, rate, accel, xp, digging_force=digging_force)
+    def actuator_torques(self, theta, rate, accel, digging_force, xp, carried=None):
+        """Torques tau2..tau5 [N*m] the actuators must give for a motion, a known soil
+        force W_soil at the edge and a carried mass (this model's inverse dynamics,
+        tau_j = -(Q_j + dr_w/dtheta_j . W_soil), the carried body in Q_j; for tests that
+        need actuator torques of a known load; the synthesizer has its own model)."""
+        loads = self.evaluate(theta, rate, accel, xp, digging_force=digging_force,
+                              carried=carried)
         return tuple(-q for q in loads.generalized), loads
 
 

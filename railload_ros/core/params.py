@@ -377,6 +377,9 @@ class MachineParams:
                                    "capacity", positive=True)
     material_density: float = param("bucket.material_density", "float", "kg/m^3",
                                     "density of the dug material", positive=True)
+    payload_com: complex = param("bucket.payload_com", "float2", "m", "centre of mass "
+                                 "[u, w] of the carried material from O5 in the bucket's "
+                                 "frame (fitted from the test load by railload calibrate)")
     boom_cylinder: Cylinder = record(
         "boom_cylinder", what="boom cylinder", base_pins="[rho, h] on the platform from P_s",
         rod_pins="[u, w] on the boom from O3")
@@ -616,6 +619,10 @@ def check_values(v: Mapping[str, Any]) -> None:
         raise ParameterError("parameter 'bucket_linkage.assembly' = "
                              f"{v['bucket_linkage.assembly']!r}: must be +1 or -1")
     _check_inertia("platform.inertia", v["platform.inertia"])
+    u, w = v["bucket.payload_com"]
+    if not math.hypot(u, w) <= 1.5 * v["bucket.length"]:
+        raise ParameterError(f"parameter 'bucket.payload_com' = {[u, w]}: must lie within "
+                             f"1.5 bucket lengths ({1.5 * v['bucket.length']:g} m) of O5")
     for member in ("boom", "stick", "bucket"):
         low, high = v[f"{member}.angle_range"]
         if not low < high:

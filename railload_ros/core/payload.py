@@ -1,22 +1,16 @@
 # Copyright 2026 railload_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""The mass of the material in the bucket, weighed live from W while it is carried.
+"""The mass of the material in the bucket, weighed live while it is carried.
 
-The core's W (paper eq. 4-6, :mod:`.dynamics`) is everything the bucket feels at the
-cutting edge beyond the members' own weight and inertia: the soil's resistance plus
-the carried material's weight and d'Alembert force, W = W_soil + m (g - u_edge)
-(the material is lumped at the edge, as W is).  Out of the soil W_soil = 0, and the
-least-squares mass of one sample is the projection
-
-    m = W . (g - u_edge) / |g - u_edge|^2
-
-with u_edge the edge's acceleration from the joint states (the acceleration of a
-planar point seen from track_center, :mod:`.dynamics` docstring).  One sample is as
-noisy as the pressures; the published value is the mean over the last
+The material is a body at ``bucket.payload_com`` in the bucket's frame; each sample's
+mass m_s comes from the joint torques the members' own weight and motion leave, by
+least squares on the in-plane rows (:mod:`.dynamics`, module docstring).  One sample
+is as noisy as the pressures; the published value is the mean over the last
 ``payload.window`` seconds the edge spent ``payload.clearance`` above the top of rail
 (out of the soil), restarted each time the bucket leaves the soil, and held while it
 is in the soil.  :class:`PayloadFilter` (live) and :func:`payload_series` (batch) are
-the same rule.
+the same rule.  :func:`bucket_point_acceleration` gives the acceleration of a point of
+the bucket (the material's centre, the edge) for the weighing and the calibration.
 """
 
 from __future__ import annotations
@@ -29,8 +23,10 @@ import numpy as np
 from railload_ros.core.math_namespace import expi
 
 
-def edge_acceleration(geometry, theta, rate, accel, xp):
-    """Acceleration of the cutting edge (x, y, z) in track_center [m/s^2]."""
+def bucket_point_acceleration(geometry, point, theta, rate, accel, xp):
+    """Acceleration (x, y, z) in track_center [m/s^2] of the bucket's point ``point``
+    ([u, w] from O5 as u + 1j*w) (the acceleration of a planar point seen from
+    track_center, :mod:`.dynamics` docstring)."""
     p = geometry.params
     _, theta3, theta4, theta5 = theta
     w2, a2 = rate[0], accel[0]
@@ -43,12 +39,12 @@ def edge_acceleration(geometry, theta, rate, accel, xp):
     e3 = expi(theta3, xp)
     e4 = e3 * expi(theta4, xp)
     e5 = e4 * expi(theta5, xp)
-    point = geometry.O3 + geometry.s3 * e3 + geometry.s4 * e4 + geometry.s5 * e5
-    velocity = 1j * (geometry.s3 * w3 * e3 + geometry.s4 * w4 * e4 + geometry.s5 * w5 * e5)
+    position = geometry.O3 + geometry.s3 * e3 + geometry.s4 * e4 + point * e5
+    velocity = 1j * (geometry.s3 * w3 * e3 + geometry.s4 * w4 * e4 + point * w5 * e5)
     acceleration = (geometry.s3 * (1j * acc3 - w3 * w3) * e3
                     + geometry.s4 * (1j * acc4 - w4 * w4) * e4
-                    + geometry.s5 * (1j * acc5 - w5 * w5) * e5)
-    rho = xp.real(point)
+                    + point * (1j * acc5 - w5 * w5) * e5)
+    rho = xp.real(position)
     u_d = xp.real(acceleration) - rho * w2 * w2
     u_e = 2.0 * xp.real(velocity) * w2 + rho * a2
     psi = p.zero_yaw + theta[0]
@@ -57,11 +53,10 @@ def edge_acceleration(geometry, theta, rate, accel, xp):
             xp.imag(acceleration))
 
 
-def sample_mass(gravity, digging_force, edge_accel):
-    """m = W.(g - u) / |g - u|^2 of one sample or N samples [kg] (module docstring)."""
-    down = [g - u for g, u in zip(gravity, edge_accel)]
-    return (sum(w * d for w, d in zip(digging_force, down))
-            / sum(d * d for d in down))
+def edge_acceleration(geometry, theta, rate, accel, xp):
+    """Acceleration of the cutting edge (x, y, z) in track_center [m/s^2]."""
+    return bucket_point_acceleration(geometry, complex(geometry.s5, 0.0), theta, rate, accel,
+                                     xp)
 
 
 class PayloadFilter:

@@ -26,7 +26,6 @@ from railload_ros.core.hydraulics import (cylinder_force, friction_torques,
 from railload_ros.core.kinematics import Geometry, KinematicsError
 from railload_ros.core.names import PRESSURE_LINES, STROKE_NAMES
 from railload_ros.core.params import MachineParams
-from railload_ros.core.payload import edge_acceleration, sample_mass
 from railload_ros.core.wheel_split import nadal_limit, unloading, wheel_loads, y_over_q
 from railload_ros.core.math_namespace import SCALAR
 
@@ -117,7 +116,7 @@ class LoadResult:
     moment: tuple
     static_force: tuple
     static_moment: tuple
-    payload_sample: object    # m = W.(g - u_edge) / |g - u_edge|^2 [kg] (core.payload)
+    payload_sample: object    # one sample's mass in the bucket [kg] (core.dynamics: m_s)
 
 
 class LoadModel:
@@ -141,10 +140,9 @@ class LoadModel:
             torques = tuple(tau - f for tau, f in zip(torques, lost))
         loads = self.dynamics.evaluate(theta, rate, accel, xp, torques=torques,
                                        linkage=linkage)
-        mass = sample_mass(self.params.gravity, loads.digging_force,
-                           edge_acceleration(self.geometry, theta, rate, accel, xp))
         return LoadResult(loads.edge, loads.digging_force, loads.w_residual, loads.force,
-                          loads.moment, loads.static_force, loads.static_moment, mass)
+                          loads.moment, loads.static_force, loads.static_moment,
+                          loads.payload_sample)
 
 
 # ============================================================================ stage 3

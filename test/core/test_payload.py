@@ -1,6 +1,6 @@
 # Copyright 2026 railload_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""The live payload rule: the projection of W, the window, the hold, live == batch."""
+"""The live payload rule: the edge's acceleration, the window, the hold, live == batch."""
 
 from __future__ import annotations
 
@@ -10,12 +10,11 @@ import numpy as np
 
 from railload_ros.core.kinematics import Geometry
 from railload_ros.core.params import load_params
-from railload_ros.core.payload import (edge_acceleration, PayloadFilter, payload_series,
-                                       sample_mass)
+from railload_ros.core.payload import edge_acceleration, PayloadFilter, payload_series
 from railload_ros.core.math_namespace import NUMPY, SCALAR
 
 
-def test_the_mass_of_a_load_at_the_edge_is_recovered_from_its_force():
+def test_the_edge_acceleration_is_the_second_derivative_of_its_position():
     params = load_params()
     geometry = Geometry(params)
     rng = np.random.default_rng(2)
@@ -32,8 +31,6 @@ def test_the_mass_of_a_load_at_the_edge_is_recovered_from_its_force():
         return np.stack([point.real * np.cos(psi), point.real * np.sin(psi), point.imag], 1)
     numeric = (edge(step) - 2 * edge(0.0) + edge(-step)) / step ** 2
     assert np.allclose(accel_edge, numeric, atol=1e-4 * np.abs(numeric).max())
-    force = 640.0 * (np.asarray(params.gravity) - accel_edge)
-    assert np.allclose(sample_mass(params.gravity, tuple(force.T), tuple(accel_edge.T)), 640.0)
     one = edge_acceleration(geometry, tuple(theta[0]), tuple(rate[0]), tuple(accel[0]), SCALAR)
     assert np.allclose(one, accel_edge[0], rtol=1e-12)
 
