@@ -76,7 +76,7 @@ HELD_SECONDS = 10.0
 _WIDTH = 13
 #: BatchResult fields kept for the whole bag (the phases and the summary rows).
 KEPT = ('stamps', 'valid', 'primed', 'theta', 'rate', 'accel', 'edge', 'digging_force',
-        'payload_sample', 'w_residual', 'q', 'margin', 'tipping', 'lift_off')
+        'payload_sample', 'payload_weight', 'w_residual', 'q', 'margin', 'tipping', 'lift_off')
 #: Kept too when the core provides it (the summary rows' ``utilisation_max``).
 UTILISATION = 'utilisation'
 

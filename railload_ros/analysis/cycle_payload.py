@@ -2,13 +2,15 @@
 # SPDX-License-Identifier: Apache-2.0
 """The payload of each cycle from a whole recording (the live rule is core.payload).
 
-Each sample's mass in the bucket, m = W.(g - u_edge) / |g - u_edge|^2, comes from the
-core chain (``BatchResult.payload_sample``, :mod:`railload_ros.core.payload`).  A cycle's
-payload is the median of its carrying samples: phases ``lift`` and ``swing_out`` (from
-the end of digging to the start of unloading), the edge at least
-:data:`CARRY_CLEARANCE` above ``ground_height`` and accelerating less than
+Each sample's mass in the bucket, m_s = N_s / D_s (the material a body at
+``bucket.payload_com``), comes from the core chain (``BatchResult.payload_sample`` and
+``payload_weight`` D_s, :mod:`railload_ros.core.dynamics`).  A cycle's payload is the
+mean of its carrying samples taken as sum N_s / sum D_s (no bias from the noise of the
+differentiated accelerations, unlike a median or mean of the ratios): phases ``lift``
+and ``swing_out`` (from the end of digging to the start of unloading), the edge at
+least :data:`CARRY_CLEARANCE` above ``ground_height`` and accelerating less than
 :data:`CARRY_MAX_ACCEL`.  A carry is one unbroken stretch of such phases; the
-recording's payload is the median over all carrying samples, the total the sum of
+recording's payload is the same mean over all carrying samples, the total the sum of
 the cycles'.
 """
 
@@ -29,8 +31,8 @@ from .phases import Phases
 
 #: The bucket edge must be this far above ``ground_height`` for a carrying sample [m].
 CARRY_CLEARANCE = 0.5
-#: ... and accelerate less than this [m/s^2] (the payload is lumped at the edge, so
-#: its inertia is modelled only roughly).
+#: ... and accelerate less than this [m/s^2] (the material's rotational inertia is
+#: not modelled, and fast motion is where the model's other errors show most).
 CARRY_MAX_ACCEL = 2.0
 #: A carry with fewer samples than this has no payload.
 MIN_CARRY_SAMPLES = 3
@@ -56,8 +58,8 @@ class PayloadEstimate:
 def estimate_payload(result: BatchResult, t: np.ndarray, phases: Phases, params: MachineParams,
                      *, ground_height: float = 0.0) -> PayloadEstimate:
     """The mass in the bucket while it is carried, per cycle (module docstring)."""
-    usable = (np.isfinite(result.payload_sample) & np.isfinite(result.edge).all(axis=1)
-              & result.valid & result.primed)
+    usable = (np.isfinite(result.payload_sample) & np.isfinite(result.payload_weight)
+              & np.isfinite(result.edge).all(axis=1) & result.valid & result.primed)
     carrying = usable & phases.mask("lift", "swing_out")
     carrying &= np.where(usable, result.edge[:, 2], -np.inf) > ground_height + CARRY_CLEARANCE
     starts = carrying & ~np.concatenate([[False], carrying[:-1]])
@@ -72,10 +74,17 @@ def estimate_payload(result: BatchResult, t: np.ndarray, phases: Phases, params:
     if rows.size < MIN_CARRY_SAMPLES:
         return PayloadEstimate(math.nan, math.nan, 0)
     masses = result.payload_sample[rows]
+    weights = result.payload_weight[rows]
     cycles = []
     for index in np.unique(carry[rows]):
-        chosen = masses[carry[rows] == index]
-        if chosen.size >= MIN_CARRY_SAMPLES:
-            cycles.append(float(np.median(chosen)))
-    low, median, high = np.percentile(masses, [25, 50, 75])
-    return PayloadEstimate(float(median), float(0.5 * (high - low)), int(rows.size), cycles)
+        chosen = carry[rows] == index
+        if chosen.sum() >= MIN_CARRY_SAMPLES:
+            cycles.append(_ratio_of_sums(masses[chosen], weights[chosen]))
+    low, high = np.percentile(masses, [25, 75])
+    return PayloadEstimate(_ratio_of_sums(masses, weights), float(0.5 * (high - low)),
+                           int(rows.size), cycles)
+
+
+def _ratio_of_sums(masses: np.ndarray, weights: np.ndarray) -> float:
+    """sum N_s / sum D_s of samples m_s = N_s / D_s [kg]."""
+    return float(np.sum(masses * weights) / np.sum(weights))

@@ -81,7 +81,7 @@ def format_report(summary: Summary, *, title: str = "") -> str:
                  f"{_at(s.t_inertial_moment_max)}")
     if math.isfinite(s.payload):
         lines.append(f"payload      {s.payload:.0f} kg +- {s.payload_spread:.0f} kg "
-                     f"(median of {s.payload_samples} carrying samples; a full bucket is "
+                     f"(mean of {s.payload_samples} carrying samples; a full bucket is "
                      f"{s.payload_capacity:.0f} kg)")
         lines.append(f"per cycle    {', '.join(f'{m:.0f}' for m in s.cycle_payloads)} kg; "
                      f"total {s.payload_total:.0f} kg in {len(s.cycle_payloads)} cycle(s)")

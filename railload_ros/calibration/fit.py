@@ -24,7 +24,11 @@ Prior uncertainties (:func:`prior_sigma`, typical as-built scatter of a machine
 against its data sheet): masses 20 %, centres of mass 0.15 m, inertias 30 % (about
 the joint), cylinder masses 20 %; friction 0 +- 3 % of the drive's largest force
 (Coulomb) and that per 0.1 m/s (0.3 rad/s for the swing) (viscous); force offsets
-0 +- 0.5 MPa on the piston area (swing: on the motor).
+0 +- 0.5 MPa on the piston area (swing: on the motor); the test load's centre
+:data:`PAYLOAD_COM_SCATTER` about the file's ``bucket.payload_com`` (the paper's
+cutting edge is ~0.7 m from a heap's centre: a weak prior).  The test load's inertia
+terms depend on its centre (:func:`~.regressor.point_mass_torques`): the fit is
+repeated once with them at the centre the first fit found.
 """
 
 from __future__ import annotations
@@ -35,7 +39,8 @@ import numpy as np
 import scipy.linalg
 
 from railload_ros.calibration.recordings import Samples
-from railload_ros.calibration.regressor import columns, regressor, standard_parameters
+from railload_ros.calibration.regressor import (columns, PAYLOAD_COLUMNS, point_mass_torques,
+                                                regressor, standard_parameters)
 from railload_ros.core.hydraulics import swing_torque_per_pascal
 from railload_ros.core.kinematics import Geometry
 from railload_ros.core.params import MachineParams
@@ -50,6 +55,7 @@ FRICTION_SCATTER = 0.03    # of the drive's largest force or torque
 VISCOUS_SPEED = 0.1        # [m/s]
 SWING_VISCOUS_RATE = 0.3   # [rad/s]
 OFFSET_SCATTER = 0.5e6     # [Pa] of transducer offset on the piston side
+PAYLOAD_COM_SCATTER = 0.5  # [m]
 
 #: A column whose RMS is below this multiple of its noise RMS is not excited.
 NOISE_RATIO = 3.0
@@ -71,6 +77,8 @@ HINTS = {
     "force_offset": "hold the joint at rest at several angles (the offset does not turn "
                     "with the gravity torque)",
     "torque_offset": "hold the platform at rest at several swing angles",
+    "payload_u": "record the routine with a known test load, held at several curl angles",
+    "payload_w": "record the routine with a known test load, held at several curl angles",
 }
 
 
@@ -119,6 +127,7 @@ def prior_sigma(params: MachineParams) -> np.ndarray:
     for c in params.cylinders:
         force = FRICTION_SCATTER * c.count * c.head_area * params.max_pressure
         sigma += [force, force / VISCOUS_SPEED, OFFSET_SCATTER * c.count * c.head_area]
+    sigma += [PAYLOAD_COM_SCATTER, PAYLOAD_COM_SCATTER]
     return np.asarray(sigma)
 
 
@@ -126,9 +135,21 @@ def fit(params: MachineParams, samples: Samples, *, passes: int = 2) -> FitResul
     """Fit the parameters to the samples (module docstring)."""
     geometry = Geometry(params)
     matrix, known = regressor(params, samples.theta, samples.rate, samples.accel,
-                              samples.load, geometry)
+                              geometry=geometry, test_load=samples.test_load)
     wide, _ = regressor(params, samples.theta, samples.rate_wide, samples.accel_wide,
-                        samples.load, geometry)
+                        geometry=geometry, test_load=samples.test_load)
+    result = _solve(params, samples, matrix, wide, known, passes)
+    if np.any(samples.test_load):
+        centre = complex(result.value(PAYLOAD_COLUMNS[0]), result.value(PAYLOAD_COLUMNS[1]))
+        known = (known - point_mass_torques(matrix, samples.test_load, params.payload_com)
+                 + point_mass_torques(matrix, samples.test_load, centre))
+        result = _solve(params, samples, matrix, wide, known, passes)
+    return result
+
+
+def _solve(params: MachineParams, samples: Samples, matrix: np.ndarray, wide: np.ndarray,
+           known: np.ndarray, passes: int) -> FitResult:
+    """The least squares of the module docstring with the known torques given."""
     count, drives, size = matrix.shape
     nominal = standard_parameters(params)
     sigma_p = prior_sigma(params)

@@ -6,7 +6,8 @@ The fit's standard parameters (about the joints) go back to the file's form: a
 member's mass m, centre of mass c = s / m and principal inertias about the centre of
 mass J = I_O - m (|c|^2 1 - c c^T) (the product I_uw the file cannot hold is reported
 if it is not small); the platform's J_z from its inertia about the swing axis; a
-drive's cylinder mass = total / count; friction as fitted (never below 0).  The file
+drive's cylinder mass = total / count; friction as fitted (never below 0); the test
+load's centre as ``bucket.payload_com``.  The file
 is the nominal file's text with each changed value replaced and its comment saying
 ``fitted by railload calibrate`` (or ``near prior`` when the recordings did not excite
 it), the nominal value, and, in the header, the recordings it came from.
@@ -67,6 +68,8 @@ def fitted_values(params: MachineParams, arm: FitResult, base: FitResult | None)
         out.excited[f"{name}.com"] = excited(f"{name}.s_u", f"{name}.s_w")
         out.excited[f"{name}.inertia"] = excited(*(f"{name}.{k}" for k in
                                                    ("I_uu", "I_ww", "I_nn")))
+    out.values["bucket.payload_com"] = [get("bucket.payload_u"), get("bucket.payload_w")]
+    out.excited["bucket.payload_com"] = excited("bucket.payload_u", "bucket.payload_w")
     for index, drive in enumerate(("boom_cylinder", "stick_cylinder", "bucket_cylinder")):
         cylinder = params.cylinders[index]
         out.values[f"{drive}.mass"] = max(get(f"{drive}.mass_total"), 1.0) / cylinder.count

@@ -23,7 +23,6 @@ import numpy as np
 from railload_ros.analysis.sensor_arrays import load_recording, SensorArrays
 from railload_ros.core.chain import Chain
 from railload_ros.core.params import MachineParams
-from railload_ros.core.payload import edge_acceleration
 from railload_ros.core.rates import offline_derivatives, segment_starts
 from railload_ros.core.math_namespace import NUMPY
 
@@ -44,7 +43,7 @@ class Samples:
     rate: np.ndarray        # (N, 4) [rad/s]
     accel: np.ndarray       # (N, 4) [rad/s^2]
     torque: np.ndarray      # (N, 4) measured actuator torques [N*m]
-    load: np.ndarray        # (N, 3) known force at the edge (test load) [N]
+    test_load: np.ndarray   # (N,) the known test load in the bucket [kg]
     rate_wide: np.ndarray   # (N, 4) the rates by a filter twice as wide (noise check)
     accel_wide: np.ndarray  # (N, 4)
     source: np.ndarray      # (N,) index of the recording
@@ -68,13 +67,13 @@ class Samples:
             messages += part.messages
         stack = lambda name: np.concatenate([getattr(p, name) for p in parts])  # noqa: E731
         return Samples(stack("theta"), stack("rate"), stack("accel"), stack("torque"),
-                       stack("load"), stack("rate_wide"), stack("accel_wide"),
+                       stack("test_load"), stack("rate_wide"), stack("accel_wide"),
                        np.concatenate(sources), stack("stamps"), names, messages)
 
     def subset(self, keep: np.ndarray) -> Samples:
         """The samples where ``keep`` is True."""
         return Samples(self.theta[keep], self.rate[keep], self.accel[keep], self.torque[keep],
-                       self.load[keep], self.rate_wide[keep], self.accel_wide[keep],
+                       self.test_load[keep], self.rate_wide[keep], self.accel_wide[keep],
                        self.source[keep], self.stamps[keep], list(self.names),
                        list(self.messages))
 
@@ -154,11 +153,7 @@ def samples_from_arrays(inputs: SensorArrays, params: MachineParams, *, name: st
                                "(digging, gaps or invalid input); record it again in free air")
     theta, rate, accel, torque, t = theta[keep], rate[keep], accel[keep], torque[keep], t[keep]
     rate_wide, accel_wide = rate_wide[keep], accel_wide[keep]
-    load = np.zeros((len(theta), 3))
-    if test_load:
-        accel_edge = np.stack(edge_acceleration(geometry, tuple(theta.T), tuple(rate.T),
-                                                tuple(accel.T), NUMPY), axis=1)
-        load = test_load * (np.asarray(params.gravity) - accel_edge)
+    load = np.full(len(theta), float(test_load))
     return Samples(theta, rate, accel, torque, load, rate_wide, accel_wide,
                    np.zeros(len(theta), dtype=int), t, [name], messages)
 

@@ -8,8 +8,8 @@ the four actuator torques of N samples are
 
     tau = Y(theta, theta', theta'') p + tau_known,      Y: (N, 4, P)
 
-with tau_known the torques of what is not fitted (the test load W at the cutting edge,
-the platform's weight on a canted track).  Derivation (written independently of
+with tau_known the torques of what is not fitted (a known force at the cutting edge,
+the platform's weight on a canted track, the test load's mass).  Derivation (written independently of
 :mod:`railload_ros.core.dynamics`, whose results it must reproduce): in the platform
 basis (d, e, z) about P_s, member k (boom, stick, bucket) at plane angle phi_k has
 the axes u = (cos phi, 0, sin phi), w = (-sin phi, 0, cos phi), n = u x w = (0, -1, 0),
@@ -30,6 +30,17 @@ cylinders are weights at ``com_fraction`` between their pins (as in the paper), 
 mass per drive.  Friction adds, per drive, its Coulomb and viscous coefficients
 (:func:`railload_ros.core.hydraulics.friction`, in the drive's own force units) and
 the force (swing: torque) its transducers' offsets show.
+
+The test load is a point mass m_t (known) at the centre c = [c_u, c_w] in the bucket's
+frame (the core's load body, :mod:`railload_ros.core.dynamics`): its standard
+parameters about O5 are m_t [1, c_u, c_w, c_w^2, c_u^2, c_u^2 + c_w^2, -c_u c_w], so
+its torques are the bucket's columns times these.  The two in c (first moment) are the
+columns ``bucket.payload_u``, ``bucket.payload_w`` (m_t times the bucket's s_u, s_w
+columns: the centre is fitted); the mass and the inertia terms (quadratic in c, at the
+centre given) are in tau_known.  The centre is seen apart from the bucket's own centre
+because it is present in the loaded recording only, and its two components apart from
+each other only if the bucket's absolute angle varies (the test load held at several
+curl angles).
 """
 
 from __future__ import annotations
@@ -45,6 +56,9 @@ from railload_ros.core.math_namespace import NUMPY
 
 MEMBERS = ("boom", "stick", "bucket")
 MEMBER_COLUMNS = ("m", "s_u", "s_w", "I_uu", "I_ww", "I_nn", "I_uw")
+#: The bucket's columns in the regressor (its block of MEMBER_COLUMNS).
+BUCKET = 2 * len(MEMBER_COLUMNS)
+PAYLOAD_COLUMNS = ("bucket.payload_u", "bucket.payload_w")
 DRIVES = ("swing", "boom_cylinder", "stick_cylinder", "bucket_cylinder")
 
 
@@ -72,6 +86,7 @@ def columns() -> tuple[Column, ...]:
                           "friction"))
         out.append(Column(f"{drive}.torque_offset" if swing else f"{drive}.force_offset",
                           "N*m" if swing else "N", "offset"))
+    out += [Column(name, "m", "payload") for name in PAYLOAD_COLUMNS]
     return tuple(out)
 
 
@@ -92,7 +107,18 @@ def standard_parameters(params: MachineParams) -> np.ndarray:
                params.swing_torque_offset]
     for cylinder in params.cylinders:
         values += [cylinder.friction_coulomb, cylinder.friction_viscous, cylinder.force_offset]
+    values += [params.payload_com.real, params.payload_com.imag]
     return np.array(values)
+
+
+def point_mass_torques(matrix: np.ndarray, test_load: np.ndarray, centre: complex
+                       ) -> np.ndarray:
+    """(N, 4) torques of the test load's mass and its inertia about O5 at ``centre``: the
+    part of its torques not in the payload columns (module docstring)."""
+    c_u, c_w = centre.real, centre.imag
+    weights = np.array([1.0, 0.0, 0.0, c_w ** 2, c_u ** 2, c_u ** 2 + c_w ** 2, -c_u * c_w])
+    bucket = matrix[:, :, BUCKET:BUCKET + len(MEMBER_COLUMNS)]
+    return test_load[:, None] * np.einsum("nkp,p->nk", bucket, weights)
 
 
 def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -105,16 +131,19 @@ def _planar(point: np.ndarray) -> np.ndarray:
 
 
 def regressor(params: MachineParams, theta: np.ndarray, rate: np.ndarray, accel: np.ndarray,
-              load: np.ndarray | None = None, geometry: Geometry | None = None
+              load: np.ndarray | None = None, geometry: Geometry | None = None, *,
+              test_load: np.ndarray | None = None, centre: complex | None = None
               ) -> tuple[np.ndarray, np.ndarray]:
     """Y (N, 4, P) and tau_known (N, 4) for N samples (module docstring).
 
     Args:
         params: the machine (its geometry; the fitted values are not used).
         theta, rate, accel: (N, 4) theta2..theta5 and their derivatives.
-        load: (N, 3) known force at the cutting edge in track_center [N] (a test
-            load's weight and d'Alembert force), None for none.
+        load: (N, 3) known force at the cutting edge in track_center [N], None for none.
         geometry: of ``params``, if the caller has it.
+        test_load: (N,) the test load's mass in the bucket [kg], None for none.
+        centre: the centre [u, w] (u + 1j*w) at which tau_known takes the test load's
+            inertia terms; None: ``params.payload_com``.
     """
     geo = geometry or Geometry(params)
     count = len(theta)
@@ -190,8 +219,13 @@ def regressor(params: MachineParams, theta: np.ndarray, rate: np.ndarray, accel:
     blocks.append(platform)
     blocks += _cylinder_columns(params, geo, theta, joints, unit, gravity)
     blocks += _friction_columns(params, geo, theta, rate)
+    mass = np.zeros(count) if test_load is None else np.asarray(test_load, dtype=float)
+    blocks += [mass[:, None] * blocks[BUCKET + 1], mass[:, None] * blocks[BUCKET + 2]]
     matrix = np.stack(blocks, axis=2)
     known = _known_torques(params, gravity, joints, edge, psi, load)
+    if test_load is not None:
+        known += point_mass_torques(matrix, mass,
+                                    params.payload_com if centre is None else centre)
     return matrix, known
 
 

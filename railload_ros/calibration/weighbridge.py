@@ -15,7 +15,7 @@ and these are linear in the base's masses and first moments:
 with S_u = m_u c_u (fixed in track_center) and S_p = m_p P_s + R(psi) m_p c_p (the
 platform turns with the swing angle, so poses at several swing angles tell the two
 apart).  F_arm, M_arm are the rest of the machine (arm, cylinders, swing motor, a
-test load at the edge) by the core's static load with the torque-fitted parameters.
+test load at its fitted centre) by the core's static load with the torque-fitted parameters.
 On level track the heights of the centres of mass do not show (kept at the file's
 values); m_u and m_p show only as their sum unless P_s is off the origin, so the
 split comes from the prior.  The total weight alone (``total_mass``) is one row F_z.
@@ -118,8 +118,9 @@ def fit_base(params: MachineParams, poses: list[RestPose]) -> FitResult:
     for pose in poses:
         theta = tuple(np.array([v]) for v in pose.theta)
         zero = tuple(np.zeros(1) for _ in range(4))
-        weight = tuple(np.array([pose.load * g]) for g in params.gravity)
-        loads = dynamics.evaluate(theta, zero, zero, NUMPY, digging_force=weight)
+        none = tuple(np.zeros(1) for _ in range(3))
+        loads = dynamics.evaluate(theta, zero, zero, NUMPY, digging_force=none,
+                                  carried=np.array([pose.load]))
         fz = float(loads.static_force[2][0])
         mx, my = float(loads.static_moment[0][0]), float(loads.static_moment[1][0])
         # Take the base's own part (file values) off: what is left is the rest.

@@ -59,6 +59,7 @@ class BatchResult:
     unloading: np.ndarray
     lift_off: np.ndarray
     payload_sample: np.ndarray     # (N,) one sample's mass in the bucket [kg]
+    payload_weight: np.ndarray     # (N,) its weight in a mean over samples (core.dynamics)
     payload: np.ndarray            # (N,) the live payload rule (core.payload) [kg]
     extra: dict = field(default_factory=dict)
 
@@ -86,6 +87,7 @@ class BatchResult:
                    y=nan(4), static_q=nan(4), cop=nan(2), margin=nan(),
                    tipping=np.ones(count, dtype=bool), y_over_q=nan(4), unloading=nan(4),
                    lift_off=np.ones(count, dtype=bool), payload_sample=nan(),
+                   payload_weight=nan(),
                    payload=np.full(count, np.nan))
 
 
@@ -177,6 +179,7 @@ class Chain:
                 _put(getattr(out, name), at, None, getattr(loads, name))
             out.w_residual[at] = loads.w_residual
             out.payload_sample[at] = loads.payload_sample
+            out.payload_weight[at] = loads.payload_weight
             for k in range(4):
                 _put(out.wheel_force[:, k], at, None, wheels.force[k])
                 _put(out.wheel_static_force[:, k], at, None, wheels.static_force[k])
@@ -192,7 +195,7 @@ class Chain:
         out.lift_off[:] = alarm_rule.alarm_series(self.wheel_model.limits, stamps, bad, good)
         sample = np.where(known, out.payload_sample, np.nan)
         out.payload[:] = payload_series(stamps, sample, out.edge[:, 2], p.payload_window,
-                                        p.payload_clearance)
+                                        p.payload_clearance, out.payload_weight)
         return out
 
 

@@ -39,13 +39,18 @@ bucket's frame, from O5; Ferlibas & Ghabcheloo's weighing model), whose weight a
 d'Alembert force m_p (g - a_c) act at c, not at the edge.  Its rotational inertia is
 neglected (assumed: a 0.6 m^3 heap's ~0.3 m radius of gyration gives 80 kg*m^2 at
 900 kg, 2 % of the bucket joint's inertia with the stick's).  Out of the soil (the
-edge more than ``payload.clearance`` above the top of rail) W_soil = 0 and the three
-in-plane rows give the sample's mass by least squares in one unknown,
+edge more than ``payload.clearance`` above the top of rail) W_soil = 0, and the three
+in-plane rows tau_j + Q_j + m k_j = 0, k_j = (dc/dtheta_j) . (g - a_c), j = 3..5, give
+the sample's mass by least squares with the gravity lever z_j = (dc/dtheta_j) . g as
+instrument (the torque per kg of the load's weight alone):
 
-    m_s = -sum_j k_j (tau_j + Q_j) / sum_j k_j^2,   k_j = (dc/dtheta_j) . (g - a_c),
-    j = 3..5,
+    m_s = N_s / D_s,   N_s = -sum_j z_j (tau_j + Q_j),   D_s = sum_j z_j k_j.
 
-and the body carries m_p = m_s; in the soil the pressures cannot tell the material from
+The accelerations are differentiated from noisy strokes; D_s is linear in them, so a
+mean over samples taken as sum N_s / sum D_s (:mod:`.payload`) has no bias from their
+noise, where the mean of the ratios has (E[1/(g + n)] > 1/g: +4..5 % on the calibrated
+as-built machine's calibration routine, live, against 0.2..1 % as a ratio of sums).
+The body carries m_p = m_s; in the soil the pressures cannot tell the material from
 the soil, m_p = 0 and everything is W at the edge, as in the paper.  The rest of the
 torques is the soil's force at the edge, W_soil, by the least squares above; the
 published W is the resultant W_soil + m_p (g - a_c) at the edge (docs/interfaces.md).
@@ -82,6 +87,9 @@ class Loads:
     psi: object
     payload_sample: object = None
     """m_s of the module docstring [kg] (estimated W), or the carried mass (known W)."""
+    payload_weight: object = None
+    """D_s of m_s = N_s / D_s [(N*m/kg)^2]: a mean of masses over samples weights each
+    by it (a ratio of sums, module docstring); 1 with a known W."""
 
 
 class Dynamics:
@@ -275,11 +283,14 @@ class Dynamics:
         rho_w, h_w = xp.real(edge), xp.imag(edge)
         if digging_force is not None:
             mass = 0.0 * rho_w if carried is None else carried
-            sample = mass
+            sample, weight = mass, 1.0 + 0.0 * rho_w
         else:
             tau2, tau3, tau4, tau5 = torques
-            sample = -((tau3 + q3) * j3 + (tau4 + q4) * j4 + (tau5 + q5) * j5) / (
-                j3 * j3 + j4 * j4 + j5 * j5)
+            z3 = xp.imag(xp.conj(centre - o3) * g_plane)
+            z4 = xp.imag(xp.conj(centre - o4) * g_plane)
+            z5 = xp.imag(xp.conj(centre - o5) * g_plane)
+            weight = j3 * z3 + j4 * z4 + j5 * z5
+            sample = -((tau3 + q3) * z3 + (tau4 + q4) * z4 + (tau5 + q5) * z5) / weight
             out_of_soil = h_w + p.swing_axis[2] > p.payload_clearance
             mass = xp.where(out_of_soil, sample, 0.0 * sample)
         f_d, f_e, f_z = mass * k_d, mass * k_e, mass * k_z
@@ -346,7 +357,7 @@ class Dynamics:
             static_moment=shaped(static_moment),
             digging_force=shaped(to_track(w_d + f_d, w_e + f_e, w_z + f_z)),
             w_residual=residual, generalized=shaped((q2, q3, q4, q5)), psi=psi,
-            payload_sample=sample)
+            payload_sample=sample, payload_weight=weight)
 
     @staticmethod
     def _estimate_w(torques, generalized, joints, edge, rho_w, xp):

@@ -60,7 +60,9 @@ def edge_acceleration(geometry, theta, rate, accel, xp):
 
 
 class PayloadFilter:
-    """The live payload: a mean over the last ``window`` seconds out of the soil."""
+    """The live payload: a mean over the last ``window`` seconds out of the soil, each
+    sample's mass weighted by its ``weight`` (``payload_weight`` of :mod:`.dynamics`:
+    the mean is then sum N_s / sum D_s)."""
 
     def __init__(self, window: float, clearance: float):
         self.window = window
@@ -69,32 +71,42 @@ class PayloadFilter:
 
     def reset(self) -> None:
         """Forget everything (nothing weighed yet: NaN)."""
-        self._samples: deque[tuple[float, float]] = deque()
+        self._samples: deque[tuple[float, float, float]] = deque()
         self._total = 0.0
+        self._weights = 0.0
         self.value = math.nan
 
-    def update(self, stamp: float, mass: float, edge_height: float) -> float:
-        """Add one sample (NaN mass or height: unknown, skipped); return the payload."""
-        if not (edge_height == edge_height and mass == mass):
+    def update(self, stamp: float, mass: float, edge_height: float,
+               weight: float = 1.0) -> float:
+        """Add one sample (NaN mass, height or weight: unknown, skipped); return the
+        payload."""
+        if not (edge_height == edge_height and mass == mass and weight == weight):
             return self.value
         if edge_height <= self.clearance:
             self._samples.clear()         # in the soil: hold, and start afresh after
-            self._total = 0.0
+            self._total = self._weights = 0.0
             return self.value
-        self._samples.append((stamp, mass))
-        self._total += mass
+        self._samples.append((stamp, mass * weight, weight))
+        self._total += mass * weight
+        self._weights += weight
         while self._samples and self._samples[0][0] <= stamp - self.window:
-            self._total -= self._samples.popleft()[1]
-        self.value = self._total / len(self._samples)
+            _, numerator, old = self._samples.popleft()
+            self._total -= numerator
+            self._weights -= old
+        self.value = self._total / self._weights
         return self.value
 
 
 def payload_series(stamps: np.ndarray, masses: np.ndarray, edge_height: np.ndarray,
-                   window: float, clearance: float) -> np.ndarray:
-    """:class:`PayloadFilter` over a whole recording, vectorised: (N,) payloads [kg]."""
+                   window: float, clearance: float,
+                   weights: np.ndarray | None = None) -> np.ndarray:
+    """:class:`PayloadFilter` over a whole recording, vectorised: (N,) payloads [kg]
+    (``weights`` None: 1 each)."""
     stamps = np.asarray(stamps, dtype=float)
+    masses = np.asarray(masses, dtype=float)
+    weights = np.ones(len(stamps)) if weights is None else np.asarray(weights, dtype=float)
     with np.errstate(invalid="ignore"):
-        known = np.isfinite(masses) & np.isfinite(edge_height)
+        known = np.isfinite(masses) & np.isfinite(edge_height) & np.isfinite(weights)
         out_of_soil = known & (edge_height > clearance)
     in_soil = known & ~out_of_soil
     # Each out-of-soil sample belongs to the stretch since the last in-soil sample.
@@ -102,13 +114,14 @@ def payload_series(stamps: np.ndarray, masses: np.ndarray, edge_height: np.ndarr
     rows = np.flatnonzero(out_of_soil)
     values = np.full(len(stamps), np.nan)
     if rows.size:
-        t, m, s = stamps[rows], masses[rows], stretch[rows]
-        sums = np.concatenate([[0.0], np.cumsum(m)])
+        t, m, s, w = stamps[rows], masses[rows], stretch[rows], weights[rows]
+        sums = np.concatenate([[0.0], np.cumsum(m * w)])
+        totals = np.concatenate([[0.0], np.cumsum(w)])
         # First row of the window: after stamp - window and in the same stretch.
         first = np.searchsorted(t, t - window, side="right")
         first = np.maximum(first, np.searchsorted(s, s, side="left"))
         last = np.arange(rows.size) + 1
-        values[rows] = (sums[last] - sums[first]) / (last - first)
+        values[rows] = (sums[last] - sums[first]) / (totals[last] - totals[first])
     # Hold: every sample shows the latest value computed at or before it.
     held = np.where(np.isfinite(values), np.arange(len(stamps)), -1)
     held = np.maximum.accumulate(held)

@@ -117,6 +117,7 @@ class LoadResult:
     static_force: tuple
     static_moment: tuple
     payload_sample: object    # one sample's mass in the bucket [kg] (core.dynamics: m_s)
+    payload_weight: object    # its weight D_s in a mean over samples (core.dynamics)
 
 
 class LoadModel:
@@ -142,7 +143,7 @@ class LoadModel:
                                        linkage=linkage)
         return LoadResult(loads.edge, loads.digging_force, loads.w_residual, loads.force,
                           loads.moment, loads.static_force, loads.static_moment,
-                          loads.payload_sample)
+                          loads.payload_sample, loads.payload_weight)
 
 
 # ============================================================================ stage 3

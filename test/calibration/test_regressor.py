@@ -40,11 +40,14 @@ def test_regressor_times_the_parameters_is_the_core_inverse_dynamics(cant, machi
     rng = np.random.default_rng(7)
     theta, rate, accel = _states(params, 1000, rng)
     load = rng.normal(0.0, 8e3, (1000, 3))
-    matrix, known = regressor(params, theta, rate, accel, load)
+    # A test load of 0..900 kg as a body inside the bucket.
+    params = params_from_flat({**params.flat, "bucket.payload_com": [0.62, 0.27]})
+    test_load = rng.uniform(0.0, 900.0, 1000)
+    matrix, known = regressor(params, theta, rate, accel, load, test_load=test_load)
     assert matrix.shape == (1000, 4, len(columns()))
     torque = np.einsum("nkp,p->nk", matrix, standard_parameters(params)) + known
     core, _ = Dynamics(params).actuator_torques(tuple(theta.T), tuple(rate.T), tuple(accel.T),
-                                                tuple(load.T), NUMPY)
+                                                tuple(load.T), NUMPY, carried=test_load)
     core = np.stack(core, axis=1)
     scale = np.abs(core).max(axis=0)
     assert np.all(np.abs(torque - core).max(axis=0) <= TOLERANCE * scale)

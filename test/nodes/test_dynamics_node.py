@@ -155,7 +155,8 @@ def test_payload_is_the_core_rule_at_most_every_tenth_of_a_second(harness, param
         rate, accel, primed = rates.update(float(stamps[i]), tuple(theta[i]))
         if primed:
             loads = model.evaluate(tuple(theta[i]), rate, accel, tuple(torque[i]), SCALAR)
-            rule.update(float(stamps[i]), loads.payload_sample, loads.edge[2])
+            rule.update(float(stamps[i]), loads.payload_sample, loads.edge[2],
+                        loads.payload_weight)
         stamp = seconds_stamp(float(stamps[i]))
         expected[(stamp.sec, stamp.nanosec)] = rule.value
     span = float(stamps[-1] - stamps[0])
