@@ -40,6 +40,10 @@
       gear_ratio: 180.0         # [-] assumed: planetary swing drive + slewing ring, typical
                                 #     for 15-20 t machines (~48 kN*m at 25 MPa)
       efficiency: 0.90          # [-] assumed: hydro-mechanical efficiency of motor + gear
+      braking_efficiency: 1.1111111111111112  # [-] paper: one factor eta both ways (1 / 0.90),
+                                #     tau = dp V i eta / (2 pi) braking too; a real drive has
+                                #     <= 1 in tau = dp V i / (2 pi eta_b) while the platform
+                                #     drives the motor; fitted by railload calibrate
       motor_mass: 28.0          # [kg] +12 % (was 25): motor with brake valve block
       motor_position: [0.40, -0.70, 0.20]  # [m] [rho, lateral, h] on the platform from P_s,
                                 #     assumed: beside the slewing ring, right of the boom

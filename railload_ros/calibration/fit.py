@@ -33,6 +33,7 @@ repeated once with them at the centre the first fit found.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -40,10 +41,12 @@ import scipy.linalg
 
 from railload_ros.calibration.recordings import Samples
 from railload_ros.calibration.regressor import (columns, PAYLOAD_COLUMNS, point_mass_torques,
-                                                regressor, standard_parameters)
-from railload_ros.core.hydraulics import swing_torque_per_pascal
+                                                regressor, standard_parameters,
+                                                SWING_GAIN_COLUMNS)
+from railload_ros.core.hydraulics import swing_braking_share, swing_torque_per_pascal
 from railload_ros.core.kinematics import Geometry
 from railload_ros.core.params import MachineParams
+from railload_ros.core.math_namespace import NUMPY
 
 #: A parameter counts as excited when its standard error is below this share of its
 #: prior uncertainty (the recordings told more than the prior).
@@ -56,6 +59,10 @@ VISCOUS_SPEED = 0.1        # [m/s]
 SWING_VISCOUS_RATE = 0.3   # [rad/s]
 OFFSET_SCATTER = 0.5e6     # [Pa] of transducer offset on the piston side
 PAYLOAD_COM_SCATTER = 0.5  # [m]
+MOTORING_GAIN_SCATTER = 0.05
+BRAKING_GAIN_SCATTER = 0.3
+#: A fitted mass below this share of its nominal value is held at the nominal value.
+MIN_MASS_SHARE = 0.25
 
 #: A column whose RMS is below this multiple of its noise RMS is not excited.
 NOISE_RATIO = 3.0
@@ -79,6 +86,8 @@ HINTS = {
     "torque_offset": "hold the platform at rest at several swing angles",
     "payload_u": "record the routine with a known test load, held at several curl angles",
     "payload_w": "record the routine with a known test load, held at several curl angles",
+    "motoring_gain": "swing with hard starts, both ways",
+    "braking_gain": "swing with hard stops, both ways",
 }
 
 
@@ -128,6 +137,7 @@ def prior_sigma(params: MachineParams) -> np.ndarray:
         force = FRICTION_SCATTER * c.count * c.head_area * params.max_pressure
         sigma += [force, force / VISCOUS_SPEED, OFFSET_SCATTER * c.count * c.head_area]
     sigma += [PAYLOAD_COM_SCATTER, PAYLOAD_COM_SCATTER]
+    sigma += [MOTORING_GAIN_SCATTER, BRAKING_GAIN_SCATTER]
     return np.asarray(sigma)
 
 
@@ -138,18 +148,82 @@ def fit(params: MachineParams, samples: Samples, *, passes: int = 2) -> FitResul
                               geometry=geometry, test_load=samples.test_load)
     wide, _ = regressor(params, samples.theta, samples.rate_wide, samples.accel_wide,
                         geometry=geometry, test_load=samples.test_load)
-    result = _solve(params, samples, matrix, wide, known, passes)
+    nominal = standard_parameters(params)
+    sigma_p = prior_sigma(params)
+    gain_rows = np.array([_index(name) for name in SWING_GAIN_COLUMNS])
+    masses = np.array([c.group in ("member", "cylinder") and c.unit == "kg"
+                       for c in columns()])
+    fixed = np.zeros(len(masses), dtype=bool)
+    fixed[gain_rows] = True             # fitted afterwards: _swing_gains
+    result = _solve(params, samples, matrix, wide, known, passes, fixed)
     if np.any(samples.test_load):
         centre = complex(result.value(PAYLOAD_COLUMNS[0]), result.value(PAYLOAD_COLUMNS[1]))
         known = (known - point_mass_torques(matrix, samples.test_load, params.payload_com)
                  + point_mass_torques(matrix, samples.test_load, centre))
-        result = _solve(params, samples, matrix, wide, known, passes)
+        result = _solve(params, samples, matrix, wide, known, passes, fixed)
+    # A mass below MIN_MASS_SHARE of its nominal value is no mass (the file could not
+    # hold it): the fit made up with it for what the model lacks.  It is held at its
+    # nominal value and the rest fitted again.
+    while True:
+        low = masses & ~fixed & (result.fitted < MIN_MASS_SHARE * result.nominal)
+        if not low.any():
+            break
+        fixed |= low
+        result = _solve(params, samples, matrix, wide, known, passes, fixed)
+    # The swing drive's gains against the swing torque the fitted machine predicts
+    # (the file's gains are in the measured torques the fit saw).
+    measured = samples.torque[:, 0]
+    braking = swing_braking_share(params, measured, samples.rate[:, 0], NUMPY)
+    predicted = matrix[:, 0, :] @ result.fitted + known[:, 0]
+    file_gains = nominal[gain_rows]
+    gains, error = _swing_gains(measured * (file_gains[0] * (1.0 - braking)
+                                            + file_gains[1] * braking),
+                                predicted, braking, file_gains, sigma_p[gain_rows])
+    result.fitted[gain_rows] = gains
+    result.std_error[gain_rows] = error
+    result.excited[gain_rows] = error < EXCITED_RATIO * sigma_p[gain_rows]
+    names = [c.name for c in columns()]
+    result.warnings = [w for w in result.warnings if w.split(":")[0] not in SWING_GAIN_COLUMNS]
+    result.warnings += [_warning(names[k], error[n] / sigma_p[k], False)
+                        for n, k in enumerate(gain_rows) if not result.excited[k]]
+    fixed[gain_rows] = False
+    result.warnings += [f"{name}: fitted below {MIN_MASS_SHARE:g} of its nominal value, "
+                        "held at the nominal value (the model lacks what it made up for)"
+                        for name, hold in zip(names, fixed) if hold]
     return result
 
 
+def _swing_gains(mechanism: np.ndarray, predicted: np.ndarray, braking: np.ndarray,
+                 prior: np.ndarray, sigma: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The swing gains (a, b) relative to the file's and their standard errors.
+
+    ``mechanism`` is the measured swing torque at the file's gains, which the fit
+    explained by ``predicted`` P; with gains g relative to the file's,
+    mechanism = P ((1 - w_b) / g_m + w_b / g_b): linear in 1/g with P (from the joint
+    states, not the pressures) in the regressor, so the pressures' noise does not bias
+    the gains toward zero as the measured torque in the regressor would.
+    """
+    columns_ = np.stack([(1.0 - braking) * predicted, braking * predicted], axis=1)
+    inverse_sigma = sigma / prior       # relative, as the gains are here
+    residual = mechanism - columns_.sum(axis=1)
+    scatter = max(float(np.sqrt(np.mean(residual ** 2))), 1e-9)
+    rows = np.vstack([columns_ / scatter, np.diag(1.0 / inverse_sigma)])
+    right = np.concatenate([mechanism / scatter, 1.0 / inverse_sigma])
+    solution, *_ = np.linalg.lstsq(rows, right, rcond=None)
+    covariance = np.linalg.inv(rows.T @ rows)
+    relative = 1.0 / solution
+    error = np.sqrt(np.diag(covariance)) * relative ** 2 * prior
+    return prior * relative, error
+
+
+def _index(name: str) -> int:
+    return [c.name for c in columns()].index(name)
+
+
 def _solve(params: MachineParams, samples: Samples, matrix: np.ndarray, wide: np.ndarray,
-           known: np.ndarray, passes: int) -> FitResult:
-    """The least squares of the module docstring with the known torques given."""
+           known: np.ndarray, passes: int, fixed: np.ndarray) -> FitResult:
+    """The least squares of the module docstring with the known torques given and the
+    parameters ``fixed`` at their nominal values."""
     count, drives, size = matrix.shape
     nominal = standard_parameters(params)
     sigma_p = prior_sigma(params)
@@ -160,7 +234,7 @@ def _solve(params: MachineParams, samples: Samples, matrix: np.ndarray, wide: np
     signal = np.sqrt(np.mean((matrix / scatter[None, :, None]) ** 2, axis=(0, 1)))
     noise = np.sqrt(np.mean(((matrix - wide) / scatter[None, :, None]) ** 2, axis=(0, 1)))
     noisy = ~(signal > NOISE_RATIO * noise)
-    scaled = matrix * np.where(noisy, 0.0, sigma_p)[None, None, :]
+    scaled = matrix * np.where(noisy | fixed, 0.0, sigma_p)[None, None, :]
     for _ in range(passes):
         rows = (scaled / scatter[None, :, None]).reshape(count * drives, size)
         right = (before / scatter[None, :]).reshape(count * drives)
@@ -178,7 +252,7 @@ def _solve(params: MachineParams, samples: Samples, matrix: np.ndarray, wide: np
         scatter = np.maximum(np.sqrt(np.mean(after ** 2, axis=0)), scatter * 1e-3)
     covariance = scipy.linalg.cho_solve(factor, np.eye(size))
     std_error = sigma_p * np.sqrt(np.diag(covariance))
-    excited = (std_error < EXCITED_RATIO * sigma_p) & ~noisy
+    excited = (std_error < EXCITED_RATIO * sigma_p) & ~noisy & ~fixed
     eigen = np.clip(np.linalg.eigvalsh(normal), 0.0, None)[::-1]
     data_singular = np.sqrt(eigen)
     rank = int((data_singular > 1e-7 * data_singular[0]).sum())

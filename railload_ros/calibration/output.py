@@ -7,7 +7,8 @@ member's mass m, centre of mass c = s / m and principal inertias about the centr
 mass J = I_O - m (|c|^2 1 - c c^T) (the product I_uw the file cannot hold is reported
 if it is not small); the platform's J_z from its inertia about the swing axis; a
 drive's cylinder mass = total / count; friction as fitted (never below 0); the test
-load's centre as ``bucket.payload_com``.  The file
+load's centre as ``bucket.payload_com``; the swing drive's efficiencies from its two
+gains (eta_m = a eta_m0, eta_b = 1 / (b eta_m0), :mod:`.regressor`).  The file
 is the nominal file's text with each changed value replaced and its comment saying
 ``fitted by railload calibrate`` (or ``near prior`` when the recordings did not excite
 it), the nominal value, and, in the header, the recordings it came from.
@@ -77,6 +78,16 @@ def fitted_values(params: MachineParams, arm: FitResult, base: FitResult | None)
     for drive in ("boom_cylinder", "stick_cylinder", "bucket_cylinder"):
         out.values[f"{drive}.force_offset"] = get(f"{drive}.force_offset")
         out.excited[f"{drive}.force_offset"] = excited(f"{drive}.force_offset")
+    motoring = params.swing_efficiency * get("swing.motoring_gain")
+    braking = 1.0 / (params.swing_efficiency * max(get("swing.braking_gain"), 1e-3))
+    for name, value, high in (("swing.efficiency", motoring, 1.0),
+                              ("swing.braking_efficiency", braking, 2.0)):
+        if not 0.01 <= value <= high:
+            out.remarks.append(f"{name}: fitted {value:.3g} is outside 0.01..{high:g}: "
+                               "clipped")
+        out.values[name] = min(max(value, 0.01), high)
+    out.excited["swing.efficiency"] = excited("swing.motoring_gain")
+    out.excited["swing.braking_efficiency"] = excited("swing.braking_gain")
     out.values["swing.torque_offset"] = get("swing.torque_offset")
     out.excited["swing.torque_offset"] = excited("swing.torque_offset")
     for drive in ("swing", "boom_cylinder", "stick_cylinder", "bucket_cylinder"):

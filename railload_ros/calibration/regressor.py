@@ -41,6 +41,15 @@ centre given) are in tau_known.  The centre is seen apart from the bucket's own 
 because it is present in the loaded recording only, and its two components apart from
 each other only if the bucket's absolute angle varies (the test load held at several
 curl angles).
+
+The swing drive's efficiency by the direction of the power flow
+(:func:`railload_ros.core.hydraulics.swing_power_flow_factor`): the mechanism receives
+tau_2,mech = tau_2 (a w_m + b w_b) of the motoring torque tau_2 the file's
+``swing.efficiency`` gives, w_b the braking share and w_m = 1 - w_b; a = eta_m / eta_m0
+and b = 1 / (eta_m0 eta_b) are the columns ``swing.motoring_gain`` and
+``swing.braking_gain``.  Their columns hold measured torques, so :func:`regressor`
+leaves them zero and the fit (:mod:`.fit`) fills them, the swing row's measured torque
+moved to the regressor's side.
 """
 
 from __future__ import annotations
@@ -59,6 +68,8 @@ MEMBER_COLUMNS = ("m", "s_u", "s_w", "I_uu", "I_ww", "I_nn", "I_uw")
 #: The bucket's columns in the regressor (its block of MEMBER_COLUMNS).
 BUCKET = 2 * len(MEMBER_COLUMNS)
 PAYLOAD_COLUMNS = ("bucket.payload_u", "bucket.payload_w")
+#: The swing drive's efficiency by the power flow (fit.py fills their columns).
+SWING_GAIN_COLUMNS = ("swing.motoring_gain", "swing.braking_gain")
 DRIVES = ("swing", "boom_cylinder", "stick_cylinder", "bucket_cylinder")
 
 
@@ -87,6 +98,7 @@ def columns() -> tuple[Column, ...]:
         out.append(Column(f"{drive}.torque_offset" if swing else f"{drive}.force_offset",
                           "N*m" if swing else "N", "offset"))
     out += [Column(name, "m", "payload") for name in PAYLOAD_COLUMNS]
+    out += [Column(name, "-", "efficiency") for name in SWING_GAIN_COLUMNS]
     return tuple(out)
 
 
@@ -108,6 +120,8 @@ def standard_parameters(params: MachineParams) -> np.ndarray:
     for cylinder in params.cylinders:
         values += [cylinder.friction_coulomb, cylinder.friction_viscous, cylinder.force_offset]
     values += [params.payload_com.real, params.payload_com.imag]
+    # The swing torque as the file's motoring torque times these (1 and 1/(eta_m eta_b)).
+    values += [1.0, 1.0 / (params.swing_efficiency * params.swing_braking_efficiency)]
     return np.array(values)
 
 
@@ -221,6 +235,7 @@ def regressor(params: MachineParams, theta: np.ndarray, rate: np.ndarray, accel:
     blocks += _friction_columns(params, geo, theta, rate)
     mass = np.zeros(count) if test_load is None else np.asarray(test_load, dtype=float)
     blocks += [mass[:, None] * blocks[BUCKET + 1], mass[:, None] * blocks[BUCKET + 2]]
+    blocks += [np.zeros((count, 4)) for _ in SWING_GAIN_COLUMNS]
     matrix = np.stack(blocks, axis=2)
     known = _known_torques(params, gravity, joints, edge, psi, load)
     if test_load is not None:

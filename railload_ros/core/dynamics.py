@@ -55,8 +55,9 @@ the soil, m_p = 0 and everything is W at the edge, as in the paper.  The rest of
 torques is the soil's force at the edge, W_soil, by the least squares above; the
 published W is the resultant W_soil + m_p (g - a_c) at the edge (docs/interfaces.md).
 With c at the edge this is exactly the paper's W and load (the body's share is taken
-out of the rows and put back at the same point).  The static load carries the body's
-weight m_p g at c, not its d'Alembert force.
+out of the rows and put back at the same point).  The static load keeps the material's
+resultant m_p (g - a_c) at c, as it keeps W (the paper's static load with the material
+in W; the unloading dQ/Q and Figure 7's inertial force are the members' own).
 """
 
 from __future__ import annotations
@@ -87,6 +88,8 @@ class Loads:
     psi: object
     payload_sample: object = None
     """m_s of the module docstring [kg] (estimated W), or the carried mass (known W)."""
+    payload_centre: tuple = ()
+    """The material's centre ``bucket.payload_com`` in track_center [m]."""
     payload_weight: object = None
     """D_s of m_s = N_s / D_s [(N*m/kg)^2]: a mean of masses over samples weights each
     by it (a ratio of sums, module docstring); 1 with a known W."""
@@ -294,11 +297,11 @@ class Dynamics:
             out_of_soil = h_w + p.swing_axis[2] > p.payload_clearance
             mass = xp.where(out_of_soil, sample, 0.0 * sample)
         f_d, f_e, f_z = mass * k_d, mass * k_e, mass * k_z
-        s_d, s_e, s_z = mass * g_d, mass * g_e, mass * g_z
+        moment_d, moment_e, moment_z = -h_c * f_e, h_c * f_d - rho_c * f_z, rho_c * f_e
         fd, fe, fz = fd + f_d, fe + f_e, fz + f_z
-        md, me, mz = md - h_c * f_e, me + h_c * f_d - rho_c * f_z, mz + rho_c * f_e
-        sd, se, sz = sd + s_d, se + s_e, sz + s_z
-        td, te, tz = td - h_c * s_e, te + h_c * s_d - rho_c * s_z, tz + rho_c * s_e
+        md, me, mz = md + moment_d, me + moment_e, mz + moment_z
+        sd, se, sz = sd + f_d, se + f_e, sz + f_z
+        td, te, tz = td + moment_d, te + moment_e, tz + moment_z
         q2 = q2 + rho_c * f_e
         q3, q4, q5 = q3 + mass * j3, q4 + mass * j4, q5 + mass * j5
 
@@ -343,6 +346,7 @@ class Dynamics:
         force, moment = about_o((fd, fe, fz), (md, me, mz))
         static_force, static_moment = about_o((sd, se, sz), (td, te, tz))
         ex, ey, ez = to_track(rho_w, 0.0 * rho_w, h_w)
+        cx, cy, cz = to_track(rho_c, 0.0 * rho_c, h_c)
         if xp is not SCALAR:
             # A component that is the same for every sample (e.g. a weight) is a scalar
             # so far: give every output the shape of the samples.
@@ -357,7 +361,8 @@ class Dynamics:
             static_moment=shaped(static_moment),
             digging_force=shaped(to_track(w_d + f_d, w_e + f_e, w_z + f_z)),
             w_residual=residual, generalized=shaped((q2, q3, q4, q5)), psi=psi,
-            payload_sample=sample, payload_weight=weight)
+            payload_sample=sample, payload_weight=weight,
+            payload_centre=shaped((axis_x + cx, axis_y + cy, axis_z + cz)))
 
     @staticmethod
     def _estimate_w(torques, generalized, joints, edge, rho_w, xp):

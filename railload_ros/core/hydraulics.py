@@ -7,13 +7,20 @@ Cylinders (paper eq. 3, d_i1 / d_i2 piston / rod diameters):
     F_j = n_j * (p_head * A_head - p_rod * A_rod)      (n_3 = 2 boom cylinders)
     tau_j = F_j * dc_j/dtheta_j                         (virtual work: F*dc = tau*dtheta)
 
-Swing motor (75 cm^3/rev, gear ratio i, hydro-mechanical efficiency eta), with
-p_a > p_b turning the platform to +theta2 (counter-clockwise seen from above):
+Swing motor (75 cm^3/rev, gear ratio i), with p_a > p_b turning the platform to
++theta2 (counter-clockwise seen from above).  The drive's losses come off the power
+that flows through it: while the motor drives the platform (motoring, tau_2 theta2'
+>= 0) with the efficiency eta_m (``swing.efficiency``), while the platform drives the
+motor (braking, a pump then) with eta_b (``swing.braking_efficiency``):
 
-    tau_2 = (p_a - p_b) * V / (2*pi) * i * eta
+    tau_2 = (p_a - p_b) * V / (2*pi) * i * eta_m        motoring (and at rest)
+    tau_2 = (p_a - p_b) * V / (2*pi) * i / eta_b        braking
 
-Assumption: eta applies the same way whichever way the power flows, so the torque is
-an odd function of the pressure difference (documented in config/excavator_17t.yaml).
+Stage 1 has no rates: it gives the motoring torque (:func:`swing_torque_per_pascal`),
+and stage 2 multiplies it by :func:`swing_power_flow_factor`, 1 motoring and
+1 / (eta_m eta_b) braking, blended over ``swing.friction_smoothing`` of swing rate
+(tanh, as the friction's sign) so that a swing through rest is continuous.  The
+paper's one factor both ways is eta_b = 1 / eta_m (the nominal file's).
 
 Friction (fitted by ``railload calibrate``, docs/calibration.md; 0 in the nominal file).
 Seal friction opposes the stroke speed v = dc/dt = (dc/dtheta) theta', so the pressures
@@ -38,6 +45,19 @@ def swing_torque_per_pascal(params: MachineParams) -> float:
     """Platform torque per pascal of swing-line pressure difference [N*m/Pa]."""
     return (params.motor_displacement / (2.0 * math.pi) * params.gear_ratio
             * params.swing_efficiency)
+
+
+def swing_braking_share(params: MachineParams, torque, rate, xp):
+    """0 while the swing drive motors, 1 while it brakes, between over
+    ``swing.friction_smoothing`` of swing rate (module docstring)."""
+    flow = xp.tanh(rate / params.swing_friction_smoothing) * xp.where(torque >= 0.0, 1.0, -1.0)
+    return xp.maximum(-flow, 0.0 * flow)
+
+
+def swing_power_flow_factor(params: MachineParams, torque, rate, xp):
+    """Factor on the motoring torque tau_2 at the swing ``rate`` (module docstring)."""
+    return 1.0 + swing_braking_share(params, torque, rate, xp) * (
+        1.0 / (params.swing_efficiency * params.swing_braking_efficiency) - 1.0)
 
 
 def cylinder_force(cylinder: Cylinder, head_pressure, rod_pressure):

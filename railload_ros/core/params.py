@@ -342,7 +342,12 @@ class MachineParams:
     gear_ratio: float = param("swing.gear_ratio", "float", "-", "motor turns per platform "
                               "turn", positive=True)
     swing_efficiency: float = param("swing.efficiency", "float", "-", "hydro-mechanical "
-                                    "efficiency of the swing drive", low=0.01, high=1.0)
+                                    "efficiency of the swing drive while the motor drives "
+                                    "the platform (motoring)", low=0.01, high=1.0)
+    swing_braking_efficiency: float = param(
+        "swing.braking_efficiency", "float", "-", "hydro-mechanical efficiency of the swing "
+        "drive while the platform drives the motor (braking): tau = dp V i / (2 pi eta_b); "
+        "1 / swing.efficiency is one factor both ways", low=0.01, high=2.0)
     motor_mass: float = param("swing.motor_mass", "float", "kg", "mass of the swing motor",
                               positive=True)
     motor_position: Point3 = param("swing.motor_position", "float3", "m", "swing motor "

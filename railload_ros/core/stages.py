@@ -22,7 +22,7 @@ import numpy as np
 from railload_ros.core import alarm as alarm_rule
 from railload_ros.core.dynamics import Dynamics
 from railload_ros.core.hydraulics import (cylinder_force, friction_torques,
-                                         swing_torque_per_pascal)
+                                         swing_power_flow_factor, swing_torque_per_pascal)
 from railload_ros.core.kinematics import Geometry, KinematicsError
 from railload_ros.core.names import PRESSURE_LINES, STROKE_NAMES
 from railload_ros.core.params import MachineParams
@@ -118,6 +118,7 @@ class LoadResult:
     static_moment: tuple
     payload_sample: object    # one sample's mass in the bucket [kg] (core.dynamics: m_s)
     payload_weight: object    # its weight D_s in a mean over samples (core.dynamics)
+    payload_centre: tuple     # the material's centre (bucket.payload_com) in track_center
 
 
 class LoadModel:
@@ -131,9 +132,15 @@ class LoadModel:
     def evaluate(self, theta, rate, accel, torques, xp, linkage=None) -> LoadResult:
         """Loads for one sample or N samples (NaN rates give NaN loads).
 
-        The drives' friction (params, fitted by ``railload calibrate``) is taken off the
-        measured torques first (:func:`~railload_ros.core.hydraulics.friction_torques`).
+        The swing torque is the braking one where the platform drives the motor
+        (:func:`~railload_ros.core.hydraulics.swing_power_flow_factor`), and the drives'
+        friction (params, fitted by ``railload calibrate``) is taken off the measured
+        torques (:func:`~railload_ros.core.hydraulics.friction_torques`).
         """
+        p = self.params
+        if p.swing_efficiency * p.swing_braking_efficiency != 1.0:
+            torques = (torques[0] * swing_power_flow_factor(p, torques[0], rate[0], xp),
+                       *torques[1:])
         if self.params.has_friction():
             if linkage is None:
                 linkage = self.geometry.linkage_velocity(theta[3], xp)
@@ -143,7 +150,7 @@ class LoadModel:
                                        linkage=linkage)
         return LoadResult(loads.edge, loads.digging_force, loads.w_residual, loads.force,
                           loads.moment, loads.static_force, loads.static_moment,
-                          loads.payload_sample, loads.payload_weight)
+                          loads.payload_sample, loads.payload_weight, loads.payload_centre)
 
 
 # ============================================================================ stage 3

@@ -13,8 +13,8 @@ Published (reliable), one of each per joint_states message, with its header stam
     frame) at most every :data:`PAYLOAD_PERIOD` s of header stamps: ``inertia.m`` the
     mass of the material in the bucket [kg] (core.payload: the mean over
     ``payload.window`` out of the soil, held while digging; NaN before the first
-    weighing), ``inertia.com`` the cutting edge where it is lumped, the moments of
-    inertia zero (a point mass).
+    weighing), ``inertia.com`` the material's centre (``bucket.payload_com``) in
+    track_center, the moments of inertia zero (a point mass).
     ``/diagnostics``: the node's status every ``diagnostics.period`` (hardware_id
     ``machine_id``), and at once when the loads turn unknown or known again (at most
     ten times a second).
@@ -169,14 +169,14 @@ class DynamicsNode(MachineNode):
         self.input_count += 1
         sec, nanosec = fields.sec, fields.nanosec
         theta, effort, reason = joints_from_fields(fields)
-        force = moment = static_force = static_moment = digging = edge = NAN3
+        force = moment = static_force = static_moment = digging = centre = NAN3
         stamp = sec + nanosec * 1e-9
         if not reason:
             loads, _, _, primed, reason = self.stage.step(stamp, theta, effort)
             if loads is not None:
                 force, moment = loads.force, loads.moment
                 static_force, static_moment = loads.static_force, loads.static_moment
-                digging, edge = loads.digging_force, loads.edge
+                digging, centre = loads.digging_force, loads.payload_centre
                 if not primed:
                     reason = NOT_PRIMED
         if reason:
@@ -190,17 +190,17 @@ class DynamicsNode(MachineNode):
         self.digging_publisher.publish(pack(sec, nanosec, digging))
         if not 0.0 <= stamp - self._payload_at < PAYLOAD_PERIOD:
             self._payload_at = stamp
-            self._publish_payload(fields, edge)
+            self._publish_payload(fields, centre)
         if changed:
             self._state_changed()
 
-    def _publish_payload(self, fields, edge) -> None:
+    def _publish_payload(self, fields, centre) -> None:
         message = InertiaStamped()
         message.header.stamp.sec, message.header.stamp.nanosec = fields.sec, fields.nanosec
         message.header.frame_id = self.machine.frame_prefix + TRACK_FRAME
         message.inertia.m = float(self.stage.payload.value)
         message.inertia.com.x, message.inertia.com.y, message.inertia.com.z = (
-            float(v) for v in edge)
+            float(v) for v in centre)
         self.payload_publisher.publish(message)
 
     def _state_changed(self) -> None:

@@ -98,7 +98,7 @@ def test_a_body_at_the_edge_is_the_papers_w_at_the_edge(seed):
     at_edge = edge.evaluate(*args, torques=torques)
     assert np.all(np.abs(at_edge.payload_sample) > 1.0)     # a body is carried
     paper = edge.evaluate(*args, digging_force=at_edge.digging_force)
-    for name in ("force", "moment", "digging_force"):
+    for name in ("force", "moment", "static_force", "static_moment", "digging_force"):
         scale = np.abs(np.stack(getattr(paper, name))).max()
         assert np.allclose(np.stack(getattr(at_edge, name)), np.stack(getattr(paper, name)),
                            rtol=0, atol=1e-9 * scale)
