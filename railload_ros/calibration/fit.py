@@ -33,7 +33,6 @@ repeated once with them at the centre the first fit found.
 
 from __future__ import annotations
 
-import dataclasses
 from dataclasses import dataclass
 
 import numpy as np

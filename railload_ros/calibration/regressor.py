@@ -9,9 +9,9 @@ the four actuator torques of N samples are
     tau = Y(theta, theta', theta'') p + tau_known,      Y: (N, 4, P)
 
 with tau_known the torques of what is not fitted (a known force at the cutting edge,
-the platform's weight on a canted track, the test load's mass).  Derivation (written independently of
-:mod:`railload_ros.core.dynamics`, whose results it must reproduce): in the platform
-basis (d, e, z) about P_s, member k (boom, stick, bucket) at plane angle phi_k has
+the platform's weight on a canted track, the test load's mass).  Derivation (written
+independently of :mod:`railload_ros.core.dynamics`, whose results it must reproduce):
+in the platform basis (d, e, z) about P_s, member k (boom, stick, bucket) at plane angle phi_k has
 the axes u = (cos phi, 0, sin phi), w = (-sin phi, 0, cos phi), n = u x w = (0, -1, 0),
 the angular velocity omega = (0, -phi', psi'), the angular acceleration
 alpha = (phi' psi', -phi'', psi'') (dn/dt = psi' d) and its joint O_k the acceleration

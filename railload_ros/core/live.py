@@ -89,8 +89,8 @@ class LiveLoads:
             loads = self.model.evaluate(theta, rate, accel, torque, SCALAR, linkage)
         except LOAD_MODEL_ERRORS as error:
             return None, rate, accel, primed, f"load model: {error}"
-        self.payload.update(stamp, loads.payload_sample, loads.edge[2],  # type: ignore[union-attr]
-                            loads.payload_weight)  # type: ignore[arg-type]
+        self.payload.update(stamp, loads.payload_sample,  # type: ignore[union-attr, arg-type]
+                            loads.edge[2], loads.payload_weight)  # type: ignore[arg-type]
         return loads, rate, accel, primed, ""
 
 
