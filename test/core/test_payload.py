@@ -7,6 +7,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pytest
 
 from railload_ros.core.kinematics import Geometry
 from railload_ros.core.params import load_params
@@ -49,3 +50,22 @@ def test_the_filter_means_a_window_out_of_the_soil_and_holds_in_it():
     assert np.allclose(values[stamps > 4.0], values[np.flatnonzero(stamps < 4.0)[-1]])
     around = (stamps > 2.5) & (stamps < 3.45)
     assert np.all((values[around] > 300.0) & (values[around] < 700.0))   # the window
+
+
+def test_weighted_samples_mean_as_a_ratio_of_sums_live_and_batch():
+    """Samples m = N / D weighted by D: the mean over the window is sum N / sum D (the
+    payload's mean without the bias of a mean of ratios, core.dynamics)."""
+    rng = np.random.default_rng(8)
+    stamps = np.arange(0.0, 3.0, 0.01)
+    height = np.full(stamps.size, 2.0)
+    numerator = rng.normal(450.0 * 70.0, 3000.0, stamps.size)
+    denominator = 70.0 + rng.normal(0.0, 12.0, stamps.size)
+    mass = numerator / denominator
+    live = PayloadFilter(window=1.0, clearance=0.5)
+    values = np.array([live.update(t, m, h, w)
+                       for t, m, h, w in zip(stamps, mass, height, denominator)])
+    batch = payload_series(stamps, mass, height, 1.0, 0.5, denominator)
+    assert np.allclose(values, batch, rtol=1e-9)
+    window = stamps > stamps[-1] - 1.0
+    assert values[-1] == pytest.approx(numerator[window].sum() / denominator[window].sum(),
+                                       rel=1e-9)
