@@ -62,6 +62,10 @@
       gear_ratio: 180.0         # [-] assumed: planetary swing drive + slewing ring, typical
                                 #     for 15-20 t machines (~48 kN*m at 25 MPa)
       efficiency: 0.90          # [-] assumed: hydro-mechanical efficiency of motor + gear
+      braking_efficiency: 1.1111111111111112  # [-] paper: one factor eta both ways (1 / 0.90),
+                                #     tau = dp V i eta / (2 pi) braking too; a real drive has
+                                #     <= 1 in tau = dp V i / (2 pi eta_b) while the platform
+                                #     drives the motor; fitted by railload calibrate
       motor_mass: 28.0          # [kg] +12 % (was 25): motor with brake valve block
       motor_position: [0.40, -0.70, 0.20]  # [m] [rho, lateral, h] on the platform from P_s,
                                 #     assumed: beside the slewing ring, right of the boom
@@ -97,6 +101,9 @@
       angle_range: [-2.8798, 0.6109]  # [rad] theta5 limits, assumed: -165 deg to +35 deg
       capacity: 0.6             # [m^3] paper Table 1
       material_density: 1500.0  # [kg/m^3] paper Table 1 (gamma_z): 900 kg per full bucket
+      payload_com: [1.30, 0.0]  # [m] [u, w] from O5, paper: the material at the cutting edge
+                                #     (u = s5); railload calibrate fits it from the test load
+                                #     held at several curl angles (docs/calibration.md)
     boom_cylinder:              # C3, two cylinders side by side acting as one
       count: 2                  # [-] paper Table 1 "2xC3"
       mass: 184.0               # [kg] each, -10 % (was 205): thinner-walled barrel

@@ -342,7 +342,12 @@ class MachineParams:
     gear_ratio: float = param("swing.gear_ratio", "float", "-", "motor turns per platform "
                               "turn", positive=True)
     swing_efficiency: float = param("swing.efficiency", "float", "-", "hydro-mechanical "
-                                    "efficiency of the swing drive", low=0.01, high=1.0)
+                                    "efficiency of the swing drive while the motor drives "
+                                    "the platform (motoring)", low=0.01, high=1.0)
+    swing_braking_efficiency: float = param(
+        "swing.braking_efficiency", "float", "-", "hydro-mechanical efficiency of the swing "
+        "drive while the platform drives the motor (braking): tau = dp V i / (2 pi eta_b); "
+        "1 / swing.efficiency is one factor both ways", low=0.01, high=2.0)
     motor_mass: float = param("swing.motor_mass", "float", "kg", "mass of the swing motor",
                               positive=True)
     motor_position: Point3 = param("swing.motor_position", "float3", "m", "swing motor "
@@ -377,6 +382,9 @@ class MachineParams:
                                    "capacity", positive=True)
     material_density: float = param("bucket.material_density", "float", "kg/m^3",
                                     "density of the dug material", positive=True)
+    payload_com: complex = param("bucket.payload_com", "float2", "m", "centre of mass "
+                                 "[u, w] of the carried material from O5 in the bucket's "
+                                 "frame (fitted from the test load by railload calibrate)")
     boom_cylinder: Cylinder = record(
         "boom_cylinder", what="boom cylinder", base_pins="[rho, h] on the platform from P_s",
         rod_pins="[u, w] on the boom from O3")
@@ -621,6 +629,10 @@ def check_values(v: Mapping[str, Any]) -> None:
         raise ParameterError("parameter 'bucket_linkage.assembly' = "
                              f"{v['bucket_linkage.assembly']!r}: must be +1 or -1")
     _check_inertia("platform.inertia", v["platform.inertia"])
+    u, w = v["bucket.payload_com"]
+    if not math.hypot(u, w) <= 1.5 * v["bucket.length"]:
+        raise ParameterError(f"parameter 'bucket.payload_com' = {[u, w]}: must lie within "
+                             f"1.5 bucket lengths ({1.5 * v['bucket.length']:g} m) of O5")
     for member in ("boom", "stick", "bucket"):
         low, high = v[f"{member}.angle_range"]
         if not low < high:
