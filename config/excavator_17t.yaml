@@ -23,6 +23,16 @@
       wheelbase: 4.610          # L [m], paper Table 1: distance between the two rail axles
       gauge: 1.435              # H [m], paper Table 1: standard gauge, contact-point spacing
       cant: 0.0                 # [rad] assumed: straight level track; + = left rail higher
+      # How the undercarriage divides the load onto its four wheels (core/wheel_split.py):
+      # wheel springs, the chassis' twist between the axles and an oscillating axle.  Only
+      # the ratios of the stiffnesses matter (the calibrated file carries the ratios the
+      # weighbridge's rest poses show, at this mean).  Assumed here: the least-norm split
+      # of the paper (equal springs, a rigid chassis), the prior of railload calibrate.
+      wheel_stiffness: [1.0e+7, 1.0e+7, 1.0e+7, 1.0e+7]  # [N/m] assumed: A, B, C, D, a
+                                #     rail-gear spring in series with wheel, rail, sleeper
+      chassis_compliance: 0.0   # [rad/(N*m)] assumed: rigid chassis (1 / torsional stiffness)
+      oscillating_axle: none    # [-] assumed: both axles locked while working (none, front,
+                                #     rear: an axle on a free pivot about x)
     wheel:
       flange_angle: 1.2217      # [rad] assumed: 70 deg, usual rail-wheel flange angle (Nadal)
       friction: 0.3             # [-] assumed: dry wheel-flange friction for Nadal's limit

@@ -217,6 +217,9 @@ def _is_number(value: Any) -> bool:
 Point2 = tuple[float, float]
 Point3 = tuple[float, float, float]
 
+#: Choices of ``support.oscillating_axle``.
+OSCILLATING_AXLES = ("none", "front", "rear")
+
 #: Standard gravity [m/s^2].
 G = 9.81
 
@@ -324,6 +327,15 @@ class MachineParams:
                          "contacts of one axle", positive=True)
     cant: float = param("support.cant", "float", "rad", "track cant, + = left rail higher; "
                         "tilts gravity in track_center", low=-0.2, high=0.2)
+    wheel_stiffness: tuple[float, float, float, float] = param(
+        "support.wheel_stiffness", "float4", "N/m", "vertical stiffness of the wheel "
+        "contacts A, B, C, D; only their ratios divide the load", default=(1.0e7,) * 4)
+    chassis_compliance: float = param("support.chassis_compliance", "float", "rad/(N*m)",
+                                      "torsional compliance of the chassis axle to axle "
+                                      "(1 / stiffness; 0: rigid)", low=0.0, default=0.0)
+    oscillating_axle: str = param("support.oscillating_axle", "str", "-", "axle on a free "
+                                  "pivot about x: none (both locked), front or rear",
+                                  default="none")
     flange_angle: float = param("wheel.flange_angle", "float", "rad", "wheel flange angle "
                                 "for Nadal's limit", read_only=False, low=0.5, high=1.5)
     flange_friction: float = param("wheel.friction", "float", "-", "flange friction "
@@ -606,6 +618,14 @@ def check_values(v: Mapping[str, Any]) -> None:
     if v["alarm.split"] not in ("rigid", "paper"):
         raise ParameterError(f"parameter 'alarm.split' = {v['alarm.split']!r}: must be "
                              "'rigid' or 'paper'")
+    if v["support.oscillating_axle"] not in OSCILLATING_AXLES:
+        raise ParameterError(f"parameter 'support.oscillating_axle' = "
+                             f"{v['support.oscillating_axle']!r}: must be one of "
+                             f"{', '.join(OSCILLATING_AXLES)}")
+    if not all(k > 0.0 for k in v["support.wheel_stiffness"]):
+        raise ParameterError(f"parameter 'support.wheel_stiffness' = "
+                             f"{list(v['support.wheel_stiffness'])}: every stiffness must be "
+                             "> 0 [N/m]")
     if not v["machine_id"].strip():
         raise ParameterError("parameter 'machine_id' = '': must name the machine")
     if v["alarm.liveliness_lease"] < 1.0 / v["alarm.heartbeat_rate"]:

@@ -10,12 +10,30 @@ written xi = 2 x_p / L, eta = 2 y_p / H and the wheel signs (xi_k, eta_k) = (+-1
 
 * paper (eq. 13-14, least-norm four-point solution, clipped at 0 as the paper does):
   Q_k = Q/4 + x_k M_y / L^2 - y_k M_x / H^2 = Q/4 (1 + xi_k xi + eta_k eta)
-* rigid (default): while all four are >= 0 the same; once the wheel opposite the centre
-  of pressure would go negative (|xi| + |eta| > 1) it lifts and the machine rests on
-  three points, whose loads follow from equilibrium alone:
-  the wheel in the centre of pressure's quadrant Q (|xi| + |eta|)/2, its neighbour on
-  the same rail Q (1 - |xi|)/2, its neighbour on the same axle Q (1 - |eta|)/2, the
-  lifted wheel 0.  Outside the rectangle (|xi| > 1 or |eta| > 1) the machine tips.
+* rigid (default): the split of the machine's own support (``support.*``: the wheel
+  stiffnesses k_k, the chassis' torsional compliance C, an oscillating axle).  Every
+  split in equilibrium with (Q, xi, eta) is the least-norm one plus a warp w (the one
+  load pattern with no resultant, the wheel signs s_k = xi_k eta_k):
+
+      Q_k = Q/4 (n_k + s_k w),   n_k = 1 + xi_k xi + eta_k eta,   w = sum s_k Q_k / Q.
+
+  Four unilateral springs under axles joined by a torsion beam (each half 2/C, the
+  load entering at the slewing ring between them) take the w of least complementary
+  energy (Menabrea: sum Q_k^2 / (2 k_k) + the two halves' torques T^2 C / 4, T = H/2
+  times the difference of an axle's two wheel loads) among those with every Q_k >= 0.
+  Its unconstrained minimum is linear in the load,
+
+      w_e = w_0 + w_xi xi + w_eta eta = -(sum s_k/k_k + xi sum eta_k/k_k
+            + eta sum xi_k/k_k) / (sum 1/k_k + 4 C (H/2)^2),
+
+  zero for equal stiffnesses (the paper's split, eq. 13-14); the constrained one is w_e
+  clipped to the interval where every Q_k >= 0 (the energy is a parabola in w), so a
+  wheel whose elastic load would go negative lifts and the other three carry the load
+  by equilibrium alone, whatever the stiffnesses (the three-point split).  An axle on a
+  free pivot carries no roll moment: its two wheels share equally, w = -eta (front) or
+  +eta (rear), statically determinate; if that leaves a wheel < 0 the machine tips about
+  the locked axle and the pivot.  The interval is empty once the centre of pressure is
+  outside the rectangle (|xi| > 1 or |eta| > 1): the machine tips.
 
 Lateral (flange) loads, eq. 9-12 with correction 2: the longitudinal force F_x is shared
 in proportion to the vertical loads; what is left of the yaw moment,
@@ -32,6 +50,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 
 from railload_ros.core.params import MachineParams
 from railload_ros.core.math_namespace import SCALAR
@@ -88,26 +107,31 @@ def wheel_loads(params: MachineParams, force, moment, xp, *, split: str | None =
         tipping = bool(abs_xi > 1.0 or abs_eta > 1.0 or not pressing)
     else:
         tipping = (abs_xi > 1.0) | (abs_eta > 1.0) | ~pressing
-    # Indicators (bool * float) instead of where(): the same arithmetic for arrays and
-    # for the floats of the live path, without a function call per branch.
-    three_point = abs_xi + abs_eta > 1.0
+    # The warp of the machine's support (module docstring), clipped to where all wheels
+    # press: A and D (s = -1) bound it from above, B and C (s = +1) from below.
+    w_0, w_xi, w_eta, fixed = warp_coefficients(params.wheel_stiffness,
+                                                params.chassis_compliance,
+                                                params.oscillating_axle, params.gauge)
+    normal = [1.0 + sign_x * xi + sign_y * eta for sign_x, sign_y in WHEEL_SIGNS]
+    elastic = w_0 + w_xi * xi + w_eta * eta
+    above = xp.minimum(normal[0], normal[3])
+    below = xp.maximum(-normal[1], -normal[2])
+    warp = elastic if fixed else xp.minimum(xp.maximum(elastic, below), above)
+    if fixed:
+        if xp is SCALAR:
+            tipping = bool(tipping or elastic > above or elastic < below)
+        else:
+            tipping = tipping | (elastic > above) | (elastic < below)
     quarter = 0.25 * total
-    corner = 0.5 * total * (abs_xi + abs_eta)     # wheel in the centre of pressure's quadrant
-    same_axle = 0.5 * total * (1.0 - abs_eta)      # its neighbour on the same axle
-    same_rail = 0.5 * total * (1.0 - abs_xi)       # its neighbour on the same rail
     q_paper = []
     q_rigid = []
     lifted = []
-    for sign_x, sign_y in WHEEL_SIGNS:
-        along, across = sign_x * xi, sign_y * eta
-        four = quarter * (1.0 + along + across)
-        q_paper.append(xp.maximum(four, 0.0) * pressing)
-        same_x, same_y = along >= 0.0, across >= 0.0
-        rigid = (same_x * same_y * corner + same_x * (1.0 - same_y) * same_axle
-                 + (1.0 - same_x) * same_y * same_rail)
-        rigid = four + three_point * (xp.maximum(rigid, 0.0) - four)
-        q_rigid.append(rigid * pressing)
-        lifted.append(three_point * (1.0 - same_x) * (1.0 - same_y) > 0.5)
+    for (sign_x, sign_y), four in zip(WHEEL_SIGNS, normal):
+        q_paper.append(xp.maximum(quarter * four, 0.0) * pressing)
+        shape = sign_x * sign_y
+        q_rigid.append(xp.maximum(quarter * (four + shape * warp), 0.0) * pressing)
+        lifted.append(pressing & (four + shape * elastic < 0.0) if xp is not SCALAR
+                      else bool(pressing and four + shape * elastic < 0.0))
     q = q_rigid if (split or params.split) == "rigid" else q_paper
 
     # Longitudinal: shared in proportion to the vertical loads.
@@ -129,6 +153,33 @@ def wheel_loads(params: MachineParams, force, moment, xp, *, split: str | None =
     return WheelLoads(fx=tuple(fx_k), fy=fy_k, q=tuple(q), q_paper=tuple(q_paper),
                       q_rigid=tuple(q_rigid), cop=(x_p, y_p), margin=margin,
                       tipping=tipping, lifted=tuple(lifted))
+
+
+@lru_cache(maxsize=16)
+def warp_coefficients(stiffness: tuple[float, float, float, float], compliance: float,
+                      oscillating_axle: str, gauge: float) -> tuple[float, float, float, bool]:
+    """The support's elastic warp w_e = w_0 + w_xi xi + w_eta eta (module docstring).
+
+    Args:
+        stiffness: k_A..k_D [N/m] (only their ratios matter).
+        compliance: C, the chassis' torsional compliance axle to axle [rad/(N*m)].
+        oscillating_axle: "none", "front" or "rear".
+        gauge: H [m].
+
+    Returns:
+        (w_0, w_xi, w_eta, fixed): ``fixed`` when an oscillating axle fixes w (a wheel
+        cannot lift without the machine tipping).
+    """
+    if oscillating_axle == "front":
+        return 0.0, 0.0, -1.0, True        # Q_C = Q_D
+    if oscillating_axle == "rear":
+        return 0.0, 0.0, 1.0, True         # Q_A = Q_B
+    flex = [1.0 / k for k in stiffness]
+    denominator = sum(flex) + 4.0 * compliance * (0.5 * gauge) ** 2
+    shape = sum(sx * sy * f for (sx, sy), f in zip(WHEEL_SIGNS, flex))
+    by_xi = sum(sy * f for (_, sy), f in zip(WHEEL_SIGNS, flex))     # s_k xi_k = eta_k
+    by_eta = sum(sx * f for (sx, _), f in zip(WHEEL_SIGNS, flex))     # s_k eta_k = xi_k
+    return -shape / denominator, -by_xi / denominator, -by_eta / denominator, False
 
 
 def y_over_q(lateral, vertical, xp):

@@ -118,7 +118,7 @@ def _changed(name, value):
     """Another valid value of a parameter (arrays scaled whole, so that inertias keep
     their triangle and pins stay apart)."""
     if isinstance(value, str):
-        return "paper" if value == "rigid" else value + "_b"
+        return {"rigid": "paper", "none": "front"}.get(value, value + "_b")
     if name == "bucket_linkage.assembly":
         return -value
     if isinstance(value, int):

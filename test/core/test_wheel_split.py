@@ -9,7 +9,7 @@ import math
 import numpy as np
 import pytest
 
-from railload_ros.core.params import load_params
+from railload_ros.core.params import load_params, params_from_flat
 from railload_ros.core.wheel_split import WHEEL_SIGNS, nadal_limit, wheel_loads, y_over_q
 from railload_ros.core.math_namespace import NUMPY, SCALAR
 
@@ -114,3 +114,94 @@ def test_nadal_limit_and_y_over_q():
     assert y_over_q(1.0e4, 4.0e4, SCALAR) == pytest.approx(0.25)
     assert y_over_q(1.0e4, 0.0, SCALAR) == math.inf
     assert y_over_q(0.0, 0.0, SCALAR) == 0.0
+
+
+def _support(stiffness=(1.0e7,) * 4, compliance=0.0, axle="none"):
+    """The nominal machine on another support (support.* parameters)."""
+    flat = dict(PARAMS.flat)
+    flat.update({"support.wheel_stiffness": list(stiffness),
+                 "support.chassis_compliance": compliance, "support.oscillating_axle": axle})
+    return params_from_flat(flat)
+
+
+UNEQUAL = (1.15e7, 0.85e7, 0.92e7, 1.08e7)
+
+
+@pytest.mark.parametrize("compliance", [0.0, 5e-8, 1e-3])
+def test_a_symmetric_support_gives_the_least_norm_split(compliance):
+    """Equal springs: the warp of least energy is zero whatever the chassis' twist, so
+    while all four wheels press the split is the paper's eq. 13-14 (least norm)."""
+    params = _support(compliance=compliance)
+    force, moment = _random_loads(500, spread=0.45, seed=3)
+    wheels = wheel_loads(params, tuple(force.T), tuple(moment.T), NUMPY, split="rigid")
+    scale = 1.7e5
+    assert np.abs(np.stack(wheels.q_rigid) - np.stack(wheels.q_paper)).max() < 1e-9 * scale
+
+
+def test_a_stiffer_diagonal_carries_more_of_a_central_load_in_proportion():
+    """Springs k on A, D and r k on B, C (stiffness centre at O) under a rigid chassis
+    and a load through O: every wheel deflects alike, Q_k = Q k_k / sum k."""
+    k, ratio = 1.0e7, 0.6
+    stiffness = (k, ratio * k, ratio * k, k)
+    params = _support(stiffness)
+    load = 1.6e5
+    wheels = wheel_loads(params, (0.0, 0.0, -load), (0.0, 0.0, 0.0), SCALAR)
+    for q, spring in zip(wheels.q_rigid, stiffness):
+        assert q == pytest.approx(load * spring / sum(stiffness), rel=1e-12)
+
+
+def test_a_chassis_without_torsion_shares_the_roll_moment_equally_between_the_axles():
+    """A chassis that carries no twist cannot move roll moment from one axle to the
+    other: Q_A - Q_B = Q_C - Q_D, whatever the springs (here a compliance 1e6 times the
+    wheels' own roll compliance)."""
+    params = _support(UNEQUAL, compliance=1.0)
+    force, moment = _random_loads(300, spread=0.4, seed=4)
+    wheels = wheel_loads(params, tuple(force.T), tuple(moment.T), NUMPY)
+    q_a, q_b, q_c, q_d = (np.asarray(q) for q in wheels.q_rigid)
+    assert np.abs((q_a - q_b) - (q_c - q_d)).max() < 1e-5 * 1.7e5
+
+
+@pytest.mark.parametrize("axle, pair", [("front", (2, 3)), ("rear", (0, 1))])
+def test_an_oscillating_axle_shares_its_load_equally_and_stays_in_equilibrium(axle, pair):
+    params = _support(UNEQUAL, compliance=5e-8, axle=axle)
+    force, moment = _random_loads(500, spread=0.3, seed=5)
+    wheels = wheel_loads(params, tuple(force.T), tuple(moment.T), NUMPY)
+    down = ~np.asarray(wheels.tipping)
+    q = np.stack(wheels.q_rigid, 1)
+    assert down.sum() > 400
+    assert np.abs(q[down, pair[0]] - q[down, pair[1]]).max() < 1e-9 * 1.7e5
+    df, dm = _equilibrium(force[down], moment[down], _wheel_vectors(wheels)[down])
+    assert df < 1e-6 and dm < 1e-6
+
+
+@pytest.mark.parametrize("stiffness, compliance", [(UNEQUAL, 0.0), (UNEQUAL, 5e-8),
+                                                   ((2e7, 0.5e7, 1e7, 1e7), 2e-7)])
+def test_any_locked_support_lifts_one_wheel_in_equilibrium_and_continuously(stiffness,
+                                                                             compliance):
+    """After lift-off the three wheels left carry the load by statics alone; the split
+    is continuous in the load (no jump where a wheel lifts)."""
+    params = _support(stiffness, compliance)
+    force, moment = _random_loads(3000, spread=0.95, seed=6)
+    wheels = wheel_loads(params, tuple(force.T), tuple(moment.T), NUMPY)
+    q = np.stack(wheels.q_rigid, 1)
+    down = ~np.asarray(wheels.tipping)
+    assert np.all(q[down] >= 0.0)
+    assert (q[down] == 0.0).any(axis=1).sum() > 100          # some did lift
+    assert np.all((q[down] == 0.0).sum(axis=1) <= 1)
+    df, dm = _equilibrium(force[down], moment[down], _wheel_vectors(wheels)[down])
+    assert df < 1e-6 and dm < 1e-6
+    # Continuity: a load moved by 1e-7 of the rectangle moves the wheels by ~1e-7 Q.
+    step = moment + np.array([0.0, 1e-7 * L / 2, 0.0]) * 1.7e5
+    moved = np.stack(wheel_loads(params, tuple(force.T), tuple(step.T), NUMPY).q_rigid, 1)
+    both = down & ~np.asarray(wheel_loads(params, tuple(force.T), tuple(step.T),
+                                          NUMPY).tipping)
+    assert np.abs(moved[both] - q[both]).max() < 1e-5 * 1.7e5
+
+
+def test_the_live_and_the_batch_split_of_a_support_agree():
+    params = _support(UNEQUAL, 5e-8)
+    force, moment = _random_loads(50, spread=0.9, seed=7)
+    batch = np.stack(wheel_loads(params, tuple(force.T), tuple(moment.T), NUMPY).q, 1)
+    for i in range(len(force)):
+        live = wheel_loads(params, tuple(force[i]), tuple(moment[i]), SCALAR).q
+        assert np.allclose(live, batch[i], rtol=0.0, atol=1e-9 * 1.7e5)

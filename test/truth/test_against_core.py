@@ -88,3 +88,42 @@ def test_the_linkage_closes_and_moves_with_it(random_states):
     acceleration = (ahead.q - 2 * kin.q + behind.q)[:, dependent] / step ** 2
     assert np.abs(velocity - kin.v[:, dependent]).max() < 1e-6
     assert np.abs(acceleration - kin.a[:, dependent]).max() < 1e-3
+
+
+@pytest.mark.parametrize("stiffness, torsion, axle", [
+    ((1.0e7,) * 4, np.inf, "none"),
+    ((1.15e7, 0.85e7, 0.92e7, 1.08e7), 2.0e7, "none"),
+    ((1.3e7, 0.7e7, 0.9e7, 1.1e7), np.inf, "none"),
+    ((1.3e7, 0.7e7, 0.9e7, 1.1e7), 5.0e6, "front"),
+    ((1.3e7, 0.7e7, 0.9e7, 1.1e7), 5.0e6, "rear")])
+def test_the_cores_split_of_a_support_is_the_truths_unilateral_contacts(stiffness, torsion,
+                                                                        axle):
+    """The core's warp of least complementary energy (core/wheel_split.py) and the truth's
+    stiffness method with its active sets (synth/truth/contacts.py) are two derivations
+    of one support: with the same springs, twist and axle they give the same wheel loads
+    and tip at the same loads, a wheel lifted or not."""
+    from railload_ros.core.params import params_from_flat
+    from railload_ros.core.wheel_split import wheel_loads
+    from railload_ros.synth.truth.contacts import contact_forces, Support
+    params = load_params()
+    flat = dict(params.flat)
+    flat.update({"support.wheel_stiffness": list(stiffness),
+                 "support.chassis_compliance": 0.0 if np.isinf(torsion) else 1.0 / torsion,
+                 "support.oscillating_axle": axle})
+    params = params_from_flat(flat)
+    rng = np.random.default_rng(12)
+    count, weight = 4000, params.total_mass * G
+    xi, eta = rng.uniform(-1.2, 1.2, count), rng.uniform(-1.2, 1.2, count)
+    force = np.stack([rng.normal(0, 1e4, count), rng.normal(0, 1e4, count),
+                      -weight * rng.uniform(0.8, 1.2, count)], 1)
+    moment = np.stack([force[:, 2] * eta * params.gauge / 2,
+                       -force[:, 2] * xi * params.wheelbase / 2, rng.normal(0, 1e4, count)], 1)
+    core = wheel_loads(params, tuple(force.T), tuple(moment.T), NUMPY)
+    truth = contact_forces(params.wheelbase, params.gauge, force, moment,
+                           Support(stiffness, float(torsion), axle))
+    assert np.array_equal(np.asarray(core.tipping), truth.tipping)
+    standing = ~truth.tipping
+    if axle == "none":     # an oscillating axle's wheel cannot lift without tipping
+        assert truth.lifted[standing].any(axis=1).sum() > 100
+    error = np.abs(np.stack(core.q_rigid, 1)[standing] - truth.q[standing])
+    assert error.max() < 1e-9 * weight
