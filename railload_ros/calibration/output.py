@@ -126,6 +126,8 @@ def _valid_inertia(inertia) -> bool:
 
 
 def _literal(value) -> str:
+    if isinstance(value, str):
+        return value
     if isinstance(value, (list, tuple)):
         return "[" + ", ".join(_literal(v) for v in value) + "]"
     return f"{float(value):.6g}" if abs(float(value)) >= 1e-3 or value == 0 else f"{value:.4e}"

@@ -11,8 +11,8 @@ from pathlib import Path
 from railload_ros.calibration.fit import fit, FitResult, format_table
 from railload_ros.calibration.output import Fitted, fitted_values, write_parameter_file
 from railload_ros.calibration.recordings import Samples, samples_from_bag
-from railload_ros.calibration.weighbridge import (fit_base, read_weighbridge, RestPose,
-                                                  total_weight_pose)
+from railload_ros.calibration.weighbridge import (fit_base, fit_support, read_weighbridge,
+                                                  RestPose, SupportFit, total_weight_pose)
 from railload_ros.core.params import MachineParams, params_from_flat
 
 
@@ -26,6 +26,7 @@ class Calibration:
     samples: Samples
     sources: list[str]
     messages: list[str] = field(default_factory=list)
+    support: SupportFit | None = None
 
     def params(self, nominal: MachineParams) -> MachineParams:
         """The calibrated machine."""
@@ -43,7 +44,18 @@ class Calibration:
             lines.append(f"weighbridge residual RMS [N, N*m] before -> after: "
                          f"{self.base.residual_before[0]:.4g} -> "
                          f"{self.base.residual_after[0]:.4g}")
-        for warning in self.arm.warnings + (self.base.warnings if self.base else []):
+        support_warnings = []
+        if self.support is not None:
+            lines.append("wheel support (the weighbridge's warp):")
+            lines.append(format_table(self.support.result).split("\ntorque residual")[0])
+            (w_0, w_xi, w_eta), (s_0, s_xi, s_eta) = self.support.warp
+            lines.append(f"support warp w_0 {w_0:+.4f} +- {s_0:.4f}, w_xi {w_xi:+.4f} +- "
+                         f"{s_xi:.4f}, w_eta {w_eta:+.4f} +- {s_eta:.4f}; oscillating axle "
+                         f"{self.support.axle}; warp residual RMS before -> after: "
+                         f"{self.support.warp_rms[0]:.4g} -> {self.support.warp_rms[1]:.4g}")
+            support_warnings = self.support.result.warnings
+        for warning in (self.arm.warnings + (self.base.warnings if self.base else [])
+                        + support_warnings):
             lines.append(f"warning: {warning}")
         lines += [f"note: {remark}" for remark in self.fitted.remarks]
         return "\n".join(lines)
@@ -66,6 +78,7 @@ def calibrate(params: MachineParams, recordings: list[tuple[str, float]], *,
     sources = [f"{path} (test load {load:g} kg)" for path, load in recordings]
     fitted = fitted_values(params, arm, None)
     base = None
+    support = None
     poses: list[RestPose] = []
     if weighbridge is not None:
         poses += read_weighbridge(weighbridge, samples.pose_at)
@@ -79,7 +92,17 @@ def calibrate(params: MachineParams, recordings: list[tuple[str, float]], *,
         partial.update(fitted.values)
         base = fit_base(params_from_flat(partial), poses)
         fitted = fitted_values(params, arm, base)
-    return Calibration(arm, base, fitted, samples, sources, list(samples.messages))
+        if sum(not pose.total_only for pose in poses) >= 3:
+            support = fit_support(params, poses)
+            fitted.values.update(support.values())
+            # The split depends on the warp alone: the values are 'fitted' when it was.
+            fitted.excited.update({
+                "support.wheel_stiffness": any(support.warp_excited),
+                "support.chassis_compliance": any(support.warp_excited),
+                "support.oscillating_axle": support.axle_cost[support.axle] < min(
+                    cost for axle, cost in support.axle_cost.items()
+                    if axle != support.axle)})
+    return Calibration(arm, base, fitted, samples, sources, list(samples.messages), support)
 
 
 def write(calibration: Calibration, nominal_path: str | Path, out_path: str | Path) -> None:
