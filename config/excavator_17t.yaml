@@ -23,6 +23,7 @@
       wheelbase: 4.610          # L [m], paper Table 1: distance between the two rail axles
       gauge: 1.435              # H [m], paper Table 1: standard gauge, contact-point spacing
       cant: 0.0                 # [rad] assumed: straight level track; + = left rail higher
+      gradient: 0.0             # [-] assumed: level track (rise over run); + = front axle higher
       # How the undercarriage divides the load onto its four wheels (core/wheel_split.py):
       # wheel springs, the chassis' twist between the axles and an oscillating axle.  Only
       # the ratios of the stiffnesses matter (the calibrated file carries the ratios the
@@ -33,6 +34,22 @@
       chassis_compliance: 0.0   # [rad/(N*m)] assumed: rigid chassis (1 / torsional stiffness)
       oscillating_axle: none    # [-] assumed: both axles locked while working (none, front,
                                 #     rear: an axle on a free pivot about x)
+    imu:                        # an undercarriage IMU for cant and gradient (core/track_tilt.py)
+      input: none               # [-] chosen: none (support.cant, support.gradient) or
+                                #     undercarriage (sensor_msgs/Imu on the topic imu)
+      mounting_rpy: [0.0, 0.0, 0.0]  # [rad] assumed: the IMU's axes are track_center's;
+                                #     measure on level track (docs/interfaces.md)
+      filter_time: 1.0          # [s] chosen: the chassis' rocking on its springs while the
+                                #     arm works (0.5-3 Hz) is down 10-40 x; a cant change
+                                #     while travelling is followed within a few seconds
+      settle_time: 3.0          # [s] chosen: three filter times (5 % of a step left)
+      saturation: 39.2          # [m/s^2] assumed: a +-4 g MEMS accelerometer's range
+      rate_saturation: 4.36     # [rad/s] assumed: a +-250 deg/s gyro's range
+      frozen_time: 0.1          # [s] chosen: ten samples of a 100 Hz IMU exactly the same
+      gravity_tolerance: 0.3    # [m/s^2] chosen: 3 % of g; a bias of 0.05 m/s^2 and the
+                                #     filtered rocking stay well inside, a broken axis not
+      fallback: unknown         # [-] chosen (fail-safe): an invalid IMU makes the load
+                                #     unknown; parameter: use support.cant/gradient, WARN
     wheel:
       flange_angle: 1.2217      # [rad] assumed: 70 deg, usual rail-wheel flange angle (Nadal)
       friction: 0.3             # [-] assumed: dry wheel-flange friction for Nadal's limit

@@ -105,7 +105,8 @@ class Chain:
         return LiveChain(self)
 
     def batch(self, stamps: np.ndarray, strokes: np.ndarray, pressures: np.ndarray, *,
-              causal: bool = False, periods: np.ndarray | None = None) -> BatchResult:
+              causal: bool = False, periods: np.ndarray | None = None,
+              gravity: np.ndarray | None = None) -> BatchResult:
         """Run a whole recording.
 
         Args:
@@ -117,6 +118,9 @@ class Chain:
             periods: (N,) the sampling period of each sample's stretch as measured on the
                 whole recording, when this is a piece of it (``rates.*_period``); None:
                 measured on ``stamps``.
+            gravity: (N, 3) gravity in track_center at each sample (the undercarriage
+                IMU's, core.track_tilt.tilt_series; NaN rows: unknown); None: the
+                parameters' cant and gradient.
         """
         p = self.params
         stamps = np.asarray(stamps, dtype=float)
@@ -163,13 +167,15 @@ class Chain:
                              ("torque", torque)):
             getattr(out, name)[rows] = values
 
+        tilt = None if gravity is None else np.asarray(gravity, dtype=float)[rows]
         # Stages 2 and 3 in chunks, written straight into the output.
         for lo in range(0, len(rows), CHUNK):
             hi = min(lo + CHUNK, len(rows))
             at = target(lo, hi)
             loads = self.load_model.evaluate(
                 tuple(theta[lo:hi].T), tuple(rate[lo:hi].T), tuple(accel[lo:hi].T),
-                tuple(torque[lo:hi].T), NUMPY, linkage=(k_point[lo:hi], d_k[lo:hi]))
+                tuple(torque[lo:hi].T), NUMPY, linkage=(k_point[lo:hi], d_k[lo:hi]),
+                gravity=None if tilt is None else tuple(tilt[lo:hi].T))
             wheels = self.wheel_model.evaluate(loads.force, loads.moment, loads.static_force,
                                                loads.static_moment, NUMPY)
             for name in ("edge", "digging_force", "force", "moment", "static_force",

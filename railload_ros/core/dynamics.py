@@ -71,7 +71,7 @@ class Dynamics:
         self.geometry = geometry or Geometry(params)
         g = self.geometry
         p = params
-        _, self.gy, self.gz = p.gravity
+        self.gravity = p.gravity
         # Planar coefficients (a3, a4, a5) of P = O3 + a3 E3 + a4 E4 + a5 E5.
         self.boom_com = p.boom.com
         self.stick_a3, self.stick_com = g.s3, p.stick.com
@@ -83,7 +83,7 @@ class Dynamics:
 
     # ---------------------------------------------------------------- forward model
     def evaluate(self, theta, rate, accel, xp, *, torques=None, digging_force=None,
-                 linkage=None):
+                 linkage=None, gravity=None):
         """Loads on the track for joint states and either actuator torques or a known W.
 
         Args:
@@ -94,6 +94,8 @@ class Dynamics:
             digging_force: known W (x, y, z) in track_center [N] (instead of torques).
             linkage: (K, dK/dtheta5) of the bucket four-bar in stick coordinates, if the
                 caller has them from :meth:`Geometry.levers` already.
+            gravity: (g_x, g_y, g_z) in track_center [m/s^2] of this sample (floats or
+                arrays: cant and gradient measured live); default the parameters'.
 
         Returns:
             :class:`Loads`.
@@ -105,7 +107,8 @@ class Dynamics:
         psi = p.zero_yaw + theta2
         cos_psi, sin_psi = xp.cos(psi), xp.sin(psi)
         w2sq = w2 * w2
-        g_d, g_e, g_z = self.gy * sin_psi, self.gy * cos_psi, self.gz
+        g_x, g_y, g_z = gravity or self.gravity
+        g_d, g_e = g_x * cos_psi + g_y * sin_psi, g_y * cos_psi - g_x * sin_psi
         g_plane = g_d + 1j * g_z
 
         # Absolute member angles, their rates and accelerations.
@@ -261,7 +264,7 @@ class Dynamics:
         axis_x, axis_y, axis_z = p.swing_axis
         mu = p.undercarriage_mass
         ux, uy, uz = p.undercarriage_com
-        under = (0.0, mu * self.gy, mu * self.gz)
+        under = (mu * g_x, mu * g_y, mu * g_z)
         under_moment = _cross(ux, uy, uz, *under)
 
         def about_o(force_p, moment_p):

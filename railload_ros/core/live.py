@@ -75,18 +75,19 @@ class LiveLoads:
         self.rates.reset()  # type: ignore[union-attr]
         self.payload.reset()  # type: ignore[union-attr]
 
-    def step(self, stamp: float, theta, torque, linkage=None
+    def step(self, stamp: float, theta, torque, linkage=None, gravity=None
              ) -> tuple[LoadResult | None, tuple, tuple, bool, str]:
         """(loads, rate, accel, primed, reason) of one valid sample.
 
         The loads are NaN until the filter is primed (rate and accel NaN then); None,
-        with the reason, if the load model fails on the sample.
+        with the reason, if the load model fails on the sample.  ``gravity``: the
+        sample's in track_center (core.track_tilt), default the parameters'.
         """
         rate, accel, primed = self.rates.update(stamp, theta)  # type: ignore[union-attr]
         if not primed:
             rate = accel = NAN4
         try:
-            loads = self.model.evaluate(theta, rate, accel, torque, SCALAR, linkage)
+            loads = self.model.evaluate(theta, rate, accel, torque, SCALAR, linkage, gravity)
         except LOAD_MODEL_ERRORS as error:
             return None, rate, accel, primed, f"load model: {error}"
         self.payload.update(stamp, loads.payload_sample, loads.edge[2])  # type: ignore[arg-type, union-attr]

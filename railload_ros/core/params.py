@@ -224,6 +224,16 @@ OSCILLATING_AXLES = ("none", "front", "rear")
 G = 9.81
 
 
+def track_gravity(cant: float, gradient: float) -> Point3:
+    """Gravity in track_center [m/s^2] on a track of ``cant`` [rad] (+ = left rail higher:
+    a roll about x) and ``gradient`` (rise over run, + = front higher: the x axis pitched
+    up by beta = atan(gradient)): g = -G (sin beta, cos beta sin cant, cos beta cos cant).
+    """
+    pitch = math.atan(gradient)
+    return (-G * math.sin(pitch), -G * math.cos(pitch) * math.sin(cant),
+            -G * math.cos(pitch) * math.cos(cant))
+
+
 # ----------------------------------------------------------------------------- records
 @dataclass(frozen=True, kw_only=True)
 class Member:
@@ -327,6 +337,9 @@ class MachineParams:
                          "contacts of one axle", positive=True)
     cant: float = param("support.cant", "float", "rad", "track cant, + = left rail higher; "
                         "tilts gravity in track_center", low=-0.2, high=0.2)
+    gradient: float = param("support.gradient", "float", "-", "track gradient, rise over "
+                            "run, + = front axle higher; tilts gravity in track_center",
+                            low=-0.1, high=0.1, default=0.0)
     wheel_stiffness: tuple[float, float, float, float] = param(
         "support.wheel_stiffness", "float4", "N/m", "vertical stiffness of the wheel "
         "contacts A, B, C, D; only their ratios divide the load", default=(1.0e7,) * 4)
@@ -454,6 +467,35 @@ class MachineParams:
                                     low=0.0, high=10.0)
     diagnostics_period: float = param("diagnostics.period", "float", "s", "period of every "
                                       "node's /diagnostics", low=0.05, high=60.0)
+    imu_input: str = param("imu.input", "str", "-", "cant and gradient from an IMU on the "
+                           "topic imu: none (the parameters') or undercarriage",
+                           default="none")
+    imu_mounting_rpy: Point3 = param("imu.mounting_rpy", "float3", "rad", "roll, pitch, yaw "
+                                     "of the IMU's axes in track_center",
+                                     default=(0.0, 0.0, 0.0))
+    imu_filter_time: float = param("imu.filter_time", "float", "s", "time constant of the "
+                                   "low-pass on the IMU's specific force (the machine's own "
+                                   "accelerations filtered out)", low=0.01, high=60.0,
+                                   default=1.0)
+    imu_settle_time: float = param("imu.settle_time", "float", "s", "good IMU samples for "
+                                   "this long after a (re)start before its tilt is used",
+                                   low=0.0, high=300.0, default=3.0)
+    imu_saturation: float = param("imu.saturation", "float", "m/s^2", "an accelerometer "
+                                  "component at or beyond this is saturated",
+                                  positive=True, default=39.2)
+    imu_rate_saturation: float = param("imu.rate_saturation", "float", "rad/s", "a gyro "
+                                       "component at or beyond this is saturated",
+                                       positive=True, default=4.36)
+    imu_frozen_time: float = param("imu.frozen_time", "float", "s", "the IMU's reading "
+                                   "repeated exactly for this long is frozen", positive=True,
+                                   default=0.1)
+    imu_gravity_tolerance: float = param("imu.gravity_tolerance", "float", "m/s^2", "the "
+                                         "filtered specific force off standard gravity by "
+                                         "more than this disagrees with gravity",
+                                         positive=True, default=0.3)
+    imu_fallback: str = param("imu.fallback", "str", "-", "an invalid IMU makes the load "
+                              "unknown, or the parameters' cant and gradient are used: "
+                              "unknown or parameter", read_only=False, default="unknown")
     machine_id: str = param("machine_id", "str", "-", "the machine's identity: the "
                             "hardware_id of every diagnostic status")
     #: The validated values by parameter name (arrays as tuples).
@@ -469,8 +511,9 @@ class MachineParams:
 
     @property
     def gravity(self) -> Point3:
-        """Gravity in track_center [m/s^2], tilted by the cant (-z on level track)."""
-        return (0.0, -G * math.sin(self.cant), -G * math.cos(self.cant))
+        """Gravity in track_center [m/s^2], tilted by the cant and the gradient (-z on
+        level track)."""
+        return track_gravity(self.cant, self.gradient)
 
     @property
     def nominal_wheel_load(self) -> float:
@@ -626,6 +669,11 @@ def check_values(v: Mapping[str, Any]) -> None:
         raise ParameterError(f"parameter 'support.wheel_stiffness' = "
                              f"{list(v['support.wheel_stiffness'])}: every stiffness must be "
                              "> 0 [N/m]")
+    for name, choices in (("imu.input", ("none", "undercarriage")),
+                          ("imu.fallback", ("unknown", "parameter"))):
+        if v[name] not in choices:
+            raise ParameterError(f"parameter '{name}' = {v[name]!r}: must be one of "
+                                 f"{', '.join(choices)}")
     if not v["machine_id"].strip():
         raise ParameterError("parameter 'machine_id' = '': must name the machine")
     if v["alarm.liveliness_lease"] < 1.0 / v["alarm.heartbeat_rate"]:

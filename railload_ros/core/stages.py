@@ -128,8 +128,11 @@ class LoadModel:
         self.geometry = geometry or Geometry(params)
         self.dynamics = Dynamics(params, self.geometry)
 
-    def evaluate(self, theta, rate, accel, torques, xp, linkage=None) -> LoadResult:
-        """Loads for one sample or N samples (NaN rates give NaN loads).
+    def evaluate(self, theta, rate, accel, torques, xp, linkage=None, gravity=None
+                 ) -> LoadResult:
+        """Loads for one sample or N samples (NaN rates give NaN loads); ``gravity`` in
+        track_center (a measured cant and gradient, core.track_tilt), default the
+        parameters'.
 
         The drives' friction (params, fitted by ``railload calibrate``) is taken off the
         measured torques first (:func:`~railload_ros.core.hydraulics.friction_torques`).
@@ -140,8 +143,8 @@ class LoadModel:
             lost = friction_torques(self.params, self.geometry, theta, rate, linkage, xp)
             torques = tuple(tau - f for tau, f in zip(torques, lost))
         loads = self.dynamics.evaluate(theta, rate, accel, xp, torques=torques,
-                                       linkage=linkage)
-        mass = sample_mass(self.params.gravity, loads.digging_force,
+                                       linkage=linkage, gravity=gravity)
+        mass = sample_mass(gravity or self.params.gravity, loads.digging_force,
                            edge_acceleration(self.geometry, theta, rate, accel, xp))
         return LoadResult(loads.edge, loads.digging_force, loads.w_residual, loads.force,
                           loads.moment, loads.static_force, loads.static_moment, mass)

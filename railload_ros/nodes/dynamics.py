@@ -19,6 +19,14 @@ Published (reliable), one of each per joint_states message, with its header stam
     ``machine_id``), and at once when the loads turn unknown or known again (at most
     ten times a second).
 
+With ``imu.input: undercarriage`` it also takes ``imu`` (sensor_msgs/Imu, best effort:
+the undercarriage IMU's specific force and rates) for the cant and gradient live
+(core.track_tilt.TrackTilt): each joint_states sample uses the gravity of the IMU
+samples stamped up to it; while the IMU is invalid (frozen, saturated, disagreeing with
+gravity, settling, or no sample for ``ingest.input_timeout`` of stamps) the loads are
+unknown with the IMU's reason, or with ``imu.fallback: parameter`` computed with
+``support.cant`` and ``support.gradient`` and the status WARN naming the IMU.
+
 The work is stage 2 of the live chain (core.live.LiveLoads).  Rates and accelerations
 come from the causal quadratic fit over ``rates.causal_window`` seconds
 (core.rates.CausalDerivatives) on the positions; until it is primed, and for an
@@ -35,7 +43,7 @@ import time
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import InertiaStamped, WrenchStamped
-from sensor_msgs.msg import JointState
+from sensor_msgs.msg import Imu, JointState
 
 from railload_ros.cdr.single import WrenchPacker
 from railload_ros.core.live import NOT_PRIMED, LiveLoads
@@ -43,6 +51,7 @@ from railload_ros.core.names import JOINT_NAMES, TRACK_FRAME
 from railload_ros.core.params import MachineParams
 from railload_ros.core.rates import CausalDerivatives
 from railload_ros.core.stages import LoadModel
+from railload_ros.core.track_tilt import TiltSettings, TrackTilt
 from railload_ros.nodes.diagnostics import (
     DIAGNOSTICS_TOPIC,
     OK,
@@ -54,7 +63,7 @@ from railload_ros.nodes.diagnostics import (
 )
 from railload_ros.nodes.messages import NAN3, NAN4, all_finite
 from railload_ros.nodes.parameters import MachineNode, MachineParameters
-from railload_ros.nodes.qos import output_qos
+from railload_ros.nodes.qos import output_qos, sensor_qos
 from railload_ros.nodes.runtime import run_node
 from railload_ros.nodes.wire import joint_state_from_cdr
 
@@ -143,12 +152,25 @@ class DynamicsNode(MachineNode):
         # cost more than the load model.
         self.create_subscription(JointState, "joint_states", self._on_joint_states, qos,
                                  raw=True)
+        #: The undercarriage IMU's tilt (None: cant and gradient are the parameters').
+        self.tilt: TrackTilt | None = None
+        self.imu_reason = ""
+        if self.params.imu_input == "undercarriage":
+            self.tilt = TrackTilt(TiltSettings.from_params(self.params))
+            self.create_subscription(Imu, "imu", self._on_imu, sensor_qos())
         self.create_timer(self.params.diagnostics_period, self.publish_diagnostics)
         self.get_logger().info("dynamics_node ready: joint_states -> load/total, "
                                "load/static, digging_force")
 
     def _configure(self, params: MachineParams) -> None:
         self.stage.configure(LoadModel(params))
+        if self.tilt is not None:
+            self.tilt.configure(TiltSettings.from_params(params))
+
+    def _on_imu(self, msg: Imu) -> None:
+        a, w = msg.linear_acceleration, msg.angular_velocity
+        stamp = msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
+        self.tilt.update(stamp, (a.x, a.y, a.z), (w.x, w.y, w.z))  # type: ignore[union-attr]
 
     @property
     def rates(self) -> CausalDerivatives:
@@ -171,8 +193,14 @@ class DynamicsNode(MachineNode):
         theta, effort, reason = joints_from_fields(fields)
         force = moment = static_force = static_moment = digging = edge = NAN3
         stamp = sec + nanosec * 1e-9
+        gravity, imu_reason = None, ""
+        if self.tilt is not None:
+            gravity, imu_reason = self.tilt.gravity_at(stamp)
         if not reason:
-            loads, _, _, primed, reason = self.stage.step(stamp, theta, effort)
+            loads, _, _, primed, reason = self.stage.step(stamp, theta, effort,
+                                                          gravity=gravity)
+            if self.tilt is not None and gravity is None:
+                loads, reason = None, reason or imu_reason   # the rates go on
             if loads is not None:
                 force, moment = loads.force, loads.moment
                 static_force, static_moment = loads.static_force, loads.static_moment
@@ -181,8 +209,9 @@ class DynamicsNode(MachineNode):
                     reason = NOT_PRIMED
         if reason:
             self.unknown_count += 1
-        changed = reason != self.last_reason
+        changed = reason != self.last_reason or imu_reason != self.imu_reason
         self.last_reason = reason
+        self.imu_reason = imu_reason
         self._last_stamp = (sec, nanosec)
         pack = self._track_wrench.pack
         self.total_publisher.publish(pack(sec, nanosec, force, moment))
@@ -221,6 +250,8 @@ class DynamicsNode(MachineNode):
                        else f"no joint_states for {age:.1f} s")
         elif self.last_reason:
             level, message = WARN, f"load unknown: {self.last_reason}"
+        elif self.imu_reason:
+            level, message = WARN, f"computing the loads: {self.imu_reason}"
         else:
             level, message = OK, "computing the loads"
         values = {
@@ -230,6 +261,13 @@ class DynamicsNode(MachineNode):
             "unknown samples": self.unknown_count,
             "last reason": self.last_reason or "-",
         }
+        if self.tilt is not None:
+            values.update({
+                "imu": self.imu_reason or "valid",
+                "cant [deg]": math.degrees(self.tilt.cant),
+                "gradient [%]": 100.0 * self.tilt.gradient,
+                "imu samples": self.tilt.samples,
+                "imu faults": self.tilt.faults})
         array = DiagnosticArray()
         array.header.stamp = (self.last_stamp if self.last_stamp is not None
                               else self.get_clock().now().to_msg())

@@ -9,7 +9,7 @@ import math
 import numpy as np
 import pytest
 
-from railload_ros.core.params import load_params, params_from_flat
+from railload_ros.core.params import G, load_params, params_from_flat, track_gravity
 from railload_ros.core.wheel_split import WHEEL_SIGNS, nadal_limit, wheel_loads, y_over_q
 from railload_ros.core.math_namespace import NUMPY, SCALAR
 
@@ -205,3 +205,36 @@ def test_the_live_and_the_batch_split_of_a_support_agree():
     for i in range(len(force)):
         live = wheel_loads(params, tuple(force[i]), tuple(moment[i]), SCALAR).q
         assert np.allclose(live, batch[i], rtol=0.0, atol=1e-9 * 1.7e5)
+
+
+@pytest.mark.parametrize("cant", [0.02, 0.0524, 0.105])
+def test_a_known_cant_moves_load_to_the_low_rail_by_m_g_h_sin_cant_over_the_gauge(cant):
+    """A machine of mass m with its centre of mass h above O at rest on a cant: the
+    right (low) rail carries m G cos(cant) / 2 + m G h sin(cant) / H."""
+    mass, height = 17000.0, 1.4
+    g_x, g_y, g_z = track_gravity(cant, 0.0)
+    force = (mass * g_x, mass * g_y, mass * g_z)
+    moment = (-height * force[1], height * force[0], 0.0)     # (0, 0, h) x F
+    wheels = wheel_loads(PARAMS, force, moment, SCALAR)
+    right = wheels.q[1] + wheels.q[3]
+    left = wheels.q[0] + wheels.q[2]
+    expected = mass * G * math.cos(cant) / 2 + mass * G * height * math.sin(cant) / H
+    assert right == pytest.approx(expected, rel=1e-12)
+    assert left + right == pytest.approx(mass * G * math.cos(cant), rel=1e-12)
+
+
+@pytest.mark.parametrize("gradient", [0.01, 0.03, -0.03])
+def test_a_known_gradient_moves_load_to_the_lower_axle(gradient):
+    """The same along the track: the lower axle (the rear one when the front is higher)
+    gains m G h sin(beta) / L, beta = atan(gradient)."""
+    mass, height = 17000.0, 1.4
+    g_x, g_y, g_z = track_gravity(0.0, gradient)
+    force = (mass * g_x, mass * g_y, mass * g_z)
+    moment = (-height * force[1], height * force[0], 0.0)
+    wheels = wheel_loads(PARAMS, force, moment, SCALAR)
+    rear = wheels.q[0] + wheels.q[1]
+    beta = math.atan(gradient)
+    expected = mass * G * math.cos(beta) / 2 + mass * G * height * math.sin(beta) / L
+    assert rear == pytest.approx(expected, rel=1e-12)
+    # The braked wheels hold the downhill force: sum of the longitudinal forces is F_x.
+    assert sum(wheels.fx) == pytest.approx(force[0], rel=1e-12)

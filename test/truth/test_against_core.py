@@ -35,8 +35,17 @@ def random_states():
     return params, theta, rate, accel, digging
 
 
-def test_truth_equals_the_core_on_the_cores_assumptions(random_states):
+@pytest.mark.parametrize("cant, gradient", [(0.0, 0.0), (0.105, 0.0), (-0.06, 0.03),
+                                             (0.0, -0.03)])
+def test_truth_equals_the_core_on_the_cores_assumptions(random_states, cant, gradient):
+    """Also on canted and graded track: gravity tilted in track_center (the truth's
+    Pinocchio model takes it as its gravity, the core as g_x, g_y, g_z in eq. 4-8)."""
     params, theta, rate, accel, digging = random_states
+    if cant or gradient:
+        from railload_ros.core.params import params_from_flat
+        flat = dict(params.flat)
+        flat.update({"support.cant": cant, "support.gradient": gradient})
+        params = params_from_flat(flat)
     model = TruthModel(params)
     assert model.total_mass == pytest.approx(params.total_mass, rel=1e-12)
     kinematics = model.kinematics(theta, rate, accel)
