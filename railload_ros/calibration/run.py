@@ -10,7 +10,7 @@ from pathlib import Path
 
 from railload_ros.calibration.fit import fit, FitResult, format_table
 from railload_ros.calibration.output import Fitted, fitted_values, write_parameter_file
-from railload_ros.calibration.recordings import Samples, samples_from_bag
+from railload_ros.calibration.recordings import CalibrationError, Samples, samples_from_bag
 from railload_ros.calibration.weighbridge import (fit_base, fit_support, read_weighbridge,
                                                   RestPose, SupportFit, total_weight_pose)
 from railload_ros.core.params import MachineParams, params_from_flat
@@ -71,6 +71,10 @@ def calibrate(params: MachineParams, recordings: list[tuple[str, float]], *,
         CalibrationError: a recording or the weighbridge file cannot be used.
         BagError: a bag cannot be read.
     """
+    if params.gradient != 0.0:
+        # The regressor and the weighbridge rows take gravity in the track's y-z plane.
+        raise CalibrationError(f"support.gradient = {params.gradient:g}: calibrate on track "
+                               "level along its length (a weighbridge), gradient 0")
     parts = [samples_from_bag(path, params, test_load=load, ground_height=ground_height,
                               namespace=namespace) for path, load in recordings]
     samples = Samples.join(parts)

@@ -1,0 +1,71 @@
+# Copyright 2026 railload_ros developers
+# SPDX-License-Identifier: Apache-2.0
+"""The synthesized undercarriage IMU: gravity where the machine stands, the chassis'
+own motion on its springs, the sensor's errors."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from railload_ros.core.params import G, load_params
+from railload_ros.synth.imu import at_site, ImuSpec, undercarriage_imu
+
+PARAMS = load_params()
+IDEAL = ImuSpec(mounting_error=(0.0, 0.0, 0.0), bias=(0.0, 0.0, 0.0), noise=0.0,
+                gyro_bias=(0.0, 0.0, 0.0), gyro_noise=0.0)
+
+
+def test_at_rest_an_ideal_imu_reads_minus_gravity_of_the_site():
+    cant, gradient = math.radians(5), 0.02
+    site = at_site(PARAMS, cant, gradient)
+    t = np.arange(0.0, 2.0, 0.01)
+    still = np.full((len(t), 4), 4e-3)
+    imu = undercarriage_imu(t, 100.0, site, still, IDEAL)
+    beta = math.atan(gradient)
+    expected = G * np.array([math.sin(beta), math.cos(beta) * math.sin(cant),
+                             math.cos(beta) * math.cos(cant)])
+    assert np.abs(imu.accel - expected).max() < 1e-9
+    assert np.abs(imu.rate).max() < 1e-12
+    assert imu.stamps[0] == pytest.approx(100.0)
+
+
+def test_a_heaving_chassis_adds_its_own_acceleration():
+    """Every wheel deflecting A sin(w t): the chassis moves down by that, the IMU reads
+    f_z = G + A w^2 sin(w t) (to the second difference's accuracy)."""
+    t = np.arange(0.0, 4.0, 0.001)
+    amplitude, omega = 1e-3, 2 * math.pi * 2.0
+    deflection = 4e-3 + amplitude * np.sin(omega * t)[:, None] * np.ones(4)
+    imu = undercarriage_imu(t, 0.0, PARAMS, deflection, IDEAL)
+    inner = slice(10, -10)
+    expected = G + amplitude * omega ** 2 * np.sin(omega * t)
+    assert np.abs(imu.accel[inner, 2] - expected[inner]).max() < 1e-3 * amplitude * omega ** 2
+    assert np.abs(imu.accel[inner, :2]).max() < 1e-9
+
+
+def test_a_rolling_chassis_tilts_the_imu_and_turns_it():
+    """The left wheels compressed more (b > 0): the chassis rolls left down by -b, the
+    IMU's gravity tilts with it and its gyro reads the roll rate."""
+    t = np.arange(0.0, 1.0, 0.001)
+    roll_rate = 0.002                         # b' [rad/s]
+    b = roll_rate * t
+    half = 0.5 * PARAMS.gauge
+    signs = np.array([1.0, -1.0, 1.0, -1.0])  # y_k / (H/2) of A, B, C, D
+    deflection = 4e-3 + half * b[:, None] * signs[None, :]
+    imu = undercarriage_imu(t, 0.0, PARAMS, deflection, IDEAL)
+    # Rolled by -b about x: gravity seen in the IMU's axes turns by +b about its x axis.
+    assert np.allclose(imu.chassis_tilt[:, 0], -b, atol=1e-15)
+    expected_y = -G * np.sin(b)
+    assert np.abs(imu.accel[5:-5, 1] - expected_y[5:-5]).max() < 1e-9
+    assert np.allclose(imu.rate[5:-5, 0], -roll_rate, rtol=1e-9)
+
+
+def test_the_sensors_errors_are_as_specified():
+    t = np.arange(0.0, 60.0, 0.01)
+    spec = ImuSpec(mounting_error=(0.0, 0.0, 0.0))
+    imu = undercarriage_imu(t, 0.0, PARAMS, np.full((len(t), 4), 4e-3), spec, seed=3)
+    error = imu.accel - np.array([0.0, 0.0, G])
+    assert np.allclose(error.mean(axis=0), spec.bias, atol=5 * spec.noise / math.sqrt(len(t)))
+    assert np.allclose(error.std(axis=0), spec.noise, rtol=0.05)
