@@ -118,13 +118,15 @@ def _changed(name, value):
     """Another valid value of a parameter (arrays scaled whole, so that inertias keep
     their triangle and pins stay apart)."""
     if isinstance(value, str):
-        return {"rigid": "paper", "none": "front"}.get(value, value + "_b")
+        other = {"support.oscillating_axle": "front", "imu.input": "undercarriage",
+                 "imu.fallback": "parameter", "alarm.split": "paper"}
+        return other.get(name, value + "_b")
     if name == "bucket_linkage.assembly":
         return -value
     if isinstance(value, int):
         return value + 1
     if isinstance(value, list):
-        return [1.01 * item for item in value]
+        return [1.01 * item for item in value] if any(value) else [0.001] * len(value)
     return 1.01 * value if value else 0.001
 
 
