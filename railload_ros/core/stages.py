@@ -144,7 +144,7 @@ class LoadModel:
             torques = tuple(tau - f for tau, f in zip(torques, lost))
         loads = self.dynamics.evaluate(theta, rate, accel, xp, torques=torques,
                                        linkage=linkage, gravity=gravity)
-        mass = sample_mass(gravity or self.params.gravity, loads.digging_force,
+        mass = sample_mass(gravity or self.dynamics.gravity, loads.digging_force,
                            edge_acceleration(self.geometry, theta, rate, accel, xp))
         return LoadResult(loads.edge, loads.digging_force, loads.w_residual, loads.force,
                           loads.moment, loads.static_force, loads.static_moment, mass)

@@ -108,30 +108,33 @@ def wheel_loads(params: MachineParams, force, moment, xp, *, split: str | None =
     else:
         tipping = (abs_xi > 1.0) | (abs_eta > 1.0) | ~pressing
     # The warp of the machine's support (module docstring), clipped to where all wheels
-    # press: A and D (s = -1) bound it from above, B and C (s = +1) from below.
-    w_0, w_xi, w_eta, fixed = warp_coefficients(params.wheel_stiffness,
-                                                params.chassis_compliance,
-                                                params.oscillating_axle, params.gauge)
-    normal = [1.0 + sign_x * xi + sign_y * eta for sign_x, sign_y in WHEEL_SIGNS]
+    # press: A and D (s = -1) bound it from above, B and C (s = +1) from below.  Written
+    # out per wheel: this is the live path's inner loop.
+    w_0, w_xi, w_eta, fixed = _support_warp(params)
+    n_a, n_b = 1.0 - xi + eta, 1.0 - xi - eta
+    n_c, n_d = 1.0 + xi + eta, 1.0 + xi - eta
     elastic = w_0 + w_xi * xi + w_eta * eta
-    above = xp.minimum(normal[0], normal[3])
-    below = xp.maximum(-normal[1], -normal[2])
-    warp = elastic if fixed else xp.minimum(xp.maximum(elastic, below), above)
+    above = xp.minimum(n_a, n_d)
+    below = -xp.minimum(n_b, n_c)
     if fixed:
+        warp = elastic
         if xp is SCALAR:
             tipping = bool(tipping or elastic > above or elastic < below)
         else:
             tipping = tipping | (elastic > above) | (elastic < below)
-    quarter = 0.25 * total
-    q_paper = []
-    q_rigid = []
-    lifted = []
-    for (sign_x, sign_y), four in zip(WHEEL_SIGNS, normal):
-        q_paper.append(xp.maximum(quarter * four, 0.0) * pressing)
-        shape = sign_x * sign_y
-        q_rigid.append(xp.maximum(quarter * (four + shape * warp), 0.0) * pressing)
-        lifted.append(pressing & (four + shape * elastic < 0.0) if xp is not SCALAR
-                      else bool(pressing and four + shape * elastic < 0.0))
+    else:
+        warp = xp.minimum(xp.maximum(elastic, below), above)
+    scale = 0.25 * total * pressing
+    q_paper = (xp.maximum(scale * n_a, 0.0), xp.maximum(scale * n_b, 0.0),
+               xp.maximum(scale * n_c, 0.0), xp.maximum(scale * n_d, 0.0))
+    q_rigid = (xp.maximum(scale * (n_a - warp), 0.0), xp.maximum(scale * (n_b + warp), 0.0),
+               xp.maximum(scale * (n_c + warp), 0.0), xp.maximum(scale * (n_d - warp), 0.0))
+    if xp is SCALAR:
+        lifted = (pressing and n_a < elastic, pressing and n_b < -elastic,
+                  pressing and n_c < -elastic, pressing and n_d < elastic)
+    else:
+        lifted = (pressing & (n_a < elastic), pressing & (n_b < -elastic),
+                  pressing & (n_c < -elastic), pressing & (n_d < elastic))
     q = q_rigid if (split or params.split) == "rigid" else q_paper
 
     # Longitudinal: shared in proportion to the vertical loads.
@@ -153,6 +156,18 @@ def wheel_loads(params: MachineParams, force, moment, xp, *, split: str | None =
     return WheelLoads(fx=tuple(fx_k), fy=fy_k, q=tuple(q), q_paper=tuple(q_paper),
                       q_rigid=tuple(q_rigid), cop=(x_p, y_p), margin=margin,
                       tipping=tipping, lifted=tuple(lifted))
+
+
+#: The last parameters' warp coefficients (the live path asks twice per sample).
+_LAST_WARP: list = [None, None]
+
+
+def _support_warp(params: MachineParams) -> tuple[float, float, float, bool]:
+    if _LAST_WARP[0] is not params:
+        _LAST_WARP[1] = warp_coefficients(params.wheel_stiffness, params.chassis_compliance,
+                                          params.oscillating_axle, params.gauge)
+        _LAST_WARP[0] = params
+    return _LAST_WARP[1]
 
 
 @lru_cache(maxsize=16)
