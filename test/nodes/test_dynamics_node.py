@@ -166,3 +166,81 @@ def test_payload_is_the_core_rule_at_most_every_tenth_of_a_second(harness, param
         assert (math.isnan(msg.inertia.m) and math.isnan(value)) or (
             msg.inertia.m == pytest.approx(value, rel=1e-9, abs=1e-9))
         assert (msg.inertia.ixx, msg.inertia.iyy, msg.inertia.izz) == (0.0, 0.0, 0.0)
+
+
+def test_with_the_undercarriage_imu_the_loads_carry_its_cant_and_gradient(harness, params,
+                                                                         joints):
+    """An IMU turned a quarter about z on canted, graded track: dynamics_node turns its
+    readings into track_center, filters them and computes the loads with that gravity:
+    what the load model gives with the same gravity (core.track_tilt on the same
+    readings), and the weight's lateral and longitudinal parts are m g_y and m g_x."""
+    from sensor_msgs.msg import Imu
+
+    from railload_ros.core.params import params_from_flat, track_gravity
+    from railload_ros.core.track_tilt import mounting_matrix, TiltSettings, TrackTilt
+    from railload_ros.nodes.parameters import machine_parameter_overrides
+    from railload_ros.nodes.qos import sensor_qos
+
+    rpy = (0.0, 0.0, math.pi / 2)
+    flat = dict(params.flat)
+    flat.update({"imu.input": "undercarriage", "imu.mounting_rpy": list(rpy),
+                 "imu.settle_time": 0.2, "imu.filter_time": 0.05,
+                 "ingest.input_timeout": 1.0})
+    imu_params = params_from_flat(flat)
+    node = harness.add(DynamicsNode(context=harness.context,
+                                    parameter_overrides=machine_parameter_overrides(flat)))
+    total = harness.collect(WrenchStamped, "load/total")
+    static = harness.collect(WrenchStamped, "load/static")
+    joints_pub = harness.publisher(JointState, "joint_states")
+    imu_pub = harness.publisher(Imu, "imu", sensor_qos())
+    assert harness.spin_until(lambda: node.total_publisher.get_subscription_count() > 0)
+    cant, gradient = math.radians(5.0), 0.025
+    reading = np.array(mounting_matrix(*rpy)).T @ -np.array(track_gravity(cant, gradient))
+    rng = np.random.default_rng(4)
+    stamps, theta, torque = joints
+    tilt = TrackTilt(TiltSettings.from_params(imu_params))
+    model = LoadModel(imu_params)
+    rates = CausalDerivatives(4, window=params.causal_window, max_gap=params.max_gap)
+    expected = []
+    for i in range(len(stamps)):
+        stamp = float(stamps[i])
+        # Ten IMU samples before each joint sample: 0.3 s of readings before the first.
+        for k in range(10 if i else 30):
+            at = stamp - (9 - k if i else 29 - k) * 0.001
+            value = reading + rng.normal(0.0, 0.01, 3)
+            msg = Imu()
+            msg.header.stamp = seconds_stamp(at)
+            msg.linear_acceleration.x, msg.linear_acceleration.y, \
+                msg.linear_acceleration.z = (float(v) for v in value)
+            imu_pub.publish(msg)
+            tilt.update(at, tuple(value), (0.0, 0.0, 0.0))
+        # Every reading taken before the sample (best effort, in-process: none is lost).
+        assert harness.spin_until(lambda: node.tilt.samples >= tilt.samples)
+        joints_pub.publish(joint_msg(stamp, theta[i], torque[i]))
+        harness.spin_for(0.003)
+        gravity, reason = tilt.gravity_at(stamp)
+        rate, accel, primed = rates.update(stamp, tuple(theta[i]))
+        expected.append((model.evaluate(tuple(theta[i]), rate, accel, tuple(torque[i]),
+                                        SCALAR, gravity=gravity), gravity)
+                        if primed and not reason else (None, None))
+    assert harness.spin_until(lambda: len(total) >= len(stamps) and len(static) >= len(stamps))
+    compared = 0
+    for msg, static_msg, (loads, gravity) in zip(total, static, expected):
+        if loads is None:
+            assert math.isnan(msg.wrench.force.z)
+            continue
+        compared += 1
+        force, moment = vectors(msg)
+        assert force == pytest.approx(loads.force, rel=1e-9)
+        assert moment == pytest.approx(loads.moment, rel=1e-9)
+        # Statically the weight's tilt shows beside W: F_s = m g + W.
+        static_force, _ = vectors(static_msg)
+        g_x, g_y, _ = gravity
+        weight = params.total_mass
+        assert static_force[0] - loads.digging_force[0] == pytest.approx(weight * g_x,
+                                                                         rel=1e-9)
+        assert static_force[1] - loads.digging_force[1] == pytest.approx(weight * g_y,
+                                                                         rel=1e-9)
+    assert compared > len(stamps) // 2
+    assert tilt.cant == pytest.approx(cant, abs=0.003)
+    assert tilt.gradient == pytest.approx(gradient, abs=0.003)
