@@ -9,7 +9,7 @@ from typing import Any, NamedTuple, TYPE_CHECKING
 
 import numpy as np
 
-from railload_ros.cdr.typestore import stamp_ns
+from railload_ros.cdr.typestore import IMU, imu_msg, stamp_ns, typestore
 from ..cdr.encode import encode_fluid_pressures, encode_joint_states, encode_wrenches
 
 if TYPE_CHECKING:
@@ -58,3 +58,14 @@ def wrench_batch(topic: str, stamps_s: ArrayLike, *args: Any,
                  recv_ns: ArrayLike | None = None, **kwargs: Any) -> Batch:
     """A batch of WrenchStamped messages of one frame (as ``encode_wrenches``)."""
     return _batch(topic, stamps_s, recv_ns, encode_wrenches(stamps_s, *args, **kwargs))
+
+
+def imu_batch(topic: str, stamps_s: ArrayLike, accel: ArrayLike, rate: ArrayLike, *,
+              recv_ns: ArrayLike | None = None) -> Batch:
+    """A batch of Imu messages ((K, 3) specific force and rate), serialized one by one
+    by rosbags (an IMU's 100 Hz needs no bulk encoder)."""
+    store = typestore()
+    stamps = np.asarray(stamps_s, dtype=np.float64).reshape(-1)
+    payloads = [bytes(store.serialize_cdr(imu_msg(float(t), a, w), IMU))
+                for t, a, w in zip(stamps, np.asarray(accel), np.asarray(rate))]
+    return _batch(topic, stamps, recv_ns, payloads)

@@ -29,6 +29,7 @@ if TYPE_CHECKING:
     from rosbags.typesys.store import Typestore
 
 BOOL = 'std_msgs/msg/Bool'
+IMU = 'sensor_msgs/msg/Imu'
 
 
 #: The package whose message definitions are added to the typestore.
@@ -191,6 +192,24 @@ def wrench_stamped_msg(
     wrench = types['geometry_msgs/msg/Wrench'](
         force=vector(x=fx, y=fy, z=fz), torque=vector(x=tx, y=ty, z=tz))
     return types[WRENCH_STAMPED](header=header_msg(stamp_s, frame_id), wrench=wrench)  # type: ignore[arg-type]
+
+
+def imu_msg(stamp_s: float, accel: ArrayLike, rate: ArrayLike, frame_id: str = '') -> object:
+    """``sensor_msgs/msg/Imu`` of a specific force (m/s^2) and a rate (rad/s), (x, y, z);
+    no orientation (its covariance's first element -1, REP-145)."""
+    types = typestore().types
+    vector = types['geometry_msgs/msg/Vector3']
+    ax, ay, az = (float(v) for v in np.asarray(accel, dtype=np.float64).reshape(3))
+    wx, wy, wz = (float(v) for v in np.asarray(rate, dtype=np.float64).reshape(3))
+    unknown = np.zeros(9, dtype=np.float64)
+    unknown[0] = -1.0
+    return types[IMU](
+        header=header_msg(stamp_s, frame_id),  # type: ignore[arg-type]
+        orientation=types['geometry_msgs/msg/Quaternion'](x=0.0, y=0.0, z=0.0, w=1.0),
+        orientation_covariance=unknown, angular_velocity=vector(x=wx, y=wy, z=wz),
+        angular_velocity_covariance=np.zeros(9, dtype=np.float64),
+        linear_acceleration=vector(x=ax, y=ay, z=az),
+        linear_acceleration_covariance=np.zeros(9, dtype=np.float64))
 
 
 def bool_msg(value: bool) -> object:

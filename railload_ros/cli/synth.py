@@ -16,6 +16,7 @@ analyses the bag keeps the nominal file.
 from __future__ import annotations
 
 import argparse
+import math
 import shutil
 import sys
 import time
@@ -75,6 +76,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="seed of the sensor noise, jitter and delays (default: 0)")
     parser.add_argument("--storage", default="mcap", choices=("mcap", "sqlite3"),
                         help="rosbag2 storage (default: mcap)")
+    parser.add_argument("--cant", type=float, default=None, metavar="DEG",
+                        help="the track's cant where the machine stands, + = left rail "
+                             "higher (default: the parameter file's)")
+    parser.add_argument("--gradient", type=float, default=None, metavar="PERCENT",
+                        help="the track's gradient, + = front higher (default: the file's)")
+    parser.add_argument("--imu", action="store_true",
+                        help="also record the undercarriage IMU on the topic imu")
     machine = parser.add_mutually_exclusive_group()
     add_params(machine, what="machine parameter file")
     machine.add_argument("--truth", default=None, metavar="FILE",
@@ -98,25 +106,42 @@ def run(args: argparse.Namespace) -> int:
     truth = getattr(args, "truth", None)
     params = load_params(truth or args.params)
     effects = load_effects(truth) if truth else TruthEffects()
+    cant, gradient = getattr(args, "cant", None), getattr(args, "gradient", None)
+    if cant is not None or gradient is not None:
+        from railload_ros.core.params import ParameterError
+        from railload_ros.synth.imu import at_site
+        try:
+            params = at_site(params, params.cant if cant is None else math.radians(cant),
+                             params.gradient if gradient is None else gradient / 100.0)
+        except ParameterError as error:
+            raise CommandError(f"--cant/--gradient: {error}") from None
     began = time.monotonic()
     try:
         synthesis = synthesize(params, scenario=args.scenario, rate=args.rate,
                                cycles=args.cycles, seed=args.seed, effects=effects)
     except SynthesisError as error:
         raise CommandError(str(error)) from None
+    imu = None
+    if getattr(args, "imu", False):
+        from railload_ros.synth.imu import undercarriage_imu
+        imu = undercarriage_imu(synthesis.truth.t, synthesis.start, params,
+                                synthesis.contacts.deflection, seed=args.seed + 7)
     report = _progress_printer(synthesis.count)
     try:
-        written = write_bag(synthesis, out, storage=args.storage, progress=report)
+        written = write_bag(synthesis, out, storage=args.storage, progress=report, imu=imu)
     except BaseException:
         if out.is_dir():  # the folder did not exist before: remove the broken bag
             shutil.rmtree(out, ignore_errors=True)
         raise
-    assert written == message_count(synthesis)
+    assert written == message_count(synthesis, imu=imu)
     seconds = time.monotonic() - began
     print(f"railload synth: wrote {out} ({args.storage}): scenario {args.scenario}, "
           f"{synthesis.cycles} cycle(s), {synthesis.count} samples at {synthesis.rate:g} Hz, "
           f"{written} messages, seed {args.seed}"
-          + (f", truth {truth}" if truth else "") + f", in {seconds:.1f} s")
+          + (f", truth {truth}" if truth else "")
+          + (f", cant {math.degrees(params.cant):g} deg, gradient {100 * params.gradient:g} %"
+             if params.cant or params.gradient else "")
+          + (", undercarriage IMU" if imu is not None else "") + f", in {seconds:.1f} s")
     return 0
 
 

@@ -18,10 +18,10 @@ from railload_ros.core.names import PRESSURE_LINES, pressure_topic
 
 
 def is_sensor_topic(name: str) -> bool:
-    """``strokes`` and ``pressure/<line>`` (under any namespace prefix)."""
+    """``strokes``, ``pressure/<line>`` and ``imu`` (under any namespace prefix)."""
     key = name.lstrip("/")
-    return (key == "strokes" or key.endswith("/strokes") or key.startswith("pressure/")
-            or "/pressure/" in key)
+    return (key in ("strokes", "imu") or key.endswith(("/strokes", "/imu"))
+            or key.startswith("pressure/") or "/pressure/" in key)
 
 
 def is_truth_topic(name: str) -> bool:

@@ -29,8 +29,9 @@ from __future__ import annotations
 from os import PathLike
 from typing import Callable, Literal
 
-from railload_ros.bagio.batches import fluid_pressure_batch, joint_state_batch, wrench_batch
-from railload_ros.cdr.typestore import FLUID_PRESSURE, JOINT_STATE, WRENCH_STAMPED
+from railload_ros.bagio.batches import (fluid_pressure_batch, imu_batch, joint_state_batch,
+                                       wrench_batch)
+from railload_ros.cdr.typestore import FLUID_PRESSURE, IMU, JOINT_STATE, WRENCH_STAMPED
 from railload_ros.bagio.writer import BagWriter
 from railload_ros.core.names import (
     JOINT_NAMES,
@@ -39,12 +40,15 @@ from railload_ros.core.names import (
     STROKE_NAMES,
     TRACK_FRAME,
 )
+from railload_ros.synth.imu import ImuRecording
 from railload_ros.synth.synthesize import Synthesis
 
 STROKES_TOPIC = "strokes"
 TRUTH_JOINT_STATES_TOPIC = "truth/joint_states"
 TRUTH_DIGGING_FORCE_TOPIC = "truth/digging_force"
 TRUTH_LOAD_TOTAL_TOPIC = "truth/load/total"
+#: The undercarriage IMU's topic (written when the synthesis has one).
+IMU_TOPIC = "imu"
 
 #: Every topic of a synthesized bag: (relative name, message type, QoS kind).
 TOPICS: tuple[tuple[str, str, str], ...] = (
@@ -68,7 +72,7 @@ Progress = Callable[[int, int], None]
 def write_bag(synthesis: Synthesis, path: str | PathLike[str], *,
               storage: Literal["mcap", "sqlite3"] = "mcap",
               progress: Progress | None = None, namespace: str = "",
-              truth: bool = True) -> int:
+              truth: bool = True, imu: ImuRecording | None = None) -> int:
     """Write a synthesized recording to a new rosbag2 folder.
 
     Args:
@@ -79,6 +83,8 @@ def write_bag(synthesis: Synthesis, path: str | PathLike[str], *,
         namespace: prefix of every topic (``excavator_7`` or ``/excavator_7/`` gives
             ``/excavator_7/strokes``, ...); ``""``: the root namespace.
         truth: also write the ``truth/*`` topics.
+        imu: the undercarriage IMU's readings (synth/imu.py) for the topic ``imu``
+            (received at their stamps); None: no IMU.
 
     Returns:
         The number of messages written.
@@ -101,6 +107,8 @@ def write_bag(synthesis: Synthesis, path: str | PathLike[str], *,
         for topic, msgtype, qos in TOPICS:
             if truth or topic not in TRUTH_TOPICS:
                 bag.add_topic(name(topic), msgtype, qos)
+        if imu is not None:
+            bag.add_topic(name(IMU_TOPIC), IMU, "sensor")
         step = max(1, min(CHUNK_SAMPLES, -(-count // 20)))
         for begin in range(0, count, step):
             rows = slice(begin, min(begin + step, count))
@@ -122,13 +130,22 @@ def write_bag(synthesis: Synthesis, path: str | PathLike[str], *,
                 batches.append(wrench_batch(name(TRUTH_LOAD_TOTAL_TOPIC), stamps, TRACK_FRAME,
                                             exact.force[rows], exact.moment[rows],
                                             recv_ns=recv))
+            if imu is not None:
+                # The IMU's readings from this chunk's first sample to the next chunk's
+                # (the first and the last chunk open-ended: every reading once).
+                low = s.stamps[begin] if begin else -float("inf")
+                high = s.stamps[rows.stop] if rows.stop < count else float("inf")
+                mine = (imu.stamps >= low) & (imu.stamps < high)
+                batches.append(imu_batch(name(IMU_TOPIC), imu.stamps[mine], imu.accel[mine],
+                                         imu.rate[mine]))
             written += bag.write_batches(*batches)
             if progress is not None:
                 progress(rows.stop, count)
     return written
 
 
-def message_count(synthesis: Synthesis, *, truth: bool = True) -> int:
-    """Messages :func:`write_bag` writes for a recording (``truth`` as there)."""
+def message_count(synthesis: Synthesis, *, truth: bool = True,
+                  imu: ImuRecording | None = None) -> int:
+    """Messages :func:`write_bag` writes for a recording (``truth``, ``imu`` as there)."""
     topics = len(TOPICS) if truth else len(TOPICS) - len(TRUTH_TOPICS)
-    return synthesis.count * topics
+    return synthesis.count * topics + (0 if imu is None else len(imu.stamps))

@@ -69,3 +69,34 @@ def test_the_sensors_errors_are_as_specified():
     error = imu.accel - np.array([0.0, 0.0, G])
     assert np.allclose(error.mean(axis=0), spec.bias, atol=5 * spec.noise / math.sqrt(len(t)))
     assert np.allclose(error.std(axis=0), spec.noise, rtol=0.05)
+
+
+def test_a_synthesized_bag_carries_the_imu_as_recorded(tmp_path):
+    """``railload synth --cant 4 --gradient 2 --imu``: the bag's ``imu`` topic holds every
+    reading once, in order, with its stamp, and the IMU tilts as the site does."""
+    from rosbags.highlevel import AnyReader
+
+    from railload_ros.cli.main import main
+    from railload_ros.cdr.typestore import typestore
+
+    out = tmp_path / "canted"
+    assert main(["synth", "--out", str(out), "--rate", "50", "--cant", "4",
+                 "--gradient", "2", "--imu"]) == 0
+    with AnyReader([out], default_typestore=typestore()) as reader:
+        connections = [c for c in reader.connections if c.topic == "/imu"]
+        assert [c.msgtype for c in connections] == ["sensor_msgs/msg/Imu"]
+        messages = [reader.deserialize(raw, c.msgtype)
+                    for c, _, raw in reader.messages(connections=connections)]
+        strokes = sum(1 for _ in reader.messages(
+            connections=[c for c in reader.connections if c.topic == "/strokes"]))
+    stamps = np.array([m.header.stamp.sec + m.header.stamp.nanosec * 1e-9 for m in messages])
+    assert len(messages) == strokes                       # one per sample of the task
+    assert np.all(np.diff(stamps) > 0)
+    accel = np.array([[m.linear_acceleration.x, m.linear_acceleration.y,
+                       m.linear_acceleration.z] for m in messages])
+    mean = accel.mean(axis=0)
+    # Within the mounting error (0.5 deg) and the bias of the sensor's specification.
+    assert math.degrees(math.atan2(mean[1], mean[2])) == pytest.approx(4.0, abs=0.5)
+    assert mean[0] / np.linalg.norm(mean) == pytest.approx(math.sin(math.atan(0.02)),
+                                                           abs=0.01)
+    assert all(m.orientation_covariance[0] == -1.0 for m in messages)
