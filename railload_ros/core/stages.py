@@ -129,8 +129,11 @@ class LoadModel:
         self.geometry = geometry or Geometry(params)
         self.dynamics = Dynamics(params, self.geometry)
 
-    def evaluate(self, theta, rate, accel, torques, xp, linkage=None) -> LoadResult:
-        """Loads for one sample or N samples (NaN rates give NaN loads).
+    def evaluate(self, theta, rate, accel, torques, xp, linkage=None, gravity=None
+                 ) -> LoadResult:
+        """Loads for one sample or N samples (NaN rates give NaN loads); ``gravity`` in
+        track_center (a measured cant and gradient, core.track_tilt), default the
+        parameters'.
 
         The swing torque is the braking one where the platform drives the motor
         (:func:`~railload_ros.core.hydraulics.swing_power_flow_factor`), and the drives'
@@ -147,7 +150,7 @@ class LoadModel:
             lost = friction_torques(self.params, self.geometry, theta, rate, linkage, xp)
             torques = tuple(tau - f for tau, f in zip(torques, lost))
         loads = self.dynamics.evaluate(theta, rate, accel, xp, torques=torques,
-                                       linkage=linkage)
+                                       linkage=linkage, gravity=gravity)
         return LoadResult(loads.edge, loads.digging_force, loads.w_residual, loads.force,
                           loads.moment, loads.static_force, loads.static_moment,
                           loads.payload_sample, loads.payload_weight, loads.payload_centre)
