@@ -144,10 +144,11 @@
       max_pressure: 4.0e+07     # [Pa] assumed: above 40 MPa a transducer reading is a fault
                                 #     (relief valves of such machines open at 32-35 MPa)
     rates:
-      causal_window: 0.14       # [s] chosen by measurement (docs/model.md, "Rates"): live
-                                #     (causal) quadratic fit, 14 samples at 100 Hz; the
-                                #     acceleration lags by (n - 1)/2 samples (65 ms), its
-                                #     noise gain is 370 /s^2 (1140 at the 0.09 s of before)
+      causal_window: 0.12       # [s] chosen by measurement (docs/model.md, "Rates"): live
+                                #     (causal) quadratic fit, 12 samples at 100 Hz; the
+                                #     acceleration lags by (n - 1)/2 samples (55 ms), its
+                                #     noise gain is 545 /s^2 (1140 at the 0.09 s of before);
+                                #     longer, the swinging bucket's live payload errs more
       offline_window: 0.21      # [s] chosen by measurement (docs/model.md, "Rates"):
                                 #     Savitzky-Golay window of the offline analysis, centred
       max_gap: 0.05             # [s] chosen: a larger gap between stamps restarts the rate

@@ -11,13 +11,13 @@ Live (causal): a least-squares quadratic through the samples of the last
 ``rates.causal_window`` seconds at their real stamps, evaluated at the newest sample.
 The window is a fixed number of samples n = max(5, round(window / period)), the period
 being the median spacing of the first five samples after each (re)start, so a 100 Hz
-and a 1 kHz machine get the same filter in time (14 samples at 100 Hz for 0.14 s).  The
+and a 1 kHz machine get the same filter in time (12 samples at 100 Hz for 0.12 s).  The
 rate of a signal that is locally quadratic comes out without lag; the acceleration is
 the fit's constant second derivative, i.e. the mean acceleration over the window, so it
-lags by (n - 1)/2 samples (65 ms for 0.14 s at 100 Hz; measured in
+lags by (n - 1)/2 samples (55 ms for 0.12 s at 100 Hz; measured in
 test/core/test_rates.py).  Its noise gain, the standard deviation of the acceleration
 per unit of white noise on the angle, is that of least squares,
-sqrt(4 [(V^T V)^-1]_22) / T^2 for the window's Vandermonde matrix V (370 /s^2 for 14
+sqrt(4 [(V^T V)^-1]_22) / T^2 for the window's Vandermonde matrix V (545 /s^2 for 12
 samples at 100 Hz, 1140 /s^2 for 9): the trade of lag against noise by which the window
 was chosen (docs/model.md, "Rates").  The fit restarts when a stamp does not increase
 or jumps by more than ``rates.max_gap``; until n samples are in, the filter is not

@@ -119,7 +119,7 @@ def test_the_offline_filter_is_scipys_savitzky_golay_with_interp_edges(count, le
         assert np.allclose(ours, theirs, rtol=1e-9, atol=1e-9 * np.abs(theirs).max())
 
 
-@pytest.mark.parametrize("window,count", [(0.09, 9), (0.14, 14), (0.2, 20)])
+@pytest.mark.parametrize("window,count", [(0.09, 9), (0.12, 12), (0.14, 14), (0.2, 20)])
 def test_the_causal_fits_noise_gain_is_that_of_least_squares(window, count):
     """White noise on the angle: the rate's and the acceleration's standard deviation
     per unit of it is the least-squares variance of the newest sample's slope and of
@@ -139,7 +139,7 @@ def test_the_causal_fits_noise_gain_is_that_of_least_squares(window, count):
 
 
 def test_causal_acceleration_lags_by_half_the_chosen_window():
-    """The lag of the file's window (0.14 s at 100 Hz: 14 samples, 65 ms), measured on a
+    """The lag of the file's window (0.12 s at 100 Hz: 12 samples, 55 ms), measured on a
     ramp of acceleration as above."""
     from railload_ros.core.params import load_params
     window = load_params().causal_window
