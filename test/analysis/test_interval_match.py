@@ -11,7 +11,6 @@ import math
 import pytest
 
 from railload_ros.analysis import Interval, match_intervals
-from railload_ros.calibration.accuracy_table import _alarm
 
 
 def span(start: float, end: float) -> Interval:
@@ -85,6 +84,8 @@ def test_the_accuracy_tables_alarm_cell_states_all_of_it():
     """railload accuracy's cell: the offsets or missed per true interval, the false alarms
     and the merges, from the same match."""
     from types import SimpleNamespace
+    pytest.importorskip('pinocchio', reason='the synthesizer needs Pinocchio (pin)')
+    from railload_ros.calibration.accuracy_table import _alarm   # imports the synthesizer
     truth = [span(1.0, 2.0), span(2.5, 3.0), span(6.0, 7.0)]
     row = SimpleNamespace(truth_lift_off=truth,
                           lift_off=[span(0.98, 3.02), span(9.0, 9.5)])
