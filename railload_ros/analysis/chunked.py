@@ -251,8 +251,14 @@ def analyze_in_chunks(path: str, params: MachineParams, sink: Callable[[np.ndarr
         :class:`StreamedAnalysis` (the phases, the alarm intervals, the kept columns).
 
     Raises:
-        BagError, AnalysisError, KinematicsError: as ``analyze``.
+        BagError, AnalysisError, KinematicsError: as ``analyze``; AnalysisError also
+            for a file that reads an IMU (``imu.input``), which this path does not.
     """
+    if params.imu_input != 'none':
+        # Refused rather than the file's cant taken in silence: analyze() reads the IMU.
+        raise AnalysisError(f"bag '{path}': imu.input is '{params.imu_input}': the "
+                            "chunked analysis of long bags does not read the IMU "
+                            "(railload analyze of one bag does)")
     chain = Chain(params)
     inputs = Path(scratch) if scratch is not None else (
         Path(tempfile.gettempdir()) / f'railload-{uuid.uuid4().hex}.inputs')

@@ -166,13 +166,6 @@ def run(args: argparse.Namespace) -> int:
         raise CommandError(f"{len(args.bag)} bags given: several bags need --out DIR")
     args.bag = args.bag[0]
     params = load_params(args.params)
-    if params.imu_input != "none":
-        # The live suite takes cant and gradient from the IMU; this analysis does not read
-        # it, so its loads are those of the file's track, which the user must know.
-        print(f"railload analyze: note: imu.input is '{params.imu_input}', but the "
-              "analysis does not read the IMU: it takes the file's track, support.cant = "
-              f"{math.degrees(params.cant):g} deg and support.gradient = "
-              f"{params.gradient:g}", file=sys.stderr)
     try:
         analysis = analyze(args.bag, params, causal=args.causal, namespace=args.namespace)
     except AnalysisError as error:

@@ -93,19 +93,6 @@ def test_analyze_with_a_parameter_file(railload, cycle_bag, tmp_path, repo_root)
     assert 'support.wheelbase' in line
 
 
-def test_analyze_says_it_takes_the_files_track_when_the_suite_reads_an_imu(
-        railload, cycle_bag, params_file_with):
-    """The live suite takes cant and gradient from the IMU; the offline analysis does not
-    read it: the report's loads are those of the file's track, and stderr says so."""
-    done = railload('analyze', cycle_bag, '--params',
-                    params_file_with(imu__input='undercarriage', support__cant=0.05))
-    assert done.returncode == 0, done.stderr
-    (note,) = [line for line in done.stderr.splitlines() if 'imu.input' in line]
-    assert "'undercarriage'" in note and 'support.cant = 2.86' in note, note
-    plain = railload('analyze', cycle_bag)
-    assert 'imu.input' not in plain.stderr
-
-
 @pytest.mark.parametrize('kind', BAD)
 def test_analyze_refuses_bad_bags_in_one_line(railload, broken_bags, kind):
     line = _one_line_error(railload('analyze', broken_bags[kind]), 'analyze')

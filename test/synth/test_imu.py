@@ -100,3 +100,38 @@ def test_a_synthesized_bag_carries_the_imu_as_recorded(tmp_path):
     assert mean[0] / np.linalg.norm(mean) == pytest.approx(math.sin(math.atan(0.02)),
                                                            abs=0.01)
     assert all(m.orientation_covariance[0] == -1.0 for m in messages)
+
+
+def test_railload_analyze_takes_cant_and_gradient_from_the_bags_imu(tmp_path,
+                                                                    params_file_with):
+    """A bag of the machine on 4 deg of cant with its IMU, analysed with a file that
+    reads the IMU (support.cant left at 0): the wheel loads are those of the true cant
+    (the file given it), not those of level track; a file that reads an IMU refuses a bag
+    without one unless it falls back to the parameters."""
+    from railload_ros.analysis import analyze
+    from railload_ros.analysis.sensor_arrays import AnalysisError
+    from railload_ros.cli.main import main
+    from railload_ros.core.params import load_params
+
+    canted, level = tmp_path / "canted", tmp_path / "level"
+    assert main(["synth", "--out", str(canted), "--rate", "50", "--cant", "4", "--imu"]) == 0
+    assert main(["synth", "--out", str(level), "--rate", "50"]) == 0
+    reads_imu = load_params(params_file_with(imu__input="undercarriage"))
+    with_imu = analyze(canted, reads_imu).result
+    true_cant = analyze(canted, load_params(params_file_with(support__cant=math.radians(4))))
+    flat = analyze(canted, load_params()).result
+    known = np.all(np.isfinite(with_imu.q), axis=1)
+    assert known.mean() > 0.8            # unknown only while the IMU settles
+    reference = true_cant.result.q[known]
+    scale = load_params().nominal_wheel_load
+    # Within 1 % of a wheel's share RMS of the true cant's loads (the IMU's own tilt
+    # error is about 0.1 deg; 0.4 % measured); level track is off by some 13 % there.
+    imu_error = np.sqrt(np.mean((with_imu.q[known] - reference) ** 2)) / scale
+    flat_error = np.sqrt(np.mean((flat.q[known] - reference) ** 2)) / scale
+    print(f"IMU {100 * imu_error:.2f} %, level track {100 * flat_error:.2f} % RMS")
+    assert imu_error < 0.01 and flat_error > 0.05, (imu_error, flat_error)
+    with pytest.raises(AnalysisError, match="has no /imu"):
+        analyze(level, reads_imu)
+    fallback = load_params(params_file_with(imu__input="undercarriage",
+                                            imu__fallback="parameter"))
+    assert np.all(np.isfinite(analyze(level, fallback).result.q[10:]))
