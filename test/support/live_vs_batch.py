@@ -50,9 +50,18 @@ def read_outputs(out: Path, prefix: str, *, alarm_state: bool = True) -> Recorde
     from railload_ros.cdr.columns import decode_joint_states, decode_wrenches
     from railload_ros.core.names import JOINT_NAMES, STROKE_NAMES
 
+    # One pass over the recording for every topic (a pass per topic read the file and
+    # parsed its metadata once per topic: 10 s of test_suite_e2e's 47 s here).
+    names = ["strokes", "joint_states", *WRENCH_TOPICS, "lift_off",
+             *(["alarm/state"] if alarm_state else [])]
+    messages: dict[str, list] = {f"{prefix}{name}": [] for name in names}
+    messages["diagnostics"] = []
+    for message in iter_raw(out, [f"/{topic}" for topic in messages]):
+        messages[message.topic.lstrip("/")].append(message)
+
     def payloads(topic: str) -> tuple[list[bytes], np.ndarray]:
-        messages = list(iter_raw(out, [f"/{prefix}{topic}"]))
-        return [m.raw for m in messages], ns_seconds([m.timestamp_ns for m in messages])
+        taken = messages[f"{prefix}{topic}"]
+        return [m.raw for m in taken], ns_seconds([m.timestamp_ns for m in taken])
 
     raw, recv = payloads("strokes")
     assert raw, f"no /{prefix}strokes recorded"
@@ -67,20 +76,20 @@ def read_outputs(out: Path, prefix: str, *, alarm_state: bool = True) -> Recorde
     # heartbeat rate (nodes.heartbeat).
     lift_off = [item for k, item in enumerate(values) if k == 0 or item[1] != values[k - 1][1]]
     diagnostics = [store.deserialize_cdr(m.raw, "diagnostic_msgs/msg/DiagnosticArray")
-                   for m in iter_raw(out, ["/diagnostics"])]
+                   for m in messages["diagnostics"]]
     load_recv = payloads("wheel/a/load")[1]
     state = None
     if alarm_state:
         from railload_ros.cdr.own_messages import ALARM_STATE
         from railload_ros.nodes.alarm_state import state_rows
         from railload_ros.cdr.typestore import stamp_seconds
-        messages = [store.deserialize_cdr(raw, ALARM_STATE)
-                    for raw in payloads("alarm/state")[0]]
+        states = [store.deserialize_cdr(raw, ALARM_STATE)
+                  for raw in payloads("alarm/state")[0]]
         # As decode_joint_states gives a series: stamps [s] and the rows (STATE_NAMES).
         state = SimpleNamespace(
-            stamp=stamp_seconds([m.header.stamp.sec for m in messages],
-                                [m.header.stamp.nanosec for m in messages]),
-            position=state_rows(messages))
+            stamp=stamp_seconds([m.header.stamp.sec for m in states],
+                                [m.header.stamp.nanosec for m in states]),
+            position=state_rows(states))
     return Recorded(strokes.stamp, recv, load_recv, joints, wrenches, lift_off, diagnostics,
                     state)
 
