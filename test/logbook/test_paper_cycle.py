@@ -113,6 +113,18 @@ def test_the_logbook_and_the_cab_page_of_a_replayed_paper_cycle(processes, harne
     assert harness.spin_until(lambda: all(s.get_publisher_count() >= 1
                                           for s in subscriptions), timeout=60.0), \
         "this process did not meet the suite's outputs"
+    # Every link inside the suite in this process's graph before the replay: a topic,
+    # its subscribers (the suite's nodes, the page's, this process's).
+    links = {"joint_states": 1, "load/total": 1, "load/static": 1, "wheel/a/load": 2,
+             "alarm/state": 4, "payload": 3, "motion_permit": 2}
+
+    def linked() -> dict[str, tuple[int, int]]:
+        return {topic: (harness.driver.count_publishers(f"{namespace}/{topic}"),
+                        harness.driver.count_subscribers(f"{namespace}/{topic}"))
+                for topic in links}
+    assert harness.spin_until(lambda: all(
+        publishers >= 1 and subscribers >= links[topic]
+        for topic, (publishers, subscribers) in linked().items()), timeout=60.0), linked()
 
     browser.open(f"http://127.0.0.1:{port}/")
     assert harness.spin_until(lambda: browser.evaluate("document.readyState") == "complete",
@@ -122,7 +134,7 @@ def test_the_logbook_and_the_cab_page_of_a_replayed_paper_cycle(processes, harne
     # Making the docs' screenshot: half speed, two seconds of lift-off to catch.
     rate = 0.5 if os.environ.get(SCREENSHOT_VARIABLE) else 1.0
     player = processes.start("bag_replay", *ros, "-p", f"bag_path:={bag}", "-p", f"rate:={rate}",
-                             "-p", "min_subscribers:=2", "-p", "wait_for_subscribers:=60.0")
+                             "-p", "wait_for_subscribers:=60.0")   # ingest_node's
     views = []
     screenshot = tmp_path / "cab_display.png"
     screenshot_held = False
@@ -146,6 +158,7 @@ def test_the_logbook_and_the_cab_page_of_a_replayed_paper_cycle(processes, harne
             # held once the page still shows it after the capture (else the next one)
             screenshot_held = _during_lift_off(shown(browser))
     assert player.returncode == 0, processes.summary()
+    assert "fewer than" not in processes.log("bag_replay"), processes.summary()
     time.sleep(1.0)   # the last messages to this process
     spinning.clear()
     spinner.join()
