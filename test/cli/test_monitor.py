@@ -15,9 +15,8 @@ bag_replay process (--until-end), one-line errors, SIGTERM/SIGINT, the refusal o
 second suite in one namespace, and a tmux test (skipped without tmux) of the view as a
 terminal emulator shows it, and Ctrl-C.
 
-The replays run at twice the recorded speed: the alarm works on header stamps, so its
-timing in samples does not depend on the speed, and the suite (about half a core at
-this speed) and the recorder still fit on a loaded two-core machine.
+The replays run at the recorded speed (RATE says why not faster): the alarm works on
+header stamps, so its timing in samples does not depend on the speed.
 """
 
 from __future__ import annotations

@@ -85,6 +85,7 @@ def test_the_bags_typestore_reads_the_packed_bytes():
     assert msg.wheel_at_risk == -1 and math.isnan(msg.min_q)
 
 
+@pytest.mark.ros    # a live suite: never beside a timing test (test/conftest.py)
 @pytest.mark.slow
 def test_a_running_suite_publishes_alarm_state_and_wheel_loads(processes, harness,
                                                                synthetic_bag):
