@@ -59,9 +59,11 @@ BAD_BAGS = ("missing", "truncated", "corrupt", "not_a_bag", "missing_topics", "u
 RED = "\x1b[1;37;41m"
 
 
-#: "No sample lost" of a live process (the monitor fails when one is): the timing group
-#: of test/conftest.py, never beside a test that keeps the cores busy.
-pytestmark = pytest.mark.timing
+#: "No sample lost" of a live process (the monitor fails when one is): the tests that
+#: replay a bag are in the timing group of test/conftest.py, never beside a test that
+#: keeps the cores busy; the others (no samples: errors, signals, the view of no input)
+#: are plain ``ros`` tests.
+TIMING = pytest.mark.timing
 
 
 # ----------------------------------------------------------------------------- fixtures
@@ -130,6 +132,7 @@ def first_alarm(batch) -> tuple[int, int]:
 # ----------------------------------------------------------------------------- (1) the view
 
 
+@TIMING
 @pytest.mark.ros
 @pytest.mark.slow
 def test_the_view_shows_the_wheels_the_alarm_and_the_summary(root_run, batch, paper_bag):
@@ -227,6 +230,7 @@ def check_outputs(bag: Path, out: Path, batch, namespace: str) -> None:
         assert abs(index - i) <= 2, f"lift_off -> {value} at sample {index}, batch {i}"
 
 
+@TIMING
 @pytest.mark.ros
 @pytest.mark.slow
 def test_the_outputs_are_the_batch_chain_for_every_sample(root_run, paper_bag, batch):
@@ -234,6 +238,7 @@ def test_the_outputs_are_the_batch_chain_for_every_sample(root_run, paper_bag, b
     check_outputs(paper_bag, out, batch, "")
 
 
+@TIMING
 @pytest.mark.ros
 @pytest.mark.slow
 def test_in_a_namespace(namespace_run, paper_bag, batch):
@@ -244,6 +249,7 @@ def test_in_a_namespace(namespace_run, paper_bag, batch):
 
 
 # ----------------------------------------------------------------------------- live topics
+@TIMING
 @pytest.mark.ros
 @pytest.mark.slow
 def test_on_live_topics_until_the_input_ends(tmp_path, paper_bag, loaded_params_file):
@@ -277,6 +283,7 @@ def test_on_live_topics_until_the_input_ends(tmp_path, paper_bag, loaded_params_
     assert f"railload monitor: {expected} samples" in run.text
 
 
+@pytest.mark.ros
 def test_a_suite_already_running_in_the_namespace_is_refused(tmp_path):
     """A second ingest/dynamics/wheel_load in one namespace would double every output:
     refused at the start, or as soon as discovery shows the other one."""
