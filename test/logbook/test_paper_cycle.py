@@ -81,8 +81,6 @@ def test_the_logbook_and_the_cab_page_of_a_replayed_paper_cycle(processes, harne
     namespace = unique_namespace()
     folder = tmp_path / "logbook"
     ros = ["--ros-args", "--params-file", str(path), "-r", f"__ns:={namespace}"]
-    suite = [processes.start(name, *ros)
-             for name in ("ingest_node", "dynamics_node", "wheel_load_node", "permit_node")]
     logbook = processes.start("logbook_node", *ros, "-p", f"folder:={folder}")
     cab = processes.start("cab_display_node", *ros, "-p", "address:=127.0.0.1",
                           "-p", "port:=0")
@@ -90,6 +88,14 @@ def test_the_logbook_and_the_cab_page_of_a_replayed_paper_cycle(processes, harne
         processes.summary()
     port = int(re.search(r"http://127\.0\.0\.1:(\d+)/",
                          processes.log("cab_display_node")).group(1))
+    # The page before the suite runs (wheel_load_node's lift_off heartbeat, True from its
+    # start on, makes the page live as soon as the cab hears it).
+    browser.open(f"http://127.0.0.1:{port}/")
+    assert harness.spin_until(lambda: browser.evaluate("document.readyState") == "complete",
+                              timeout=30.0)
+    assert shown(browser)["alarm"] == "NO DATA"   # nothing from the suite yet
+    suite = [processes.start(name, *ros)
+             for name in ("ingest_node", "dynamics_node", "wheel_load_node", "permit_node")]
     assert processes.wait_for_line("logbook_node", "logbook_node ready", 60.0)
 
     # What the topics carry, by stamp.
@@ -125,11 +131,6 @@ def test_the_logbook_and_the_cab_page_of_a_replayed_paper_cycle(processes, harne
     assert harness.spin_until(lambda: all(
         publishers >= 1 and subscribers >= links[topic]
         for topic, (publishers, subscribers) in linked().items()), timeout=60.0), linked()
-
-    browser.open(f"http://127.0.0.1:{port}/")
-    assert harness.spin_until(lambda: browser.evaluate("document.readyState") == "complete",
-                              timeout=30.0)
-    assert shown(browser)["alarm"] == "NO DATA"   # nothing from the suite yet
 
     # Making the docs' screenshot: half speed, two seconds of lift-off to catch.
     rate = 0.5 if os.environ.get(SCREENSHOT_VARIABLE) else 1.0
