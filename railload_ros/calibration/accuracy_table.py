@@ -188,24 +188,48 @@ def _vector_error(estimate: np.ndarray, truth: np.ndarray, known: np.ndarray
             float(np.linalg.norm(truth[known], axis=1).max()))
 
 
-def evaluate(case: Case, nominal: MachineParams, *, seed: int = 0, rate: float = 100.0,
-             causal: bool = True) -> CaseAccuracy:
-    """The chain on ``nominal`` (the monitor's file) against the truth of ``case``
-    (module docstring), on the case's task.  Q is compared where the truth machine
-    stands (not tipping)."""
+@dataclass
+class CaseSeries:
+    """The samples behind one row: the synthesis, the chain's result on the monitor's
+    file, the truth's wheel loads, and which samples are compared."""
+
+    run: object                          # synth.Synthesis
+    result: object                       # core.chain.BatchResult
+    q_truth: np.ndarray                  # (N, 4) the truth support's contact forces [N]
+    truth_intervals: list[Interval]
+    known: np.ndarray                    # (N,) valid and primed
+    standing: np.ndarray                 # (N,) known and every true wheel load finite
+
+
+def evaluate_series(case: Case, nominal: MachineParams, *, seed: int = 0,
+                    rate: float = 100.0, causal: bool = True,
+                    noise: bool = True) -> CaseSeries:
+    """The chain on ``nominal`` over the truth of ``case`` (:func:`evaluate`), sample by
+    sample; ``noise=False``: the task's sensors ideal (synth.synthesize)."""
     run = synthesize(case.params, scenario=case.scenario, rate=rate, seed=seed,
-                     effects=case.effects)
+                     effects=case.effects, noise=noise)
     # The synthesized pressures share the strokes' stamps: joined as the monitor's file
     # says (ingest.pressure_delay), as a bag of them would be.
     pressures = joined_later(run.stamps, run.pressures, nominal.pressure_delay,
                              nominal.max_pressure_age)
     result = Chain(nominal).batch(run.stamps, run.strokes, pressures, causal=causal)
-    truth = run.truth
     known = result.valid & result.primed
-    q_truth, _, truth_intervals = truth_alarm(nominal, run.stamps, truth.force, truth.moment,
-                                              start=run.stamps[0],
+    q_truth, _, truth_intervals = truth_alarm(nominal, run.stamps, run.truth.force,
+                                              run.truth.moment, start=run.stamps[0],
                                               support=case.effects.support)
     standing = known & np.isfinite(q_truth).all(axis=1)
+    return CaseSeries(run, result, q_truth, truth_intervals, known, standing)
+
+
+def evaluate(case: Case, nominal: MachineParams, *, seed: int = 0, rate: float = 100.0,
+             causal: bool = True, noise: bool = True) -> CaseAccuracy:
+    """The chain on ``nominal`` (the monitor's file) against the truth of ``case``
+    (module docstring), on the case's task.  Q is compared where the truth machine
+    stands (not tipping)."""
+    series = evaluate_series(case, nominal, seed=seed, rate=rate, causal=causal,
+                             noise=noise)
+    run, result, known, standing = series.run, series.result, series.known, series.standing
+    truth, q_truth = run.truth, series.q_truth
     q_error = np.abs(result.q - q_truth)[standing]
     with np.errstate(invalid="ignore"):
         low = ~(result.q > nominal.min_wheel_load)
@@ -217,7 +241,7 @@ def evaluate(case: Case, nominal: MachineParams, *, seed: int = 0, rate: float =
         force=_vector_error(result.force, truth.force, known),
         moment=_vector_error(result.moment, truth.moment, known),
         q_rms=np.sqrt(np.mean(q_error ** 2, axis=0)), q_worst=q_error.max(axis=0),
-        truth_lift_off=truth_intervals, lift_off=intervals,
+        truth_lift_off=series.truth_intervals, lift_off=intervals,
         smallest_q=(float(q_truth[standing].min()) if standing.any() else float("nan"),
                     float(result.q[known].min())),
         samples=int(known.sum()))

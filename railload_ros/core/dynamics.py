@@ -168,7 +168,8 @@ class Dynamics:
         # Sums in the platform basis about P_s (written out as locals: this is the live
         # path's inner loop): force f*, moment m*, static force s*, static moment t*,
         # generalized forces q2..q5.  A force (v_d, v_e, v_z) at the in-plane point
-        # (rho, 0, h) has the moment (-h v_e, h v_d - rho v_z, rho v_e) about P_s.
+        # (rho, 0, h) has the moment (-h v_e, h v_d - rho v_z, rho v_e) about P_s; the
+        # point loads that are static and dynamic alike go through _with_point_force.
         fd = fe = fz = md = me = mz = 0.0
         sd = se = sz = td = te = tz = 0.0
         q2 = q3 = q4 = q5 = 0.0
@@ -247,19 +248,14 @@ class Dynamics:
         base4, rod4 = o3 + c4.base_pin * e3, o4 + c4.rod_pin * e4
         base5, rod5 = o4 + c5.base_pin * e4, o4 + k_local * e4
         centres = []
+        sums = (fd, fe, fz, md, me, mz, sd, se, sz, td, te, tz, q2)
         for cylinder, base, rod in ((c3, c3.base_pin, rod3), (c4, base4, rod4),
                                     (c5, base5, rod5)):
             mass = cylinder.total_mass
             position = base + cylinder.com_fraction * (rod - base)
             centres.append(position)
-            rho, height = xp.real(position), xp.imag(position)
-            s_d, s_e, s_z = mass * g_d, mass * g_e, mass * g_z
-            fd, fe, fz = fd + s_d, fe + s_e, fz + s_z
-            sd, se, sz = sd + s_d, se + s_e, sz + s_z
-            moment_d, moment_e, moment_z = -height * s_e, height * s_d - rho * s_z, rho * s_e
-            md, me, mz = md + moment_d, me + moment_e, mz + moment_z
-            td, te, tz = td + moment_d, te + moment_e, tz + moment_z
-            q2 = q2 + rho * s_e
+            sums = _with_point_force(sums, xp.real(position), xp.imag(position),
+                                     mass * g_d, mass * g_e, mass * g_z)
         weight3 = c3.total_mass * g_plane
         weight4 = c4.total_mass * g_plane
         weight5 = c5.total_mass * g_plane
@@ -300,12 +296,7 @@ class Dynamics:
             out_of_soil = h_w + p.swing_axis[2] > p.payload_clearance
             mass = xp.where(out_of_soil, sample, 0.0 * sample)
         f_d, f_e, f_z = mass * k_d, mass * k_e, mass * k_z
-        moment_d, moment_e, moment_z = -h_c * f_e, h_c * f_d - rho_c * f_z, rho_c * f_e
-        fd, fe, fz = fd + f_d, fe + f_e, fz + f_z
-        md, me, mz = md + moment_d, me + moment_e, mz + moment_z
-        sd, se, sz = sd + f_d, se + f_e, sz + f_z
-        td, te, tz = td + moment_d, te + moment_e, tz + moment_z
-        q2 = q2 + rho_c * f_e
+        sums = _with_point_force(sums, rho_c, h_c, f_d, f_e, f_z)
         q3, q4, q5 = q3 + mass * j3, q4 + mass * j4, q5 + mass * j5
 
         # --- the soil's force at the cutting edge
@@ -316,13 +307,9 @@ class Dynamics:
             residual = 0.0 * rho_w
         else:
             w_d, w_e, w_z, residual = self._estimate_w(
-                torques, (q2, q3, q4, q5), (o3, o4, o5), edge, rho_w, xp)
-        moment_d, moment_e, moment_z = -h_w * w_e, h_w * w_d - rho_w * w_z, rho_w * w_e
-        fd, fe, fz = fd + w_d, fe + w_e, fz + w_z
-        md, me, mz = md + moment_d, me + moment_e, mz + moment_z
-        sd, se, sz = sd + w_d, se + w_e, sz + w_z
-        td, te, tz = td + moment_d, te + moment_e, tz + moment_z
-        q2 = q2 + rho_w * w_e
+                torques, (sums[12], q3, q4, q5), (o3, o4, o5), edge, rho_w, xp)
+        fd, fe, fz, md, me, mz, sd, se, sz, td, te, tz, q2 = _with_point_force(
+            sums, rho_w, h_w, w_d, w_e, w_z)
         w_plane = w_d + 1j * w_z
         q3 = q3 + xp.imag(xp.conj(edge - o3) * w_plane)
         q4 = q4 + xp.imag(xp.conj(edge - o4) * w_plane)
@@ -403,6 +390,17 @@ class Dynamics:
         loads = self.evaluate(theta, rate, accel, xp, digging_force=digging_force,
                               carried=carried)
         return tuple(-q for q in loads.generalized), loads
+
+
+def _with_point_force(sums, rho, height, v_d, v_e, v_z):
+    """``sums`` (force, moment, static force, static moment about P_s in the platform
+    basis, then the swing's generalized force q2) with a force (v_d, v_e, v_z) added at
+    the in-plane point (rho, 0, height): a load that is static and dynamic alike (a
+    cylinder's weight, the carried mass's, the soil's); its moment is (-h v_e, h v_d - rho v_z, rho v_e)."""
+    fd, fe, fz, md, me, mz, sd, se, sz, td, te, tz, q2 = sums
+    m_d, m_e, m_z = -height * v_e, height * v_d - rho * v_z, rho * v_e
+    return (fd + v_d, fe + v_e, fz + v_z, md + m_d, me + m_e, mz + m_z,
+            sd + v_d, se + v_e, sz + v_z, td + m_d, te + m_e, tz + m_z, q2 + m_z)
 
 
 def _cross(ax, ay, az, bx, by, bz):

@@ -241,6 +241,10 @@ class Machine:
         """The carried material of ``mass`` [kg] as a body in the bucket's frame: at the
         ``load_body`` centre of mass, principal inertias mass * gyration^2."""
         load = self.effects.load
+        # The mass profile between 0 and the payload can fall a rounding error below 0
+        # (-1.1e-13 kg at a sample of the safe task's uniform clock), which Pinocchio
+        # refuses as an inertia.
+        mass = max(mass, 0.0)
         return _inertia(mass, np.array([*load.com, 0.0]),
                         mass * np.asarray(load.gyration) ** 2)
 
