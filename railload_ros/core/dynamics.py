@@ -294,7 +294,12 @@ class Dynamics:
             weight = j3 * z3 + j4 * z4 + j5 * z5
             sample = -((tau3 + q3) * z3 + (tau4 + q4) * z4 + (tau5 + q5) * z5) / weight
             out_of_soil = h_w + p.swing_axis[2] > p.payload_clearance
-            mass = xp.where(out_of_soil, sample, 0.0 * sample)
+            in_soil = _in_soil_mass((tau3 + q3, tau4 + q4, tau5 + q5), (j3, j4, j5),
+                                    (edge - o3, edge - o4, edge - o5), xp)
+            # In the soil the joint solve is ill-conditioned where the levers of c and
+            # the edge line up: held to what a bucket can hold, [0, payload_capacity].
+            mass = xp.where(out_of_soil, sample,
+                            xp.clip(in_soil, 0.0 * sample, p.payload_capacity + 0.0 * sample))
         f_d, f_e, f_z = mass * k_d, mass * k_e, mass * k_z
         sums = _with_point_force(sums, rho_c, h_c, f_d, f_e, f_z)
         q3, q4, q5 = q3 + mass * j3, q4 + mass * j4, q5 + mass * j5
@@ -390,6 +395,21 @@ class Dynamics:
         loads = self.evaluate(theta, rate, accel, xp, digging_force=digging_force,
                               carried=carried)
         return tuple(-q for q in loads.generalized), loads
+
+
+def _in_soil_mass(rows, per_kg, arms, xp):
+    """The carried mass in the soil: the three in-plane rows tau_j + Q_j + m k_j +
+    (dr_w/dtheta_j) . W_soil = 0 (j = 3..5) solved for (W_d, W_z, m) at once (Cramer's
+    rule); the material at c and the soil's force at the edge have different levers
+    about the three joints (module docstring)."""
+    (r3, r4, r5), (k3, k4, k5) = rows, per_kg
+    (a3, b3), (a4, b4), (a5, b5) = ((-xp.imag(arm), xp.real(arm)) for arm in arms)
+    det = (a3 * (b4 * k5 - k4 * b5) - b3 * (a4 * k5 - k4 * a5) + k3 * (a4 * b5 - b4 * a5))
+    minor = (a3 * (b4 * r5 - r4 * b5) - b3 * (a4 * r5 - r4 * a5) + r3 * (a4 * b5 - b4 * a5))
+    # c at the edge (the nominal file): no lever tells m from W_soil, det = 0; any m
+    # gives the same loads, and m = 0 is the paper's.
+    singular = det == 0.0
+    return xp.where(singular, 0.0 * det, -minor / xp.where(singular, 1.0, det))
 
 
 def _with_point_force(sums, rho, height, v_d, v_e, v_z):

@@ -116,15 +116,20 @@ def test_a_body_at_the_edge_is_the_papers_w_at_the_edge(seed):
                        np.cross(lever, body), rtol=0, atol=1e-9 * scale)
 
 
-def test_in_the_soil_everything_is_w_at_the_edge():
+def test_in_the_soil_the_soil_force_and_the_material_come_back_apart():
+    # The torques of a known soil force at the edge and a known mass at c (this model's
+    # inverse dynamics): the three in-plane rows give both back, and the loads with them.
     low = (0.0, -0.35, -1.3, -1.6)
-    inside, edge = Dynamics(INSIDE), Dynamics(NOMINAL)
+    inside = Dynamics(INSIDE)
     assert _edge_height(inside, low) < INSIDE.payload_clearance
-    torques = (3e3, 2.1e5, 9e4, 2.5e4)
-    a = inside.evaluate(low, ZERO, ZERO, SCALAR, torques=torques)
-    b = edge.evaluate(low, ZERO, ZERO, SCALAR, torques=torques)
+    soil, carried = (0.0, 2.0e4, -6.0e3), 500.0
+    assert carried < INSIDE.payload_capacity
+    torques, truth = inside.actuator_torques(low, ZERO, ZERO, soil, SCALAR, carried=carried)
+    estimate = inside.evaluate(low, ZERO, ZERO, SCALAR, torques=torques)
+    scale = 9.81 * INSIDE.payload_capacity
     for name in ("force", "moment", "static_force", "static_moment", "digging_force"):
-        assert np.allclose(getattr(a, name), getattr(b, name), rtol=1e-12, atol=1e-9)
+        assert np.allclose(getattr(estimate, name), getattr(truth, name), rtol=0,
+                           atol=1e-6 * scale)
 
 
 def test_batch_and_live_agree_with_the_body_inside():
