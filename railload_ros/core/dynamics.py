@@ -50,8 +50,12 @@ The accelerations are differentiated from noisy strokes; D_s is linear in them, 
 mean over samples taken as sum N_s / sum D_s (:mod:`.payload`) has no bias from their
 noise, where the mean of the ratios has (E[1/(g + n)] > 1/g: +4..5 % on the calibrated
 as-built machine's calibration routine, live, against 0.2..1 % as a ratio of sums).
-The body carries m_p = m_s; in the soil the pressures cannot tell the material from
-the soil, m_p = 0 and everything is W at the edge, as in the paper.  The rest of the
+The body carries m_p = m_s out of the soil.  In the soil the three in-plane rows
+tau_j + Q_j + m k_j + (dr_w/dtheta_j) . W_soil = 0 are solved for W_d, W_z and m
+together (the material at c and the soil's force at the edge have different levers);
+where the levers line up the solve is ill-conditioned, so m_p is held to
+[0, payload capacity]; with c at the edge they are the same lever, any m gives the same
+loads and m_p = 0 is the paper's (docs/accuracy.md, the error budget).  The rest of the
 torques is the soil's force at the edge, W_soil, by the least squares above; the
 published W is the resultant W_soil + m_p (g - a_c) at the edge (docs/interfaces.md).
 With c at the edge this is exactly the paper's W and load (the body's share is taken
