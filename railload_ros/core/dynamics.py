@@ -298,12 +298,15 @@ class Dynamics:
             weight = j3 * z3 + j4 * z4 + j5 * z5
             sample = -((tau3 + q3) * z3 + (tau4 + q4) * z4 + (tau5 + q5) * z5) / weight
             out_of_soil = h_w + p.swing_axis[2] > p.payload_clearance
-            in_soil = _in_soil_mass((tau3 + q3, tau4 + q4, tau5 + q5), (j3, j4, j5),
-                                    (edge - o3, edge - o4, edge - o5), xp)
             # In the soil the joint solve is ill-conditioned where the levers of c and
             # the edge line up: held to what a bucket can hold, [0, payload_capacity].
-            mass = xp.where(out_of_soil, sample,
-                            xp.clip(in_soil, 0.0 * sample, p.payload_capacity + 0.0 * sample))
+            if xp is SCALAR and out_of_soil:
+                mass = sample                   # the live path skips the solve
+            else:
+                in_soil = _in_soil_mass((tau3 + q3, tau4 + q4, tau5 + q5), (j3, j4, j5),
+                                        (edge - o3, edge - o4, edge - o5), xp)
+                mass = xp.where(out_of_soil, sample,
+                                xp.clip(in_soil, 0.0 * sample, p.payload_capacity + 0.0 * sample))
         f_d, f_e, f_z = mass * k_d, mass * k_e, mass * k_z
         sums = _with_point_force(sums, rho_c, h_c, f_d, f_e, f_z)
         q3, q4, q5 = q3 + mass * j3, q4 + mass * j4, q5 + mass * j5
@@ -412,6 +415,8 @@ def _in_soil_mass(rows, per_kg, arms, xp):
     minor = (a3 * (b4 * r5 - r4 * b5) - b3 * (a4 * r5 - r4 * a5) + r3 * (a4 * b5 - b4 * a5))
     # c at the edge (the nominal file): no lever tells m from W_soil, det = 0; any m
     # gives the same loads, and m = 0 is the paper's.
+    if xp is SCALAR:
+        return 0.0 if det == 0.0 else -minor / det
     singular = det == 0.0
     return xp.where(singular, 0.0 * det, -minor / xp.where(singular, 1.0, det))
 
@@ -420,7 +425,8 @@ def _with_point_force(sums, rho, height, v_d, v_e, v_z):
     """``sums`` (force, moment, static force, static moment about P_s in the platform
     basis, then the swing's generalized force q2) with a force (v_d, v_e, v_z) added at
     the in-plane point (rho, 0, height): a load that is static and dynamic alike (a
-    cylinder's weight, the carried mass's, the soil's); its moment is (-h v_e, h v_d - rho v_z, rho v_e)."""
+    cylinder's weight, the carried mass's, the soil's); its moment is
+    (-h v_e, h v_d - rho v_z, rho v_e)."""
     fd, fe, fz, md, me, mz, sd, se, sz, td, te, tz, q2 = sums
     m_d, m_e, m_z = -height * v_e, height * v_d - rho * v_z, rho * v_e
     return (fd + v_d, fe + v_e, fz + v_z, md + m_d, me + m_e, mz + m_z,
