@@ -148,6 +148,10 @@ def test_the_harsher_machine_calibrated_on_its_own_recordings_beats_the_nominal_
     fitted = with_file(case, synthesized_calibration(case, params), 'calibrated')
     assert fitted.w[0] < 0.7 * plain.w[0], (fitted.w, plain.w)
     assert fitted.force[0] < 0.5 * plain.force[0], (fitted.force, plain.force)
+    # The worst wheel too (the material a body in the soil as well: 24.8 % of the
+    # nominal wheel load with it read as W at the edge there, 43.7 % nominal file).
+    assert fitted.q_worst.max() < 0.5 * plain.q_worst.max(), (fitted.q_worst,
+                                                             plain.q_worst)
     text = format_tables([plain, fitted], params)
     for row in (plain, fitted):
         assert row.truth_lift_off                     # the near-tip of the paper's task
