@@ -149,6 +149,25 @@ def test_batch_and_live_agree_with_the_body_inside():
                                rtol=1e-9, atol=1e-6)
 
 
+def test_batch_and_live_agree_in_the_soil():
+    # Random torques put the joint solve's mass below 0, inside and above the bound.
+    dynamics = Dynamics(INSIDE)
+    rng = np.random.default_rng(11)
+    low = np.array((0.0, -0.35, -1.3, -1.6))
+    theta = low + rng.normal(0.0, 0.05, (40, 4))
+    rate, accel = rng.normal(0.0, 0.3, (40, 4)), rng.normal(0.0, 1.0, (40, 4))
+    torques = np.array((3e3, 2.1e5, 9e4, 2.5e4)) + rng.normal(0.0, 3e4, (40, 4))
+    batch = dynamics.evaluate(tuple(theta.T), tuple(rate.T), tuple(accel.T), NUMPY,
+                              torques=tuple(torques.T))
+    for k in range(40):
+        assert _edge_height(dynamics, tuple(theta[k])) < INSIDE.payload_clearance
+        live = dynamics.evaluate(tuple(theta[k]), tuple(rate[k]), tuple(accel[k]), SCALAR,
+                                 torques=tuple(torques[k]))
+        for name in ("force", "moment", "static_moment", "digging_force"):
+            assert np.allclose(getattr(live, name), np.stack(getattr(batch, name))[:, k],
+                               rtol=1e-9, atol=1e-6)
+
+
 def test_a_centre_far_outside_the_bucket_is_refused():
     with pytest.raises(ValueError, match="bucket.payload_com"):
         params_from_flat({**NOMINAL.flat, "bucket.payload_com": [4.0, 0.0]})
