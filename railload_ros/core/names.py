@@ -19,6 +19,16 @@ PRESSURE_LINES: tuple[str, ...] = (
 #: Names in the published ``joint_states``: theta2 ... theta5.
 JOINT_NAMES: tuple[str, ...] = ("swing_joint", "boom_joint", "stick_joint", "bucket_joint")
 
+#: Member IMUs (sensor_msgs/Imu, one ``imu/<member>`` topic each) that may stand in for the
+#: stroke sensors: boom, stick and the bucket linkage's rocker (core.member_angles).
+MEMBER_IMUS: tuple[str, ...] = ("boom", "stick", "bucket_link")
+
+#: The swing encoder's topic when member IMUs stand in for the strokes (sensor_msgs/
+#: JointState with the one name :data:`SWING_NAME`, position theta2 [rad]).
+SWING_TOPIC = "swing"
+#: The swing encoder's name: the strokes' first, as the strokes message carries it.
+SWING_NAME = STROKE_NAMES[0]
+
 #: Wheels in the order A, B, C, D.
 WHEELS: tuple[str, ...] = ("a", "b", "c", "d")
 
@@ -56,3 +66,8 @@ def frame_prefix_problem(prefix: str) -> str:
 def pressure_topic(line: str) -> str:
     """Relative topic of one pressure transducer, e.g. ``pressure/boom_head``."""
     return f"pressure/{line}"
+
+
+def member_imu_topic(member: str) -> str:
+    """Relative topic of one member IMU, e.g. ``imu/boom``."""
+    return f"imu/{member}"

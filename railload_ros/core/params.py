@@ -509,6 +509,35 @@ class MachineParams:
     imu_fallback: str = param("imu.fallback", "str", "-", "an invalid IMU makes the load "
                               "unknown, or the parameters' cant and gradient are used: "
                               "unknown or parameter", read_only=False, default="unknown")
+    member_imu_input: str = param("member_imu.input", "str", "-", "theta3..theta5 from: "
+                                  "strokes (the topic strokes) or members (the IMUs "
+                                  "imu/boom, imu/stick, imu/bucket_link and the swing "
+                                  "encoder on the topic swing)", default="strokes")
+    member_imu_mounting: Point3 = param("member_imu.mounting", "float3", "rad", "in-plane "
+                                        "angle of each IMU's x axis from its member's pin "
+                                        "line u, about n: boom, stick, bucket link (rocker)",
+                                        default=(0.0, 0.0, 0.0))
+    member_imu_gyro_bias: Point3 = param("member_imu.gyro_bias", "float3", "rad/s", "bias "
+                                         "of each IMU's z gyro (about n): boom, stick, "
+                                         "bucket link", default=(0.0, 0.0, 0.0))
+    member_imu_boom_position: complex = param("member_imu.boom_position", "float2", "m",
+                                              "the boom IMU [u, w] from O3",
+                                              default=(2.5, 0.3))
+    member_imu_stick_position: complex = param("member_imu.stick_position", "float2", "m",
+                                               "the stick IMU [u, w] from O4",
+                                               default=(0.8, 0.2))
+    member_imu_link_position: complex = param("member_imu.link_position", "float2", "m",
+                                              "the bucket-link IMU [u, w] on the rocker from "
+                                              "its pivot E", default=(0.25, 0.0))
+    member_imu_filter_time: float = param("member_imu.filter_time", "float", "s", "time "
+                                          "constant of the complementary filter: the gyro "
+                                          "above, gravity below", low=0.02, high=30.0,
+                                          default=0.5)
+    member_imu_gravity_tolerance: float = param("member_imu.gravity_tolerance", "float",
+                                                "m/s^2", "a member IMU's filtered in-plane "
+                                                "specific force off the expected by more "
+                                                "than this disagrees with gravity",
+                                                positive=True, default=1.0)
     machine_id: str = param("machine_id", "str", "-", "the machine's identity: the "
                             "hardware_id of every diagnostic status")
     #: The validated values by parameter name (arrays as tuples).
@@ -683,7 +712,8 @@ def check_values(v: Mapping[str, Any]) -> None:
                              f"{list(v['support.wheel_stiffness'])}: every stiffness must be "
                              "> 0 [N/m]")
     for name, choices in (("imu.input", ("none", "undercarriage")),
-                          ("imu.fallback", ("unknown", "parameter"))):
+                          ("imu.fallback", ("unknown", "parameter")),
+                          ("member_imu.input", ("strokes", "members"))):
         if v[name] not in choices:
             raise ParameterError(f"parameter '{name}' = {v[name]!r}: must be one of "
                                  f"{', '.join(choices)}")
