@@ -54,7 +54,8 @@ scenarios:
                 the calibration routine in free air with 0, 50, 100 % of a bucket
 
 The bag holds /strokes, /pressure/<line> (8 lines; sensor-data QoS) and the ground
-truth /truth/joint_states, /truth/digging_force, /truth/load/total (reliable).
+truth /truth/joint_states, /truth/digging_force, /truth/load/total (reliable); with
+--member-imu /imu/boom, /imu/stick, /imu/bucket_link and /swing instead of /strokes.
 The same arguments always give the same message payloads."""
 
 #: Bags with more samples than this report their progress every 10 %.
@@ -83,6 +84,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="the track's gradient, + = front higher (default: the file's)")
     parser.add_argument("--imu", action="store_true",
                         help="also record the undercarriage IMU on the topic imu")
+    parser.add_argument("--member-imu", action="store_true",
+                        help="a machine with member IMUs instead of stroke sensors: the "
+                             "boom, stick and bucket-link IMUs on imu/<member>, the swing "
+                             "encoder on swing, and no strokes topic")
+    parser.add_argument("--with-strokes", action="store_true",
+                        help="with --member-imu, keep the strokes topic too (a "
+                             "calibration recording for the IMUs' mounting angles)")
     machine = parser.add_mutually_exclusive_group()
     add_params(machine, what="machine parameter file")
     machine.add_argument("--truth", default=None, metavar="FILE",
@@ -126,14 +134,22 @@ def run(args: argparse.Namespace) -> int:
         from railload_ros.synth.imu import undercarriage_imu
         imu = undercarriage_imu(synthesis.truth.t, synthesis.start, params,
                                 synthesis.contacts.deflection, seed=args.seed + 7)
+    members = None
+    if getattr(args, "member_imu", False):
+        from railload_ros.synth.member_imu import member_imus
+        members = member_imus(synthesis, seed=args.seed + 11)
+    elif getattr(args, "with_strokes", False):
+        raise CommandError("--with-strokes needs --member-imu")
+    strokes = members is None or getattr(args, "with_strokes", False)
     report = _progress_printer(synthesis.count)
     try:
-        written = write_bag(synthesis, out, storage=args.storage, progress=report, imu=imu)
+        written = write_bag(synthesis, out, storage=args.storage, progress=report, imu=imu,
+                            members=members, strokes=strokes)
     except BaseException:
         if out.is_dir():  # the folder did not exist before: remove the broken bag
             shutil.rmtree(out, ignore_errors=True)
         raise
-    assert written == message_count(synthesis, imu=imu)
+    assert written == message_count(synthesis, imu=imu, members=members, strokes=strokes)
     seconds = time.monotonic() - began
     print(f"railload synth: wrote {out} ({args.storage}): scenario {args.scenario}, "
           f"{synthesis.cycles} cycle(s), {synthesis.count} samples at {synthesis.rate:g} Hz, "
@@ -141,7 +157,9 @@ def run(args: argparse.Namespace) -> int:
           + (f", truth {truth}" if truth else "")
           + (f", cant {math.degrees(params.cant):g} deg, gradient {100 * params.gradient:g} %"
              if params.cant or params.gradient else "")
-          + (", undercarriage IMU" if imu is not None else "") + f", in {seconds:.1f} s")
+          + (", undercarriage IMU" if imu is not None else "")
+          + ((", member IMUs and swing encoder" + ("" if strokes else ", no strokes"))
+             if members is not None else "") + f", in {seconds:.1f} s")
     return 0
 
 

@@ -17,6 +17,10 @@ topic                   type                             QoS          content
 
 ``namespace`` puts every topic under a machine's namespace (``/excavator_7/strokes``,
 ...); ``truth=False`` leaves the ``truth/*`` topics out (a bag like a real recording).
+With member IMUs (synth/member_imu.py) the bag also holds ``/imu/<member>``
+(sensor_msgs/Imu, sensor data) and the swing encoder ``/swing`` (JointState, the one
+name ``swing``), and ``strokes=False`` leaves ``/strokes`` out (a machine without stroke
+sensors).
 
 Every message of a sample carries the sample's header stamp; the bag time of a
 message is its receive time (stamp plus transport delay; the truth arrives with the
@@ -35,12 +39,17 @@ from railload_ros.cdr.typestore import FLUID_PRESSURE, IMU, JOINT_STATE, WRENCH_
 from railload_ros.bagio.writer import BagWriter
 from railload_ros.core.names import (
     JOINT_NAMES,
+    MEMBER_IMUS,
+    SWING_NAME,
+    SWING_TOPIC,
+    member_imu_topic,
     PRESSURE_LINES,
     pressure_topic,
     STROKE_NAMES,
     TRACK_FRAME,
 )
 from railload_ros.synth.imu import ImuRecording
+from railload_ros.synth.member_imu import MemberImuRecording
 from railload_ros.synth.synthesize import Synthesis
 
 STROKES_TOPIC = "strokes"
@@ -72,7 +81,8 @@ Progress = Callable[[int, int], None]
 def write_bag(synthesis: Synthesis, path: str | PathLike[str], *,
               storage: Literal["mcap", "sqlite3"] = "mcap",
               progress: Progress | None = None, namespace: str = "",
-              truth: bool = True, imu: ImuRecording | None = None) -> int:
+              truth: bool = True, imu: ImuRecording | None = None,
+              members: MemberImuRecording | None = None, strokes: bool = True) -> int:
     """Write a synthesized recording to a new rosbag2 folder.
 
     Args:
@@ -85,6 +95,9 @@ def write_bag(synthesis: Synthesis, path: str | PathLike[str], *,
         truth: also write the ``truth/*`` topics.
         imu: the undercarriage IMU's readings (synth/imu.py) for the topic ``imu``
             (received at their stamps); None: no IMU.
+        members: the member IMUs' readings (synth/member_imu.py) for ``imu/<member>``,
+            with the swing encoder on ``swing``; None: none.
+        strokes: write ``strokes`` (False: a machine without stroke sensors).
 
     Returns:
         The number of messages written.
@@ -105,17 +118,31 @@ def write_bag(synthesis: Synthesis, path: str | PathLike[str], *,
 
     with BagWriter(path, storage=storage) as bag:
         for topic, msgtype, qos in TOPICS:
-            if truth or topic not in TRUTH_TOPICS:
+            if (truth or topic not in TRUTH_TOPICS) and (strokes or topic != STROKES_TOPIC):
                 bag.add_topic(name(topic), msgtype, qos)
         if imu is not None:
             bag.add_topic(name(IMU_TOPIC), IMU, "sensor")
+        if members is not None:
+            for member in MEMBER_IMUS:
+                bag.add_topic(name(member_imu_topic(member)), IMU, "sensor")
+            bag.add_topic(name(SWING_TOPIC), JOINT_STATE, "sensor")
         step = max(1, min(CHUNK_SAMPLES, -(-count // 20)))
         for begin in range(0, count, step):
             rows = slice(begin, min(begin + step, count))
             stamps = s.stamps[rows]
             recv = s.stroke_recv_ns[rows]
-            batches = [joint_state_batch(name(STROKES_TOPIC), stamps, STROKE_NAMES,
-                                         s.strokes[rows], recv_ns=recv)]
+            batches = []
+            if strokes:
+                batches.append(joint_state_batch(name(STROKES_TOPIC), stamps, STROKE_NAMES,
+                                                 s.strokes[rows], recv_ns=recv))
+            if members is not None:
+                # The encoder is the strokes' swing; the IMUs read at the same stamps.
+                batches.append(joint_state_batch(name(SWING_TOPIC), stamps, (SWING_NAME,),
+                                                 s.strokes[rows, :1], recv_ns=recv))
+                for column, member in enumerate(MEMBER_IMUS):
+                    batches.append(imu_batch(name(member_imu_topic(member)),
+                                             members.stamps[rows], members.accel[column][rows],
+                                             members.rate[column][rows], recv_ns=recv))
             for column, line in enumerate(PRESSURE_LINES):
                 batches.append(fluid_pressure_batch(
                     name(pressure_topic(line)), stamps, s.pressures[rows, column],
@@ -145,7 +172,9 @@ def write_bag(synthesis: Synthesis, path: str | PathLike[str], *,
 
 
 def message_count(synthesis: Synthesis, *, truth: bool = True,
-                  imu: ImuRecording | None = None) -> int:
-    """Messages :func:`write_bag` writes for a recording (``truth``, ``imu`` as there)."""
+                  imu: ImuRecording | None = None, members: MemberImuRecording | None = None,
+                  strokes: bool = True) -> int:
+    """Messages :func:`write_bag` writes for a recording (the arguments as there)."""
     topics = len(TOPICS) if truth else len(TOPICS) - len(TRUTH_TOPICS)
+    topics += (0 if strokes else -1) + (0 if members is None else len(MEMBER_IMUS) + 1)
     return synthesis.count * topics + (0 if imu is None else len(imu.stamps))
