@@ -109,7 +109,7 @@ class MemberSettings:
                    params.member_imu_filter_time, params.imu_saturation,
                    params.imu_rate_saturation, params.imu_frozen_time,
                    params.member_imu_gravity_tolerance, params.input_timeout,
-                   tuple(gravity if gravity is not None else params.gravity),
+                   gravity if gravity is not None else params.gravity,
                    params.zero_yaw)
 
 
@@ -148,6 +148,8 @@ class MemberAngles:
         self.settings = settings or MemberSettings.from_params(params)
         self.members = [_Member() for _ in MEMBER_IMUS]
         self.theta2 = 0.0
+        #: The carrier's gravity in track_center (set_gravity: a measured one).
+        self.gravity = self.settings.gravity
         link = params.linkage
         self._mid5 = 0.5 * (params.bucket.angle_min + params.bucket.angle_max)
         self._pivot = link.rocker_pivot
@@ -155,6 +157,12 @@ class MemberAngles:
     def configure(self, settings: MemberSettings) -> None:
         """New parameters (the filters keep their state)."""
         self.settings = settings
+        self.gravity = settings.gravity
+
+    def set_gravity(self, gravity: tuple[float, float, float]) -> None:
+        """The carrier's gravity in track_center from now on (an undercarriage IMU's,
+        core.track_tilt)."""
+        self.gravity = gravity
 
     def set_swing(self, theta2: float) -> None:
         """The swing encoder's latest theta2 [rad] (the plane's direction for gravity)."""
@@ -186,7 +194,7 @@ class MemberAngles:
 
     def _gravity_plane(self) -> complex:
         """F: the in-plane part of -g in the swing plane's (d, z) axes."""
-        g_x, g_y, g_z = self.settings.gravity
+        g_x, g_y, g_z = self.gravity
         psi = self.settings.zero_yaw + self.theta2
         return complex(-(g_x * math.cos(psi) + g_y * math.sin(psi)), -g_z)
 
@@ -273,6 +281,10 @@ class MemberAngles:
                         "before the sample)")
         return ""
 
+    def swing_rate(self) -> float:
+        """theta2' [rad/s] from the boom IMU's x and y gyros (module docstring)."""
+        return self.members[0].swing_rate
+
     def joints_at(self, stamp: float) -> tuple[tuple[float, ...], tuple[float, ...], str]:
         """(theta3..theta5 [rad], their rates [rad/s], reason) at ``stamp``: NaN and the
         reason when not known."""
@@ -314,7 +326,7 @@ class MemberAngles:
     def strokes_at(self, theta2: float, theta: tuple[float, ...]) -> tuple[float, ...]:
         """The strokes (STROKE_NAMES order) of theta2 and theta3..theta5: what the
         stroke path's core (core.stages.Ingest) takes."""
-        c3, c4, c5 = self.geometry.strokes_from_angles(*theta, SCALAR)
+        c3, c4, c5 = self.geometry.strokes_from_angles(theta[0], theta[1], theta[2], SCALAR)
         return (theta2, c3, c4, c5)
 
 

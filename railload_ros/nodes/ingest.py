@@ -21,6 +21,16 @@ Published (reliable):
     ``machine_id``), and at once when the input turns bad, good again or silent (at
     most ten times a second).
 
+With ``member_imu.input: members`` (a machine without stroke sensors) the strokes are
+not subscribed; instead ``imu/boom``, ``imu/stick``, ``imu/bucket_link``
+(sensor_msgs/Imu) and the swing encoder ``swing`` (sensor_msgs/JointState, the one name
+``swing``, position theta2) are, all sensor-data QoS.  The member IMUs give theta3..theta5
+(core.member_angles; with ``imu.input: undercarriage`` also ``imu``, for the carrier's
+gravity, core.track_tilt); each swing message is a sample: its angles as strokes
+(the stroke path's core from there on) and, as ``velocity``, the gyros' rates.  A
+member IMU that is faulty, settling or older than ``ingest.input_timeout`` makes the
+sample invalid, the reason naming the IMU.
+
 Fail-safe input handling:
 
 * ``strokes`` is taken as serialized bytes: a message larger than
@@ -55,7 +65,8 @@ from railload_ros.cdr.layout import peek_name_count
 from railload_ros.cdr.single import JointStatePacker
 from railload_ros.core.live import causal_filter
 from railload_ros.core.live_join import LiveJoin
-from railload_ros.core.names import JOINT_NAMES, PRESSURE_LINES, STROKE_NAMES, pressure_topic
+from railload_ros.core.names import (JOINT_NAMES, MEMBER_IMUS, PRESSURE_LINES, STROKE_NAMES,
+                                    SWING_NAME, SWING_TOPIC, member_imu_topic, pressure_topic)
 from railload_ros.core.params import MachineParams
 from railload_ros.core.rates import CausalDerivatives
 from railload_ros.core.stages import Ingest
@@ -158,7 +169,10 @@ class IngestNode(MachineNode):
         self.machine = MachineParameters.of(self, on_change=self._configure)
         self.join: LiveJoin | None = None
         self.rates: CausalDerivatives | None = None
+        self.members = None   # core.member_angles.MemberAngles with member_imu.input members
+        self.tilt = None      # core.track_tilt.TrackTilt for the member IMUs' gravity
         self._configure(self.machine.params)
+        self.input_topic = "swing" if self.members is not None else "strokes"
 
         self.output_count = 0
         self.invalid_count = 0
@@ -180,8 +194,11 @@ class IngestNode(MachineNode):
         self.held_theta: tuple[float, ...] | None = None
         self.diagnostics_publisher = self.create_publisher(DiagnosticArray, DIAGNOSTICS_TOPIC,
                                                            output_qos(10))
-        self.create_subscription(JointState, "strokes", self._on_strokes, sensor_qos(),
-                                 raw=True)
+        if self.members is None:
+            self.create_subscription(JointState, "strokes", self._on_strokes, sensor_qos(),
+                                     raw=True)
+        else:
+            self._subscribe_members()
         for index, line in enumerate(PRESSURE_LINES):
             self.create_subscription(
                 FluidPressure, pressure_topic(line),
@@ -190,7 +207,8 @@ class IngestNode(MachineNode):
         self._wait_timer = None
         self._start_wait_timer()
         self.create_timer(self.params.diagnostics_period, self.publish_diagnostics)
-        self.get_logger().info("ingest_node ready: strokes + pressure/* -> joint_states")
+        self.get_logger().info(f"ingest_node ready: {self._inputs()} + pressure/* -> "
+                               "joint_states")
 
     # ------------------------------------------------------------------ parameters
     def _configure(self, params: MachineParams) -> None:
@@ -206,6 +224,37 @@ class IngestNode(MachineNode):
                 self._start_wait_timer()
         # The velocity of joint_states: the causal fit that dynamics_node runs too.
         self.rates = causal_filter(params, self.rates)
+        if params.member_imu_input == "members":
+            from railload_ros.core.member_angles import MemberAngles, MemberSettings
+            if self.members is None:
+                self.members = MemberAngles(params, self.ingest.geometry)
+            self.members.geometry = self.ingest.geometry
+            self.members.configure(MemberSettings.from_params(params))
+            if params.imu_input == "undercarriage":
+                from railload_ros.core.track_tilt import TiltSettings, TrackTilt
+                settings = TiltSettings.from_params(params)
+                if self.tilt is None:
+                    self.tilt = TrackTilt(settings)
+                self.tilt.configure(settings)
+
+    def _inputs(self) -> str:
+        if self.members is None:
+            return "strokes"
+        return ", ".join(member_imu_topic(m) for m in MEMBER_IMUS) + ", swing" + (
+            ", imu" if self.tilt is not None else "")
+
+    def _subscribe_members(self) -> None:
+        """The member IMUs, the swing encoder (and the undercarriage IMU)."""
+        from sensor_msgs.msg import Imu
+
+        self.member_meters = [RateMeter() for _ in MEMBER_IMUS]
+        for index, member in enumerate(MEMBER_IMUS):
+            self.create_subscription(
+                Imu, member_imu_topic(member),
+                lambda msg, index=index: self._on_member_imu(index, msg), sensor_qos())
+        self.create_subscription(JointState, SWING_TOPIC, self._on_swing, sensor_qos())
+        if self.tilt is not None:
+            self.create_subscription(Imu, "imu", self._on_undercarriage_imu, sensor_qos())
 
     def _start_wait_timer(self) -> None:
         """The timer that ends a sample's wait for its pressures after
@@ -236,6 +285,47 @@ class IngestNode(MachineNode):
         self.join.add_strokes(sample, stamp_seconds(stamp) if stamp is not None else None,
                               time.monotonic(), needs_pressures=not reason)
 
+    def _on_member_imu(self, index: int, msg) -> None:
+        self.member_meters[index].tick()
+        a, w = msg.linear_acceleration, msg.angular_velocity
+        self.members.update(index, stamp_seconds(msg.header.stamp), (a.x, a.y, a.z),
+                            (w.x, w.y, w.z))
+
+    def _on_undercarriage_imu(self, msg) -> None:
+        a, w = msg.linear_acceleration, msg.angular_velocity
+        self.tilt.update(stamp_seconds(msg.header.stamp), (a.x, a.y, a.z), (w.x, w.y, w.z))
+
+    def _on_swing(self, msg: JointState) -> None:
+        """A swing encoder reading: one sample, its strokes from the member IMUs."""
+        self.strokes_meter.tick()
+        if self._strokes_stale:
+            self._strokes_stale = False
+            self.get_logger().info("swing received again")
+        stamp = msg.header.stamp
+        t = stamp_seconds(stamp)
+        strokes, rates, reason = None, None, ""
+        if list(msg.name) != [SWING_NAME] or len(msg.position) != 1:
+            reason = (f"swing: names {list(msg.name)} with {len(msg.position)} positions "
+                      f"(one name '{SWING_NAME}' expected)")
+        elif not math.isfinite(msg.position[0]):
+            reason = f"swing: position {msg.position[0]}"
+        else:
+            theta2 = float(msg.position[0])
+            self.members.set_swing(theta2)
+            if self.tilt is not None:
+                gravity, _ = self.tilt.gravity_at(t)   # dynamics_node judges the tilt
+                if gravity is not None:
+                    self.members.set_gravity(gravity)
+            theta, joint_rates, reason = self.members.joints_at(t)
+            if not reason:
+                try:
+                    strokes = self.members.strokes_at(theta2, theta)
+                except ValueError as error:   # KinematicsError: the linkage cannot reach
+                    reason = f"member IMUs: {error}"
+                rates = (self.members.swing_rate(), *joint_rates)
+        sample = (stamp, msg.header.frame_id, strokes, reason, rates)
+        self.join.add_strokes(sample, t, time.monotonic(), needs_pressures=not reason)
+
     def _on_new_epoch(self, back: float) -> None:
         self.time_resets += 1
         self.get_logger().warn(
@@ -250,7 +340,7 @@ class IngestNode(MachineNode):
             if age > self.params.input_timeout:
                 self._strokes_stale = True
                 self.get_logger().warn(
-                    f"no strokes for {age:.2f} s (ingest.input_timeout "
+                    f"no {self.input_topic} for {age:.2f} s (ingest.input_timeout "
                     f"{self.params.input_timeout:g} s): no joint_states, the load is unknown")
                 self.publish_diagnostics()
 
@@ -259,21 +349,26 @@ class IngestNode(MachineNode):
         """One sample released by the join: (stamp, frame_id, strokes, reason) of
         :func:`strokes_from_cdr`, its stamp [s], the joined pressures and why any are
         stale (pressures None for a rejected message)."""
-        stamp, frame_id, strokes, reason = sample
+        stamp, frame_id, strokes, reason = sample[:4]
+        gyro_rates = sample[4] if len(sample) > 4 else None   # the member IMUs' path
         if stamp is None:
             stamp = Time()
         level = ERROR
         theta = torque = rate = NAN4
         if reason:
-            self.rejected_count += 1
+            if len(sample) == 4:
+                self.rejected_count += 1
         elif stale:
             reason, level = stale, STALE
         else:
             reason, theta, torque, _ = self.ingest.sample(strokes, pressures)
         if not reason:
-            rate, _, primed = self.rates.update(t, theta)
-            if not primed:
-                rate = NAN4
+            if gyro_rates is not None:
+                rate = gyro_rates
+            else:
+                rate, _, primed = self.rates.update(t, theta)
+                if not primed:
+                    rate = NAN4
             level = OK
         else:
             self.invalid_count += 1
@@ -325,12 +420,13 @@ class IngestNode(MachineNode):
         """(level, message) of the node now."""
         age = self.strokes_meter.age()
         if age > self.params.input_timeout:
-            return STALE, ("no strokes received yet" if self.strokes_meter.last is None
-                           else f"no strokes for {age:.1f} s")
+            return STALE, (f"no {self.input_topic} received yet"
+                           if self.strokes_meter.last is None
+                           else f"no {self.input_topic} for {age:.1f} s")
         if self.last_reason:
             kind = "stale input" if self.last_level == STALE else "invalid input"
             return self.last_level, f"{kind}: {self.last_reason}"
-        return OK, "joining strokes and pressures"
+        return OK, f"joining {self.input_topic} and pressures"
 
     def publish_diagnostics(self) -> None:
         """The node's status: input age and rate, the last sample's validity."""
@@ -339,8 +435,8 @@ class IngestNode(MachineNode):
         level, message = self.status()
         values = {
             "input age [s]": age if math.isfinite(age) else "inf",
-            "strokes rate [Hz]": self.strokes_meter.rate(now),
-            "strokes received": self.strokes_meter.count,
+            f"{self.input_topic} rate [Hz]": self.strokes_meter.rate(now),
+            f"{self.input_topic} received": self.strokes_meter.count,
             "samples published": self.output_count,
             "invalid samples": self.invalid_count,
             "rejected strokes messages": self.rejected_count,
@@ -350,6 +446,13 @@ class IngestNode(MachineNode):
         }
         for line, meter in zip(PRESSURE_LINES, self.pressure_meters):
             values[f"pressure/{line} rate [Hz]"] = meter.rate(now)
+        if self.members is not None:
+            from railload_ros.core.member_angles import SENSORS
+            for member, sensor, meter, state in zip(MEMBER_IMUS, SENSORS, self.member_meters,
+                                                    self.members.members):
+                values[f"imu/{member} rate [Hz]"] = meter.rate(now)
+                values[f"{sensor}"] = state.fault or "valid"
+                values[f"{sensor} faults"] = state.faults
         array = DiagnosticArray()
         array.header.stamp = (self.last_stamp if self.last_stamp is not None
                               else self.get_clock().now().to_msg())
