@@ -5,24 +5,28 @@
 A recording with both the strokes and the member IMUs (``railload synth --member-imu
 --with-strokes``; on a machine, the IMUs fitted while its stroke sensors are still on,
 or a routine whose poses are known) has rest poses: a window of :data:`REST_TIME` in
-which every gyro reads below :data:`REST_RATE`.  At rest an IMU on member k reads, in
-its plane (core.member_angles' frames),
+which every gyro reads below :data:`REST_RATE` (less its ends).  At rest an IMU on
+member k reads, in its plane (core.member_angles' frames),
 
     f_x + i f_y = b + c * F e^{-i phi_k},   c = s e^{-i m_k},
 
 F the in-plane part of -g (the parameters' gravity and the strokes' theta2), phi_k the
 member's absolute angle from the strokes (core.kinematics; the rocker's through the
 four-bar), b the accelerometer's in-plane bias and s its scale.  That is linear in the
-complex b and c: least squares over the rest samples gives m_k = -arg(c) (and b, s,
-reported).  The z gyro's bias is its mean at rest.
+complex b and c.  The estimator does not take b off, so the mounting it needs is the
+one with b folded in: least squares of c alone gives m_k = -arg(c) (what the estimator
+reads at the rest poses, best on average); the fit of b and c together gives b, and s,
+for the report.  The z gyro's bias is its mean at rest.
 
 What the rest poses show, and what not: the in-plane mounting angle (against the
 strokes' angles: a stroke sensor's offset becomes the IMU's), the in-plane accelerometer
 bias and scale (only with two or more distinct poses; with one, b and m are one
-unknown), and the z gyro's bias at the routine's temperature.  Not: the IMU's tilt out of
+unknown; poses close in angle tell them apart poorly), and the z gyro's bias at the
+routine's temperature.  Not: the IMU's tilt out of
 the plane (second order in f_x, f_y; the estimator does not use f_z), the x and y gyros'
 biases (the estimator uses them only for the swing's centripetal term), a bias's drift
-after the routine.  The estimator does not take b off: 0.02 m/s^2 is 2 mrad.
+after the routine.  A bias of 0.02 m/s^2 is 2 mrad of gravity angle, which the folded-in
+mounting takes off on average over the poses.
 """
 
 from __future__ import annotations
@@ -39,9 +43,11 @@ from railload_ros.core.names import MEMBER_IMUS
 from railload_ros.core.params import MachineParams, params_from_flat
 
 #: A rest pose: every gyro below REST_RATE [rad/s] for REST_TIME [s] (the noise of a
-#: MEMS gyro is a tenth of it; a member that moves at all passes it at once).
-REST_RATE = 0.02
+#: MEMS gyro is a fifth of it; a member that moves at all passes it at once), less
+#: REST_EDGE [s] at each end (the arm creeping into and out of the hold).
+REST_RATE = 0.015
 REST_TIME = 0.8
+REST_EDGE = 0.25
 
 
 class MountingError(ValueError):
@@ -52,11 +58,11 @@ class MountingError(ValueError):
 class MountingFit:
     """The fit per member (MEMBER_IMUS order)."""
 
-    mounting: tuple[float, ...]      # m_k [rad]
+    mounting: tuple[float, ...]      # m_k [rad], the accelerometer bias folded in
     gyro_bias: tuple[float, ...]     # [rad/s]
     accel_bias: tuple[complex, ...]  # b [m/s^2] (in-plane, the IMU's x + i y)
     scale: tuple[float, ...]         # s [-]
-    residual: tuple[float, ...]      # RMS of the fit [m/s^2]
+    residual: tuple[float, ...]      # RMS of the folded fit [m/s^2]
     rest_samples: int
     poses: int                       # distinct rest windows
 
@@ -81,7 +87,9 @@ def rest_mask(stamps: np.ndarray, rates: list[np.ndarray]) -> np.ndarray:
             begin = index
         elif not value and begin is not None:
             if stamps[index - 1] - stamps[begin] >= REST_TIME:
-                mask[begin:index] = True
+                inside = ((stamps[begin:index] >= stamps[begin] + REST_EDGE)
+                          & (stamps[begin:index] <= stamps[index - 1] - REST_EDGE))
+                mask[begin:index] = inside
             begin = None
     return mask
 
@@ -129,13 +137,14 @@ def fit_mounting(params: MachineParams, stamps, strokes, readings) -> MountingFi
     mounting, gyro_bias, accel_bias, scale, residual = [], [], [], [], []
     for column, (accel, rate) in enumerate(taken):
         f = accel[mask, 0] + 1j * accel[mask, 1]
-        design = np.stack([np.ones_like(f), gravity * np.exp(-1j * phi[:, column])], axis=1)
+        turned = gravity * np.exp(-1j * phi[:, column])
+        folded = np.vdot(turned, f) / np.vdot(turned, turned)   # c alone, b folded in
+        design = np.stack([np.ones_like(f), turned], axis=1)
         (bias, gain), *_ = np.linalg.lstsq(design, f, rcond=None)
-        mounting.append(float(-cmath.phase(gain)))
+        mounting.append(float(-cmath.phase(folded)))
         scale.append(float(abs(gain)))
         accel_bias.append(complex(bias))
-        residual.append(float(np.sqrt(np.mean(np.abs(design @ np.array([bias, gain]) - f)
-                                              ** 2))))
+        residual.append(float(np.sqrt(np.mean(np.abs(folded * turned - f) ** 2))))
         gyro_bias.append(float(np.mean(rate[mask, 2])))
     return MountingFit(tuple(mounting), tuple(gyro_bias), tuple(accel_bias), tuple(scale),
                        tuple(residual), int(mask.sum()), poses)
