@@ -50,6 +50,23 @@
                                 #     filtered rocking stay well inside, a broken axis not
       fallback: unknown         # [-] chosen (fail-safe): an invalid IMU makes the load
                                 #     unknown; parameter: use support.cant/gradient, WARN
+    member_imu:                 # IMUs on the members instead of stroke sensors
+                                #     (core/member_angles.py, docs/interfaces.md)
+      input: strokes            # [-] chosen: strokes (the topic strokes) or members
+                                #     (imu/boom, imu/stick, imu/bucket_link and swing)
+      mounting: [0.0, 0.0, 0.0] # [rad] assumed: each IMU's x along its member's pin line u
+                                #     (boom, stick, bucket link); fitted from the rest poses
+                                #     (calibration/member_imu_mounting.py)
+      gyro_bias: [0.0, 0.0, 0.0]  # [rad/s] assumed: none; fitted as the mounting is
+      boom_position: [2.5, 0.3] # [m] assumed: [u, w] from O3, mid-boom on its top plate
+      stick_position: [0.8, 0.2]  # [m] assumed: [u, w] from O4, on the stick's side plate
+      link_position: [0.25, 0.0]  # [m] assumed: [u, w] from the rocker pivot E, mid-rocker
+      filter_time: 0.5          # [s] chosen: the gyro carries motions faster than this; a
+                                #     2 mrad/s gyro bias leaves 1 mrad; what the compensation
+                                #     of the member's acceleration misses is low-passed
+      gravity_tolerance: 1.0    # [m/s^2] chosen: 10 % of g; measured, the synthesized tasks
+                                #     (digging, safe, hook_lift) stay within 0.15, a broken
+                                #     axis does not
     wheel:
       flange_angle: 1.2217      # [rad] assumed: 70 deg, usual rail-wheel flange angle (Nadal)
       friction: 0.3             # [-] assumed: dry wheel-flange friction for Nadal's limit
