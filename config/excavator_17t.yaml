@@ -61,12 +61,14 @@
       boom_position: [2.5, 0.3] # [m] assumed: [u, w] from O3, mid-boom on its top plate
       stick_position: [0.8, 0.2]  # [m] assumed: [u, w] from O4, on the stick's side plate
       link_position: [0.25, 0.0]  # [m] assumed: [u, w] from the rocker pivot E, mid-rocker
-      filter_time: 0.5          # [s] chosen: the gyro carries motions faster than this; a
-                                #     2 mrad/s gyro bias leaves 1 mrad; what the compensation
-                                #     of the member's acceleration misses is low-passed
+      filter_time: 1.0          # [s] chosen by measurement (docs/accuracy.md): the gyro
+                                #     carries motions faster than this; what the compensation
+                                #     of the member's acceleration misses is low-passed (Q
+                                #     error 1.48 % RMS at 0.5 s, 1.18 % at 1 s, 1.11 % at
+                                #     2 s); a 0.3 mrad/s bias left after calibration: 0.3 mrad
       gravity_tolerance: 1.0    # [m/s^2] chosen: 10 % of g; measured, the synthesized tasks
-                                #     (digging, safe, hook_lift) stay within 0.15, a broken
-                                #     axis does not
+                                #     (digging, safe, hook_lift) stay within 0.45 (low-passed
+                                #     over 0.1 s), a broken axis does not
     wheel:
       flange_angle: 1.2217      # [rad] assumed: 70 deg, usual rail-wheel flange angle (Nadal)
       friction: 0.3             # [-] assumed: dry wheel-flange friction for Nadal's limit

@@ -48,8 +48,8 @@ Checks (each makes the joints unknown; the reason names the sensor):
 * saturated: a component at or beyond ``imu.saturation`` / ``imu.rate_saturation``
   (the filter restarts);
 * frozen: the same reading for ``imu.frozen_time`` (a live sensor's noise never repeats);
-* disagrees with gravity: |f| less |A + F|, low-passed over T, beyond
-  ``member_imu.gravity_tolerance``;
+* disagrees with gravity: |f| less |A + F|, low-passed over :data:`MISMATCH_TIME`,
+  beyond ``member_imu.gravity_tolerance``;
 * settling: less than :data:`SETTLE_FILTER_TIMES` x T of good readings since a restart;
 * too old: no reading for ``ingest.input_timeout`` before the sample.
 """
@@ -71,6 +71,10 @@ SENSORS: tuple[str, ...] = tuple(f"{member.replace('_', ' ')} IMU" for member in
 #: at 100 Hz a 0.003 rad/s gyro noise differenced is 0.4 rad/s^2, a third of it after
 #: this filter; its rest is low-passed again by the complementary filter.
 ALPHA_TIME = 0.05
+#: Low-pass of the gravity check's |f| - |A + F| [s]: a fault shows within a few of it
+#: (well inside ingest.input_timeout), the accelerometer's noise and what the
+#: compensation misses stay a few tenths of a m/s^2 below the tolerance.
+MISMATCH_TIME = 0.1
 #: Good readings for this many filter times before a member's angle is used (5 % of a
 #: start's error left).
 SETTLE_FILTER_TIMES = 3.0
@@ -248,7 +252,8 @@ class MemberAngles:
         else:
             share = 1.0 - math.exp(-dt / s.filter_time)
             member.phi = _wrap(phi_guess + share * _wrap(phi_g - phi_guess))
-            member.mismatch += share * (abs(f_imu) - abs(expected) - member.mismatch)
+            member.mismatch += (1.0 - math.exp(-dt / MISMATCH_TIME)) * (
+                abs(f_imu) - abs(expected) - member.mismatch)
         member.stamp = stamp
         member.samples += 1
         if abs(member.mismatch) > s.gravity_tolerance:

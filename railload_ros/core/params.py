@@ -532,7 +532,7 @@ class MachineParams:
     member_imu_filter_time: float = param("member_imu.filter_time", "float", "s", "time "
                                           "constant of the complementary filter: the gyro "
                                           "above, gravity below", low=0.02, high=30.0,
-                                          default=0.5)
+                                          default=1.0)
     member_imu_gravity_tolerance: float = param("member_imu.gravity_tolerance", "float",
                                                 "m/s^2", "a member IMU's filtered in-plane "
                                                 "specific force off the expected by more "

@@ -16,15 +16,16 @@ import pytest
 
 from railload_ros.core.kinematics import Geometry
 from railload_ros.core.math_namespace import SCALAR
-from railload_ros.core.member_angles import MemberAngles, SENSORS
+from railload_ros.core.member_angles import MemberAngles, MISMATCH_TIME, SENSORS
 from railload_ros.core.params import load_params, params_from_flat, track_gravity
 
 RATE = 100.0
 
 
 def _params(**values):
+    """The bundled machine with member IMUs, their filter at 0.5 s (settled in 1.5 s)."""
     flat = dict(load_params().flat)
-    flat.update({"member_imu.input": "members", **values})
+    flat.update({"member_imu.input": "members", "member_imu.filter_time": 0.5, **values})
     return params_from_flat(flat)
 
 
@@ -238,10 +239,10 @@ def test_a_saturated_imu_makes_the_joints_unknown_at_once_and_names_it():
     assert estimator.joints_at(end + 0.01)[2] == f"{SENSORS[2]}: saturated"
 
 
-def test_an_imu_that_disagrees_with_gravity_is_found_within_the_filter_time():
+def test_an_imu_that_disagrees_with_gravity_is_found_within_a_tenth_of_a_second():
     """The boom IMU's accelerometer reading 30 % high (a broken scale): |f| 2.9 m/s^2
-    over the expected; the low-passed mismatch passes the 1 m/s^2 tolerance after
-    -T ln(1 - 1/2.9) = 0.21 s."""
+    over the expected; the mismatch, low-passed over MISMATCH_TIME, passes the 1 m/s^2
+    tolerance after -MISMATCH_TIME ln(1 - 1/2.9) = 0.04 s."""
     estimator, motion, end = _settled()
     t, reason = end, ""
     while not reason and t < end + 1.0:
@@ -253,8 +254,8 @@ def test_an_imu_that_disagrees_with_gravity_is_found_within_the_filter_time():
                                              for v in a), w)
         reason = estimator.joints_at(t)[2]
     assert reason.startswith(f"{SENSORS[0]}: disagrees with gravity")
-    expected = -estimator.settings.filter_time * math.log(1 - 1 / (0.3 * 9.81))
-    assert t - end == pytest.approx(expected, abs=0.03)
+    expected = -MISMATCH_TIME * math.log(1 - 1 / (0.3 * 9.81))
+    assert t - end == pytest.approx(expected, abs=1.5 / RATE)
 
 
 def test_a_silent_imu_is_too_old_after_the_input_timeout():

@@ -27,8 +27,8 @@ from support.failsafe_rig import (FAST_CLEAR_DELAY, flat_with,  # noqa: E402
 
 pytestmark = pytest.mark.ros
 
-#: Shortened so that a test settles in a few samples (the bundled 0.5 s, settling
-#: 1.5 s, is in test/core/test_member_angles.py).
+#: Shortened so that a test settles in a few samples (the bundled 1 s, settling 3 s,
+#: is in test/core/test_member_angles.py).
 FILTER_TIME = 0.1
 FROZEN = 0.1
 

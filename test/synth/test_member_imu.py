@@ -69,7 +69,7 @@ def test_the_estimator_gives_the_truth_s_angles_back_from_ideal_imus(paper_ideal
                                                 paper_ideal.stamps,
                                                 paper_ideal.truth.theta[:, 0])
     known = np.array([not r for r in reasons])
-    assert known.mean() > 0.9          # the first 1.5 s settle
+    assert known.mean() > 0.85         # the first 3 s settle (of 25 s)
     error = np.asarray(theta)[known] - paper_ideal.truth.theta[known, 1:]
     rms = np.sqrt(np.mean(error ** 2, axis=0))
     assert rms.max() < 6e-3 and rms[0] < 2e-3
