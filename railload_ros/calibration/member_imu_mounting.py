@@ -37,9 +37,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from railload_ros.bagio.info import bag_info
+from railload_ros.bagio.reader import iter_raw, read_sensor_recording
+from railload_ros.cdr.typestore import IMU, typestore
 from railload_ros.core.kinematics import Geometry
 from railload_ros.core.math_namespace import NUMPY
-from railload_ros.core.names import MEMBER_IMUS
+from railload_ros.core.names import MEMBER_IMUS, member_imu_topic
 from railload_ros.core.params import MachineParams, params_from_flat
 
 #: A rest pose: every gyro below REST_RATE [rad/s] for REST_TIME [s] (the noise of a
@@ -148,6 +151,39 @@ def fit_mounting(params: MachineParams, stamps, strokes, readings) -> MountingFi
         gyro_bias.append(float(np.mean(rate[mask, 2])))
     return MountingFit(tuple(mounting), tuple(gyro_bias), tuple(accel_bias), tuple(scale),
                        tuple(residual), int(mask.sum()), poses)
+
+
+def fit_mounting_from_bag(params: MachineParams, path, namespace: str | None = None
+                          ) -> MountingFit | None:
+    """The fit of a calibration bag with strokes and member IMUs (``imu/<member>``);
+    None when the bag has no member IMU.
+
+    Raises:
+        MountingError: too few rest poses.
+        BagError: the bag cannot be read.
+    """
+    recording = read_sensor_recording(path, namespace=namespace)
+    prefix = "/" + recording.namespace
+    topics = bag_info(path).topics
+    names = [prefix + member_imu_topic(member) for member in MEMBER_IMUS]
+    if not all(name in topics for name in names):
+        return None
+    store = typestore()
+    readings = []
+    for name in names:
+        messages = [store.deserialize_cdr(m.raw, IMU) for m in iter_raw(path, [name])]
+        stamps = np.array([m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec
+                           for m in messages])
+        order = np.argsort(stamps, kind="stable")
+        accel = np.array([(m.linear_acceleration.x, m.linear_acceleration.y,
+                           m.linear_acceleration.z) for m in messages])
+        rate = np.array([(m.angular_velocity.x, m.angular_velocity.y,
+                          m.angular_velocity.z) for m in messages])
+        readings.append((stamps[order], accel[order], rate[order]))
+    valid = recording.stroke_valid & np.isfinite(recording.strokes).all(axis=1)
+    order = np.argsort(recording.stroke_stamp[valid], kind="stable")
+    return fit_mounting(params, recording.stroke_stamp[valid][order],
+                        recording.strokes[valid][order], readings)
 
 
 def describe(fit: MountingFit) -> str:

@@ -121,7 +121,31 @@ def calibrate(params: MachineParams, recordings: list[tuple[str, float]], *,
     else:
         messages.append("pressure delay not identified: no recording without a test load "
                         "(ingest.pressure_delay stays as in the file)")
+    _member_imus(params, recordings, namespace, fitted, messages)
     return Calibration(arm, base, fitted, samples, sources, messages, support)
+
+
+def _member_imus(params: MachineParams, recordings: list[tuple[str, float]],
+                 namespace: str | None, fitted: Fitted, messages: list[str]) -> None:
+    """The member IMUs' mounting angles and gyro biases from the first recording that has
+    them beside the strokes (calibration/member_imu_mounting.py); nothing without."""
+    from railload_ros.calibration.member_imu_mounting import (describe,
+                                                              fit_mounting_from_bag,
+                                                              MountingError)
+    for path, _ in recordings:
+        try:
+            fit = fit_mounting_from_bag(params, path, namespace)
+        except MountingError as error:
+            messages.append(f"member IMUs of {path} not calibrated: {error}")
+            continue
+        if fit is None:
+            continue
+        for name, value in (("member_imu.mounting", fit.mounting),
+                            ("member_imu.gyro_bias", fit.gyro_bias)):
+            fitted.values[name] = [round(v, 6) for v in value]
+            fitted.excited[name] = True
+        messages.append(f"{describe(fit)}\n  (from {path})")
+        return
 
 
 def write(calibration: Calibration, nominal_path: str | Path, out_path: str | Path) -> None:

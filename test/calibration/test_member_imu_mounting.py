@@ -60,3 +60,24 @@ def test_one_rest_pose_cannot_tell_the_mounting_from_the_bias(routine):
     cut = [(s[first], a[first], r[first]) for s, a, r in readings]
     with pytest.raises(MountingError, match="1 rest pose"):
         fit_mounting(run.params, run.stamps[first], run.strokes[first], cut)
+
+
+def test_a_calibration_bag_with_strokes_and_member_imus_gives_the_same_fit(routine,
+                                                                          tmp_path):
+    """Through a bag (what railload calibrate reads; float64 on the wire): the fit of the
+    arrays again; a bag without member IMUs gives none."""
+    from railload_ros.calibration.member_imu_mounting import fit_mounting_from_bag
+    from railload_ros.synth.bag import write_bag
+    from railload_ros.synth.member_imu import MemberImuRecording
+
+    run, readings = routine
+    recording = MemberImuRecording(readings[0][0], tuple(a for _, a, _ in readings),
+                                   tuple(r for _, _, r in readings))
+    write_bag(run, tmp_path / "with", truth=False, members=recording)
+    write_bag(run, tmp_path / "without", truth=False)
+    direct = fit_mounting(run.params, run.stamps, run.strokes, readings)
+    through = fit_mounting_from_bag(run.params, tmp_path / "with")
+    assert through is not None
+    assert through.mounting == pytest.approx(direct.mounting, abs=1e-9)
+    assert through.gyro_bias == pytest.approx(direct.gyro_bias, abs=1e-9)
+    assert fit_mounting_from_bag(run.params, tmp_path / "without") is None
