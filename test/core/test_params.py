@@ -119,7 +119,8 @@ def _changed(name, value):
     their triangle and pins stay apart)."""
     if isinstance(value, str):
         other = {"support.oscillating_axle": "front", "imu.input": "undercarriage",
-                 "imu.fallback": "parameter", "alarm.split": "paper"}
+                 "imu.fallback": "parameter", "alarm.split": "paper",
+                 "member_imu.input": "members"}
         return other.get(name, value + "_b")
     if name == "bucket_linkage.assembly":
         return -value
