@@ -216,3 +216,20 @@ def test_member_imu_the_suite_takes_no_strokes_and_publishes_the_gyros_rates(har
     assert len(message.velocity) == 4
     wanted = (driver.rate[row, 0], driver.rate[row, 1] - driver.rate[row, 0])
     assert message.velocity[1:3] == pytest.approx(wanted, abs=0.02)
+
+
+def test_member_imu_a_silent_swing_encoder_is_the_silent_input(harness):
+    """The swing messages are the samples: without them the watchdog raises the alarm
+    (as for silent strokes, test_silence.py) and ingest_node names the swing."""
+    suite, driver = _suite(harness)
+    driver.until_clear()
+    since = len(suite.diagnostics)
+    assert harness.spin_until(lambda: suite.alarm() is True,
+                              3 * LOADED_INPUT_TIMEOUT + 5.0), "the alarm did not rise"
+    status = suite.wait_status("ingest_node", lambda s: s.level == DiagnosticStatus.STALE,
+                               since=since, timeout=LOADED_INPUT_TIMEOUT + 5.0)
+    assert status.message.startswith("no swing for ")
+    driver.until_clear()
+    ok = suite.wait_status("ingest_node", lambda s: s.level == DiagnosticStatus.OK,
+                           since=since)
+    assert ok.message == "joining swing and pressures"
