@@ -290,3 +290,17 @@ def test_the_gravity_of_the_carrier_is_the_parameters_or_a_measured_one():
     # theta2 = 0 points the plane at zero_yaw (pi/2: to the left, along y): the cant
     # rolls gravity about x, in the plane.
     assert abs(wrong.joints_at(end)[0][0] - phi[0]) == pytest.approx(cant, abs=1e-3)
+
+
+def test_a_measured_gravity_of_the_carrier_takes_the_parameters_place():
+    """ingest_node hands the undercarriage IMU's gravity over (set_gravity): on level
+    parameters it gives the canted track's angles."""
+    cant = math.radians(5)
+    phi = _pose_phi(_params(), -0.4)
+    motion = Motion(_params(), lambda t: phi, lambda t: 0.0,
+                    gravity=track_gravity(cant, 0.0))
+    estimator = MemberAngles(_params())
+    estimator.set_gravity(track_gravity(cant, 0.0))
+    end, _ = _run(estimator, motion, 2.0)
+    assert estimator.joints_at(end)[0] == pytest.approx((phi[0], phi[1] - phi[0], -0.4),
+                                                        abs=1e-6)
