@@ -2,14 +2,15 @@
 # SPDX-License-Identifier: Apache-2.0
 """The member IMUs of a synthesized task (boom, stick, bucket link) and the swing encoder.
 
-Each IMU is a frame of the truth's own Pinocchio tree (:mod:`.truth.machine`): on the
+Each IMU is a frame of the truth's own Pinocchio tree (:mod:`.truth.body_imus`): on the
 boom, the stick and the bucket linkage's rocker, at the file's ``member_imu.*_position``
 (the member's [u, w] from its proximal pin), turned about the joint axis by the file's
 ``member_imu.mounting`` plus ``mounting_error``, and out of the plane by ``tilt_error``
 (a pad not square to the pin).  The tree closed at the truth's theta, rate and accel
 (:meth:`.truth.simulate.TruthModel.kinematics`) gives, with Pinocchio's
 forwardKinematics (q, v, a), each frame's rotation R, classical acceleration a and
-angular velocity omega; the IMU reads, in its own axes,
+angular velocity omega (:func:`.truth.body_imus.body_imu_readings`); the IMU reads, in
+its own axes,
 
     f = R^T (a - g) + bias + white noise,   w = R^T omega + gyro bias + white noise,
 
@@ -23,12 +24,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import pinocchio as pin
 
-from railload_ros.core.names import MEMBER_IMUS
-from railload_ros.synth.truth.machine import Machine
+from railload_ros.synth.truth.body_imus import body_imu_readings, BodyImu, rotation_about
 
-_LOCAL = pin.ReferenceFrame.LOCAL
 #: The tree's joint that carries each member IMU (MEMBER_IMUS order).
 _JOINTS = ("boom", "stick", "rocker")
 
@@ -68,42 +66,21 @@ def member_imus(synthesis, spec: MemberImuSpec = MemberImuSpec(),
                 seed: int = 0) -> MemberImuRecording:
     """The member IMUs' readings at the synthesis' sample stamps (module docstring)."""
     truth, model = synthesis.truth, synthesis.task.model
-    machine = Machine(model.params, model.effects)
-    params = machine.params
+    params = model.params
     positions = (params.member_imu_boom_position, params.member_imu_stick_position,
                  params.member_imu_link_position)
-    tilt = pin.utils.rpyToMatrix(spec.tilt_error[0], spec.tilt_error[1], 0.0)
-    frames = []
-    for name, joint, point, nominal, error in zip(MEMBER_IMUS, _JOINTS, positions,
-                                                  params.member_imu_mounting,
-                                                  spec.mounting_error):
-        index = machine.model.getJointId(joint)
-        turn = pin.utils.rpyToMatrix(0.0, 0.0, nominal + error) @ tilt
-        frames.append(machine.model.addFrame(pin.Frame(
-            f"imu_{name}", index, pin.SE3(turn, np.array([point.real, point.imag, 0.0])),
-            pin.FrameType.OP_FRAME)))
-    data = pin.Data(machine.model)
-    kinematics = model.kinematics(truth.theta, truth.rate, truth.accel)
-    gravity = np.asarray(params.gravity)
-    count = len(truth.t)
-    accel = [np.empty((count, 3)) for _ in frames]
-    rate = [np.empty((count, 3)) for _ in frames]
-    for k in range(count):
-        pin.forwardKinematics(machine.model, data, kinematics.q[k], kinematics.v[k],
-                              kinematics.a[k])
-        pin.updateFramePlacements(machine.model, data)
-        for column, frame in enumerate(frames):
-            rotation = data.oMf[frame].rotation
-            accel[column][k] = (pin.getFrameClassicalAcceleration(
-                machine.model, data, frame, _LOCAL).linear - rotation.T @ gravity)
-            rate[column][k] = pin.getFrameVelocity(machine.model, data, frame, _LOCAL).angular
+    imus = [BodyImu(joint, point, rotation_about(nominal + error, *spec.tilt_error))
+            for joint, point, nominal, error in zip(_JOINTS, positions,
+                                                    params.member_imu_mounting,
+                                                    spec.mounting_error)]
+    ideal = body_imu_readings(model, truth.theta, truth.rate, truth.accel, imus)
     rng = np.random.default_rng(seed)
+    count = len(truth.t)
     noisy_accel, noisy_rate = [], []
-    for column in range(len(frames)):
-        noisy_accel.append(accel[column] + np.asarray(spec.bias)
+    for column, (force, omega) in enumerate(ideal):
+        noisy_accel.append(force + np.asarray(spec.bias)
                            + rng.normal(0.0, spec.noise, (count, 3)))
         gyro_bias = np.array([0.0, 0.0, spec.gyro_bias[column]])
-        noisy_rate.append(rate[column] + gyro_bias
-                          + rng.normal(0.0, spec.gyro_noise, (count, 3)))
+        noisy_rate.append(omega + gyro_bias + rng.normal(0.0, spec.gyro_noise, (count, 3)))
     return MemberImuRecording(synthesis.start + truth.t, tuple(noisy_accel),
                               tuple(noisy_rate))

@@ -8,7 +8,8 @@ core leaves out: friction, the cylinders' and the linkage's inertia, sensor erro
 :mod:`.machine` (the tree from a parameter file), :mod:`.closure` (the four closed
 loops), :mod:`.inverse` (RNEA, actuator and constraint forces, the load on the track),
 :mod:`.hydraulic_drives` (areas, friction, chamber and transducer pressures),
-:mod:`.simulate` (:class:`TruthModel`, many samples at once).
+:mod:`.simulate` (:class:`TruthModel`, many samples at once), :mod:`.body_imus` (ideal
+IMUs on its bodies).
 """
 
 from railload_ros.synth.truth.closure import ClosureError
