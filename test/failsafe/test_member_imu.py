@@ -51,6 +51,9 @@ class MemberDriver:
         self.phi = member_angles_of_strokes(suite.params, suite.stroke_values)
         self.rate = np.gradient(self.phi, suite.stamps, axis=0)
         self.rng = np.random.default_rng(0)
+        #: What was sent: per IMU (stamp, accel, rate) rows, and the swing samples.
+        self.sent: list[list] = [[], [], []]
+        self.swings: list[tuple[float, float]] = []
         assert harness.spin_until(lambda: all(p.get_subscription_count() >= 1
                                               for p in (*self.imus, self.swing)))
 
@@ -90,12 +93,14 @@ class MemberDriver:
             accel, rate = self.reading(index, row)
             if fault is not None:
                 accel, rate = fault(index, accel, rate)
+            self.sent[index].append((stamp, tuple(accel), tuple(rate)))
             publisher.publish(self.message(Imu, stamp, accel, rate))
         self.suite.harness.spin_for(0.001)
         msg = JointState()
         msg.header.stamp = seconds_stamp(stamp)
         msg.name = [SWING_NAME]
         msg.position = [float(strokes[0])]
+        self.swings.append((stamp, float(strokes[0])))
         return self.suite.send(stamp, strokes, pressures, msg=msg, publisher=self.swing)
 
     def until_clear(self, limit: int = 400) -> None:
@@ -233,3 +238,33 @@ def test_member_imu_a_silent_swing_encoder_is_the_silent_input(harness):
     ok = suite.wait_status("ingest_node", lambda s: s.level == DiagnosticStatus.OK,
                            since=since)
     assert ok.message == "joining swing and pressures"
+
+
+def test_member_imu_the_node_s_angles_are_the_offline_estimator_s(harness):
+    """The live path (ingest_node: the member IMUs' angles as strokes, then the strokes'
+    core) and the offline one (core.member_angles.member_angle_series over the same
+    readings) give the same joint angles: to rounding where every IMU reading of a
+    sample arrived before its swing message, within one filter step where one came
+    after it (the topics are not ordered against each other)."""
+    from railload_ros.core.member_angles import member_angle_series
+
+    suite, driver = _suite(harness)
+    driver.until_clear()
+    for _ in range(50):
+        driver.send()
+    readings = [(np.array([r[0] for r in rows]), np.array([r[1] for r in rows]),
+                 np.array([r[2] for r in rows])) for rows in driver.sent]
+    stamps = np.array([t for t, _ in driver.swings])
+    theta, _, reasons = member_angle_series(suite.params, readings, stamps,
+                                            np.array([a for _, a in driver.swings]))
+    by_stamp = {t: (angles, reason) for t, angles, reason in zip(stamps, theta, reasons)}
+    compared = 0
+    for message in suite.joint_states:
+        t = message.header.stamp.sec + 1e-9 * message.header.stamp.nanosec
+        key = min(by_stamp, key=lambda s: abs(s - t))
+        angles, reason = by_stamp[key]
+        if abs(key - t) > 1e-6 or reason or not message.effort:
+            continue
+        assert tuple(message.position[1:]) == pytest.approx(angles, abs=2e-4)
+        compared += 1
+    assert compared >= 50
