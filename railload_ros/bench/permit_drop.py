@@ -32,13 +32,15 @@ delay from the new process's start to its first per-sample output at the watcher
 
 from __future__ import annotations
 
+import contextlib
 import math
+import os
 import signal
 import tempfile
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable
+from typing import Callable, Iterator
 
 import numpy as np
 
@@ -128,8 +130,9 @@ class KillRig:
         self.full_restarts = 0
         self.started_at = math.inf
         self.context = Context()
-        rclpy.init(context=self.context)
-        self.node = rclpy.create_node("permit_watcher", context=self.context)
+        with suite_transport():
+            rclpy.init(context=self.context)
+            self.node = rclpy.create_node("permit_watcher", context=self.context)
         self.executor = make_executor(self.context)
         self.executor.add_node(self.node)
         self.seen = Watched()
@@ -146,13 +149,22 @@ class KillRig:
         from railload_ros.nodes.heartbeat import heartbeat_qos
         from railload_ros.nodes.messages import stamp_seconds
         from railload_ros.nodes.qos import output_qos
+        from railload_ros.nodes.runtime import DiscoveryNudge
 
         seen, now, qos = self.seen, time.monotonic, heartbeat_qos(self.params)
+        # As every subscriber of the suite (nodes.parameters.MachineNode): a restarted
+        # node's publishers learn of the watcher's subscriptions at once.
+        self.nudge = DiscoveryNudge(self.node)
+        create = self.node.create_subscription
+
+        def subscribe(kind, name, callback, profile, **events):
+            return create(kind, name, callback, profile, event_callbacks=(
+                SubscriptionEventCallbacks(matched=self.nudge.matched, **events)))
 
         def topic(name: str) -> str:
             return f"{self.namespace}/{name}"
 
-        permit_events = SubscriptionEventCallbacks(
+        permit_events = dict(
             deadline=lambda s: seen.permit_deadline.append((now(), s.total_count)),
             liveliness=lambda s: seen.permit_liveliness.append(
                 (now(), s.alive_count, s.alive_count_change)))
@@ -162,15 +174,11 @@ class KillRig:
             seen.permit.append((at, message.data))
             seen.outputs["permit_node"].append(at)
 
-        self.node.create_subscription(Bool, topic("motion_permit"), on_permit, qos,
-                                      event_callbacks=permit_events)
-        events = SubscriptionEventCallbacks(
-            deadline=lambda s: seen.deadline.append((now(), s.total_count)),
-            liveliness=lambda s: seen.liveliness.append(
-                (now(), s.alive_count, s.alive_count_change)))
-        self.node.create_subscription(Bool, topic("lift_off"),
-                                      lambda m: seen.lift_off.append((now(), m.data)), qos,
-                                      event_callbacks=events)
+        subscribe(Bool, topic("motion_permit"), on_permit, qos, **permit_events)
+        subscribe(Bool, topic("lift_off"), lambda m: seen.lift_off.append((now(), m.data)),
+                  qos, deadline=lambda s: seen.deadline.append((now(), s.total_count)),
+                  liveliness=lambda s: seen.liveliness.append(
+                      (now(), s.alive_count, s.alive_count_change)))
 
         def on_state(message: AlarmState) -> None:
             at = now()
@@ -178,12 +186,11 @@ class KillRig:
                                float(message.lift_off)))
             seen.outputs["wheel_load_node"].append(at)
 
-        self.node.create_subscription(AlarmState, topic(STATE_TOPIC), on_state, output_qos())
+        subscribe(AlarmState, topic(STATE_TOPIC), on_state, output_qos())
         for name, kind in (("ingest_node", JointState), ("dynamics_node", WrenchStamped)):
             arrivals = seen.outputs[name]
-            self.node.create_subscription(kind, topic(OUTPUTS[name]),
-                                          lambda _, into=arrivals: into.append(now()),
-                                          output_qos())
+            subscribe(kind, topic(OUTPUTS[name]), lambda _, into=arrivals: into.append(now()),
+                      output_qos())
         from diagnostic_msgs.msg import DiagnosticArray
         permit_status = f"railload {self.namespace}: permit_node"
 
@@ -195,9 +202,8 @@ class KillRig:
                         (now(), float(values.get("longest evaluation gap [s]", "nan")),
                          float(values.get("longest graph query [s]", "nan"))))
 
-        self.node.create_subscription(DiagnosticArray, "/diagnostics", on_diagnostics,
-                                      output_qos(100))
-        self.node.create_subscription(
+        subscribe(DiagnosticArray, "/diagnostics", on_diagnostics, output_qos(100))
+        subscribe(
             WrenchStamped, topic("truth/load/total"), lambda m: seen.truth.append(
                 (now(), stamp_seconds(m.header.stamp),
                  (m.wrench.force.x, m.wrench.force.y, m.wrench.force.z),
@@ -333,6 +339,27 @@ class KillRig:
             if len(arrivals) == count:
                 return
             count = len(arrivals)
+
+
+@contextlib.contextmanager
+def suite_transport() -> Iterator[None]:
+    """This process's next DDS participant on the suite's transport and discovery
+    settings (nodes.runtime.use_udp_transport), the environment restored after it: the
+    processes this one starts choose their own (a watcher on other settings measures
+    its own discovery, not the node's)."""
+    from railload_ros.nodes.runtime import use_fastdds_profile, use_udp_transport
+    from railload_ros.nodes.runtime import with_participant
+
+    before = dict(os.environ)
+    try:
+        participant = use_udp_transport()
+        if participant:
+            use_fastdds_profile(profile=with_participant(None, participant),
+                                qos_from_xml=False)
+        yield
+    finally:
+        os.environ.clear()
+        os.environ.update(before)
 
 
 def _lost(event: tuple) -> bool:

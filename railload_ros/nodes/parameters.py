@@ -147,13 +147,28 @@ class MachineNode(Node):
     def __init__(self, node_name: str, **kwargs):
         super().__init__(node_name, **kwargs)
         from railload_ros.nodes.diagnostics import SimClockWatch, steady_clock
+        from railload_ros.nodes.runtime import DiscoveryNudge
         self._steady = steady_clock()
         self.sim_clock = SimClockWatch(self)
+        #: Makes a restarted upstream process send to this node at once (its docstring).
+        self.discovery_nudge = DiscoveryNudge(self)
 
     @property
     def params(self) -> MachineParams:
         """The current machine parameters."""
         return self.machine.params
+
+    def create_subscription(self, msg_type, topic: str, callback: Callable, qos_profile,
+                            *, event_callbacks=None, **kwargs):
+        """A subscription whose ``matched`` event (unless the caller's) nudges a new
+        publisher's process (:class:`railload_ros.nodes.runtime.DiscoveryNudge`)."""
+        from rclpy.event_handler import SubscriptionEventCallbacks
+        if event_callbacks is None:
+            event_callbacks = SubscriptionEventCallbacks(matched=self.discovery_nudge.matched)
+        elif event_callbacks.matched is None:
+            event_callbacks.matched = self.discovery_nudge.matched
+        return super().create_subscription(msg_type, topic, callback, qos_profile,
+                                           event_callbacks=event_callbacks, **kwargs)
 
     def create_timer(self, timer_period_sec: float, callback: Callable, callback_group=None,
                      clock=None, autostart: bool = True):

@@ -157,6 +157,34 @@ UDP_BUFFER = 4 * 1024 * 1024
 #: suite, its replay, a recorder, RViz and the tools of a machine's computer.
 UDP_PEERS_RANGE = 32
 
+#: Seconds between two of a participant's announcements of itself (Fast DDS: 3 s).  A
+#: process started again learns of the running ones from their periodic announcement
+#: (measured: a restarted ingest_node's first input came at bag_replay's 3 s phase,
+#: 0.4-3 s after its subscriptions existed; at 0.2 s within 20 ms of them, every time):
+#: docs/what_happens_when.md, "Supervising the suite".
+ANNOUNCEMENT_PERIOD = 0.2
+
+#: The discovery part of every participant profile of :func:`use_udp_transport`.
+DISCOVERY_CONFIG = f"""\
+          <discovery_config>
+            <leaseAnnouncement>
+              <sec>{int(ANNOUNCEMENT_PERIOD)}</sec>
+              <nanosec>{round(ANNOUNCEMENT_PERIOD % 1 * 1e9)}</nanosec>
+            </leaseAnnouncement>
+          </discovery_config>
+"""
+
+#: The participant part of a profile of :func:`use_udp_transport` with the builtin
+#: transports (narrowed to UDPv4 by ``FASTDDS_BUILTIN_TRANSPORTS``).
+UDP_PARTICIPANT = f"""\
+    <participant profile_name="railload participant" is_default_profile="true">
+      <rtps>
+        <builtin>
+{DISCOVERY_CONFIG}        </builtin>
+      </rtps>
+    </participant>
+"""
+
 #: The participant part of a profile of :func:`use_udp_transport`: UDPv4 on the loopback
 #: interface only (the reach of ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST), no shared memory.
 LOOPBACK_UDP_PARTICIPANT = f"""\
@@ -175,7 +203,7 @@ LOOPBACK_UDP_PARTICIPANT = f"""\
         <userTransports><transport_id>railload loopback udp</transport_id></userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
         <builtin>
-          <initialPeersList>
+{DISCOVERY_CONFIG}          <initialPeersList>
             <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
           </initialPeersList>
         </builtin>
@@ -201,9 +229,10 @@ def use_udp_transport(environ: dict | None = None) -> str:
     whatever a profile says, so the range becomes SUBNET with UDPv4 on 127.0.0.1 only
     and 127.0.0.1 as the initial peer (:data:`LOOPBACK_UDP_PARTICIPANT`): the same
     reach.  Otherwise Fast DDS' builtin transports are narrowed to UDPv4
-    (``FASTDDS_BUILTIN_TRANSPORTS``).  Nothing happens when :data:`TRANSPORT_SWITCH` is
-    ``shm``, another RMW is chosen, or the environment names Fast DDS profiles or
-    transports already.
+    (``FASTDDS_BUILTIN_TRANSPORTS``, :data:`UDP_PARTICIPANT`).  Either way the
+    participant announces itself every :data:`ANNOUNCEMENT_PERIOD` s.  Nothing happens
+    when :data:`TRANSPORT_SWITCH` is ``shm``, another RMW is chosen, or the environment
+    names Fast DDS profiles or transports already.
     """
     env = os.environ if environ is None else environ
     if env.get(TRANSPORT_SWITCH, "udp").strip().lower() == "shm":
@@ -219,7 +248,7 @@ def use_udp_transport(environ: dict | None = None) -> str:
         env.pop("ROS_LOCALHOST_ONLY", None)
         return LOOPBACK_UDP_PARTICIPANT
     env["FASTDDS_BUILTIN_TRANSPORTS"] = "UDPv4"
-    return ""
+    return UDP_PARTICIPANT
 
 
 def with_participant(profile: str | None, participant: str) -> str | None:
@@ -233,6 +262,55 @@ def with_participant(profile: str | None, participant: str) -> str | None:
                 f"  <profiles>\n{participant}  </profiles>\n</dds>\n")
     head, tail = profile.split("<profiles>\n", 1)
     return f"{head}<profiles>\n{participant}{tail}"
+
+
+#: The hidden topic of :class:`DiscoveryNudge`'s passing subscription.
+NUDGE_TOPIC = "_railload_discovery_nudge"
+#: Fewest seconds between two nudges: one repairs everything a new process lacks of this
+#: one, and the publishers of one process are matched within a few ms of each other.
+NUDGE_PERIOD = 0.1
+
+
+class DiscoveryNudge:
+    """Makes a process started again learn this node's subscriptions at once instead of
+    at Fast DDS' next endpoint-discovery heartbeat (every 1 s, fixed in Fast DDS 2.14).
+
+    The running participant learns of a new one first (its announcements) and sends it
+    its endpoints at once, before the new one knows the sender: they are dropped, and
+    resent only when the sender's discovery writer next sends a heartbeat.  Until then
+    the new process's publishers know no reader here and send nothing (measured: a
+    restarted node's output reached a running reader 0-1.1 s after it was first
+    published, at the reader's own 1 s phase).  When a subscription here is matched
+    with a new publisher, the new process knows this one (it sent the publisher); a
+    subscription made and destroyed then is a new endpoint, sent with a heartbeat, so
+    the new process asks for what it lacks and has it within Fast DDS' 0.1 s response
+    delay.  Call :meth:`matched` from a subscription's ``matched`` event.
+    """
+
+    def __init__(self, node: Node):
+        self.node = node
+        self.count = 0
+        self._at = -float("inf")
+
+    def matched(self, status: Any) -> None:
+        """The ``matched`` event of a subscription: nudge on a new publisher."""
+        if status.current_count_change <= 0:
+            return
+        now = time.monotonic()
+        if now - self._at < NUDGE_PERIOD:
+            return
+        self._at = now
+        from std_msgs.msg import Empty
+        try:
+            passing = Node.create_subscription(self.node, Empty, NUDGE_TOPIC, _ignore, 1)
+            self.node.destroy_subscription(passing)
+        except Exception:  # noqa: BLE001 - a context shutting down: nothing to repair
+            return
+        self.count += 1
+
+
+def _ignore(_message: Any) -> None:
+    """The passing subscription's callback (it never receives anything)."""
 
 
 #: glibc's initial (and, fixed, only) mmap threshold [bytes]; M_MMAP_THRESHOLD = -3.

@@ -99,6 +99,14 @@ def test_an_ended_in_process_test_leaves_no_dds_participant_behind(harness):
         assert _udp_sockets() == before
 
 
+def _announcement_period(rtps, namespace: str) -> float:
+    """The participant's announcement period in a profile's ``rtps`` element [s]."""
+    announcement = rtps.find(f"{namespace}builtin/{namespace}discovery_config/"
+                             f"{namespace}leaseAnnouncement")
+    return (int(announcement.find(f"{namespace}sec").text)
+            + int(announcement.find(f"{namespace}nanosec").text) * 1e-9)
+
+
 def test_the_nodes_talk_over_udp_only_with_the_reach_the_environment_asks():
     """No shared memory (a restarted reader can get nothing over it: use_udp_transport);
     LOCALHOST stays loopback-only, SUBNET gets UDPv4, and a user's choice stays."""
@@ -118,13 +126,17 @@ def test_the_nodes_talk_over_udp_only_with_the_reach_the_environment_asks():
         assert [a.text for a in transport.iter(f"{namespace}address")] == ["127.0.0.1"]
         rtps = tree.find(f"{namespace}profiles/{namespace}participant/{namespace}rtps")
         assert rtps.find(f"{namespace}useBuiltinTransports").text == "false"
+        assert _announcement_period(rtps, namespace) == pytest.approx(runtime.ANNOUNCEMENT_PERIOD)
         if profile is not None:   # the publisher and subscriber profiles are kept
             kept = [e.tag.removeprefix(namespace) for e in tree.find(f"{namespace}profiles")
                     if e.tag.endswith(("publisher", "subscriber"))]
             assert sorted(kept) == ["publisher", "subscriber"]
     environ = {"ROS_AUTOMATIC_DISCOVERY_RANGE": "SUBNET"}
-    assert runtime.use_udp_transport(environ) == ""
+    participant = runtime.use_udp_transport(environ)
     assert environ["FASTDDS_BUILTIN_TRANSPORTS"] == "UDPv4"
+    tree = ElementTree.fromstring(runtime.with_participant(None, participant))
+    rtps = tree.find(f"{namespace}profiles/{namespace}participant/{namespace}rtps")
+    assert _announcement_period(rtps, namespace) == pytest.approx(runtime.ANNOUNCEMENT_PERIOD)
     for mine in ({runtime.TRANSPORT_SWITCH: "shm"}, {"FASTDDS_BUILTIN_TRANSPORTS": "SHM"},
                  {"FASTRTPS_DEFAULT_PROFILES_FILE": "/x.xml"},
                  {"RMW_IMPLEMENTATION": "rmw_cyclonedds_cpp"}):
