@@ -64,7 +64,7 @@ from railload_ros.nodes.diagnostics import (
 from railload_ros.nodes.messages import NAN3, NAN4, all_finite
 from railload_ros.nodes.parameters import MachineNode, MachineParameters
 from railload_ros.nodes.qos import output_qos, sensor_qos
-from railload_ros.nodes.runtime import run_node
+from railload_ros.nodes.runtime import log_info, run_node
 from railload_ros.nodes.wire import joint_state_from_cdr
 
 #: Fewest seconds between two diagnostics published at once on a change of state.
@@ -159,8 +159,8 @@ class DynamicsNode(MachineNode):
             self.tilt = TrackTilt(TiltSettings.from_params(self.params))
             self.create_subscription(Imu, "imu", self._on_imu, sensor_qos())
         self.create_timer(self.params.diagnostics_period, self.publish_diagnostics)
-        self.get_logger().info("dynamics_node ready: joint_states -> load/total, "
-                               "load/static, digging_force")
+        log_info(self, "dynamics_node ready: joint_states -> load/total, "
+                       "load/static, digging_force")
 
     def _configure(self, params: MachineParams) -> None:
         self.stage.configure(LoadModel(params))

@@ -72,7 +72,7 @@ from railload_ros.nodes.diagnostics import (
 from railload_ros.nodes.messages import NAN4, all_finite, stamp_seconds
 from railload_ros.nodes.parameters import MachineNode, MachineParameters
 from railload_ros.nodes.qos import output_qos, sensor_qos
-from railload_ros.nodes.runtime import run_node
+from railload_ros.nodes.runtime import log_info, run_node
 from railload_ros.nodes.wire import (
     JointStateView,
     fluid_pressure_from_cdr,
@@ -190,7 +190,7 @@ class IngestNode(MachineNode):
         self._wait_timer = None
         self._start_wait_timer()
         self.create_timer(self.params.diagnostics_period, self.publish_diagnostics)
-        self.get_logger().info("ingest_node ready: strokes + pressure/* -> joint_states")
+        log_info(self, "ingest_node ready: strokes + pressure/* -> joint_states")
 
     # ------------------------------------------------------------------ parameters
     def _configure(self, params: MachineParams) -> None:

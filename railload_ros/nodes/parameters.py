@@ -223,12 +223,13 @@ class MachineParameters:
             node.get_logger().fatal(str(error))
             error.railload_logged = True
             raise
+        from railload_ros.nodes.runtime import log_info
         if not given:
-            node.get_logger().info(f"no machine parameters given: using the bundled "
-                                   f"{self.source}")
+            log_info(node, f"no machine parameters given: using the bundled "
+                           f"{self.source}")
         elif from_command_line:
-            node.get_logger().info(f"{', '.join(sorted(given))} from the command line, the "
-                                   f"other parameters from the bundled {self.source}")
+            log_info(node, f"{', '.join(sorted(given))} from the command line, the "
+                           f"other parameters from the bundled {self.source}")
         self.flat = {spec.name: _ros_value(spec, self.params.flat[spec.name])
                      for spec in SCHEMA}
         node.declare_parameters("", [(spec.name, self.flat[spec.name],

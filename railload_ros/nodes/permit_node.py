@@ -55,7 +55,7 @@ from railload_ros.nodes.heartbeat import HeartbeatPublisher, heartbeat_qos
 from railload_ros.nodes.messages import stamp_seconds
 from railload_ros.nodes.parameters import MachineNode, MachineParameters
 from railload_ros.nodes.qos import output_qos
-from railload_ros.nodes.runtime import LATCHED_READER_PROFILE, run_node
+from railload_ros.nodes.runtime import LATCHED_READER_PROFILE, log_info, run_node
 
 
 def qualified_name(namespace: str, name: str) -> str:
@@ -155,8 +155,8 @@ class PermitNode(MachineNode):
         self.lift_off_publishers = PublisherWatch(
             self, self.lift_off_subscription.topic_name, 1.0 / p.heartbeat_rate,
             self.rule.on_publishers)
-        self.get_logger().info(f"permit_node ready: lift_off of {self.rule.source} -> "
-                               "motion_permit (false until a fresh lift_off = false)")
+        log_info(self, f"permit_node ready: lift_off of {self.rule.source} -> "
+                       "motion_permit (false until a fresh lift_off = false)")
 
     def _configure(self, params: MachineParams) -> None:
         # The rule follows the current parameters; the heartbeat QoS is fixed at start.

@@ -264,6 +264,29 @@ def with_participant(profile: str | None, participant: str) -> str | None:
     return f"{head}<profiles>\n{participant}{tail}"
 
 
+def log_info(node: Node, message: str) -> None:
+    """``node.get_logger().info(message)`` without rclpy's search for the caller.
+
+    rclpy's logger finds the calling frame with ``inspect.getframeinfo``, whose first
+    call resolves the path of every module loaded (~0.1 s of a node's start, measured on
+    a loaded two-core machine; ~1 ms a call after it).  A node's start-up lines go to
+    rcutils directly, with the caller's function, file and line as rclpy gives them.
+    """
+    from rclpy.impl.implementation_singleton import rclpy_implementation
+    from rclpy.logging import LoggingSeverity
+
+    logger = node.get_logger()
+    if not logger.is_enabled_for(LoggingSeverity.INFO):
+        return
+    caller = sys._getframe(1)
+    try:
+        rclpy_implementation.rclpy_logging_rcutils_log(
+            int(LoggingSeverity.INFO), logger.name, message, caller.f_code.co_name,
+            os.path.abspath(caller.f_code.co_filename), caller.f_lineno)
+    except AttributeError:   # another rclpy: its own logger
+        logger.info(message)
+
+
 #: The hidden topic of :class:`DiscoveryNudge`'s passing subscription.
 NUDGE_TOPIC = "_railload_discovery_nudge"
 #: Fewest seconds between two nudges: one repairs everything a new process lacks of this

@@ -61,7 +61,7 @@ from railload_ros.nodes.heartbeat import HeartbeatPublisher
 from railload_ros.nodes.messages import NAN3, NAN4, stamp_seconds
 from railload_ros.nodes.parameters import MachineNode, MachineParameters
 from railload_ros.nodes.qos import OUTPUT_DEPTH, output_qos
-from railload_ros.nodes.runtime import run_node
+from railload_ros.nodes.runtime import log_info, run_node
 from railload_ros.nodes.wheel_load_status import wheel_load_diagnostics
 from railload_ros.nodes.wire import wrench_from_cdr
 
@@ -142,8 +142,8 @@ class WheelLoadNode(MachineNode):
         self.create_subscription(WrenchStamped, "load/static", self._on_static, qos, raw=True)
         self._start_watchdog()
         self.create_timer(self.params.diagnostics_period, self.publish_diagnostics)
-        self.get_logger().info("wheel_load_node ready: load/total + load/static -> "
-                               "wheel/*/load, lift_off (raised until the load is known)")
+        log_info(self, "wheel_load_node ready: load/total + load/static -> "
+                       "wheel/*/load, lift_off (raised until the load is known)")
 
     # ------------------------------------------------------------------ parameters
     def _configure(self, params: MachineParams) -> None:
