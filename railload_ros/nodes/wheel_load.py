@@ -65,6 +65,11 @@ from railload_ros.nodes.runtime import log_info, run_node
 from railload_ros.nodes.wheel_load_status import wheel_load_diagnostics
 from railload_ros.nodes.wire import wrench_from_cdr
 
+#: The watchdog looks at the input's age this many times per ``ingest.input_timeout``:
+#: the alarm comes at most a tenth of the timeout late (20 ms at 0.2 s, permit_node's
+#: evaluation step), a part of the permit's drop after a node upstream dies.
+WATCHDOG_STEPS = 10
+
 #: Largest number of unpaired stamps kept per topic: twice the writers' history, since a
 #: reliable stream may run up to a whole history ahead of the other while the DDS repairs
 #: a loss on one of them.
@@ -169,7 +174,8 @@ class WheelLoadNode(MachineNode):
     def _start_watchdog(self) -> None:
         if self.watchdog is not None:
             self.destroy_timer(self.watchdog)
-        self.watchdog = self.create_timer(self.params.input_timeout / 4.0, self._on_watchdog)
+        self.watchdog = self.create_timer(self.params.input_timeout / WATCHDOG_STEPS,
+                                          self._on_watchdog)
 
     # ------------------------------------------------------------------ inputs
     def _on_total(self, raw: bytes) -> None:
