@@ -18,6 +18,7 @@ holds the baseline measured in the same run:
                                             aim < 500 ms
     node_cold_start_ms_p50/max  a killed node's restart to its first output   aim <= 300 ms
     node_restarts_without_output   restarts with no output within 2 s   aim 0
+    node_start_cpu_ms_p50/max   the CPU time of those starts to their first output
 
 (:mod:`.core_speed`, :mod:`.analyze`, :mod:`.calibrate`, :mod:`.fleet`, :mod:`.pipeline`,
 :mod:`.permit_drop`, :mod:`.restarts`).

@@ -20,12 +20,17 @@ waits for it up to :data:`GIVE_UP` s more and then starts every process again
     over the restarts of every node (process start to first output, aim <= 300 ms);
 ``node_restarts_without_output``
     restarts whose node had published nothing within 2 s (requirement: 0), and the
-    full restarts in the note.
+    full restarts in the note;
+``node_start_cpu_ms`` p50 and max [ms]
+    the CPU time (user + system) the restarted process had used when its first output
+    arrived: the work of a start, which a busy machine stretches into the wall-clock
+    delay above (the note gives the load average before and after the run).
 """
 
 from __future__ import annotations
 
 import math
+import os
 import signal
 import tempfile
 import time
@@ -37,6 +42,7 @@ from railload_ros.core.params import MachineParams
 
 from .bags import bundled_bag
 from .permit_drop import NODES, KillRig, percentile_ms
+from .processes import cpu_seconds
 
 #: Restarts of each node measured by ``railload bench``.
 RESTARTS = 200
@@ -55,6 +61,8 @@ class RestartRun:
 
     delays: dict[str, list[float]] = field(default_factory=lambda: {n: [] for n in NODES})
     late: dict[str, list[float]] = field(default_factory=lambda: {n: [] for n in NODES})
+    #: node -> the CPU seconds its process had used at its first output (NaN: none)
+    cpu: dict[str, list[float]] = field(default_factory=lambda: {n: [] for n in NODES})
     full_restarts: int = 0
 
     def failures(self) -> int:
@@ -75,6 +83,8 @@ def restart_run(rig: KillRig, count: int, nodes: tuple[str, ...] = NODES, *,
             signal_group_kill(rig, name)
             delay = rig.recover(name, signal.SIGKILL, wait=REQUIRED)
             run.delays[name].append(delay)
+            used = cpu_seconds(rig.running[name].pid) if math.isfinite(delay) else None
+            run.cpu[name].append(math.nan if used is None else used)
             late = math.nan
             if math.isnan(delay):
                 arrivals = rig.seen.outputs[name]
@@ -104,6 +114,7 @@ def figures(params: MachineParams, *, count: int = RESTARTS, bag: str = "safe_cy
             ) -> list[tuple[str, float, str, str]]:
     """``node_cold_start_ms`` and ``node_restarts_without_output`` (module docstring):
     (name, value, unit, note) rows for railload bench."""
+    load_before = os.getloadavg()[0]
     with tempfile.TemporaryDirectory(prefix="railload_bench_restarts_") as work:
         rig = KillRig(params, bundled_bag(bag), f"/bench_restarts_{int(time.time())}",
                       Path(work))
@@ -112,12 +123,15 @@ def figures(params: MachineParams, *, count: int = RESTARTS, bag: str = "safe_cy
             run = restart_run(rig, count)
         finally:
             rig.close()
+    load_after = os.getloadavg()[0]
     delays = [d for ds in run.delays.values() for d in ds if math.isfinite(d)]
+    used = [c for cs in run.cpu.values() for c in cs if math.isfinite(c)]
     per_node = ", ".join(f"{name} {1e3 * max(ds, default=math.nan):.0f}"
                          for name, ds in run.delays.items())
     note = (f"{count} SIGKILL + start of each of {', '.join(NODES)} while {bag} plays, "
             f"process start to its first output at a watcher; max per node [ms]: "
-            f"{per_node}; aim <= 300 ms")
+            f"{per_node}; aim <= 300 ms; load average {load_before:.1f} before, "
+            f"{load_after:.1f} after")
     failures = run.failures()
     late = {n: [f"{d:.1f}" for d in ds] for n, ds in run.late.items() if ds}
     return [("node_cold_start_ms_p50", percentile_ms(delays, 50), "ms", note),
@@ -125,4 +139,10 @@ def figures(params: MachineParams, *, count: int = RESTARTS, bag: str = "safe_cy
             ("node_restarts_without_output", float(failures), "restarts",
              f"of {count * len(NODES)}: no output within {REQUIRED:.0f} s of the start "
              f"(later: {late or 'none'} s); every process started again "
-             f"{run.full_restarts} time(s); requirement 0")]
+             f"{run.full_restarts} time(s); requirement 0"),
+            ("node_start_cpu_ms_p50", percentile_ms(used, 50) if used else math.nan, "ms",
+             "CPU time of the restarted process at its first output (clock ticks of "
+             "/proc; per node max [ms]: " + ", ".join(
+                 f"{name} {1e3 * max((c for c in cs if math.isfinite(c)), default=math.nan):.0f}"
+                 for name, cs in run.cpu.items()) + ")"),
+            ("node_start_cpu_ms_max", 1e3 * max(used, default=math.nan), "ms", "")]

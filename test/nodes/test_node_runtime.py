@@ -143,3 +143,50 @@ def test_the_nodes_talk_over_udp_only_with_the_reach_the_environment_asks():
         environ = {"ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST", **mine}
         before = dict(environ)
         assert runtime.use_udp_transport(environ) == "" and environ == before
+
+
+def test_a_new_publisher_makes_a_subscribing_node_announce_its_subscriptions_again(harness):
+    """A suite node's subscription matched with a publisher of another participant (a
+    process started again) makes and destroys a passing subscription
+    (runtime.DiscoveryNudge: the new endpoint goes out with a discovery heartbeat, so
+    the new participant asks at once for the subscriptions it missed); a publisher that
+    goes away does not; the node keeps only its own subscriptions."""
+    from dataclasses import dataclass
+
+    import rclpy
+    from rclpy.context import Context
+    from sensor_msgs.msg import JointState
+
+    from railload_ros.nodes.qos import sensor_qos
+    from railload_ros.nodes.runtime import NUDGE_TOPIC, make_executor
+
+    node = harness.add(IngestNode(context=harness.context))
+    own = sorted(s.topic_name for s in node.subscriptions)
+    assert node.discovery_nudge.count == 0
+    other = Context()
+    rclpy.init(context=other)
+    try:
+        executor = make_executor(other)
+        sensor = rclpy.create_node("restarted_sensor", context=other)
+        executor.add_node(sensor)
+        sensor.create_publisher(JointState, "strokes", sensor_qos())
+
+        def nudged() -> bool:
+            executor.spin_once(timeout_sec=0.0)
+            return node.discovery_nudge.count >= 1
+
+        assert harness.spin_until(nudged, 10.0)
+        sensor.destroy_node()
+        executor.shutdown()
+    finally:
+        other.try_shutdown()
+    assert sorted(s.topic_name for s in node.subscriptions) == own
+    assert not any(NUDGE_TOPIC in s.topic_name for s in node.subscriptions)
+
+    @dataclass
+    class Status:
+        current_count_change: int
+
+    count = node.discovery_nudge.count
+    node.discovery_nudge.matched(Status(current_count_change=-1))
+    assert node.discovery_nudge.count == count
