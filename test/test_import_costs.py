@@ -11,6 +11,7 @@ in a fresh interpreter each, from ``sys.modules`` (facts, not timings: the times
 
 from __future__ import annotations
 
+import ast
 import subprocess
 import sys
 
@@ -29,7 +30,20 @@ ENTRY_POINTS = {
     "railload analyze": ("from railload_ros.cli.main import build_parser; "
                          "build_parser(['analyze']); import railload_ros.cli.analyze, "
                          "railload_ros.analysis.bag_analysis, railload_ros.analysis.report"),
+    # a bundled bag holds its truth: analyze compares with the truth's own wheel loads
+    "railload analyze's truth comparison": (
+        "import numpy as np\n"
+        "from railload_ros.analysis.truth import truth_alarm\n"
+        "from railload_ros.core.params import load_params\n"
+        "force = np.tile([0.0, 0.0, -2.0e5], (3, 1))\n"
+        "truth_alarm(load_params(), np.arange(3.0), force, np.zeros((3, 3)), start=0.0)"),
 }
+
+
+#: What an entry point may import of HEAVY's packages: the truth's contacts (numpy
+#: only) and the package modules that hold it, which import nothing more themselves.
+ALLOWED = {"railload analyze's truth comparison": {
+    "railload_ros.synth", "railload_ros.synth.truth", "railload_ros.synth.truth.contacts"}}
 
 
 @pytest.mark.parametrize("entry", sorted(ENTRY_POINTS))
@@ -45,4 +59,5 @@ def test_an_entry_point_imports_no_scipy_and_no_synthesizer(entry):
     result = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
                             timeout=120)
     assert result.returncode == 0, result.stderr[-2000:]
-    assert result.stdout.strip() == "[]", f"{entry} imports {result.stdout.strip()}"
+    imported = set(ast.literal_eval(result.stdout.strip()))
+    assert not imported - ALLOWED.get(entry, set()), f"{entry} imports {sorted(imported)}"

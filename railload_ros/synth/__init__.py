@@ -19,11 +19,43 @@ effects the core leaves out), :mod:`.sensors` (noise, quantisation, jitter),
 :mod:`.synthesize`, :mod:`.bag`.
 """
 
-from railload_ros.synth.bag import TOPICS, message_count, write_bag
-from railload_ros.synth.model import SynthesisError, Task, Truth
-from railload_ros.synth.scenario import ArmKey, PAPER, SAFE, SCENARIOS, SoilKey, Swing, TaskSpec
-from railload_ros.synth.sensors import SENSORS, SensorModel
-from railload_ros.synth.synthesize import START_TIME, Synthesis, synthesize
+import importlib
+from typing import Any
+
+#: Public name -> the module that holds it, imported on first use (PEP 562): importing
+#: one light module of the package (``railload analyze``'s truth comparison takes
+#: ``synth.truth.contacts``, numpy only) must not import the rest (scipy, Pinocchio).
+_EXPORTS = {
+    "TOPICS": "railload_ros.synth.bag",
+    "message_count": "railload_ros.synth.bag",
+    "write_bag": "railload_ros.synth.bag",
+    "SynthesisError": "railload_ros.synth.model",
+    "Task": "railload_ros.synth.model",
+    "Truth": "railload_ros.synth.model",
+    "ArmKey": "railload_ros.synth.scenario",
+    "PAPER": "railload_ros.synth.scenario",
+    "SAFE": "railload_ros.synth.scenario",
+    "SCENARIOS": "railload_ros.synth.scenario",
+    "SoilKey": "railload_ros.synth.scenario",
+    "Swing": "railload_ros.synth.scenario",
+    "TaskSpec": "railload_ros.synth.scenario",
+    "SENSORS": "railload_ros.synth.sensors",
+    "SensorModel": "railload_ros.synth.sensors",
+    "START_TIME": "railload_ros.synth.synthesize",
+    "Synthesis": "railload_ros.synth.synthesize",
+    "synthesize": "railload_ros.synth.synthesize",
+}
+
+
+def __getattr__(name: str) -> Any:
+    """A public name, imported from its module on first use."""
+    module = _EXPORTS.get(name)
+    if module is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(module), name)
+    globals()[name] = value
+    return value
+
 
 __all__ = [
     "ArmKey", "PAPER", "SAFE", "SCENARIOS", "SENSORS", "START_TIME", "SensorModel",

@@ -11,15 +11,32 @@ loops), :mod:`.inverse` (RNEA, actuator and constraint forces, the load on the t
 :mod:`.simulate` (:class:`TruthModel`, many samples at once).
 """
 
-from railload_ros.synth.truth.closure import ClosureError
-from railload_ros.synth.truth.effects import (
-    EFFECTS,
-    effects_from_flat,
-    Friction,
-    load_effects,
-    TruthEffects,
-)
-from railload_ros.synth.truth.simulate import TruthModel
+import importlib
+from typing import Any
+
+#: Public name -> the module that holds it, imported on first use (PEP 562): importing
+#: one light module of the package (``railload analyze``'s truth comparison takes
+#: ``synth.truth.contacts``, numpy only) must not import the rest (scipy, Pinocchio).
+_EXPORTS = {
+    "ClosureError": "railload_ros.synth.truth.closure",
+    "EFFECTS": "railload_ros.synth.truth.effects",
+    "effects_from_flat": "railload_ros.synth.truth.effects",
+    "Friction": "railload_ros.synth.truth.effects",
+    "load_effects": "railload_ros.synth.truth.effects",
+    "TruthEffects": "railload_ros.synth.truth.effects",
+    "TruthModel": "railload_ros.synth.truth.simulate",
+}
+
+
+def __getattr__(name: str) -> Any:
+    """A public name, imported from its module on first use."""
+    module = _EXPORTS.get(name)
+    if module is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(module), name)
+    globals()[name] = value
+    return value
+
 
 __all__ = ["ClosureError", "EFFECTS", "Friction", "TruthEffects", "TruthModel",
            "effects_from_flat", "load_effects"]
