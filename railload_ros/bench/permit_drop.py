@@ -149,17 +149,22 @@ class KillRig:
         from railload_ros.nodes.heartbeat import heartbeat_qos
         from railload_ros.nodes.messages import stamp_seconds
         from railload_ros.nodes.qos import output_qos
+        from railload_ros.nodes.parameters import nudges_safely
         from railload_ros.nodes.runtime import DiscoveryNudge
 
         seen, now, qos = self.seen, time.monotonic, heartbeat_qos(self.params)
         # As every subscriber of the suite (nodes.parameters.MachineNode): a restarted
-        # node's publishers learn of the watcher's subscriptions at once.
+        # node's publishers learn of the watcher's subscriptions at once.  Not on the
+        # subscriptions with a liveliness lease (nodes.parameters.nudges_safely): one of
+        # the others matches each node's publishers too (its output, /diagnostics).
         self.nudge = DiscoveryNudge(self.node)
         create = self.node.create_subscription
 
         def subscribe(kind, name, callback, profile, **events):
-            return create(kind, name, callback, profile, event_callbacks=(
-                SubscriptionEventCallbacks(matched=self.nudge.matched, **events)))
+            if nudges_safely(profile):
+                events["matched"] = self.nudge.matched
+            return create(kind, name, callback, profile,
+                          event_callbacks=SubscriptionEventCallbacks(**events))
 
         def topic(name: str) -> str:
             return f"{self.namespace}/{name}"

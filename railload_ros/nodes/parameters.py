@@ -138,6 +138,22 @@ def machine_parameter_overrides(source: str | Mapping[str, Any] | None = None
             if name in SPECS]
 
 
+def nudges_safely(qos_profile: Any) -> bool:
+    """Whether a subscription of ``qos_profile`` may take a ``matched`` event callback.
+
+    Not with a liveliness lease: rmw_fastrtps 8.4 takes the event's lock and then the
+    reader's to read the matched status, while Fast DDS' receive thread holds the
+    reader's and waits for the event's to report a liveliness change; the two deadlocked
+    the kill rig's watcher (process stack, 2026-12-22), on a subscription with both.
+    Without a lease Fast DDS reports no liveliness change.
+    """
+    lease = getattr(qos_profile, "liveliness_lease_duration", None)
+    if lease is None:   # a depth: the default QoS, no lease
+        return True
+    from rclpy.duration import Infinite
+    return lease.nanoseconds <= 0 or lease >= Infinite
+
+
 class MachineNode(Node):
     """A node of the suite: an rclpy Node with the machine parameters, ``self.machine``
     (made by the subclass with :meth:`MachineParameters.of` before any publisher)."""
@@ -160,13 +176,12 @@ class MachineNode(Node):
 
     def create_subscription(self, msg_type, topic: str, callback: Callable, qos_profile,
                             *, event_callbacks=None, **kwargs):
-        """A subscription whose ``matched`` event (unless the caller's) nudges a new
-        publisher's process (:class:`railload_ros.nodes.runtime.DiscoveryNudge`)."""
-        from rclpy.event_handler import SubscriptionEventCallbacks
-        if event_callbacks is None:
+        """A subscription whose ``matched`` event nudges a new publisher's process
+        (:class:`railload_ros.nodes.runtime.DiscoveryNudge`), unless it has event
+        callbacks of its own or a liveliness lease (:func:`nudges_safely`)."""
+        if event_callbacks is None and nudges_safely(qos_profile):
+            from rclpy.event_handler import SubscriptionEventCallbacks
             event_callbacks = SubscriptionEventCallbacks(matched=self.discovery_nudge.matched)
-        elif event_callbacks.matched is None:
-            event_callbacks.matched = self.discovery_nudge.matched
         return super().create_subscription(msg_type, topic, callback, qos_profile,
                                            event_callbacks=event_callbacks, **kwargs)
 

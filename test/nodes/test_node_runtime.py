@@ -190,3 +190,16 @@ def test_a_new_publisher_makes_a_subscribing_node_announce_its_subscriptions_aga
     count = node.discovery_nudge.count
     node.discovery_nudge.matched(Status(current_count_change=-1))
     assert node.discovery_nudge.count == count
+
+
+def test_no_discovery_nudge_on_a_subscription_with_a_liveliness_lease():
+    """rmw_fastrtps 8.4 can deadlock a subscription with a matched event and a
+    liveliness lease (nodes.parameters.nudges_safely): the heartbeat QoS of lift_off
+    and motion_permit gets no nudge, the outputs' and the sensors' QoS do."""
+    from railload_ros.core.params import load_params
+    from railload_ros.nodes.heartbeat import heartbeat_qos
+    from railload_ros.nodes.parameters import nudges_safely
+    from railload_ros.nodes.qos import latched_qos, output_qos, sensor_qos
+
+    assert not nudges_safely(heartbeat_qos(load_params()))
+    assert all(nudges_safely(q) for q in (output_qos(), sensor_qos(), latched_qos(), 10))
