@@ -17,7 +17,8 @@ waits for it up to :data:`GIVE_UP` s more and then starts every process again
 ``railload bench`` prints, from :func:`figures`,
 
 ``node_cold_start_ms`` p50 and max [ms]
-    over the restarts of every node (process start to first output, aim <= 300 ms);
+    over the restarts of every node that published, however late (process start to
+    first output, aim <= 300 ms);
 ``node_restarts_without_output``
     restarts whose node had published nothing within 2 s (requirement: 0), and the
     full restarts in the note;
@@ -84,7 +85,6 @@ def restart_run(rig: KillRig, count: int, nodes: tuple[str, ...] = NODES, *,
             delay = rig.recover(name, signal.SIGKILL, wait=REQUIRED)
             run.delays[name].append(delay)
             used = cpu_seconds(rig.running[name].pid) if math.isfinite(delay) else None
-            run.cpu[name].append(math.nan if used is None else used)
             late = math.nan
             if math.isnan(delay):
                 arrivals = rig.seen.outputs[name]
@@ -92,12 +92,14 @@ def restart_run(rig: KillRig, count: int, nodes: tuple[str, ...] = NODES, *,
                 if rig.spin_until(lambda: len(arrivals) > mark, GIVE_UP):
                     late = REQUIRED + arrivals[mark] - since
                     run.late[name].append(late)
+                    used = cpu_seconds(rig.running[name].pid)
                 else:
                     run.full_restarts += 1
                     rig.restart_all()
                     rig.spin_until(lambda: all(rig.seen.outputs[n][-1:] and
                                                rig.seen.outputs[n][-1] > rig.started_at
                                                for n in nodes), 90.0)
+            run.cpu[name].append(math.nan if used is None else used)
             if progress is not None:
                 progress(name, delay if math.isfinite(delay) else late)
             rig.spin_until(lambda: False, SETTLE)
@@ -124,17 +126,22 @@ def figures(params: MachineParams, *, count: int = RESTARTS, bag: str = "safe_cy
         finally:
             rig.close()
     load_after = os.getloadavg()[0]
+    # every restart that published, however late (the late ones' delays from the wait
+    # after REQUIRED)
     delays = [d for ds in run.delays.values() for d in ds if math.isfinite(d)]
+    delays += [d for ds in run.late.values() for d in ds]
     used = [c for cs in run.cpu.values() for c in cs if math.isfinite(c)]
-    per_node = ", ".join(f"{name} {1e3 * max(ds, default=math.nan):.0f}"
-                         for name, ds in run.delays.items())
+    per_node = ", ".join(
+        f"{name} {1e3 * max([*filter(math.isfinite, ds), *run.late[name]], default=math.nan):.0f}"
+        for name, ds in run.delays.items())
     note = (f"{count} SIGKILL + start of each of {', '.join(NODES)} while {bag} plays, "
             f"process start to its first output at a watcher; max per node [ms]: "
             f"{per_node}; aim <= 300 ms; load average {load_before:.1f} before, "
             f"{load_after:.1f} after")
     failures = run.failures()
     late = {n: [f"{d:.1f}" for d in ds] for n, ds in run.late.items() if ds}
-    return [("node_cold_start_ms_p50", percentile_ms(delays, 50), "ms", note),
+    return [("node_cold_start_ms_p50", percentile_ms(delays, 50) if delays else math.nan,
+             "ms", note),
             ("node_cold_start_ms_max", 1e3 * max(delays, default=math.nan), "ms", ""),
             ("node_restarts_without_output", float(failures), "restarts",
              f"of {count * len(NODES)}: no output within {REQUIRED:.0f} s of the start "
