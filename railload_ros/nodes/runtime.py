@@ -159,9 +159,9 @@ UDP_PEERS_RANGE = 32
 
 #: Seconds between two of a participant's announcements of itself (Fast DDS: 3 s).  A
 #: process started again learns of the running ones from their periodic announcement
-#: (measured: a restarted ingest_node's first input came at bag_replay's 3 s phase,
-#: 0.4-3 s after its subscriptions existed; at 0.2 s within 20 ms of them, every time):
-#: docs/what_happens_when.md, "Supervising the suite".
+#: (traced: a restarted node's first input came 0-2.8 s after the node was made,
+#: ingest_node's at bag_replay's 3 s phase; at 0.2 s within 20 ms in 22 of 24
+#: restarts, 0.16 s at most): docs/what_happens_when.md, "Supervising the suite".
 ANNOUNCEMENT_PERIOD = 0.2
 
 #: The discovery part of every participant profile of :func:`use_udp_transport`.
@@ -300,14 +300,16 @@ class DiscoveryNudge:
 
     The running participant learns of a new one first (its announcements) and sends it
     its endpoints at once, before the new one knows the sender: they are dropped, and
-    resent only when the sender's discovery writer next sends a heartbeat.  Until then
-    the new process's publishers know no reader here and send nothing (measured: a
-    restarted node's output reached a running reader 0-1.1 s after it was first
-    published, at the reader's own 1 s phase).  When a subscription here is matched
-    with a new publisher, the new process knows this one (it sent the publisher); a
-    subscription made and destroyed then is a new endpoint, sent with a heartbeat, so
-    the new process asks for what it lacks and has it within Fast DDS' 0.1 s response
-    delay.  Call :meth:`matched` from a subscription's ``matched`` event.
+    resent only when the sender's discovery writer next sends a heartbeat (reasoned
+    from the phase below, not traced on the wire).  Until then the new process's
+    publishers know no reader here and send nothing (traced: a restarted node's output
+    reached a running reader 0-2.3 s after it was first published, at the reader's own
+    1 s phase).  When a subscription here is matched with a new publisher, the new
+    process knows this one (it sent the publisher); a subscription made and destroyed
+    then is a new endpoint, sent with a heartbeat, so the new process asks for what it
+    lacks (traced after it: within 10 ms of the first publication in 7 of 8 restarts,
+    0.24 s once).  Call :meth:`matched` from a subscription's ``matched`` event; not on
+    one with a liveliness lease (``nodes.parameters.nudges_safely``).
     """
 
     def __init__(self, node: Node):
