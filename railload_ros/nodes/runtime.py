@@ -318,8 +318,13 @@ class DiscoveryNudge:
         self._at = -float("inf")
 
     def matched(self, status: Any) -> None:
-        """The ``matched`` event of a subscription: nudge on a new publisher."""
-        if status.current_count_change <= 0:
+        """The ``matched`` event of a subscription: nudge unless a publisher went away.
+
+        A change of 0 nudges too: under the EventsExecutor the event at times reports a
+        new publisher with ``current_count_change`` 0 (3 of 4 probes, the count up by
+        one), and a nudge too many costs a passing subscription.
+        """
+        if status.current_count_change < 0:
             return
         now = time.monotonic()
         if now - self._at < NUDGE_PERIOD:
