@@ -138,6 +138,22 @@ def machine_parameter_overrides(source: str | Mapping[str, Any] | None = None
             if name in SPECS]
 
 
+def nudges_safely(qos_profile: Any) -> bool:
+    """Whether a subscription of ``qos_profile`` may take a ``matched`` event callback.
+
+    Not with a liveliness lease: rmw_fastrtps 8.4 takes the event's lock and then the
+    reader's to read the matched status, while Fast DDS' receive thread holds the
+    reader's and waits for the event's to report a liveliness change; the two deadlocked
+    the kill rig's watcher (process stack, 2026-12-22), on a subscription with both.
+    Without a lease Fast DDS reports no liveliness change.
+    """
+    lease = getattr(qos_profile, "liveliness_lease_duration", None)
+    if lease is None:   # a depth: the default QoS, no lease
+        return True
+    from rclpy.duration import Infinite
+    return lease.nanoseconds <= 0 or lease >= Infinite
+
+
 class MachineNode(Node):
     """A node of the suite: an rclpy Node with the machine parameters, ``self.machine``
     (made by the subclass with :meth:`MachineParameters.of` before any publisher)."""
@@ -147,13 +163,27 @@ class MachineNode(Node):
     def __init__(self, node_name: str, **kwargs):
         super().__init__(node_name, **kwargs)
         from railload_ros.nodes.diagnostics import SimClockWatch, steady_clock
+        from railload_ros.nodes.runtime import DiscoveryNudge
         self._steady = steady_clock()
         self.sim_clock = SimClockWatch(self)
+        #: Makes a restarted upstream process send to this node at once (its docstring).
+        self.discovery_nudge = DiscoveryNudge(self)
 
     @property
     def params(self) -> MachineParams:
         """The current machine parameters."""
         return self.machine.params
+
+    def create_subscription(self, msg_type, topic: str, callback: Callable, qos_profile,
+                            *, event_callbacks=None, **kwargs):
+        """A subscription whose ``matched`` event nudges a new publisher's process
+        (:class:`railload_ros.nodes.runtime.DiscoveryNudge`), unless it has event
+        callbacks of its own or a liveliness lease (:func:`nudges_safely`)."""
+        if event_callbacks is None and nudges_safely(qos_profile):
+            from rclpy.event_handler import SubscriptionEventCallbacks
+            event_callbacks = SubscriptionEventCallbacks(matched=self.discovery_nudge.matched)
+        return super().create_subscription(msg_type, topic, callback, qos_profile,
+                                           event_callbacks=event_callbacks, **kwargs)
 
     def create_timer(self, timer_period_sec: float, callback: Callable, callback_group=None,
                      clock=None, autostart: bool = True):
@@ -208,12 +238,13 @@ class MachineParameters:
             node.get_logger().fatal(str(error))
             error.railload_logged = True
             raise
+        from railload_ros.nodes.runtime import log_info
         if not given:
-            node.get_logger().info(f"no machine parameters given: using the bundled "
-                                   f"{self.source}")
+            log_info(node, f"no machine parameters given: using the bundled "
+                           f"{self.source}")
         elif from_command_line:
-            node.get_logger().info(f"{', '.join(sorted(given))} from the command line, the "
-                                   f"other parameters from the bundled {self.source}")
+            log_info(node, f"{', '.join(sorted(given))} from the command line, the "
+                           f"other parameters from the bundled {self.source}")
         self.flat = {spec.name: _ros_value(spec, self.params.flat[spec.name])
                      for spec in SCHEMA}
         node.declare_parameters("", [(spec.name, self.flat[spec.name],

@@ -61,9 +61,14 @@ from railload_ros.nodes.heartbeat import HeartbeatPublisher
 from railload_ros.nodes.messages import NAN3, NAN4, stamp_seconds
 from railload_ros.nodes.parameters import MachineNode, MachineParameters
 from railload_ros.nodes.qos import OUTPUT_DEPTH, output_qos
-from railload_ros.nodes.runtime import run_node
+from railload_ros.nodes.runtime import log_info, run_node
 from railload_ros.nodes.wheel_load_status import wheel_load_diagnostics
 from railload_ros.nodes.wire import wrench_from_cdr
+
+#: The watchdog looks at the input's age this many times per ``ingest.input_timeout``:
+#: the alarm comes at most a tenth of the timeout late (20 ms at 0.2 s, permit_node's
+#: evaluation step), a part of the permit's drop after a node upstream dies.
+WATCHDOG_STEPS = 10
 
 #: Largest number of unpaired stamps kept per topic: twice the writers' history, since a
 #: reliable stream may run up to a whole history ahead of the other while the DDS repairs
@@ -142,8 +147,8 @@ class WheelLoadNode(MachineNode):
         self.create_subscription(WrenchStamped, "load/static", self._on_static, qos, raw=True)
         self._start_watchdog()
         self.create_timer(self.params.diagnostics_period, self.publish_diagnostics)
-        self.get_logger().info("wheel_load_node ready: load/total + load/static -> "
-                               "wheel/*/load, lift_off (raised until the load is known)")
+        log_info(self, "wheel_load_node ready: load/total + load/static -> "
+                       "wheel/*/load, lift_off (raised until the load is known)")
 
     # ------------------------------------------------------------------ parameters
     def _configure(self, params: MachineParams) -> None:
@@ -169,7 +174,8 @@ class WheelLoadNode(MachineNode):
     def _start_watchdog(self) -> None:
         if self.watchdog is not None:
             self.destroy_timer(self.watchdog)
-        self.watchdog = self.create_timer(self.params.input_timeout / 4.0, self._on_watchdog)
+        self.watchdog = self.create_timer(self.params.input_timeout / WATCHDOG_STEPS,
+                                          self._on_watchdog)
 
     # ------------------------------------------------------------------ inputs
     def _on_total(self, raw: bytes) -> None:

@@ -99,6 +99,14 @@ def test_an_ended_in_process_test_leaves_no_dds_participant_behind(harness):
         assert _udp_sockets() == before
 
 
+def _announcement_period(rtps, namespace: str) -> float:
+    """The participant's announcement period in a profile's ``rtps`` element [s]."""
+    announcement = rtps.find(f"{namespace}builtin/{namespace}discovery_config/"
+                             f"{namespace}leaseAnnouncement")
+    return (int(announcement.find(f"{namespace}sec").text)
+            + int(announcement.find(f"{namespace}nanosec").text) * 1e-9)
+
+
 def test_the_nodes_talk_over_udp_only_with_the_reach_the_environment_asks():
     """No shared memory (a restarted reader can get nothing over it: use_udp_transport);
     LOCALHOST stays loopback-only, SUBNET gets UDPv4, and a user's choice stays."""
@@ -118,16 +126,80 @@ def test_the_nodes_talk_over_udp_only_with_the_reach_the_environment_asks():
         assert [a.text for a in transport.iter(f"{namespace}address")] == ["127.0.0.1"]
         rtps = tree.find(f"{namespace}profiles/{namespace}participant/{namespace}rtps")
         assert rtps.find(f"{namespace}useBuiltinTransports").text == "false"
+        assert _announcement_period(rtps, namespace) == pytest.approx(runtime.ANNOUNCEMENT_PERIOD)
         if profile is not None:   # the publisher and subscriber profiles are kept
             kept = [e.tag.removeprefix(namespace) for e in tree.find(f"{namespace}profiles")
                     if e.tag.endswith(("publisher", "subscriber"))]
             assert sorted(kept) == ["publisher", "subscriber"]
     environ = {"ROS_AUTOMATIC_DISCOVERY_RANGE": "SUBNET"}
-    assert runtime.use_udp_transport(environ) == ""
+    participant = runtime.use_udp_transport(environ)
     assert environ["FASTDDS_BUILTIN_TRANSPORTS"] == "UDPv4"
+    tree = ElementTree.fromstring(runtime.with_participant(None, participant))
+    rtps = tree.find(f"{namespace}profiles/{namespace}participant/{namespace}rtps")
+    assert _announcement_period(rtps, namespace) == pytest.approx(runtime.ANNOUNCEMENT_PERIOD)
     for mine in ({runtime.TRANSPORT_SWITCH: "shm"}, {"FASTDDS_BUILTIN_TRANSPORTS": "SHM"},
                  {"FASTRTPS_DEFAULT_PROFILES_FILE": "/x.xml"},
                  {"RMW_IMPLEMENTATION": "rmw_cyclonedds_cpp"}):
         environ = {"ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST", **mine}
         before = dict(environ)
         assert runtime.use_udp_transport(environ) == "" and environ == before
+
+
+def test_a_new_publisher_makes_a_subscribing_node_announce_its_subscriptions_again(harness):
+    """A suite node's subscription matched with a publisher of another participant (a
+    process started again) makes and destroys a passing subscription
+    (runtime.DiscoveryNudge: the new endpoint goes out with a discovery heartbeat, so
+    the new participant asks at once for the subscriptions it missed); a publisher that
+    goes away does not; the node keeps only its own subscriptions."""
+    from dataclasses import dataclass
+
+    import rclpy
+    from rclpy.context import Context
+    from sensor_msgs.msg import JointState
+
+    from railload_ros.nodes.qos import sensor_qos
+    from railload_ros.nodes.runtime import NUDGE_TOPIC, make_executor
+
+    node = harness.add(IngestNode(context=harness.context))
+    own = sorted(s.topic_name for s in node.subscriptions)
+    assert node.discovery_nudge.count == 0
+    other = Context()
+    rclpy.init(context=other)
+    try:
+        executor = make_executor(other)
+        sensor = rclpy.create_node("restarted_sensor", context=other)
+        executor.add_node(sensor)
+        sensor.create_publisher(JointState, "strokes", sensor_qos())
+
+        def nudged() -> bool:
+            executor.spin_once(timeout_sec=0.0)
+            return node.discovery_nudge.count >= 1
+
+        assert harness.spin_until(nudged, 10.0)
+        sensor.destroy_node()
+        executor.shutdown()
+    finally:
+        other.try_shutdown()
+    assert sorted(s.topic_name for s in node.subscriptions) == own
+    assert not any(NUDGE_TOPIC in s.topic_name for s in node.subscriptions)
+
+    @dataclass
+    class Status:
+        current_count_change: int
+
+    count = node.discovery_nudge.count
+    node.discovery_nudge.matched(Status(current_count_change=-1))
+    assert node.discovery_nudge.count == count
+
+
+def test_no_discovery_nudge_on_a_subscription_with_a_liveliness_lease():
+    """rmw_fastrtps 8.4 can deadlock a subscription with a matched event and a
+    liveliness lease (nodes.parameters.nudges_safely): the heartbeat QoS of lift_off
+    and motion_permit gets no nudge, the outputs' and the sensors' QoS do."""
+    from railload_ros.core.params import load_params
+    from railload_ros.nodes.heartbeat import heartbeat_qos
+    from railload_ros.nodes.parameters import nudges_safely
+    from railload_ros.nodes.qos import latched_qos, output_qos, sensor_qos
+
+    assert not nudges_safely(heartbeat_qos(load_params()))
+    assert all(nudges_safely(q) for q in (output_qos(), sensor_qos(), latched_qos(), 10))
