@@ -161,13 +161,15 @@ class MachineNode(Node):
     machine: MachineParameters
 
     def __init__(self, node_name: str, **kwargs):
-        super().__init__(node_name, **kwargs)
         from railload_ros.nodes.diagnostics import SimClockWatch, steady_clock
         from railload_ros.nodes.runtime import DiscoveryNudge
+        #: Makes a restarted upstream process send to this node at once (its docstring).
+        #: Made before rclpy's Node.__init__, which subscribes to /clock through
+        #: :meth:`create_subscription` when ``use_sim_time`` is true.
+        self.discovery_nudge = DiscoveryNudge(self)
+        super().__init__(node_name, **kwargs)
         self._steady = steady_clock()
         self.sim_clock = SimClockWatch(self)
-        #: Makes a restarted upstream process send to this node at once (its docstring).
-        self.discovery_nudge = DiscoveryNudge(self)
 
     @property
     def params(self) -> MachineParams:
