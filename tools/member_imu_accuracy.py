@@ -37,7 +37,7 @@ from railload_ros.core.chain import Chain
 from railload_ros.core.member_angles import MemberAngles, member_angle_series
 from railload_ros.core.params import load_params, params_from_flat
 from railload_ros.synth.member_imu import member_imus
-from railload_ros.synth.synthesize import synthesize
+from railload_ros.synth.synthesis import synthesize
 from railload_ros.synth.truth import load_effects, TruthEffects
 
 

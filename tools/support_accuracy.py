@@ -30,7 +30,7 @@ from railload_ros.core.params import load_params, params_from_flat
 from railload_ros.core.wheel_split import wheel_loads
 from railload_ros.synth.calibration_recordings import (RECORDINGS, WEIGHBRIDGE,
                                                        write_calibration_recordings)
-from railload_ros.synth.synthesize import synthesize
+from railload_ros.synth.synthesis import synthesize
 from railload_ros.synth.truth.contacts import contact_forces
 
 SUPPORT_KEYS = ("support.wheel_stiffness", "support.chassis_compliance",

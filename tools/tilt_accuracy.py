@@ -31,7 +31,7 @@ from railload_ros.core.chain import Chain
 from railload_ros.core.params import load_params, params_from_flat
 from railload_ros.core.track_tilt import tilt_series, TiltSettings
 from railload_ros.synth.imu import at_site, undercarriage_imu
-from railload_ros.synth.synthesize import synthesize
+from railload_ros.synth.synthesis import synthesize
 from railload_ros.synth.truth import load_effects, TruthEffects
 
 #: (cant [deg], gradient [%]) of the sites.

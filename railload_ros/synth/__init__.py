@@ -16,7 +16,7 @@ Modules: :mod:`.trajectory` (C2 quintic profiles), :mod:`.scenario` (the tasks),
 :mod:`.model` (soil and payload -> inverse dynamics -> hydraulics), :mod:`.truth`
 (the machine's own rigid-body model in Pinocchio, independent of the core's, and the
 effects the core leaves out), :mod:`.sensors` (noise, quantisation, jitter),
-:mod:`.synthesize`, :mod:`.bag`.
+:mod:`.synthesis`, :mod:`.bag`.
 """
 
 import importlib
@@ -41,9 +41,9 @@ _EXPORTS = {
     "TaskSpec": "railload_ros.synth.scenario",
     "SENSORS": "railload_ros.synth.sensors",
     "SensorModel": "railload_ros.synth.sensors",
-    "START_TIME": "railload_ros.synth.synthesize",
-    "Synthesis": "railload_ros.synth.synthesize",
-    "synthesize": "railload_ros.synth.synthesize",
+    "START_TIME": "railload_ros.synth.synthesis",
+    "Synthesis": "railload_ros.synth.synthesis",
+    "synthesize": "railload_ros.synth.synthesis",
 }
 
 

@@ -1,6 +1,6 @@
 # Copyright 2026 railload_ros developers
 # SPDX-License-Identifier: Apache-2.0
-"""A :class:`~railload_ros.synth.synthesize.Synthesis` as a rosbag2 bag.
+"""A :class:`~railload_ros.synth.synthesis.Synthesis` as a rosbag2 bag.
 
 Topics (stored with absolute names, as ``ros2 bag record`` stores them in the root
 namespace; the bagio reader accepts them with or without a namespace):
@@ -50,7 +50,7 @@ from railload_ros.core.names import (
 )
 from railload_ros.synth.imu import ImuRecording
 from railload_ros.synth.member_imu import MemberImuRecording
-from railload_ros.synth.synthesize import Synthesis
+from railload_ros.synth.synthesis import Synthesis
 
 STROKES_TOPIC = "strokes"
 TRUTH_JOINT_STATES_TOPIC = "truth/joint_states"

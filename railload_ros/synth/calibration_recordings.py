@@ -23,7 +23,7 @@ import numpy as np
 from railload_ros.core.params import G, MachineParams
 from railload_ros.synth.bag import write_bag
 from railload_ros.synth.model import SynthesisError
-from railload_ros.synth.synthesize import START_TIME, synthesize
+from railload_ros.synth.synthesis import START_TIME, synthesize
 from railload_ros.synth.truth.contacts import contact_forces
 from railload_ros.synth.truth.effects import TruthEffects
 
