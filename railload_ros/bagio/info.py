@@ -86,3 +86,28 @@ def bag_duration(path: BagPath) -> float:
 
     """
     return bag_info(path).duration
+
+
+def topic_names(path: BagPath) -> frozenset[str]:
+    """The absolute names of a bag's topics, from a rosbag2 folder's metadata.yaml alone
+    (libyaml where PyYAML has it: rosbags' reader parses the file and every topic's QoS
+    in pure Python, 0.2 s a bag, for a question that needs only the names); any other
+    path, or a metadata file that is not as rosbag2 writes it, through :func:`bag_info`.
+
+    Raises:
+        BagError: The bag cannot be opened.
+
+    """
+    metadata = Path(path) / 'metadata.yaml'
+    if metadata.is_file():
+        import yaml
+        loader = getattr(yaml, 'CSafeLoader', yaml.SafeLoader)
+        try:
+            with metadata.open(encoding='utf-8') as stream:
+                info = yaml.load(stream, Loader=loader)['rosbag2_bagfile_information']
+            return frozenset(str(entry['topic_metadata']['name'])
+                             for entry in info['topics_with_message_count'])
+        except (OSError, yaml.YAMLError, KeyError, TypeError):
+            pass
+    return frozenset(bag_info(path).topics)
+

@@ -37,7 +37,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from railload_ros.bagio.info import bag_info
+from railload_ros.bagio.info import topic_names
 from railload_ros.bagio.reader import iter_raw, read_sensor_recording
 from railload_ros.cdr.typestore import IMU, typestore
 from railload_ros.core.kinematics import Geometry
@@ -162,9 +162,11 @@ def fit_mounting_from_bag(params: MachineParams, path, namespace: str | None = N
         MountingError: too few rest poses.
         BagError: the bag cannot be read.
     """
+    topics = topic_names(path)
+    if not any(name.endswith("/" + member_imu_topic(MEMBER_IMUS[0])) for name in topics):
+        return None     # no member IMU at all: the recording is not read again
     recording = read_sensor_recording(path, namespace=namespace)
     prefix = "/" + recording.namespace
-    topics = bag_info(path).topics
     names = [prefix + member_imu_topic(member) for member in MEMBER_IMUS]
     if not all(name in topics for name in names):
         return None

@@ -18,7 +18,8 @@ from railload_ros.cdr.typestore import (
     WRENCH_STAMPED,
     wrench_stamped_msg,
 )
-from railload_ros.bagio.info import bag_duration, bag_info
+from railload_ros.bagio.errors import BagError
+from railload_ros.bagio.info import bag_duration, bag_info, topic_names
 from railload_ros.bagio.qos import replay_qos, topic_qos
 from railload_ros.bagio.reader import iter_raw
 from railload_ros.bagio.writer import BagWriter
@@ -67,6 +68,19 @@ def test_mcap_reader_sees_topics_schemas_and_messages(tmp_path):
                 assert typestore().deserialize_cdr(message.data, BOOL).data is True
     assert counts['/strokes'] == 5 and counts['/pressure/bucket_rod'] == 5
     assert counts['/lift_off'] == 1
+
+
+@pytest.mark.parametrize('storage', ['mcap', 'sqlite3'])
+def test_topic_names_from_the_metadata_are_the_readers_topics(tmp_path, storage):
+    bag = _suite_bag(tmp_path / 'suite', storage)
+    names = topic_names(bag)
+    assert names == frozenset(bag_info(bag).topics) and '/strokes' in names
+    (storage_file,) = [p for p in bag.iterdir() if p.suffix in ('.mcap', '.db3')]
+    if storage == 'mcap':   # a single file: no metadata.yaml, the reader's answer
+        assert topic_names(storage_file) == names
+    (bag / 'metadata.yaml').write_text('rosbag2_bagfile_information: [not, a, bag]\n')
+    with pytest.raises(BagError):   # not as rosbag2 writes it: the reader's error
+        topic_names(bag)
 
 
 @pytest.mark.parametrize('storage', ['mcap', 'sqlite3'])
