@@ -21,18 +21,16 @@ from __future__ import annotations
 import argparse
 import math
 import sys
-import tempfile
-from pathlib import Path
 
 import numpy as np
 
-from railload_ros.calibration.accuracy_table import harsher_path
+from railload_ros.calibration.accuracy_table import harsher_cases, synthesized_calibration
 from railload_ros.core.chain import Chain
 from railload_ros.core.params import load_params, params_from_flat
 from railload_ros.core.track_tilt import tilt_series, TiltSettings
 from railload_ros.synth.imu import at_site, undercarriage_imu
 from railload_ros.synth.synthesis import synthesize
-from railload_ros.synth.truth import load_effects, TruthEffects
+from railload_ros.synth.truth import TruthEffects
 
 #: (cant [deg], gradient [%]) of the sites.
 SITES = ((0.0, 0.0), (2.0, 1.0), (4.0, 0.0), (6.0, 0.0), (0.0, 3.0), (6.0, 3.0),
@@ -51,16 +49,10 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--harsher", action="store_true")
     args = parser.parse_args(argv)
     nominal = load_params()
-    if args.harsher:
-        from railload_ros.calibration.run import calibrate
-        from railload_ros.synth.calibration_recordings import (
-            RECORDINGS, WEIGHBRIDGE, write_calibration_recordings)
-        machine, effects = load_params(harsher_path()), load_effects(harsher_path())
-        with tempfile.TemporaryDirectory(prefix="railload_tilt_") as folder:
-            out = Path(folder) / "calibration"
-            write_calibration_recordings(out, machine, effects)
-            monitor = calibrate(nominal, [(str(out / n), m) for n, _, m, _ in RECORDINGS],
-                                weighbridge=out / WEIGHBRIDGE).params(nominal)
+    if args.harsher:   # the harsher machine and the file calibrate fits to its routine
+        case = harsher_cases(scenarios=("paper",))[0]
+        machine, effects = case.params, case.effects
+        monitor = synthesized_calibration(case, nominal)
     else:
         machine, effects, monitor = nominal, TruthEffects(), nominal
     flat = dict(monitor.flat)
